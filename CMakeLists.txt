@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(frond VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FROND_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(FROND_BUILD_TESTS "Build the test suite" ON)
+option(FROND_BUILD_TOOLS "Build the frond program (needs Vulkan)" ON)
+
+# Warnings as an INTERFACE target, linked by everything frond builds.
+add_library(frond_warnings INTERFACE)
+target_compile_options(frond_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion -Wno-missing-field-initializers)
+
+if(FROND_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)
+add_library(stb ALIAS PkgConfig::STB)
+# GLM: radians everywhere, depth 0..1 as Vulkan wants, quaternions from glm/gtc.
+add_compile_definitions(GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL)
+
+add_subdirectory(engine)
+if(FROND_BUILD_TOOLS)
+  add_subdirectory(shaders)
+  add_dependencies(frond_gpu frond_shaders)
+  add_subdirectory(tools/frond)
+endif()
+if(FROND_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

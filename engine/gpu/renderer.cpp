@@ -1,0 +1,433 @@
+#include "engine/gpu/renderer.h"
+
+#include <cstddef>
+#include <cstring>
+
+#include "shaders/plant.frag.h"
+#include "shaders/skin.vert.h"
+#include "shaders/static.vert.h"
+
+namespace frond::gpu {
+
+static_assert(sizeof(SegmentMatrix) == 48 && offsetof(SegmentMatrix, rows) == 0,
+              "SegmentMatrix must match shaders/shared.h");
+static_assert(offsetof(PushConstants, sunDir) == 64 && offsetof(PushConstants, ambient) == 96,
+              "PushConstants must match shaders/shared.h");
+
+namespace {
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+VkShaderModule createShader(const Context& ctx, const uint32_t* code, size_t bytes) {
+    VkShaderModuleCreateInfo info = {VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    info.codeSize = bytes;
+    info.pCode = code;
+    VkShaderModule module;
+    VK_CHECK(vkCreateShaderModule(ctx.device, &info, nullptr, &module));
+    return module;
+}
+
+VkSampleCountFlagBits pickSamples(const Context& ctx, uint32_t wanted) {
+    const VkSampleCountFlags supported = ctx.properties.limits.framebufferColorSampleCounts &
+                                         ctx.properties.limits.framebufferDepthSampleCounts;
+    for (uint32_t s = wanted; s > 1; s /= 2)
+        if (supported & s) return VkSampleCountFlagBits(s);
+    return VK_SAMPLE_COUNT_1_BIT;
+}
+
+void createLayouts(const Context& ctx, Renderer& r) {
+    VkDescriptorSetLayoutBinding binding = {};
+    binding.binding = FROND_BINDING_SEGMENTS;
+    binding.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    binding.descriptorCount = 1;
+    binding.stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
+    VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    setInfo.bindingCount = 1;
+    setInfo.pBindings = &binding;
+    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &r.setLayout));
+
+    VkPushConstantRange range = {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                                 sizeof(PushConstants)};
+    VkPipelineLayoutCreateInfo layoutInfo = {VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    layoutInfo.setLayoutCount = 1;
+    layoutInfo.pSetLayouts = &r.setLayout;
+    layoutInfo.pushConstantRangeCount = 1;
+    layoutInfo.pPushConstantRanges = &range;
+    VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &r.pipelineLayout));
+}
+
+// Vertex input: binding 0 positions, 1 normals (rest, or CPU-skinned), 2 {segment, colour}.
+// The static shader does not read the segment, so its pipeline does not declare it.
+void createPipeline(const Context& ctx, Renderer& r) {
+    const bool gpuSkin = r.options.skinning == Skinning::Gpu;
+    VkShaderModule vert = gpuSkin ? createShader(ctx, skin_vert, sizeof(skin_vert))
+                                  : createShader(ctx, static_vert, sizeof(static_vert));
+    VkShaderModule frag = createShader(ctx, plant_frag, sizeof(plant_frag));
+
+    VkPipelineShaderStageCreateInfo stages[2] = {
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    stages[0].module = vert;
+    stages[0].pName = "main";
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = frag;
+    stages[1].pName = "main";
+
+    const VkVertexInputBindingDescription bindings[3] = {
+        {0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
+        {1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
+        {2, 2 * sizeof(uint32_t), VK_VERTEX_INPUT_RATE_VERTEX}};
+    VkVertexInputAttributeDescription attributes[4] = {
+        {FROND_ATTR_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+        {FROND_ATTR_NORMAL, 1, VK_FORMAT_R32G32B32_SFLOAT, 0},
+        {FROND_ATTR_COLOR, 2, VK_FORMAT_R8G8B8A8_UNORM, 4},
+        {FROND_ATTR_SEGMENT, 2, VK_FORMAT_R32_UINT, 0}};
+    VkPipelineVertexInputStateCreateInfo vertexInput = {
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vertexInput.vertexBindingDescriptionCount = 3;
+    vertexInput.pVertexBindingDescriptions = bindings;
+    vertexInput.vertexAttributeDescriptionCount = gpuSkin ? 4 : 3;
+    vertexInput.pVertexAttributeDescriptions = attributes;
+
+    VkPipelineInputAssemblyStateCreateInfo assembly = {
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo viewport = {VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    viewport.viewportCount = 1;
+    viewport.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo raster = {
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    raster.polygonMode = VK_POLYGON_MODE_FILL;
+    raster.cullMode = VK_CULL_MODE_NONE;  // leaves are single sheets seen from both sides
+    raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    raster.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo multisample = {
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    multisample.rasterizationSamples = r.samples;
+    VkPipelineDepthStencilStateCreateInfo depth = {
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    depth.depthTestEnable = VK_TRUE;
+    depth.depthWriteEnable = VK_TRUE;
+    depth.depthCompareOp = VK_COMPARE_OP_LESS;
+    VkPipelineColorBlendAttachmentState blendAttachment = {};
+    blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                     VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    VkPipelineColorBlendStateCreateInfo blend = {VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    blend.attachmentCount = 1;
+    blend.pAttachments = &blendAttachment;
+    const VkDynamicState dynamicStates[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dynamic = {VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dynamic.dynamicStateCount = 2;
+    dynamic.pDynamicStates = dynamicStates;
+
+    VkPipelineRenderingCreateInfo rendering = {VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachmentFormats = &kColorFormat;
+    rendering.depthAttachmentFormat = kDepthFormat;
+
+    VkGraphicsPipelineCreateInfo info = {VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
+    info.stageCount = 2;
+    info.pStages = stages;
+    info.pVertexInputState = &vertexInput;
+    info.pInputAssemblyState = &assembly;
+    info.pViewportState = &viewport;
+    info.pRasterizationState = &raster;
+    info.pMultisampleState = &multisample;
+    info.pDepthStencilState = &depth;
+    info.pColorBlendState = &blend;
+    info.pDynamicState = &dynamic;
+    info.layout = r.pipelineLayout;
+    VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &r.pipeline));
+    vkDestroyShaderModule(ctx.device, vert, nullptr);
+    vkDestroyShaderModule(ctx.device, frag, nullptr);
+}
+
+Buffer createStaticBuffer(const Context& ctx, VkCommandPool pool, const void* data,
+                          VkDeviceSize size, VkBufferUsageFlags usage) {
+    Buffer b = createBuffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
+    uploadBuffer(ctx, pool, b, data, size);
+    return b;
+}
+
+void uploadGeometry(const Context& ctx, Renderer& r, const Geometry& g) {
+    std::vector<uint32_t> packed(2 * g.positions.size());
+    for (size_t v = 0; v < g.positions.size(); ++v) {
+        packed[2 * v] = g.segments[v];
+        packed[2 * v + 1] = g.colors[v];
+    }
+    const VkDeviceSize vec3Bytes = g.positions.size() * sizeof(glm::vec3);
+    const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
+    r.restPositions = createStaticBuffer(ctx, r.pool, g.positions.data(), vec3Bytes, vb);
+    r.restNormals = createStaticBuffer(ctx, r.pool, g.normals.data(), vec3Bytes, vb);
+    r.attributes = createStaticBuffer(ctx, r.pool, packed.data(), packed.size() * sizeof(uint32_t), vb);
+    r.indices = createStaticBuffer(ctx, r.pool, g.indices.data(),
+                                   g.indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+}
+
+void createSlot(const Context& ctx, Renderer& r, FrameSlot& slot) {
+    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = r.pool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &slot.cmd));
+    VkFenceCreateInfo fenceInfo = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &slot.fence));
+
+    slot.segments = createBuffer(ctx, VkDeviceSize(r.segmentCount) * sizeof(SegmentMatrix),
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload);
+    if (r.options.skinning == Skinning::Cpu)
+        slot.skinned = createBuffer(ctx, 2 * VkDeviceSize(r.vertexCount) * sizeof(glm::vec3),
+                                    VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Upload);
+
+    VkDescriptorSetAllocateInfo setAlloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    setAlloc.descriptorPool = r.descriptorPool;
+    setAlloc.descriptorSetCount = 1;
+    setAlloc.pSetLayouts = &r.setLayout;
+    VK_CHECK(vkAllocateDescriptorSets(ctx.device, &setAlloc, &slot.descriptors));
+    VkDescriptorBufferInfo bufferInfo = {slot.segments.buffer, 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet write = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    write.dstSet = slot.descriptors;
+    write.dstBinding = FROND_BINDING_SEGMENTS;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = &bufferInfo;
+    vkUpdateDescriptorSets(ctx.device, 1, &write, 0, nullptr);
+
+    const VkExtent2D size = r.options.size;
+    slot.resolve = createImage(ctx, size, kColorFormat,
+                               VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                               VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+    if (r.samples != VK_SAMPLE_COUNT_1_BIT)
+        slot.color = createImage(ctx, size, kColorFormat,
+                                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                                     VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+                                 r.samples, VK_IMAGE_ASPECT_COLOR_BIT);
+    slot.depth = createImage(ctx, size, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                             r.samples, VK_IMAGE_ASPECT_DEPTH_BIT);
+    slot.readback = createBuffer(ctx, VkDeviceSize(size.width) * size.height * 4,
+                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+}
+
+void destroySlot(const Context& ctx, FrameSlot& slot) {
+    vkDestroyFence(ctx.device, slot.fence, nullptr);
+    destroyBuffer(ctx, slot.segments);
+    destroyBuffer(ctx, slot.skinned);
+    destroyImage(ctx, slot.color);
+    destroyImage(ctx, slot.depth);
+    destroyImage(ctx, slot.resolve);
+    destroyBuffer(ctx, slot.readback);
+}
+
+}  // namespace
+
+const char* skinningName(Skinning skinning) {
+    switch (skinning) {
+    case Skinning::Gpu: return "gpu";
+    case Skinning::Cpu: return "cpu";
+    case Skinning::Static: return "static";
+    }
+    return "?";
+}
+
+Renderer createRenderer(const Context& ctx, const RendererOptions& options, const Geometry& g) {
+    Renderer r;
+    r.options = options;
+    r.samples = pickSamples(ctx, options.samples);
+    r.vertexCount = uint32_t(g.positions.size());
+    r.indexCount = uint32_t(g.indices.size());
+    r.segmentCount = g.segmentCount;
+
+    VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    poolInfo.queueFamilyIndex = ctx.queueFamily;
+    VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &r.pool));
+
+    VkDescriptorPoolSize poolSize = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, options.framesInFlight};
+    VkDescriptorPoolCreateInfo dpInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpInfo.maxSets = options.framesInFlight;
+    dpInfo.poolSizeCount = 1;
+    dpInfo.pPoolSizes = &poolSize;
+    VK_CHECK(vkCreateDescriptorPool(ctx.device, &dpInfo, nullptr, &r.descriptorPool));
+
+    createLayouts(ctx, r);
+    createPipeline(ctx, r);
+    uploadGeometry(ctx, r, g);
+
+    uint32_t familyCount = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);
+    std::vector<VkQueueFamilyProperties> families(familyCount);
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, families.data());
+    if (families[ctx.queueFamily].timestampValidBits > 0) {
+        VkQueryPoolCreateInfo q = {VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+        q.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        q.queryCount = 2 * options.framesInFlight;
+        VK_CHECK(vkCreateQueryPool(ctx.device, &q, nullptr, &r.timestamps));
+    }
+
+    r.slots.resize(options.framesInFlight);
+    for (FrameSlot& slot : r.slots) createSlot(ctx, r, slot);
+    return r;
+}
+
+void destroyRenderer(const Context& ctx, Renderer& r) {
+    finishFrames(ctx, r);
+    for (FrameSlot& slot : r.slots) destroySlot(ctx, slot);
+    if (r.timestamps) vkDestroyQueryPool(ctx.device, r.timestamps, nullptr);
+    destroyBuffer(ctx, r.restPositions);
+    destroyBuffer(ctx, r.restNormals);
+    destroyBuffer(ctx, r.attributes);
+    destroyBuffer(ctx, r.indices);
+    vkDestroyPipeline(ctx.device, r.pipeline, nullptr);
+    vkDestroyPipelineLayout(ctx.device, r.pipelineLayout, nullptr);
+    vkDestroyDescriptorSetLayout(ctx.device, r.setLayout, nullptr);
+    vkDestroyDescriptorPool(ctx.device, r.descriptorPool, nullptr);
+    vkDestroyCommandPool(ctx.device, r.pool, nullptr);
+    r = Renderer{};
+}
+
+FrameSlot& acquireSlot(const Context& ctx, Renderer& r, uint32_t index) {
+    FrameSlot& slot = r.slots[index % r.slots.size()];
+    if (slot.pending) {
+        VK_CHECK(vkWaitForFences(ctx.device, 1, &slot.fence, VK_TRUE, UINT64_MAX));
+        VK_CHECK(vkResetFences(ctx.device, 1, &slot.fence));
+        slot.pending = false;
+    }
+    return slot;
+}
+
+void writeSegments(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices) {
+    std::memcpy(slot.segments.mapped, matrices.data(),
+                std::min<size_t>(matrices.size(), r.segmentCount) * sizeof(SegmentMatrix));
+}
+
+void skinOnCpu(Renderer& r, FrameSlot& slot, const Geometry& g,
+               std::span<const SegmentMatrix> matrices) {
+    auto* out = static_cast<glm::vec3*>(slot.skinned.mapped);
+    skinVertices(g.positions, g.normals, g.segments, 0, matrices, {out, r.vertexCount},
+                 {out + r.vertexCount, r.vertexCount});
+}
+
+void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, const PushConstants& constants) {
+    const uint32_t index = uint32_t(&slot - r.slots.data());
+    VkCommandBuffer cmd = slot.cmd;
+    VK_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+    if (r.timestamps) {
+        vkCmdResetQueryPool(cmd, r.timestamps, 2 * index, 2);
+        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, r.timestamps, 2 * index);
+    }
+
+    const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
+    const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    const VkPipelineStageFlags2 depthStage =
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    if (msaa)
+        imageBarrier(cmd, slot.color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, colorStage, 0, colorStage,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, 0,
+                 colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    imageBarrier(cmd, slot.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStage, 0, depthStage,
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+
+    VkRenderingAttachmentInfo color = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = msaa ? slot.color.view : slot.resolve.view;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    const glm::vec3 c = r.options.clearColor;
+    color.clearValue.color = {{c.r, c.g, c.b, 1.0f}};
+    if (msaa) {
+        color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        color.resolveImageView = slot.resolve.view;
+        color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
+    VkRenderingAttachmentInfo depth = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = slot.depth.view;
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+
+    const VkExtent2D size = r.options.size;
+    VkRenderingInfo rendering = {VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = {{0, 0}, size};
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachments = &color;
+    rendering.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &rendering);
+
+    const VkViewport viewport = {0, 0, float(size.width), float(size.height), 0, 1};
+    const VkRect2D scissor = {{0, 0}, size};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
+                            &slot.descriptors, 0, nullptr);
+    vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                       0, sizeof(PushConstants), &constants);
+    const bool cpu = r.options.skinning == Skinning::Cpu;
+    const VkBuffer buffers[3] = {cpu ? slot.skinned.buffer : r.restPositions.buffer,
+                                 cpu ? slot.skinned.buffer : r.restNormals.buffer,
+                                 r.attributes.buffer};
+    const VkDeviceSize normalOffset = cpu ? VkDeviceSize(r.vertexCount) * sizeof(glm::vec3) : 0;
+    const VkDeviceSize offsets[3] = {0, normalOffset, 0};
+    vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
+    vkCmdBindIndexBuffer(cmd, r.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, r.indexCount, 1, 0, 0, 0);
+    vkCmdEndRendering(cmd);
+
+    imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT,
+                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                 colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                 VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkBufferImageCopy region = {};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {size.width, size.height, 1};
+    vkCmdCopyImageToBuffer(cmd, slot.resolve.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           slot.readback.buffer, 1, &region);
+    if (r.timestamps)
+        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, r.timestamps, 2 * index + 1);
+    // Make the copy visible to the host once the fence signals.
+    VkMemoryBarrier2 hostBarrier = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    hostBarrier.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    hostBarrier.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    hostBarrier.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+    hostBarrier.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+    VkDependencyInfo dep = {VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &hostBarrier;
+    vkCmdPipelineBarrier2(cmd, &dep);
+    VK_CHECK(vkEndCommandBuffer(cmd));
+
+    VkCommandBufferSubmitInfo cmdInfo = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    cmdInfo.commandBuffer = cmd;
+    VkSubmitInfo2 submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    submit.commandBufferInfoCount = 1;
+    submit.pCommandBufferInfos = &cmdInfo;
+    VK_CHECK(vkQueueSubmit2(ctx.queue, 1, &submit, slot.fence));
+    slot.pending = true;
+}
+
+double gpuMilliseconds(const Context& ctx, const Renderer& r, uint32_t index) {
+    if (!r.timestamps) return -1.0;
+    uint64_t ticks[2] = {};
+    const uint32_t first = 2 * (index % uint32_t(r.slots.size()));
+    if (vkGetQueryPoolResults(ctx.device, r.timestamps, first, 2, sizeof(ticks), ticks,
+                              sizeof(uint64_t), VK_QUERY_RESULT_64_BIT) != VK_SUCCESS)
+        return -1.0;
+    return double(ticks[1] - ticks[0]) * ctx.properties.limits.timestampPeriod * 1e-6;
+}
+
+void finishFrames(const Context& ctx, Renderer& r) {
+    for (uint32_t i = 0; i < r.slots.size(); ++i) acquireSlot(ctx, r, i);
+}
+
+}  // namespace frond::gpu

@@ -1,0 +1,47 @@
+// Buffers and images as plain structs of handles with a create/destroy pair.
+#pragma once
+
+#include "engine/gpu/context.h"
+
+namespace frond::gpu {
+
+struct Buffer {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkDeviceSize size = 0;
+    void* mapped = nullptr;  // non-null for host-visible buffers, mapped for their lifetime
+};
+
+enum class MemoryUse { Device, Upload, Readback };
+
+// Upload: host-visible and coherent, persistently mapped (per-frame data, staging).
+// Readback: host-visible, cached where available, persistently mapped.
+Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use);
+void destroyBuffer(const Context& ctx, Buffer& buffer);
+
+// Copies `size` bytes into a device-local buffer through a staging buffer; waits for the copy.
+void uploadBuffer(const Context& ctx, VkCommandPool pool, Buffer& dst, const void* data,
+                  VkDeviceSize size);
+
+struct Image {
+    VkImage image = VK_NULL_HANDLE;
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    VkImageView view = VK_NULL_HANDLE;
+    VkFormat format = VK_FORMAT_UNDEFINED;
+    VkExtent2D extent{};
+};
+
+Image createImage(const Context& ctx, VkExtent2D extent, VkFormat format, VkImageUsageFlags usage,
+                  VkSampleCountFlagBits samples, VkImageAspectFlags aspect);
+void destroyImage(const Context& ctx, Image& image);
+
+uint32_t findMemoryType(const Context& ctx, uint32_t typeBits, VkMemoryPropertyFlags wanted,
+                        VkMemoryPropertyFlags fallback = 0);
+
+// An image layout transition as one synchronization2 barrier.
+void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                  VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage,
+                  VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
+                  VkAccessFlags2 dstAccess);
+
+}  // namespace frond::gpu

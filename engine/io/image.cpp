@@ -1,0 +1,106 @@
+#include "engine/io/image.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+namespace frond {
+
+Result<bool> writePng(const std::string& path, const ImageRgba& image) {
+    const std::string tmp = path + ".tmp";
+    const int ok = stbi_write_png(tmp.c_str(), int(image.width), int(image.height), 4,
+                                  image.pixels.data(), int(image.width * 4));
+    if (!ok) {
+        std::remove(tmp.c_str());
+        return Error{path + ": cannot write PNG (" + std::strerror(errno) + ")"};
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
+        return Error{path + ": cannot write PNG (" + std::strerror(errno) + ")"};
+    }
+    return true;
+}
+
+Result<ImageRgba> readPng(const std::string& path) {
+    int w = 0, h = 0, channels = 0;
+    stbi_uc* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
+    if (!data) return Error{path + ": cannot read PNG (" + stbi_failure_reason() + ")"};
+    ImageRgba image;
+    image.width = uint32_t(w);
+    image.height = uint32_t(h);
+    image.pixels.assign(data, data + size_t(w) * size_t(h) * 4);
+    stbi_image_free(data);
+    return image;
+}
+
+ImageDiff compareImages(const ImageRgba& a, const ImageRgba& b, int tolerance) {
+    ImageDiff d;
+    const size_t n = size_t(a.width) * a.height;
+    size_t differing = 0;
+    for (size_t p = 0; p < n; ++p) {
+        int worst = 0;
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(int(a.pixels[4 * p + c]) - int(b.pixels[4 * p + c])));
+        d.maxDifference = std::max(d.maxDifference, worst);
+        if (worst > tolerance) ++differing;
+    }
+    d.differingFraction = n ? double(differing) / double(n) : 0.0;
+    return d;
+}
+
+ImageRgba diffImage(const ImageRgba& a, const ImageRgba& b, int gain) {
+    ImageRgba d{a.width, a.height, std::vector<uint8_t>(a.pixels.size())};
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        const int diff = std::abs(int(a.pixels[i]) - int(b.pixels[i])) * gain;
+        d.pixels[i] = (i % 4 == 3) ? 255 : uint8_t(std::min(diff, 255));
+    }
+    return d;
+}
+
+double coverage(const ImageRgba& image, const uint8_t background[3], int tolerance) {
+    const size_t n = size_t(image.width) * image.height;
+    size_t covered = 0;
+    for (size_t p = 0; p < n; ++p) {
+        for (int c = 0; c < 3; ++c) {
+            if (std::abs(int(image.pixels[4 * p + c]) - int(background[c])) > tolerance) {
+                ++covered;
+                break;
+            }
+        }
+    }
+    return n ? double(covered) / double(n) : 0.0;
+}
+
+ImageRgba contactSheet(const std::vector<ImageRgba>& frames, int columns, int shrink) {
+    if (frames.empty()) return {};
+    const uint32_t fw = frames[0].width / uint32_t(shrink), fh = frames[0].height / uint32_t(shrink);
+    const uint32_t cols = uint32_t(std::min<size_t>(size_t(columns), frames.size()));
+    const uint32_t rows = uint32_t((frames.size() + cols - 1) / cols);
+    ImageRgba sheet{cols * fw, rows * fh, std::vector<uint8_t>(size_t(cols) * fw * rows * fh * 4, 255)};
+    for (size_t f = 0; f < frames.size(); ++f) {
+        const uint32_t ox = uint32_t(f % cols) * fw, oy = uint32_t(f / cols) * fh;
+        for (uint32_t y = 0; y < fh; ++y) {
+            for (uint32_t x = 0; x < fw; ++x) {
+                // Box filter over the shrink x shrink source block.
+                uint32_t sum[4] = {};
+                for (int sy = 0; sy < shrink; ++sy)
+                    for (int sx = 0; sx < shrink; ++sx) {
+                        const size_t src = (size_t(y * uint32_t(shrink) + uint32_t(sy)) * frames[f].width +
+                                            x * uint32_t(shrink) + uint32_t(sx)) * 4;
+                        for (int c = 0; c < 4; ++c) sum[c] += frames[f].pixels[src + size_t(c)];
+                    }
+                const size_t dst = (size_t(oy + y) * sheet.width + ox + x) * 4;
+                for (int c = 0; c < 4; ++c)
+                    sheet.pixels[dst + size_t(c)] = uint8_t(sum[c] / uint32_t(shrink * shrink));
+            }
+        }
+    }
+    return sheet;
+}
+
+}  // namespace frond

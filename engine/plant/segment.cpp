@@ -1,0 +1,158 @@
+// Run-time segmentation (paper section 2.1): every stem and leaf is cut into equal-length
+// segments along its rest axis and each vertex is tagged to the segment whose span holds it. The
+// mesh is never changed, so the segment count can be altered at any time by segmenting and
+// tagging again.
+#include "engine/plant/plant.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <vector>
+
+namespace frond {
+
+namespace {
+
+// A part's rest axis as a unit direction and a length. A zero-length axis (which a generator
+// should not produce) gets +Y so that frames stay well defined.
+struct Axis {
+    glm::vec3 start{0.0f}, direction{0.0f, 1.0f, 0.0f};
+    float length = 0.0f;
+};
+
+Axis partAxis(const Part& part) {
+    Axis axis;
+    axis.start = part.axisStart;
+    glm::vec3 chord = part.axisEnd - part.axisStart;
+    axis.length = glm::length(chord);
+    if (axis.length > 1e-9f) axis.direction = chord / axis.length;
+    return axis;
+}
+
+bool isMoving(const Part& part) { return part.kind != PartKind::Static; }
+
+// Fraction of the way along the axis of p's projection, unclamped.
+float axisFraction(const Axis& axis, glm::vec3 p) {
+    if (axis.length <= 1e-9f) return 0.0f;
+    return glm::dot(p - axis.start, axis.direction) / axis.length;
+}
+
+int segmentInPart(float fraction, int segmentsPerPart) {
+    // Clamp in float before converting so that far-off points cannot overflow the int; the
+    // negated test also sends a NaN to the first segment.
+    float scaled = std::floor(fraction * static_cast<float>(segmentsPerPart));
+    if (!(scaled > 0.0f)) return 0;
+    return static_cast<int>(std::min(scaled, static_cast<float>(segmentsPerPart - 1)));
+}
+
+// Rest frame as a quaternion: z along the axis, y the part's normal made perpendicular to z by
+// Gram-Schmidt, x = y cross z (plant.h). A normal parallel to the axis falls back to whichever
+// world axis is least parallel to it.
+glm::quat restFrame(glm::vec3 z, glm::vec3 normal) {
+    glm::vec3 y = normal - glm::dot(normal, z) * z;
+    if (glm::length(y) < 1e-4f) {
+        glm::vec3 a = glm::abs(z);
+        glm::vec3 helper = (a.x <= a.y && a.x <= a.z) ? glm::vec3(1, 0, 0)
+                         : (a.y <= a.z)               ? glm::vec3(0, 1, 0)
+                                                      : glm::vec3(0, 0, 1);
+        y = helper - glm::dot(helper, z) * z;
+    }
+    y = glm::normalize(y);
+    glm::vec3 x = glm::cross(y, z);
+    return glm::normalize(glm::quat_cast(glm::mat3(x, y, z)));
+}
+
+// Parts in an order where every part comes after the part it hangs from, keeping the mesh's
+// order otherwise; segments are appended in this order so parents precede children. A parent
+// index that is out of range or forms a cycle is treated as hanging from the anchor.
+std::vector<int> partsParentsFirst(const PlantMesh& mesh) {
+    int count = static_cast<int>(mesh.parts.size());
+    std::vector<int> depth(mesh.parts.size(), 0);
+    for (int p = 0; p < count; ++p) {
+        int steps = 0;
+        for (int q = mesh.parts[static_cast<size_t>(p)].parent; q >= 0 && q < count && steps <= count;
+             q = mesh.parts[static_cast<size_t>(q)].parent) {
+            ++steps;
+        }
+        depth[static_cast<size_t>(p)] = std::min(steps, count);
+    }
+    std::vector<int> order(mesh.parts.size());
+    for (int p = 0; p < count; ++p) order[static_cast<size_t>(p)] = p;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return depth[static_cast<size_t>(a)] < depth[static_cast<size_t>(b)];
+    });
+    return order;
+}
+
+// Where a part hangs in the skeleton: the parent's segment whose span holds the part's
+// attachment, and the distance of that attachment from the plant's root along the chain.
+struct Attachment {
+    int segment = 0;  // the anchor unless the part hangs from a segmented part
+    float distance = 0.0f;
+};
+
+Attachment findAttachment(const PlantMesh& mesh, const Skeleton& skeleton, const Part& part) {
+    Attachment at;
+    int parent = part.parent;
+    if (parent < 0 || parent >= static_cast<int>(mesh.parts.size())) return at;
+    int parentFirst = skeleton.partFirstSegment[static_cast<size_t>(parent)];
+    if (parentFirst < 0) return at;  // hangs from a static part: from the anchor
+    Axis axis = partAxis(mesh.parts[static_cast<size_t>(parent)]);
+    float fraction = std::clamp(axisFraction(axis, part.axisStart), 0.0f, 1.0f);
+    at.segment = parentFirst + segmentInPart(fraction, skeleton.segmentsPerPart);
+    at.distance = skeleton.segments[static_cast<size_t>(parentFirst)].distance + fraction * axis.length;
+    return at;
+}
+
+}  // namespace
+
+Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart) {
+    // The CLI and scene loader reject a count below one; reaching here with one is a bug, and a
+    // release build clamps rather than divide by zero.
+    assert(segmentsPerPart >= 1);
+    int n = std::max(segmentsPerPart, 1);
+
+    Skeleton skeleton;
+    skeleton.segmentsPerPart = n;
+    skeleton.partFirstSegment.assign(mesh.parts.size(), -1);
+    skeleton.segments.push_back(Segment{});  // the anchor: identity frame, no length
+
+    for (int p : partsParentsFirst(mesh)) {
+        const Part& part = mesh.parts[static_cast<size_t>(p)];
+        if (!isMoving(part)) continue;
+        Attachment at = findAttachment(mesh, skeleton, part);
+        Axis axis = partAxis(part);
+        int first = static_cast<int>(skeleton.segments.size());
+        skeleton.partFirstSegment[static_cast<size_t>(p)] = first;
+        Segment segment;
+        segment.part = p;
+        segment.length = axis.length / static_cast<float>(n);
+        segment.frame = restFrame(axis.direction, part.normal);
+        for (int i = 0; i < n; ++i) {
+            segment.parent = i == 0 ? at.segment : first + i - 1;
+            segment.indexInPart = i;
+            segment.distanceInPart = segment.length * static_cast<float>(i);
+            segment.origin = axis.start + axis.direction * segment.distanceInPart;
+            segment.distance = at.distance + segment.distanceInPart;
+            skeleton.segments.push_back(segment);
+        }
+    }
+    return skeleton;
+}
+
+void tagVertices(const PlantMesh& mesh, const Skeleton& skeleton, std::vector<uint32_t>& tags) {
+    tags.assign(mesh.positions.size(), 0u);
+    for (size_t p = 0; p < mesh.parts.size(); ++p) {
+        const Part& part = mesh.parts[p];
+        int first = p < skeleton.partFirstSegment.size() ? skeleton.partFirstSegment[p] : -1;
+        if (first < 0) continue;  // static: stays on the anchor
+        Axis axis = partAxis(part);
+        uint32_t end = std::min(part.firstVertex + part.vertexCount, static_cast<uint32_t>(tags.size()));
+        for (uint32_t v = part.firstVertex; v < end; ++v) {
+            int inPart = segmentInPart(axisFraction(axis, mesh.positions[v]), skeleton.segmentsPerPart);
+            tags[v] = static_cast<uint32_t>(first + inPart);
+        }
+    }
+}
+
+}  // namespace frond

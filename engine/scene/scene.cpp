@@ -1,0 +1,161 @@
+#include "engine/scene/scene.h"
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace frond {
+
+using nlohmann::json;
+
+namespace {
+
+// Reads fields of one JSON document, remembering the first error with its JSON path.
+struct Reader {
+    std::string file;
+    std::string error;
+
+    bool fail(const std::string& path, const std::string& what) {
+        if (error.empty()) error = file + ": " + path + ": " + what;
+        return false;
+    }
+
+    // `j` must be an object whose keys are all in `keys`.
+    bool object(const json& j, const std::string& path, std::initializer_list<const char*> keys) {
+        if (!j.is_object()) return fail(path, "expected an object, got " + j.dump());
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            bool known = false;
+            for (const char* k : keys) known = known || it.key() == k;
+            if (!known) {
+                std::string list;
+                for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + k;
+                return fail(path + "." + it.key(), "unknown key (expected one of: " + list + ")");
+            }
+        }
+        return true;
+    }
+
+    bool number(const json& j, const char* key, const std::string& path, float& out, double lo,
+                double hi) {
+        if (!j.contains(key)) return true;
+        const json& v = j[key];
+        const std::string where = path + "." + key;
+        if (!v.is_number()) return fail(where, "expected a number, got " + v.dump());
+        const double d = v.get<double>();
+        if (!std::isfinite(d) || d < lo || d > hi)
+            return fail(where, "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + v.dump());
+        out = float(d);
+        return true;
+    }
+
+    bool integer(const json& j, const char* key, const std::string& path, int& out, int lo, int hi) {
+        if (!j.contains(key)) return true;
+        const json& v = j[key];
+        const std::string where = path + "." + key;
+        if (!v.is_number_integer()) return fail(where, "expected an integer, got " + v.dump());
+        const long long i = v.get<long long>();
+        if (i < lo || i > hi)
+            return fail(where, "expected an integer in [" + std::to_string(lo) + ", " +
+                                   std::to_string(hi) + "], got " + v.dump());
+        out = int(i);
+        return true;
+    }
+
+    static std::string fmt(double d) {
+        std::ostringstream s;
+        s << d;
+        return s.str();
+    }
+};
+
+bool readPlant(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "plant";
+    if (!r.object(j, p, {"seed", "leaves", "segments", "stem_height", "stem_radius",
+                         "leaf_length", "leaf_width", "pot_height", "pot_radius", "leaf_start"}))
+        return false;
+    int seed = int(scene.plant.seed);
+    PlantDef& d = scene.plant;
+    bool ok = r.integer(j, "seed", p, seed, 0, 2147483647) &&
+              r.integer(j, "leaves", p, d.leafCount, 0, kMaxLeaves) &&
+              r.integer(j, "segments", p, scene.segments, 1, kMaxSegments) &&
+              r.number(j, "stem_height", p, d.stemHeight, 1e-3, 100.0) &&
+              r.number(j, "stem_radius", p, d.stemRadius, 1e-5, 10.0) &&
+              r.number(j, "leaf_length", p, d.leafLength, 1e-4, 100.0) &&
+              r.number(j, "leaf_width", p, d.leafWidth, 1e-5, 100.0) &&
+              r.number(j, "pot_height", p, d.potHeight, 0.0, 100.0) &&
+              r.number(j, "pot_radius", p, d.potRadius, 1e-4, 100.0) &&
+              r.number(j, "leaf_start", p, d.leafStart, 0.0, 1.0);
+    d.seed = uint32_t(seed);
+    return ok;
+}
+
+bool readCamera(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "camera";
+    CameraDef& c = scene.camera;
+    return r.object(j, p, {"yaw_degrees", "pitch_degrees", "fov_degrees", "margin"}) &&
+           r.number(j, "yaw_degrees", p, c.yawDegrees, -360.0, 360.0) &&
+           r.number(j, "pitch_degrees", p, c.pitchDegrees, -89.0, 89.0) &&
+           r.number(j, "fov_degrees", p, c.fovDegrees, 1.0, 170.0) &&
+           r.number(j, "margin", p, c.margin, 0.1, 100.0);
+}
+
+bool readRender(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "render";
+    RenderDef& d = scene.render;
+    return r.object(j, p, {"width", "height", "frames", "fps"}) &&
+           r.integer(j, "width", p, d.width, 1, kMaxImageSide) &&
+           r.integer(j, "height", p, d.height, 1, kMaxImageSide) &&
+           r.integer(j, "frames", p, d.frames, 1, kMaxFrames) &&
+           r.number(j, "fps", p, d.fps, 0.1, 1000.0);
+}
+
+bool readPose(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "pose";
+    PoseDef& d = scene.pose;
+    if (!r.object(j, p, {"kind", "bend_degrees", "sway_period"})) return false;
+    if (j.contains("kind")) {
+        const json& k = j["kind"];
+        if (k == "rest") d.kind = PoseKind::Rest;
+        else if (k == "bend") d.kind = PoseKind::Bend;
+        else if (k == "sway") d.kind = PoseKind::Sway;
+        else return r.fail(p + ".kind", "expected \"rest\", \"bend\" or \"sway\", got " + k.dump());
+    }
+    return r.number(j, "bend_degrees", p, d.bendDegrees, -90.0, 90.0) &&
+           r.number(j, "sway_period", p, d.swayPeriod, 0.01, 1000.0);
+}
+
+}  // namespace
+
+Scene defaultScene() { return Scene{}; }
+
+Result<Scene> parseScene(const std::string& text, const std::string& name) {
+    json doc;
+    try {
+        doc = json::parse(text);
+    } catch (const json::parse_error& e) {
+        return Error{name + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
+                     std::string(e.what()).substr(std::string(e.what()).find(':') + 2)};
+    }
+    Reader r{name, {}};
+    Scene scene = defaultScene();
+    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "$schema", "description"});
+    if (ok && doc.contains("plant")) ok = readPlant(r, doc["plant"], scene);
+    if (ok && doc.contains("camera")) ok = readCamera(r, doc["camera"], scene);
+    if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
+    if (ok && doc.contains("pose")) ok = readPose(r, doc["pose"], scene);
+    if (!ok) return Error{r.error};
+    return scene;
+}
+
+Result<Scene> loadScene(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return Error{path + ": cannot open scene file"};
+    std::stringstream text;
+    text << in.rdbuf();
+    return parseScene(text.str(), path);
+}
+
+}  // namespace frond

@@ -1,0 +1,50 @@
+// Scene files: JSON that sets the plant, the render and the camera (docs/scene-format.md lists
+// every key). Values a user can get wrong come back as an Error naming the file, the JSON path
+// of the field and what was expected.
+#pragma once
+
+#include <string>
+
+#include "engine/base/result.h"
+#include "engine/plant/plant.h"
+#include "engine/view/camera.h"
+
+namespace frond {
+
+// Stands in for the motion model where a deterministic pose is wanted (tests, --pose).
+enum class PoseKind { Rest, Bend, Sway };
+
+struct PoseDef {
+    PoseKind kind = PoseKind::Sway;
+    float bendDegrees = 3.0f;   // per stem segment; leaves twice (see bendPose)
+    float swayPeriod = 2.0f;    // seconds, for Sway: bend(t) = bendDegrees * sin(2 pi t / period)
+};
+
+struct RenderDef {
+    int width = 1280, height = 720;
+    int frames = 48;
+    float fps = 24.0f;
+};
+
+struct Scene {
+    PlantDef plant = defaultPlantDef();
+    int segments = 20;          // per stem or leaf (paper section 2.1)
+    CameraDef camera = defaultCameraDef();
+    RenderDef render;
+    PoseDef pose;
+};
+
+Scene defaultScene();
+
+// Reads `path` over the defaults. Unknown keys are errors (a typo must not be ignored).
+Result<Scene> loadScene(const std::string& path);
+// The same from JSON text; `name` is used in messages in place of a path.
+Result<Scene> parseScene(const std::string& text, const std::string& name);
+
+// Limits shared by the scene reader and the command line.
+inline constexpr int kMaxSegments = 256;
+inline constexpr int kMaxImageSide = 8192;
+inline constexpr int kMaxFrames = 100000;
+inline constexpr int kMaxLeaves = 1000;
+
+}  // namespace frond

@@ -1,0 +1,103 @@
+#include "engine/skin/skin.h"
+
+#include <cassert>
+
+namespace frond {
+
+namespace {
+
+SegmentMatrix toSegmentMatrix(const glm::mat4& m) {
+    // glm is column-major: m[c][r]. The GPU layout is row-major rows of the affine part.
+    SegmentMatrix out;
+    for (int r = 0; r < 3; ++r) out.rows[r] = glm::vec4(m[0][r], m[1][r], m[2][r], m[3][r]);
+    return out;
+}
+
+}  // namespace
+
+void computeSegmentMatrices(const Skeleton& skeleton, std::span<const glm::quat> local,
+                            const glm::mat4& placement, std::span<SegmentMatrix> out,
+                            std::span<glm::quat> worldRotation) {
+    const size_t count = skeleton.segments.size();
+    assert(local.size() == count && out.size() == count);
+    assert(worldRotation.empty() || worldRotation.size() == count);
+
+    // Parents precede children, so one forward pass suffices. The accumulated rotations D and
+    // posed origins P live on the stack for skeletons of up to kStackSegments segments (a
+    // generated plant has 421), so the frame loop does not allocate; larger ones fall back to
+    // the heap.
+    constexpr size_t kStackSegments = 2048;
+    glm::quat stackD[kStackSegments];
+    glm::vec3 stackP[kStackSegments];
+    std::vector<glm::quat> heapD;
+    std::vector<glm::vec3> heapP;
+    glm::quat* D = stackD;
+    glm::vec3* P = stackP;
+    if (count > kStackSegments) {
+        heapD.resize(count);
+        heapP.resize(count);
+        D = heapD.data();
+        P = heapP.data();
+    }
+
+    for (size_t s = 0; s < count; ++s) {
+        const Segment& seg = skeleton.segments[s];
+        if (seg.parent < 0) {
+            D[s] = glm::quat(1, 0, 0, 0);
+            P[s] = seg.origin;
+        } else {
+            const size_t parent = size_t(seg.parent);
+            const Segment& ps = skeleton.segments[parent];
+            // The tracker: the parent's accumulated rotation carries this segment's rest frame.
+            P[s] = P[parent] + D[parent] * (seg.origin - ps.origin);
+            D[s] = glm::normalize(D[parent] * (seg.frame * local[s] * glm::conjugate(seg.frame)));
+        }
+        const glm::mat3 R = glm::mat3_cast(D[s]);
+        glm::mat4 m(R);
+        m[3] = glm::vec4(P[s] - R * seg.origin, 1.0f);
+        out[s] = toSegmentMatrix(placement * m);
+        if (!worldRotation.empty()) worldRotation[s] = D[s];
+    }
+}
+
+glm::vec3 transformPoint(const SegmentMatrix& m, glm::vec3 p) {
+    const glm::vec4 h(p, 1.0f);
+    return {glm::dot(m.rows[0], h), glm::dot(m.rows[1], h), glm::dot(m.rows[2], h)};
+}
+
+glm::vec3 transformNormal(const SegmentMatrix& m, glm::vec3 n) {
+    // Rotation times uniform scale: the linear part maps normals as it maps directions.
+    const glm::vec3 r(glm::dot(glm::vec3(m.rows[0]), n), glm::dot(glm::vec3(m.rows[1]), n),
+                      glm::dot(glm::vec3(m.rows[2]), n));
+    return glm::normalize(r);
+}
+
+void skinVertices(std::span<const glm::vec3> positions, std::span<const glm::vec3> normals,
+                  std::span<const uint32_t> tags, uint32_t segmentBase,
+                  std::span<const SegmentMatrix> matrices, std::span<glm::vec3> outPositions,
+                  std::span<glm::vec3> outNormals) {
+    assert(positions.size() == normals.size() && positions.size() == tags.size());
+    assert(outPositions.size() == positions.size() && outNormals.size() == positions.size());
+    for (size_t v = 0; v < positions.size(); ++v) {
+        const SegmentMatrix& m = matrices[segmentBase + tags[v]];
+        outPositions[v] = transformPoint(m, positions[v]);
+        outNormals[v] = transformNormal(m, normals[v]);
+    }
+}
+
+void bendPose(const Skeleton& skeleton, float radians, std::span<glm::quat> local) {
+    assert(local.size() == skeleton.segments.size());
+    for (size_t s = 0; s < local.size(); ++s) {
+        const Segment& seg = skeleton.segments[s];
+        float angle = 0.0f;
+        if (seg.part >= 0) {
+            // A part's segments are contiguous; its root hangs from the anchor (a stem) or from
+            // another part's segment (a leaf). Leaves curl twice as much.
+            const Segment& root = skeleton.segments[s - size_t(seg.indexInPart)];
+            angle = root.parent > 0 ? 2.0f * radians : radians;
+        }
+        local[s] = glm::angleAxis(angle, glm::vec3(1, 0, 0));
+    }
+}
+
+}  // namespace frond

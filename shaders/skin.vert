@@ -1,0 +1,31 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "shared.h"
+
+// GPU skinning: every vertex is moved by the matrix of the segment it is tagged to (paper
+// section 3.2, done here in a vertex shader as the paper's future work proposes).
+
+layout(location = FROND_ATTR_POSITION) in vec3 inPosition;
+layout(location = FROND_ATTR_NORMAL) in vec3 inNormal;
+layout(location = FROND_ATTR_SEGMENT) in uint inSegment;
+layout(location = FROND_ATTR_COLOR) in vec4 inColor;
+
+layout(std430, set = 0, binding = FROND_BINDING_SEGMENTS) readonly buffer Segments {
+    SegmentMatrix segments[];
+};
+
+layout(location = 0) out vec3 outNormal;
+layout(location = 1) out vec3 outColor;
+layout(location = 2) out vec3 outWorld;
+
+void main() {
+    SegmentMatrix m = segments[inSegment];
+    vec4 p = vec4(inPosition, 1.0);
+    vec3 world = vec3(dot(m.rows[0], p), dot(m.rows[1], p), dot(m.rows[2], p));
+    vec3 n = vec3(dot(m.rows[0].xyz, inNormal), dot(m.rows[1].xyz, inNormal),
+                  dot(m.rows[2].xyz, inNormal));
+    outNormal = n;
+    outColor = inColor.rgb;
+    outWorld = world;
+    gl_Position = pc.viewProj * vec4(world, 1.0);
+}

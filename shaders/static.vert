@@ -1,0 +1,21 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "shared.h"
+
+// Vertices already in world space: skinned on the CPU (the baseline), or the unskinned rest
+// mesh (the benchmark's floor). The segment attribute is unused.
+
+layout(location = FROND_ATTR_POSITION) in vec3 inPosition;
+layout(location = FROND_ATTR_NORMAL) in vec3 inNormal;
+layout(location = FROND_ATTR_COLOR) in vec4 inColor;
+
+layout(location = 0) out vec3 outNormal;
+layout(location = 1) out vec3 outColor;
+layout(location = 2) out vec3 outWorld;
+
+void main() {
+    outNormal = inNormal;
+    outColor = inColor.rgb;
+    outWorld = inPosition;
+    gl_Position = pc.viewProj * vec4(inPosition, 1.0);
+}

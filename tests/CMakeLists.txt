@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: the engine without Vulkan. Also run under AddressSanitizer + UBSan (preset asan).
+file(GLOB FROND_UNIT_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(frond_unit_tests ${FROND_UNIT_TEST_SOURCES})
+target_link_libraries(frond_unit_tests PRIVATE frond_core frond_io GTest::gtest_main frond_warnings)
+gtest_discover_tests(frond_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+if(FROND_BUILD_TOOLS)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/gpu/tests.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cli/tests.cmake OPTIONAL)
+endif()

@@ -1,0 +1,44 @@
+// What every frond subcommand shares: exit codes, one-line errors, the flags that set up a
+// Vulkan device, and the parsing of values CLI11 does not know (WxH sizes).
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/gpu/context.h"
+
+namespace frond::cli {
+
+// Exit codes: documented in `frond --help`.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;     // the work failed (device, file system)
+inline constexpr int kExitUsage = 2;       // bad input: flag, scene file, model
+inline constexpr int kExitValidation = 3;  // the Vulkan validation layer reported a message
+
+// Prints "frond <command>: <message>" on stderr; returns `code`.
+int fail(const std::string& command, const std::string& message, int code);
+
+struct DeviceFlags {
+    std::string device;     // --device NAME
+    bool validate = false;  // --validate
+};
+void addDeviceFlags(CLI::App& app, DeviceFlags& flags);
+gpu::ContextOptions contextOptions(const DeviceFlags& flags);
+
+// "WxH" with 1 <= W, H <= maxSide. Returns an empty string on success, else what was wrong.
+std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
+
+// Exit code for the end of a command that used Vulkan: kExitValidation if the layer spoke.
+int finishWithValidation(const std::string& command, const gpu::Context& ctx, int code);
+
+// A subcommand: its CLI11 app, and what runs once its flags parsed; returns the exit code.
+struct Command {
+    CLI::App* app = nullptr;
+    std::function<int()> run;
+};
+
+Command addRenderCommand(CLI::App& root);
+
+}  // namespace frond::cli

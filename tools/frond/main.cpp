@@ -1,0 +1,45 @@
+// frond: animates small plants in wind (Wong and Datta), skinned on the GPU with Vulkan.
+#include <cstdio>
+#include <vector>
+
+#include "command.h"
+
+namespace {
+
+constexpr const char* kDescription =
+    "frond animates small plants in wind in real time, after Wong and Datta's \"Animating\n"
+    "Real-time Realistic Movements in Small Plants\": stems and leaves are cut into\n"
+    "equal-length segments, each turned by quaternions from wind and gravity, and the\n"
+    "segment matrices skin the mesh in a Vulkan vertex shader.\n\n"
+    "Exit codes: 0 success, 1 the work failed (device, file system), 2 bad input\n"
+    "(flag, scene file), 3 the Vulkan validation layer reported a message.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{kDescription, "frond"};
+    app.set_version_flag("--version", std::string("frond ") + FROND_VERSION + " (" + FROND_COMMIT + ")");
+    app.require_subcommand(1);
+    app.failure_message(CLI::FailureMessage::simple);
+
+    std::vector<frond::cli::Command> commands;
+    commands.push_back(frond::cli::addRenderCommand(app));
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::string where = "frond";
+        for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
+        std::fprintf(stderr, "%s: %s (see '%s --help')\n", where.c_str(), e.what(), where.c_str());
+        return frond::cli::kExitUsage;
+    }
+    for (const frond::cli::Command& c : commands)
+        if (c.app->parsed()) return c.run();
+    return frond::cli::kExitUsage;
+}

@@ -1,0 +1,188 @@
+// frond render: offscreen frames of the animated plant to PNG files.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+
+#include "command.h"
+#include "engine/gpu/renderer.h"
+#include "engine/io/image.h"
+#include "engine/stage/stage.h"
+#include "engine/view/camera.h"
+
+namespace frond::cli {
+
+namespace {
+
+struct RenderArgs {
+    std::string scene, size, out = "out", skinning = "gpu", pose, sheet;
+    int frames = 0, segments = 0;
+    float fps = 0.0f;
+    int64_t seed = -1;
+    DeviceFlags device;
+};
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Builds the scene from the file (if any) and the flags; returns an empty string or the error.
+std::string resolveScene(const RenderArgs& a, Scene& scene, gpu::Skinning& skinning) {
+    if (!a.scene.empty()) {
+        Result<Scene> loaded = loadScene(a.scene);
+        if (!loaded) return loaded.error();
+        scene = *loaded;
+    }
+    if (a.frames != 0) scene.render.frames = a.frames;
+    if (a.fps != 0.0f) scene.render.fps = a.fps;
+    if (a.segments != 0) scene.segments = a.segments;
+    if (a.seed >= 0) scene.plant.seed = uint32_t(a.seed);
+    if (!a.size.empty()) {
+        std::string error = parseSize(a.size, kMaxImageSide, scene.render.width, scene.render.height);
+        if (!error.empty()) return error;
+    }
+    if (a.pose == "rest") scene.pose.kind = PoseKind::Rest;
+    else if (a.pose == "bend") scene.pose.kind = PoseKind::Bend;
+    else if (a.pose == "sway") scene.pose.kind = PoseKind::Sway;
+    skinning = a.skinning == "cpu" ? gpu::Skinning::Cpu
+             : a.skinning == "static" ? gpu::Skinning::Static : gpu::Skinning::Gpu;
+    return {};
+}
+
+gpu::PushConstants frameConstants(const Stage& stage, const Scene& scene) {
+    const float aspect = float(scene.render.width) / float(scene.render.height);
+    // Frame the rest mesh; the margin leaves room for the plant's motion.
+    const Camera camera = frameBounds(computeBounds(stage.mesh.positions), scene.camera, aspect);
+    const glm::mat4 vp = viewProjection(camera, aspect);
+    gpu::PushConstants pc = {};
+    std::memcpy(pc.viewProj, &vp[0][0], sizeof(pc.viewProj));
+    const glm::vec3 sun = glm::normalize(glm::vec3(0.4f, 0.8f, 0.45f));
+    const float sunColor[4] = {1.0f, 0.95f, 0.85f, 0.0f};
+    const float ambient[4] = {0.38f, 0.42f, 0.5f, 0.45f};
+    std::memcpy(pc.sunDir, &sun[0], sizeof(float) * 3);
+    std::memcpy(pc.sunColor, sunColor, sizeof(sunColor));
+    std::memcpy(pc.ambient, ambient, sizeof(ambient));
+    return pc;
+}
+
+std::string framePath(const std::string& dir, int frame) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
+    return (std::filesystem::path(dir) / name).string();
+}
+
+ImageRgba readbackImage(const gpu::FrameSlot& slot) {
+    ImageRgba image{slot.resolve.extent.width, slot.resolve.extent.height, {}};
+    const auto* p = static_cast<const uint8_t*>(slot.readback.mapped);
+    image.pixels.assign(p, p + size_t(image.width) * image.height * 4);
+    return image;
+}
+
+int run(const RenderArgs& a) {
+    const std::string cmd = "render";
+    Scene scene = defaultScene();
+    gpu::Skinning skinning = gpu::Skinning::Gpu;
+    if (std::string error = resolveScene(a, scene, skinning); !error.empty())
+        return fail(cmd, error, kExitUsage);
+
+    std::error_code ec;
+    std::filesystem::create_directories(a.out, ec);
+    if (ec) return fail(cmd, a.out + ": cannot create output directory (" + ec.message() + ")", kExitFailure);
+
+    Result<gpu::Context> created = gpu::createContext(contextOptions(a.device));
+    if (!created) return fail(cmd, created.error(), kExitFailure);
+    gpu::Context& ctx = *created;
+
+    Stage stage = createStage(scene);
+    const gpu::Geometry geometry = {stage.mesh.positions, stage.mesh.normals, stage.tags,
+                                    stage.colors, stage.mesh.indices,
+                                    uint32_t(stage.matrices.size())};
+    gpu::RendererOptions options;
+    options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
+    options.skinning = skinning;
+    gpu::Renderer renderer = gpu::createRenderer(ctx, options, geometry);
+    const gpu::PushConstants constants = frameConstants(stage, scene);
+
+    std::vector<ImageRgba> sheetFrames;
+    const int frames = scene.render.frames;
+    const int sheetEvery = std::max(1, frames / 12);
+    int written = 0;
+    std::string writeError;
+    auto collect = [&](gpu::FrameSlot& slot, int frame) {
+        ImageRgba image = readbackImage(slot);
+        if (!a.sheet.empty() && frame % sheetEvery == 0 && sheetFrames.size() < 12)
+            sheetFrames.push_back(image);
+        Result<bool> ok = writePng(framePath(a.out, frame), image);
+        if (!ok && writeError.empty()) writeError = ok.error();
+        if (ok) ++written;
+    };
+
+    const auto start = Clock::now();
+    const uint32_t inFlight = uint32_t(renderer.slots.size());
+    for (int frame = 0; frame < frames + int(inFlight); ++frame) {
+        gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, uint32_t(frame));
+        if (frame >= int(inFlight)) collect(slot, frame - int(inFlight));
+        if (frame >= frames) continue;
+        poseStage(stage, scene.pose, double(frame) / double(scene.render.fps));
+        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, geometry, stage.matrices);
+        else gpu::writeSegments(renderer, slot, stage.matrices);
+        gpu::submitFrame(ctx, renderer, slot, constants);
+    }
+    const double totalMs = msSince(start);
+    std::string deviceName = ctx.properties.deviceName;
+    gpu::destroyRenderer(ctx, renderer);
+
+    int code = kExitOk;
+    if (!writeError.empty()) code = fail(cmd, writeError, kExitFailure);
+    if (code == kExitOk && !a.sheet.empty()) {
+        Result<bool> ok = writePng(a.sheet, contactSheet(sheetFrames, 4, 2));
+        if (!ok) code = fail(cmd, ok.error(), kExitFailure);
+    }
+    if (code == kExitOk)
+        std::printf("frond render: %d frames %dx%d on %s, %s skinning, %.2f ms/frame mean "
+                    "(PNG encoding included) -> %s\n",
+                    written, scene.render.width, scene.render.height, deviceName.c_str(),
+                    gpu::skinningName(skinning), totalMs / frames,
+                    framePath(a.out, 0).c_str());
+    code = finishWithValidation(cmd, ctx, code);
+    gpu::destroyContext(ctx);
+    return code;
+}
+
+}  // namespace
+
+Command addRenderCommand(CLI::App& root) {
+    auto args = std::make_shared<RenderArgs>();
+    CLI::App* app = root.add_subcommand("render", "Render frames of the animated plant offscreen to PNG");
+    app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md)")
+        ->option_text("FILE");
+    app->add_option("--frames", args->frames, "Number of frames (default 48)")
+        ->check(CLI::Range(1, kMaxFrames))->option_text("N");
+    app->add_option("--fps", args->fps, "Frames per second of animation time (default 24)")
+        ->check(CLI::Range(0.1f, 1000.0f))->option_text("F");
+    app->add_option("--size", args->size, "Image size WxH in pixels (default 1280x720)")
+        ->option_text("WxH");
+    app->add_option("--out", args->out, "Directory for frame_00000.png and up")
+        ->capture_default_str()->option_text("DIR");
+    app->add_option("--skinning", args->skinning,
+                    "gpu: segment matrices skin in the vertex shader; cpu: the CPU skins every "
+                    "vertex (baseline); static: the unskinned rest mesh")
+        ->check(CLI::IsMember({"gpu", "cpu", "static"}))->capture_default_str();
+    app->add_option("--segments", args->segments, "Segments per stem or leaf (default 20)")
+        ->check(CLI::Range(1, kMaxSegments))->option_text("N");
+    app->add_option("--seed", args->seed, "Seed of the generated plant (default 1)")
+        ->check(CLI::Range(int64_t(0), int64_t(2147483647)))->option_text("S");
+    app->add_option("--pose", args->pose,
+                    "Test pose in place of the motion model: rest, bend, sway (default sway)")
+        ->check(CLI::IsMember({"rest", "bend", "sway"}));
+    app->add_option("--sheet", args->sheet, "Also write up to 12 frames as one contact sheet PNG")
+        ->option_text("FILE.png");
+    addDeviceFlags(*app, args->device);
+    return {app, [args] { return run(*args); }};
+}
+
+}  // namespace frond::cli
