@@ -426,6 +426,24 @@ double gpuMilliseconds(const Context& ctx, const Renderer& r, uint32_t index) {
     return double(ticks[1] - ticks[0]) * ctx.properties.limits.timestampPeriod * 1e-6;
 }
 
+PushConstants makePushConstants(const glm::mat4& viewProj, const Lighting& l) {
+    PushConstants pc = {};
+    std::memcpy(pc.viewProj, &viewProj[0][0], sizeof(pc.viewProj));
+    const glm::vec3 sun = glm::normalize(l.sunDirection);
+    const float sunDir[4] = {sun.x, sun.y, sun.z, 0.0f};
+    const float sunColor[4] = {l.sunColor.r, l.sunColor.g, l.sunColor.b, 0.0f};
+    const float ambient[4] = {l.skyAmbient.r, l.skyAmbient.g, l.skyAmbient.b, l.groundAmbient};
+    std::memcpy(pc.sunDir, sunDir, sizeof(sunDir));
+    std::memcpy(pc.sunColor, sunColor, sizeof(sunColor));
+    std::memcpy(pc.ambient, ambient, sizeof(ambient));
+    return pc;
+}
+
+std::span<const uint8_t> readbackPixels(const FrameSlot& slot) {
+    return {static_cast<const uint8_t*>(slot.readback.mapped),
+            size_t(slot.resolve.extent.width) * slot.resolve.extent.height * 4};
+}
+
 void finishFrames(const Context& ctx, Renderer& r) {
     for (uint32_t i = 0; i < r.slots.size(); ++i) acquireSlot(ctx, r, i);
 }

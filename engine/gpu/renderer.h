@@ -90,6 +90,19 @@ void submitFrame(const Context& ctx, Renderer& renderer, FrameSlot& slot,
 // device has no timestamps.
 double gpuMilliseconds(const Context& ctx, const Renderer& renderer, uint32_t index);
 
+// The one sun and the sky/ground ambient of every frond image.
+struct Lighting {
+    glm::vec3 sunDirection{0.4f, 0.8f, 0.45f};  // toward the sun; normalised on use
+    glm::vec3 sunColor{1.0f, 0.95f, 0.85f};
+    glm::vec3 skyAmbient{0.38f, 0.42f, 0.5f};
+    float groundAmbient = 0.45f;                // fraction of sky ambient from below
+};
+
+PushConstants makePushConstants(const glm::mat4& viewProj, const Lighting& lighting = {});
+
+// The slot's last finished frame: RGBA8 rows, top to bottom, tightly packed.
+std::span<const uint8_t> readbackPixels(const FrameSlot& slot);
+
 // Waits for every slot.
 void finishFrames(const Context& ctx, Renderer& renderer);
 

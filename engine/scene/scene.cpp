@@ -1,6 +1,8 @@
 #include "engine/scene/scene.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -152,7 +154,7 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
 
 Result<Scene> loadScene(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) return Error{path + ": cannot open scene file"};
+    if (!in) return Error{path + ": cannot open scene file (" + std::strerror(errno) + ")"};
     std::stringstream text;
     text << in.rdbuf();
     return parseScene(text.str(), path);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/view/camera.h"
+
 namespace frond {
 
 uint32_t packColor(glm::vec3 c) {
@@ -41,6 +43,12 @@ void poseStage(Stage& s, const PoseDef& pose, double t) {
     }
     bendPose(s.skeleton, glm::radians(degrees), s.local);
     updateMatrices(s);
+}
+
+glm::mat4 stageViewProjection(const Stage& s, const Scene& scene) {
+    const float aspect = float(scene.render.width) / float(scene.render.height);
+    const Camera camera = frameBounds(computeBounds(s.mesh.positions), scene.camera, aspect);
+    return viewProjection(camera, aspect);
 }
 
 void updateMatrices(Stage& s) {

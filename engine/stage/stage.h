@@ -31,4 +31,8 @@ void updateMatrices(Stage& stage);
 
 uint32_t packColor(glm::vec3 linear);
 
+// The camera of a frame of the scene: the rest mesh framed at the render's aspect ratio, with
+// the scene camera's margin leaving room for motion. Clip space as Vulkan wants it.
+glm::mat4 stageViewProjection(const Stage& stage, const Scene& scene);
+
 }  // namespace frond

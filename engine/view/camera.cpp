@@ -25,12 +25,31 @@ Camera frameBounds(const Bounds& bounds, const CameraDef& def, float aspect) {
     c.yaw = glm::radians(def.yawDegrees);
     c.pitch = glm::radians(def.pitchDegrees);
     c.fovY = glm::radians(def.fovDegrees);
-    const float radius = std::max(0.5f * glm::length(bounds.max - bounds.min), 1e-4f) * def.margin;
-    const float halfY = 0.5f * c.fovY;
-    const float halfX = std::atan(std::tan(halfY) * aspect);
-    c.distance = radius / std::sin(std::min(halfX, halfY));
-    c.nearPlane = std::max(c.distance - 4.0f * radius, c.distance * 0.01f);
-    c.farPlane = c.distance + 4.0f * radius;
+    const float tanY = std::tan(0.5f * c.fovY);
+    const float tanX = tanY * aspect;
+
+    // The camera looks at the box centre from direction `back`. A corner at (x, y) across the
+    // view and z toward the camera fits when |x| <= (d - z) tanX and |y| <= (d - z) tanY; the
+    // distance d is the least that fits all eight corners, then widened by the margin.
+    c.distance = 1.0f;
+    const glm::vec3 back = glm::normalize(cameraPosition(c) - c.target);
+    const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), back));
+    const glm::vec3 up = glm::cross(back, right);
+    const glm::vec3 half = 0.5f * (bounds.max - bounds.min);
+    float distance = 0.0f, depth = 0.0f;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner(i & 1 ? half.x : -half.x, i & 2 ? half.y : -half.y,
+                               i & 4 ? half.z : -half.z);
+        const float x = std::abs(glm::dot(corner, right)) * def.margin;
+        const float y = std::abs(glm::dot(corner, up)) * def.margin;
+        const float z = glm::dot(corner, back);
+        distance = std::max({distance, z + x / tanX, z + y / tanY});
+        depth = std::max(depth, std::abs(z));
+    }
+    const float radius = std::max(glm::length(half), 1e-4f);
+    c.distance = std::max(distance, 1e-3f);
+    c.nearPlane = std::max(c.distance - 2.0f * radius * def.margin, c.distance * 0.01f);
+    c.farPlane = c.distance + 2.0f * radius * def.margin + depth;
     return c;
 }
 

@@ -1,5 +1,6 @@
 #include "command.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace frond::cli {
@@ -24,6 +25,20 @@ gpu::ContextOptions contextOptions(const DeviceFlags& flags) {
     o.validation = flags.validate;
     o.deviceName = flags.device;
     return o;
+}
+
+CLI::Validator finiteNumber() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            try {
+                size_t end = 0;
+                const double v = std::stod(text, &end);
+                if (end == text.size() && std::isfinite(v)) return {};
+            } catch (const std::exception&) {
+            }
+            return "expected a finite number, got " + text;
+        },
+        "FINITE");
 }
 
 std::string parseSize(const std::string& text, int maxSide, int& width, int& height) {

@@ -27,6 +27,9 @@ struct DeviceFlags {
 void addDeviceFlags(CLI::App& app, DeviceFlags& flags);
 gpu::ContextOptions contextOptions(const DeviceFlags& flags);
 
+// Rejects NaN and infinities, which CLI::Range lets through.
+CLI::Validator finiteNumber();
+
 // "WxH" with 1 <= W, H <= maxSide. Returns an empty string on success, else what was wrong.
 std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
 

@@ -2,7 +2,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -10,7 +9,6 @@
 #include "engine/gpu/renderer.h"
 #include "engine/io/image.h"
 #include "engine/stage/stage.h"
-#include "engine/view/camera.h"
 
 namespace frond::cli {
 
@@ -53,22 +51,6 @@ std::string resolveScene(const RenderArgs& a, Scene& scene, gpu::Skinning& skinn
     return {};
 }
 
-gpu::PushConstants frameConstants(const Stage& stage, const Scene& scene) {
-    const float aspect = float(scene.render.width) / float(scene.render.height);
-    // Frame the rest mesh; the margin leaves room for the plant's motion.
-    const Camera camera = frameBounds(computeBounds(stage.mesh.positions), scene.camera, aspect);
-    const glm::mat4 vp = viewProjection(camera, aspect);
-    gpu::PushConstants pc = {};
-    std::memcpy(pc.viewProj, &vp[0][0], sizeof(pc.viewProj));
-    const glm::vec3 sun = glm::normalize(glm::vec3(0.4f, 0.8f, 0.45f));
-    const float sunColor[4] = {1.0f, 0.95f, 0.85f, 0.0f};
-    const float ambient[4] = {0.38f, 0.42f, 0.5f, 0.45f};
-    std::memcpy(pc.sunDir, &sun[0], sizeof(float) * 3);
-    std::memcpy(pc.sunColor, sunColor, sizeof(sunColor));
-    std::memcpy(pc.ambient, ambient, sizeof(ambient));
-    return pc;
-}
-
 std::string framePath(const std::string& dir, int frame) {
     char name[32];
     std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
@@ -76,10 +58,8 @@ std::string framePath(const std::string& dir, int frame) {
 }
 
 ImageRgba readbackImage(const gpu::FrameSlot& slot) {
-    ImageRgba image{slot.resolve.extent.width, slot.resolve.extent.height, {}};
-    const auto* p = static_cast<const uint8_t*>(slot.readback.mapped);
-    image.pixels.assign(p, p + size_t(image.width) * image.height * 4);
-    return image;
+    const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);
+    return {slot.resolve.extent.width, slot.resolve.extent.height, {pixels.begin(), pixels.end()}};
 }
 
 int run(const RenderArgs& a) {
@@ -105,7 +85,7 @@ int run(const RenderArgs& a) {
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
     options.skinning = skinning;
     gpu::Renderer renderer = gpu::createRenderer(ctx, options, geometry);
-    const gpu::PushConstants constants = frameConstants(stage, scene);
+    const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(stage, scene));
 
     std::vector<ImageRgba> sheetFrames;
     const int frames = scene.render.frames;
@@ -163,7 +143,7 @@ Command addRenderCommand(CLI::App& root) {
     app->add_option("--frames", args->frames, "Number of frames (default 48)")
         ->check(CLI::Range(1, kMaxFrames))->option_text("N");
     app->add_option("--fps", args->fps, "Frames per second of animation time (default 24)")
-        ->check(CLI::Range(0.1f, 1000.0f))->option_text("F");
+        ->check(finiteNumber() & CLI::Range(0.1f, 1000.0f))->option_text("F");
     app->add_option("--size", args->size, "Image size WxH in pixels (default 1280x720)")
         ->option_text("WxH");
     app->add_option("--out", args->out, "Directory for frame_00000.png and up")
