@@ -7,9 +7,10 @@
 #define FROND_BINDING_SEGMENTS 0   // storage buffer: SegmentMatrix[] for this frame in flight
 
 #define FROND_ATTR_POSITION 0      // vec3, binding 0 (rest or CPU-skinned)
-#define FROND_ATTR_NORMAL 1        // vec3, binding 0
-#define FROND_ATTR_SEGMENT 2       // uint, binding 1: global segment index
-#define FROND_ATTR_COLOR 3         // unorm8x4, binding 1: linear RGB, alpha unused
+#define FROND_ATTR_NORMAL 1        // vec3, binding 1
+#define FROND_ATTR_SEGMENT 2       // uint, binding 2: segment index within the plant
+#define FROND_ATTR_COLOR 3         // unorm8x4, binding 2: linear RGB, alpha unused
+#define FROND_ATTR_SEGMENT_BASE 4  // uint, binding 3, per instance: the plant's first matrix
 
 #ifdef __cplusplus
 namespace frond::gpu {

@@ -9,6 +9,7 @@ layout(location = FROND_ATTR_POSITION) in vec3 inPosition;
 layout(location = FROND_ATTR_NORMAL) in vec3 inNormal;
 layout(location = FROND_ATTR_SEGMENT) in uint inSegment;
 layout(location = FROND_ATTR_COLOR) in vec4 inColor;
+layout(location = FROND_ATTR_SEGMENT_BASE) in uint inSegmentBase;
 
 layout(std430, set = 0, binding = FROND_BINDING_SEGMENTS) readonly buffer Segments {
     SegmentMatrix segments[];
@@ -19,7 +20,7 @@ layout(location = 1) out vec3 outColor;
 layout(location = 2) out vec3 outWorld;
 
 void main() {
-    SegmentMatrix m = segments[inSegment];
+    SegmentMatrix m = segments[inSegmentBase + inSegment];
     vec4 p = vec4(inPosition, 1.0);
     vec3 world = vec3(dot(m.rows[0], p), dot(m.rows[1], p), dot(m.rows[2], p));
     vec3 n = vec3(dot(m.rows[0].xyz, inNormal), dot(m.rows[1].xyz, inNormal),

@@ -1,7 +1,11 @@
 #include "engine/gpu/renderer.h"
 
+#include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <cstring>
+#include <functional>
+#include <thread>
 
 #include "shaders/plant.frag.h"
 #include "shaders/skin.vert.h"
@@ -16,7 +20,6 @@ static_assert(offsetof(PushConstants, sunDir) == 64 && offsetof(PushConstants, a
 
 namespace {
 
-constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 VkShaderModule createShader(const Context& ctx, const uint32_t* code, size_t bytes) {
@@ -59,8 +62,7 @@ void createLayouts(const Context& ctx, Renderer& r) {
 
 // Vertex input: binding 0 positions, 1 normals (rest, or CPU-skinned), 2 {segment, colour}.
 // The static shader does not read the segment, so its pipeline does not declare it.
-void createPipeline(const Context& ctx, Renderer& r) {
-    const bool gpuSkin = r.options.skinning == Skinning::Gpu;
+VkPipeline createPipeline(const Context& ctx, const Renderer& r, bool gpuSkin) {
     VkShaderModule vert = gpuSkin ? createShader(ctx, skin_vert, sizeof(skin_vert))
                                   : createShader(ctx, static_vert, sizeof(static_vert));
     VkShaderModule frag = createShader(ctx, plant_frag, sizeof(plant_frag));
@@ -75,20 +77,23 @@ void createPipeline(const Context& ctx, Renderer& r) {
     stages[1].module = frag;
     stages[1].pName = "main";
 
-    const VkVertexInputBindingDescription bindings[3] = {
+    const VkVertexInputBindingDescription bindings[4] = {
         {0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
         {1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
-        {2, 2 * sizeof(uint32_t), VK_VERTEX_INPUT_RATE_VERTEX}};
-    VkVertexInputAttributeDescription attributes[4] = {
+        {2, 2 * sizeof(uint32_t), VK_VERTEX_INPUT_RATE_VERTEX},
+        {3, sizeof(uint32_t), VK_VERTEX_INPUT_RATE_INSTANCE}};
+    VkVertexInputAttributeDescription attributes[5] = {
         {FROND_ATTR_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
         {FROND_ATTR_NORMAL, 1, VK_FORMAT_R32G32B32_SFLOAT, 0},
         {FROND_ATTR_COLOR, 2, VK_FORMAT_R8G8B8A8_UNORM, 4},
-        {FROND_ATTR_SEGMENT, 2, VK_FORMAT_R32_UINT, 0}};
+        {FROND_ATTR_SEGMENT, 2, VK_FORMAT_R32_UINT, 0},
+        {FROND_ATTR_SEGMENT_BASE, 3, VK_FORMAT_R32_UINT, 0}};
     VkPipelineVertexInputStateCreateInfo vertexInput = {
         VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vertexInput.vertexBindingDescriptionCount = 3;
+    // The static shader reads neither segment attribute, so its pipeline declares neither.
+    vertexInput.vertexBindingDescriptionCount = gpuSkin ? 4 : 3;
     vertexInput.pVertexBindingDescriptions = bindings;
-    vertexInput.vertexAttributeDescriptionCount = gpuSkin ? 4 : 3;
+    vertexInput.vertexAttributeDescriptionCount = gpuSkin ? 5 : 3;
     vertexInput.pVertexAttributeDescriptions = attributes;
 
     VkPipelineInputAssemblyStateCreateInfo assembly = {
@@ -124,7 +129,7 @@ void createPipeline(const Context& ctx, Renderer& r) {
 
     VkPipelineRenderingCreateInfo rendering = {VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
     rendering.colorAttachmentCount = 1;
-    rendering.pColorAttachmentFormats = &kColorFormat;
+    rendering.pColorAttachmentFormats = &r.options.colorFormat;
     rendering.depthAttachmentFormat = kDepthFormat;
 
     VkGraphicsPipelineCreateInfo info = {VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
@@ -139,9 +144,11 @@ void createPipeline(const Context& ctx, Renderer& r) {
     info.pColorBlendState = &blend;
     info.pDynamicState = &dynamic;
     info.layout = r.pipelineLayout;
-    VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &r.pipeline));
+    VkPipeline pipeline;
+    VK_CHECK(vkCreateGraphicsPipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
     vkDestroyShaderModule(ctx.device, vert, nullptr);
     vkDestroyShaderModule(ctx.device, frag, nullptr);
+    return pipeline;
 }
 
 Buffer createStaticBuffer(const Context& ctx, VkCommandPool pool, const void* data,
@@ -151,19 +158,50 @@ Buffer createStaticBuffer(const Context& ctx, VkCommandPool pool, const void* da
     return b;
 }
 
-void uploadGeometry(const Context& ctx, Renderer& r, const Geometry& g) {
-    std::vector<uint32_t> packed(2 * g.positions.size());
-    for (size_t v = 0; v < g.positions.size(); ++v) {
-        packed[2 * v] = g.segments[v];
-        packed[2 * v + 1] = g.colors[v];
+// Concatenates every mesh into one set of rest buffers; records each mesh's ranges and each
+// instance's place in the world-space (CPU and static path) vertex buffers.
+void uploadGeometry(const Context& ctx, Renderer& r) {
+    const Geometry& g = r.geometry;
+    std::vector<glm::vec3> positions, normals;
+    std::vector<uint32_t> packed, indices, bases;
+    r.ranges.assign(g.meshes.size(), MeshRange{});
+    for (size_t m = 0; m < g.meshes.size(); ++m) {
+        const MeshData& mesh = g.meshes[m];
+        MeshRange& range = r.ranges[m];
+        range.firstIndex = uint32_t(indices.size());
+        range.indexCount = uint32_t(mesh.indices.size());
+        range.vertexOffset = int32_t(positions.size());
+        range.vertexCount = uint32_t(mesh.positions.size());
+        positions.insert(positions.end(), mesh.positions.begin(), mesh.positions.end());
+        normals.insert(normals.end(), mesh.normals.begin(), mesh.normals.end());
+        for (size_t v = 0; v < mesh.positions.size(); ++v) {
+            packed.push_back(mesh.tags[v]);
+            packed.push_back(mesh.colors[v]);
+        }
+        indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
     }
-    const VkDeviceSize vec3Bytes = g.positions.size() * sizeof(glm::vec3);
+    r.instanceVertex.clear();
+    uint32_t world = 0;
+    for (uint32_t i = 0; i < g.instances.size(); ++i) {
+        const Instance& inst = g.instances[i];
+        MeshRange& range = r.ranges[inst.mesh];
+        if (range.instanceCount == 0) range.firstInstance = i;
+        ++range.instanceCount;
+        bases.push_back(inst.segmentBase);
+        r.instanceVertex.push_back(world);
+        world += range.vertexCount;
+    }
+    r.vertexCount = uint32_t(positions.size());
+    r.worldVertexCount = world;
+
+    const VkDeviceSize vec3Bytes = positions.size() * sizeof(glm::vec3);
     const VkBufferUsageFlags vb = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT;
-    r.restPositions = createStaticBuffer(ctx, r.pool, g.positions.data(), vec3Bytes, vb);
-    r.restNormals = createStaticBuffer(ctx, r.pool, g.normals.data(), vec3Bytes, vb);
+    r.restPositions = createStaticBuffer(ctx, r.pool, positions.data(), vec3Bytes, vb);
+    r.restNormals = createStaticBuffer(ctx, r.pool, normals.data(), vec3Bytes, vb);
     r.attributes = createStaticBuffer(ctx, r.pool, packed.data(), packed.size() * sizeof(uint32_t), vb);
-    r.indices = createStaticBuffer(ctx, r.pool, g.indices.data(),
-                                   g.indices.size() * sizeof(uint32_t), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    r.indices = createStaticBuffer(ctx, r.pool, indices.data(), indices.size() * sizeof(uint32_t),
+                                   VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    r.instanceBases = createStaticBuffer(ctx, r.pool, bases.data(), bases.size() * sizeof(uint32_t), vb);
 }
 
 void createSlot(const Context& ctx, Renderer& r, FrameSlot& slot) {
@@ -175,10 +213,10 @@ void createSlot(const Context& ctx, Renderer& r, FrameSlot& slot) {
     VkFenceCreateInfo fenceInfo = {VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &slot.fence));
 
-    slot.segments = createBuffer(ctx, VkDeviceSize(r.segmentCount) * sizeof(SegmentMatrix),
+    slot.segments = createBuffer(ctx, VkDeviceSize(std::max(r.geometry.segmentCount, 1u)) * sizeof(SegmentMatrix),
                                  VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, MemoryUse::Upload);
-    if (r.options.skinning == Skinning::Cpu)
-        slot.skinned = createBuffer(ctx, 2 * VkDeviceSize(r.vertexCount) * sizeof(glm::vec3),
+    if (r.options.cpuPath)
+        slot.skinned = createBuffer(ctx, 2 * VkDeviceSize(r.worldVertexCount) * sizeof(glm::vec3),
                                     VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Upload);
 
     VkDescriptorSetAllocateInfo setAlloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -194,30 +232,39 @@ void createSlot(const Context& ctx, Renderer& r, FrameSlot& slot) {
     write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     write.pBufferInfo = &bufferInfo;
     vkUpdateDescriptorSets(ctx.device, 1, &write, 0, nullptr);
+}
 
+void createSlotImages(const Context& ctx, Renderer& r, FrameSlot& slot) {
     const VkExtent2D size = r.options.size;
-    slot.resolve = createImage(ctx, size, kColorFormat,
-                               VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                               VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+    const VkFormat format = r.options.colorFormat;
+    if (r.options.readback) {
+        slot.resolve = createImage(ctx, size, format,
+                                   VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                                   VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+        slot.readback = createBuffer(ctx, VkDeviceSize(size.width) * size.height * 4,
+                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+    }
     if (r.samples != VK_SAMPLE_COUNT_1_BIT)
-        slot.color = createImage(ctx, size, kColorFormat,
+        slot.color = createImage(ctx, size, format,
                                  VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
                                      VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
                                  r.samples, VK_IMAGE_ASPECT_COLOR_BIT);
     slot.depth = createImage(ctx, size, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                              r.samples, VK_IMAGE_ASPECT_DEPTH_BIT);
-    slot.readback = createBuffer(ctx, VkDeviceSize(size.width) * size.height * 4,
-                                 VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+}
+
+void destroySlotImages(const Context& ctx, FrameSlot& slot) {
+    destroyImage(ctx, slot.color);
+    destroyImage(ctx, slot.depth);
+    destroyImage(ctx, slot.resolve);
+    destroyBuffer(ctx, slot.readback);
 }
 
 void destroySlot(const Context& ctx, FrameSlot& slot) {
     vkDestroyFence(ctx.device, slot.fence, nullptr);
     destroyBuffer(ctx, slot.segments);
     destroyBuffer(ctx, slot.skinned);
-    destroyImage(ctx, slot.color);
-    destroyImage(ctx, slot.depth);
-    destroyImage(ctx, slot.resolve);
-    destroyBuffer(ctx, slot.readback);
+    destroySlotImages(ctx, slot);
 }
 
 }  // namespace
@@ -231,13 +278,11 @@ const char* skinningName(Skinning skinning) {
     return "?";
 }
 
-Renderer createRenderer(const Context& ctx, const RendererOptions& options, const Geometry& g) {
+Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geometry geometry) {
     Renderer r;
     r.options = options;
+    r.geometry = std::move(geometry);
     r.samples = pickSamples(ctx, options.samples);
-    r.vertexCount = uint32_t(g.positions.size());
-    r.indexCount = uint32_t(g.indices.size());
-    r.segmentCount = g.segmentCount;
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -252,8 +297,9 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, cons
     VK_CHECK(vkCreateDescriptorPool(ctx.device, &dpInfo, nullptr, &r.descriptorPool));
 
     createLayouts(ctx, r);
-    createPipeline(ctx, r);
-    uploadGeometry(ctx, r, g);
+    r.skinPipeline = createPipeline(ctx, r, true);
+    r.staticPipeline = createPipeline(ctx, r, false);
+    uploadGeometry(ctx, r);
 
     uint32_t familyCount = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &familyCount, nullptr);
@@ -267,7 +313,10 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, cons
     }
 
     r.slots.resize(options.framesInFlight);
-    for (FrameSlot& slot : r.slots) createSlot(ctx, r, slot);
+    for (FrameSlot& slot : r.slots) {
+        createSlot(ctx, r, slot);
+        createSlotImages(ctx, r, slot);
+    }
     return r;
 }
 
@@ -275,16 +324,25 @@ void destroyRenderer(const Context& ctx, Renderer& r) {
     finishFrames(ctx, r);
     for (FrameSlot& slot : r.slots) destroySlot(ctx, slot);
     if (r.timestamps) vkDestroyQueryPool(ctx.device, r.timestamps, nullptr);
-    destroyBuffer(ctx, r.restPositions);
-    destroyBuffer(ctx, r.restNormals);
-    destroyBuffer(ctx, r.attributes);
-    destroyBuffer(ctx, r.indices);
-    vkDestroyPipeline(ctx.device, r.pipeline, nullptr);
+    for (Buffer* b : {&r.restPositions, &r.restNormals, &r.attributes, &r.indices,
+                      &r.instanceBases, &r.placedVertices})
+        destroyBuffer(ctx, *b);
+    vkDestroyPipeline(ctx.device, r.skinPipeline, nullptr);
+    vkDestroyPipeline(ctx.device, r.staticPipeline, nullptr);
     vkDestroyPipelineLayout(ctx.device, r.pipelineLayout, nullptr);
     vkDestroyDescriptorSetLayout(ctx.device, r.setLayout, nullptr);
     vkDestroyDescriptorPool(ctx.device, r.descriptorPool, nullptr);
     vkDestroyCommandPool(ctx.device, r.pool, nullptr);
     r = Renderer{};
+}
+
+void resizeRenderer(const Context& ctx, Renderer& r, VkExtent2D size) {
+    finishFrames(ctx, r);
+    r.options.size = size;
+    for (FrameSlot& slot : r.slots) {
+        destroySlotImages(ctx, slot);
+        createSlotImages(ctx, r, slot);
+    }
 }
 
 FrameSlot& acquireSlot(const Context& ctx, Renderer& r, uint32_t index) {
@@ -299,45 +357,97 @@ FrameSlot& acquireSlot(const Context& ctx, Renderer& r, uint32_t index) {
 
 void writeSegments(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices) {
     std::memcpy(slot.segments.mapped, matrices.data(),
-                std::min<size_t>(matrices.size(), r.segmentCount) * sizeof(SegmentMatrix));
+                std::min<size_t>(matrices.size(), r.geometry.segmentCount) * sizeof(SegmentMatrix));
 }
 
-void skinOnCpu(Renderer& r, FrameSlot& slot, const Geometry& g,
-               std::span<const SegmentMatrix> matrices) {
-    auto* out = static_cast<glm::vec3*>(slot.skinned.mapped);
-    skinVertices(g.positions, g.normals, g.segments, 0, matrices, {out, r.vertexCount},
-                 {out + r.vertexCount, r.vertexCount});
-}
+namespace {
 
-void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, const PushConstants& constants) {
-    const uint32_t index = uint32_t(&slot - r.slots.data());
-    VkCommandBuffer cmd = slot.cmd;
-    VK_CHECK(vkResetCommandBuffer(cmd, 0));
-    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    if (r.timestamps) {
-        vkCmdResetQueryPool(cmd, r.timestamps, 2 * index, 2);
-        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, r.timestamps, 2 * index);
+// Skins instances [first, last) into world-space position and normal arrays.
+void skinInstances(const Renderer& r, std::span<const SegmentMatrix> matrices, glm::vec3* positions,
+                   glm::vec3* normals, size_t first, size_t last) {
+    for (size_t i = first; i < last; ++i) {
+        const Instance& inst = r.geometry.instances[i];
+        const MeshData& mesh = r.geometry.meshes[inst.mesh];
+        const size_t n = mesh.positions.size();
+        const uint32_t v = r.instanceVertex[i];
+        skinVertices(mesh.positions, mesh.normals, mesh.tags, inst.segmentBase, matrices,
+                     {positions + v, n}, {normals + v, n});
     }
+}
 
+}  // namespace
+
+void skinOnCpu(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices,
+               uint32_t threads) {
+    assert(r.options.cpuPath && "the renderer was created without the CPU path's buffers");
+    auto* positions = static_cast<glm::vec3*>(slot.skinned.mapped);
+    glm::vec3* normals = positions + r.worldVertexCount;
+    const size_t count = r.geometry.instances.size();
+    threads = std::max(1u, std::min<uint32_t>(threads, uint32_t(count)));
+    if (threads == 1) {
+        skinInstances(r, matrices, positions, normals, 0, count);
+        return;
+    }
+    std::vector<std::thread> workers;
+    workers.reserve(threads - 1);
+    for (uint32_t t = 1; t < threads; ++t)
+        workers.emplace_back(skinInstances, std::cref(r), matrices, positions, normals,
+                             count * t / threads, count * (t + 1) / threads);
+    skinInstances(r, matrices, positions, normals, 0, count / threads);
+    for (std::thread& w : workers) w.join();
+}
+
+void placeStatic(const Context& ctx, Renderer& r, std::span<const SegmentMatrix> rest) {
+    destroyBuffer(ctx, r.placedVertices);
+    std::vector<glm::vec3> world(2 * size_t(r.worldVertexCount));
+    skinInstances(r, rest, world.data(), world.data() + r.worldVertexCount, 0,
+                  r.geometry.instances.size());
+    const VkDeviceSize bytes = world.size() * sizeof(glm::vec3);
+    r.placedVertices = createStaticBuffer(ctx, r.pool, world.data(), bytes,
+                                          VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+}
+
+void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, Skinning skinning,
+                 const PushConstants& constants) {
+    const bool gpu = skinning == Skinning::Gpu;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gpu ? r.skinPipeline : r.staticPipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
+                            &slot.descriptors, 0, nullptr);
+    vkCmdPushConstants(cmd, r.pipelineLayout,
+                       VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof(PushConstants), &constants);
+    vkCmdBindIndexBuffer(cmd, r.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    if (gpu) {
+        const VkBuffer buffers[4] = {r.restPositions.buffer, r.restNormals.buffer,
+                                     r.attributes.buffer, r.instanceBases.buffer};
+        const VkDeviceSize offsets[4] = {0, 0, 0, 0};
+        vkCmdBindVertexBuffers(cmd, 0, 4, buffers, offsets);
+        for (const MeshRange& m : r.ranges)
+            if (m.instanceCount)
+                vkCmdDrawIndexed(cmd, m.indexCount, m.instanceCount, m.firstIndex, m.vertexOffset,
+                                 m.firstInstance);
+        return;
+    }
+    // World-space vertices: each instance has its own run, so its positions and normals are
+    // bound at its offset while its colours come from its mesh's run of the attribute buffer.
+    const Buffer& world = skinning == Skinning::Cpu ? slot.skinned : r.placedVertices;
+    const VkDeviceSize normalsAt = VkDeviceSize(r.worldVertexCount) * sizeof(glm::vec3);
+    for (size_t i = 0; i < r.geometry.instances.size(); ++i) {
+        const MeshRange& m = r.ranges[r.geometry.instances[i].mesh];
+        const VkDeviceSize at = VkDeviceSize(r.instanceVertex[i]) * sizeof(glm::vec3);
+        const VkBuffer buffers[3] = {world.buffer, world.buffer, r.attributes.buffer};
+        const VkDeviceSize offsets[3] = {at, normalsAt + at,
+                                         VkDeviceSize(m.vertexOffset) * 2 * sizeof(uint32_t)};
+        vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
+        vkCmdDrawIndexed(cmd, m.indexCount, 1, m.firstIndex, 0, 0);
+    }
+}
+
+void beginSlotRendering(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot,
+                        VkImageView target, VkExtent2D extent) {
     const bool msaa = r.samples != VK_SAMPLE_COUNT_1_BIT;
-    const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-    const VkPipelineStageFlags2 depthStage =
-        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-    if (msaa)
-        imageBarrier(cmd, slot.color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, colorStage, 0, colorStage,
-                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-    imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, 0,
-                 colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-    imageBarrier(cmd, slot.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStage, 0, depthStage,
-                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-
     VkRenderingAttachmentInfo color = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = msaa ? slot.color.view : slot.resolve.view;
+    color.imageView = msaa ? slot.color.view : target;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
@@ -345,7 +455,7 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, const PushCon
     color.clearValue.color = {{c.r, c.g, c.b, 1.0f}};
     if (msaa) {
         color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-        color.resolveImageView = slot.resolve.view;
+        color.resolveImageView = target;
         color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     }
     VkRenderingAttachmentInfo depth = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
@@ -355,33 +465,57 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, const PushCon
     depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
     depth.clearValue.depthStencil = {1.0f, 0};
 
-    const VkExtent2D size = r.options.size;
+    const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    const VkPipelineStageFlags2 depthStage =
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    if (msaa)
+        imageBarrier(cmd, slot.color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, colorStage, 0, colorStage,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    imageBarrier(cmd, slot.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStage, 0, depthStage,
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+
     VkRenderingInfo rendering = {VK_STRUCTURE_TYPE_RENDERING_INFO};
-    rendering.renderArea = {{0, 0}, size};
+    rendering.renderArea = {{0, 0}, extent};
     rendering.layerCount = 1;
     rendering.colorAttachmentCount = 1;
     rendering.pColorAttachments = &color;
     rendering.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &rendering);
-
-    const VkViewport viewport = {0, 0, float(size.width), float(size.height), 0, 1};
-    const VkRect2D scissor = {{0, 0}, size};
+    const VkViewport viewport = {0, 0, float(extent.width), float(extent.height), 0, 1};
+    const VkRect2D scissor = {{0, 0}, extent};
     vkCmdSetViewport(cmd, 0, 1, &viewport);
     vkCmdSetScissor(cmd, 0, 1, &scissor);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
-                            &slot.descriptors, 0, nullptr);
-    vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
-                       0, sizeof(PushConstants), &constants);
-    const bool cpu = r.options.skinning == Skinning::Cpu;
-    const VkBuffer buffers[3] = {cpu ? slot.skinned.buffer : r.restPositions.buffer,
-                                 cpu ? slot.skinned.buffer : r.restNormals.buffer,
-                                 r.attributes.buffer};
-    const VkDeviceSize normalOffset = cpu ? VkDeviceSize(r.vertexCount) * sizeof(glm::vec3) : 0;
-    const VkDeviceSize offsets[3] = {0, normalOffset, 0};
-    vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
-    vkCmdBindIndexBuffer(cmd, r.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, r.indexCount, 1, 0, 0, 0);
+}
+
+void writeTimestamp(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, bool end) {
+    if (!r.timestamps) return;
+    const uint32_t first = 2 * uint32_t(&slot - r.slots.data());
+    if (!end) {
+        vkCmdResetQueryPool(cmd, r.timestamps, first, 2);
+        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, r.timestamps, first);
+    } else {
+        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, r.timestamps, first + 1);
+    }
+}
+
+void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skinning,
+                 const PushConstants& constants) {
+    VkCommandBuffer cmd = slot.cmd;
+    VK_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+    writeTimestamp(cmd, r, slot, false);
+
+    const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, 0,
+                 colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    const VkExtent2D size = r.options.size;
+    beginSlotRendering(cmd, r, slot, slot.resolve.view, size);
+    recordDraws(cmd, r, slot, skinning, constants);
     vkCmdEndRendering(cmd);
 
     imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT,
@@ -393,8 +527,7 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, const PushCon
     region.imageExtent = {size.width, size.height, 1};
     vkCmdCopyImageToBuffer(cmd, slot.resolve.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                            slot.readback.buffer, 1, &region);
-    if (r.timestamps)
-        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, r.timestamps, 2 * index + 1);
+    writeTimestamp(cmd, r, slot, true);
     // Make the copy visible to the host once the fence signals.
     VkMemoryBarrier2 hostBarrier = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
     hostBarrier.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;

@@ -1,7 +1,11 @@
-// Draws skinned plant geometry offscreen: colour + depth (multisampled where the device allows),
-// resolved and read back to host memory. One draw for all geometry; per-vertex data is static
-// and uploaded once; per frame the CPU writes only segment matrices (GPU path) or skinned
-// vertices (CPU path) into memory owned by that frame in flight.
+// Draws fields of skinned plants. Per-vertex data is static and uploaded once; per frame the
+// CPU writes only segment matrices (GPU path) or skinned vertices (CPU path) into memory owned
+// by that frame in flight.
+//
+// Plants share meshes: a field of N plants uses a few mesh variants, each plant an instance of
+// one with its own run of segment matrices (its placement lives in its anchor's matrix). The
+// GPU path draws each variant's instances with one instanced draw; skin.vert reads matrix
+// segmentBase + tag. The CPU and static paths draw world-space vertices, one draw per plant.
 #pragma once
 
 #include <cstdint>
@@ -20,27 +24,39 @@ namespace frond::gpu {
 enum class Skinning {
     Gpu,     // shaders/skin.vert applies segment matrices per vertex
     Cpu,     // engine/skin skins every vertex on the CPU; shaders/static.vert draws them
-    Static,  // the rest mesh, unskinned: the floor the other two are measured against
+    Static,  // the rest meshes, placed once at load and never skinned: the benchmark's floor
 };
 
 const char* skinningName(Skinning skinning);
 
-// Everything that is drawn, in rest pose. segments[v] is a global index into the frame's
-// segment matrices; colors are packed RGBA8 (linear). Copied to the GPU at creation.
-struct Geometry {
+// One mesh in rest pose. tags[v] indexes the segments of one plant; colours are packed RGBA8
+// (linear). Spans must stay valid for the renderer's lifetime (the CPU path reads them).
+struct MeshData {
     std::span<const glm::vec3> positions;
     std::span<const glm::vec3> normals;
-    std::span<const uint32_t> segments;
+    std::span<const uint32_t> tags;
     std::span<const uint32_t> colors;
     std::span<const uint32_t> indices;
-    uint32_t segmentCount = 0;
+};
+
+struct Instance {
+    uint32_t mesh = 0;         // index into Geometry::meshes
+    uint32_t segmentBase = 0;  // first of this plant's matrices in the frame's segment array
+};
+
+struct Geometry {
+    std::vector<MeshData> meshes;
+    std::vector<Instance> instances;  // grouped by mesh (instances of a mesh contiguous)
+    uint32_t segmentCount = 0;        // matrices per frame, all plants
 };
 
 struct RendererOptions {
     VkExtent2D size{1280, 720};
-    Skinning skinning = Skinning::Gpu;
     uint32_t framesInFlight = 2;
     uint32_t samples = 4;  // clamped to what the device supports for colour and depth
+    VkFormat colorFormat = VK_FORMAT_R8G8B8A8_UNORM;  // the shader writes gamma-encoded values
+    bool readback = true;  // offscreen: resolve into an image per slot and copy it to the host
+    bool cpuPath = true;   // allocate the per-slot buffers the CPU path skins into
     glm::vec3 clearColor{0.62f, 0.74f, 0.86f};
 };
 
@@ -49,46 +65,77 @@ struct FrameSlot {
     VkFence fence = VK_NULL_HANDLE;
     bool pending = false;       // submitted and not yet waited for
     Buffer segments;            // SegmentMatrix[segmentCount], mapped
-    Buffer skinned;             // CPU path: vec3 positions then vec3 normals, mapped
+    Buffer skinned;             // CPU path: every instance's world positions then normals
     VkDescriptorSet descriptors = VK_NULL_HANDLE;
-    Image color, depth, resolve;  // resolve is the single-sampled image read back
-    Buffer readback;            // RGBA8 rows, tightly packed
+    Image color, depth;         // multisampled (or, at one sample, color is unused)
+    Image resolve;              // offscreen: the single-sampled image read back
+    Buffer readback;            // offscreen: RGBA8 rows, tightly packed
+};
+
+struct MeshRange {
+    uint32_t firstIndex = 0, indexCount = 0;
+    int32_t vertexOffset = 0;  // into the rest buffers
+    uint32_t vertexCount = 0;
+    uint32_t firstInstance = 0, instanceCount = 0;
 };
 
 struct Renderer {
     RendererOptions options;
+    Geometry geometry;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
-    uint32_t vertexCount = 0, indexCount = 0, segmentCount = 0;
+    std::vector<MeshRange> ranges;        // per mesh
+    std::vector<uint32_t> instanceVertex; // per instance: first vertex in world-space buffers
+    uint32_t vertexCount = 0;             // rest vertices, all meshes
+    uint32_t worldVertexCount = 0;        // vertices of all instances
     VkCommandPool pool = VK_NULL_HANDLE;
     VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
     VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
     VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
-    VkPipeline pipeline = VK_NULL_HANDLE;
-    Buffer restPositions, restNormals, attributes, indices;
+    VkPipeline skinPipeline = VK_NULL_HANDLE, staticPipeline = VK_NULL_HANDLE;
+    Buffer restPositions, restNormals, attributes, indices, instanceBases;
+    Buffer placedVertices;  // static path: world positions then normals, built on first use
     VkQueryPool timestamps = VK_NULL_HANDLE;  // two per slot; null if the queue has none
     std::vector<FrameSlot> slots;
 };
 
-Renderer createRenderer(const Context& ctx, const RendererOptions& options, const Geometry& geometry);
+Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geometry geometry);
 void destroyRenderer(const Context& ctx, Renderer& renderer);
+
+// Re-creates the per-slot images for a new size (the viewer's resize). Waits for the GPU.
+void resizeRenderer(const Context& ctx, Renderer& renderer, VkExtent2D size);
 
 // Waits until slot `index` is free (its previous frame finished) and returns it. Its readback
 // buffer then holds that previous frame's pixels, and its mapped buffers may be written.
 FrameSlot& acquireSlot(const Context& ctx, Renderer& renderer, uint32_t index);
 
-// The CPU side of a frame, written into the slot: segment matrices for the GPU path, or the
-// skinned vertices computed from them for the CPU path (spread over `threads` threads).
+// The CPU side of a frame, written into the slot's mapped memory: segment matrices for the
+// GPU path, or, for the CPU path, every instance's vertices skinned by them (on `threads`
+// threads; 1 runs on the caller's thread).
 void writeSegments(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices);
-void skinOnCpu(Renderer& renderer, FrameSlot& slot, const Geometry& geometry,
-               std::span<const SegmentMatrix> matrices);
+void skinOnCpu(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices,
+               uint32_t threads = 1);
+// The static path's world-space vertices, from matrices of the rest pose; once, at load.
+void placeStatic(const Context& ctx, Renderer& renderer, std::span<const SegmentMatrix> rest);
 
-// Records and submits the frame in `slot`: draw, resolve, copy to the readback buffer.
-void submitFrame(const Context& ctx, Renderer& renderer, FrameSlot& slot,
+// Records the draws of the whole field with the given path, inside a rendering the caller
+// began, with viewport and scissor set.
+void recordDraws(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot,
+                 Skinning skinning, const PushConstants& constants);
+
+// Offscreen: begins the slot's command buffer, draws, resolves, copies to the readback buffer,
+// and submits.
+void submitFrame(const Context& ctx, Renderer& renderer, FrameSlot& slot, Skinning skinning,
                  const PushConstants& constants);
+
+// The rendering attachments of a slot, for callers that record their own frame (the viewer):
+// clears colour and depth; resolves into `target` when multisampled, else draws into it.
+void beginSlotRendering(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot,
+                        VkImageView target, VkExtent2D extent);
 
 // GPU milliseconds of the slot's last finished frame (timestamp queries); negative when the
 // device has no timestamps.
 double gpuMilliseconds(const Context& ctx, const Renderer& renderer, uint32_t index);
+void writeTimestamp(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot, bool end);
 
 // The one sun and the sky/ground ambient of every frond image.
 struct Lighting {

@@ -129,6 +129,21 @@ bool readPose(Reader& r, const json& j, Scene& scene) {
            r.number(j, "sway_period", p, d.swayPeriod, 0.01, 1000.0);
 }
 
+bool readField(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "field";
+    FieldDef& f = scene.field;
+    int seed = int(f.seed);
+    bool ok = r.object(j, p, {"plants", "variants", "spacing", "jitter", "scale_jitter", "seed"}) &&
+              r.integer(j, "plants", p, f.plants, 1, kMaxPlants) &&
+              r.integer(j, "variants", p, f.variants, 1, kMaxVariants) &&
+              r.number(j, "spacing", p, f.spacing, 0.0, 1000.0) &&
+              r.number(j, "jitter", p, f.jitter, 0.0, 0.5) &&
+              r.number(j, "scale_jitter", p, f.scaleJitter, 0.0, 0.9) &&
+              r.integer(j, "seed", p, seed, 0, 2147483647);
+    f.seed = uint32_t(seed);
+    return ok;
+}
+
 }  // namespace
 
 Scene defaultScene() { return Scene{}; }
@@ -143,11 +158,12 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     }
     Reader r{name, {}};
     Scene scene = defaultScene();
-    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "$schema", "description"});
+    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "$schema", "description"});
     if (ok && doc.contains("plant")) ok = readPlant(r, doc["plant"], scene);
     if (ok && doc.contains("camera")) ok = readCamera(r, doc["camera"], scene);
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
     if (ok && doc.contains("pose")) ok = readPose(r, doc["pose"], scene);
+    if (ok && doc.contains("field")) ok = readField(r, doc["field"], scene);
     if (!ok) return Error{r.error};
     return scene;
 }

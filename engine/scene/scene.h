@@ -26,12 +26,24 @@ struct RenderDef {
     float fps = 24.0f;
 };
 
+// A field of plants (the paper's future work: "several hundred models"): a jittered grid with
+// a seeded turn, scale and leaf arrangement per plant.
+struct FieldDef {
+    int plants = 1;
+    int variants = 8;       // distinct generated plants (leaf arrangements) shared by the field
+    float spacing = 0.0f;   // metres between grid points; 0: from the plant's size
+    float jitter = 0.35f;   // of spacing, each way
+    float scaleJitter = 0.15f;  // plant scale in [1 - j, 1 + j]
+    uint32_t seed = 7;
+};
+
 struct Scene {
     PlantDef plant = defaultPlantDef();
     int segments = 20;          // per stem or leaf (paper section 2.1)
     CameraDef camera = defaultCameraDef();
     RenderDef render;
     PoseDef pose;
+    FieldDef field;
 };
 
 Scene defaultScene();
@@ -46,5 +58,7 @@ inline constexpr int kMaxSegments = 256;
 inline constexpr int kMaxImageSide = 8192;
 inline constexpr int kMaxFrames = 100000;
 inline constexpr int kMaxLeaves = 1000;
+inline constexpr int kMaxPlants = 100000;
+inline constexpr int kMaxVariants = 64;
 
 }  // namespace frond

@@ -6,7 +6,7 @@
 
 #include "engine/gpu/renderer.h"
 #include "engine/io/image.h"
-#include "engine/stage/stage.h"
+#include "engine/stage/geometry.h"
 
 namespace frond::test {
 
@@ -27,18 +27,16 @@ protected:
 
     // Renders the stage's current matrices once at scene.render's size.
     ImageRgba render(const Stage& stage, const Scene& scene, gpu::Skinning skinning) {
-        const gpu::Geometry geometry = {stage.mesh.positions, stage.mesh.normals, stage.tags,
-                                        stage.colors, stage.mesh.indices,
-                                        uint32_t(stage.matrices.size())};
         gpu::RendererOptions options;
         options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
-        options.skinning = skinning;
         options.framesInFlight = 1;
-        gpu::Renderer renderer = gpu::createRenderer(ctx, options, geometry);
+        gpu::Renderer renderer = gpu::createRenderer(ctx, options, stageGeometry(stage));
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);
-        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, geometry, stage.matrices);
-        else gpu::writeSegments(renderer, slot, stage.matrices);
-        gpu::submitFrame(ctx, renderer, slot, gpu::makePushConstants(stageViewProjection(stage, scene)));
+        if (skinning == gpu::Skinning::Static) gpu::placeStatic(ctx, renderer, stage.matrices);
+        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, 2);
+        gpu::writeSegments(renderer, slot, stage.matrices);
+        gpu::submitFrame(ctx, renderer, slot, skinning,
+                         gpu::makePushConstants(stageViewProjection(stage, scene)));
         gpu::acquireSlot(ctx, renderer, 0);
         const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);
         ImageRgba image{options.size.width, options.size.height, {pixels.begin(), pixels.end()}};

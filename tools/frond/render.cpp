@@ -4,11 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include "command.h"
 #include "engine/gpu/renderer.h"
 #include "engine/io/image.h"
-#include "engine/stage/stage.h"
+#include "engine/stage/geometry.h"
 
 namespace frond::cli {
 
@@ -16,7 +17,7 @@ namespace {
 
 struct RenderArgs {
     std::string scene, size, out = "out", skinning = "gpu", pose, sheet;
-    int frames = 0, segments = 0;
+    int frames = 0, segments = 0, plants = 0;
     float fps = 0.0f;
     int64_t seed = -1;
     DeviceFlags device;
@@ -38,6 +39,7 @@ std::string resolveScene(const RenderArgs& a, Scene& scene, gpu::Skinning& skinn
     if (a.frames != 0) scene.render.frames = a.frames;
     if (a.fps != 0.0f) scene.render.fps = a.fps;
     if (a.segments != 0) scene.segments = a.segments;
+    if (a.plants != 0) scene.field.plants = a.plants;
     if (a.seed >= 0) scene.plant.seed = uint32_t(a.seed);
     if (!a.size.empty()) {
         std::string error = parseSize(a.size, kMaxImageSide, scene.render.width, scene.render.height);
@@ -78,13 +80,12 @@ int run(const RenderArgs& a) {
     gpu::Context& ctx = *created;
 
     Stage stage = createStage(scene);
-    const gpu::Geometry geometry = {stage.mesh.positions, stage.mesh.normals, stage.tags,
-                                    stage.colors, stage.mesh.indices,
-                                    uint32_t(stage.matrices.size())};
     gpu::RendererOptions options;
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
-    options.skinning = skinning;
-    gpu::Renderer renderer = gpu::createRenderer(ctx, options, geometry);
+    options.cpuPath = skinning == gpu::Skinning::Cpu;
+    gpu::Renderer renderer = gpu::createRenderer(ctx, options, stageGeometry(stage));
+    if (skinning == gpu::Skinning::Static) gpu::placeStatic(ctx, renderer, stage.matrices);
+    const uint32_t threads = std::max(1u, std::thread::hardware_concurrency());
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(stage, scene));
 
     std::vector<ImageRgba> sheetFrames;
@@ -108,9 +109,9 @@ int run(const RenderArgs& a) {
         if (frame >= int(inFlight)) collect(slot, frame - int(inFlight));
         if (frame >= frames) continue;
         poseStage(stage, scene.pose, double(frame) / double(scene.render.fps));
-        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, geometry, stage.matrices);
+        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, threads);
         else gpu::writeSegments(renderer, slot, stage.matrices);
-        gpu::submitFrame(ctx, renderer, slot, constants);
+        gpu::submitFrame(ctx, renderer, slot, skinning, constants);
     }
     const double totalMs = msSince(start);
     std::string deviceName = ctx.properties.deviceName;
@@ -154,6 +155,8 @@ Command addRenderCommand(CLI::App& root) {
         ->check(CLI::IsMember({"gpu", "cpu", "static"}))->capture_default_str();
     app->add_option("--segments", args->segments, "Segments per stem or leaf (default 20)")
         ->check(CLI::Range(1, kMaxSegments))->option_text("N");
+    app->add_option("--plants", args->plants, "Plants in the field (default 1)")
+        ->check(CLI::Range(1, kMaxPlants))->option_text("N");
     app->add_option("--seed", args->seed, "Seed of the generated plant (default 1)")
         ->check(CLI::Range(int64_t(0), int64_t(2147483647)))->option_text("S");
     app->add_option("--pose", args->pose,
