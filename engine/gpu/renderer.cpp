@@ -237,10 +237,11 @@ void createSlot(const Context& ctx, Renderer& r, FrameSlot& slot) {
 void createSlotImages(const Context& ctx, Renderer& r, FrameSlot& slot) {
     const VkExtent2D size = r.options.size;
     const VkFormat format = r.options.colorFormat;
-    if (r.options.readback) {
+    if (r.options.offscreen)
         slot.resolve = createImage(ctx, size, format,
                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                    VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+    if (r.options.offscreen && r.options.readback) {
         slot.readback = createBuffer(ctx, VkDeviceSize(size.width) * size.height * 4,
                                      VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
     }
@@ -518,26 +519,28 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skin
     recordDraws(cmd, r, slot, skinning, constants);
     vkCmdEndRendering(cmd);
 
-    imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT,
-                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                 colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                 VK_ACCESS_2_TRANSFER_READ_BIT);
-    VkBufferImageCopy region = {};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {size.width, size.height, 1};
-    vkCmdCopyImageToBuffer(cmd, slot.resolve.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                           slot.readback.buffer, 1, &region);
+    if (r.options.readback) {
+        imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT,
+                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                     colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+        VkBufferImageCopy region = {};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {size.width, size.height, 1};
+        vkCmdCopyImageToBuffer(cmd, slot.resolve.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               slot.readback.buffer, 1, &region);
+        // Make the copy visible to the host once the fence signals.
+        VkMemoryBarrier2 hostBarrier = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+        hostBarrier.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+        hostBarrier.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+        hostBarrier.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+        hostBarrier.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+        VkDependencyInfo dep = {VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.memoryBarrierCount = 1;
+        dep.pMemoryBarriers = &hostBarrier;
+        vkCmdPipelineBarrier2(cmd, &dep);
+    }
     writeTimestamp(cmd, r, slot, true);
-    // Make the copy visible to the host once the fence signals.
-    VkMemoryBarrier2 hostBarrier = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    hostBarrier.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    hostBarrier.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    hostBarrier.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-    hostBarrier.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-    VkDependencyInfo dep = {VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &hostBarrier;
-    vkCmdPipelineBarrier2(cmd, &dep);
     VK_CHECK(vkEndCommandBuffer(cmd));
 
     VkCommandBufferSubmitInfo cmdInfo = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};

@@ -55,7 +55,8 @@ struct RendererOptions {
     uint32_t framesInFlight = 2;
     uint32_t samples = 4;  // clamped to what the device supports for colour and depth
     VkFormat colorFormat = VK_FORMAT_R8G8B8A8_UNORM;  // the shader writes gamma-encoded values
-    bool readback = true;  // offscreen: resolve into an image per slot and copy it to the host
+    bool offscreen = true; // render into an image per slot (false: the caller brings targets)
+    bool readback = true;  // offscreen: copy each frame to a host buffer (readbackPixels)
     bool cpuPath = true;   // allocate the per-slot buffers the CPU path skins into
     glm::vec3 clearColor{0.62f, 0.74f, 0.86f};
 };
@@ -122,8 +123,8 @@ void placeStatic(const Context& ctx, Renderer& renderer, std::span<const Segment
 void recordDraws(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot,
                  Skinning skinning, const PushConstants& constants);
 
-// Offscreen: begins the slot's command buffer, draws, resolves, copies to the readback buffer,
-// and submits.
+// Offscreen: begins the slot's command buffer, draws, resolves, copies to the readback buffer
+// (if options.readback), and submits.
 void submitFrame(const Context& ctx, Renderer& renderer, FrameSlot& slot, Skinning skinning,
                  const PushConstants& constants);
 

@@ -66,6 +66,33 @@ struct Reader {
         return true;
     }
 
+    bool boolean(const json& j, const char* key, const std::string& path, bool& out) {
+        if (!j.contains(key)) return true;
+        if (!j[key].is_boolean())
+            return fail(path + "." + key, "expected true or false, got " + j[key].dump());
+        out = j[key].get<bool>();
+        return true;
+    }
+
+    // [x, y, z], each finite and within [lo, hi].
+    bool vec3(const json& j, const char* key, const std::string& path, glm::vec3& out, double lo,
+              double hi) {
+        if (!j.contains(key)) return true;
+        const json& v = j[key];
+        const std::string where = path + "." + key;
+        if (!v.is_array() || v.size() != 3)
+            return fail(where, "expected [x, y, z], got " + v.dump());
+        for (int i = 0; i < 3; ++i) {
+            if (!v[size_t(i)].is_number() || !std::isfinite(v[size_t(i)].get<double>()) ||
+                v[size_t(i)].get<double>() < lo || v[size_t(i)].get<double>() > hi)
+                return fail(where + "[" + std::to_string(i) + "]",
+                            "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " +
+                                v[size_t(i)].dump());
+            out[i] = v[size_t(i)].get<float>();
+        }
+        return true;
+    }
+
     static std::string fmt(double d) {
         std::ostringstream s;
         s << d;
@@ -120,10 +147,11 @@ bool readPose(Reader& r, const json& j, Scene& scene) {
     if (!r.object(j, p, {"kind", "bend_degrees", "sway_period"})) return false;
     if (j.contains("kind")) {
         const json& k = j["kind"];
-        if (k == "rest") d.kind = PoseKind::Rest;
+        if (k == "sim") d.kind = PoseKind::Sim;
+        else if (k == "rest") d.kind = PoseKind::Rest;
         else if (k == "bend") d.kind = PoseKind::Bend;
         else if (k == "sway") d.kind = PoseKind::Sway;
-        else return r.fail(p + ".kind", "expected \"rest\", \"bend\" or \"sway\", got " + k.dump());
+        else return r.fail(p + ".kind", "expected \"sim\", \"rest\", \"bend\" or \"sway\", got " + k.dump());
     }
     return r.number(j, "bend_degrees", p, d.bendDegrees, -90.0, 90.0) &&
            r.number(j, "sway_period", p, d.swayPeriod, 0.01, 1000.0);
@@ -144,6 +172,60 @@ bool readField(Reader& r, const json& j, Scene& scene) {
     return ok;
 }
 
+bool readRigidity(Reader& r, const json& j, const std::string& p, RigidityDef& d) {
+    if (!r.object(j, p, {"rigidity", "profile", "root_ratio"})) return false;
+    if (j.contains("profile")) {
+        const json& k = j["profile"];
+        if (k == "inverse_distance") d.profile = RigidityProfile::InverseDistance;
+        else if (k == "linear") d.profile = RigidityProfile::Linear;
+        else if (k == "constant") d.profile = RigidityProfile::Constant;
+        else return r.fail(p + ".profile", "expected \"inverse_distance\", \"linear\" or "
+                                           "\"constant\", got " + k.dump());
+    }
+    return r.vec3(j, "rigidity", p, d.rigidity, 1e-6, 1e6) &&
+           r.number(j, "root_ratio", p, d.rootRatio, 1.0, 1000.0);
+}
+
+bool readMotion(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "motion";
+    SimDef& d = scene.motion;
+    return r.object(j, p, {"stem", "leaf", "gravity", "dt", "response_time", "oscillation_cycles"}) &&
+           (!j.contains("stem") || readRigidity(r, j["stem"], p + ".stem", d.stem)) &&
+           (!j.contains("leaf") || readRigidity(r, j["leaf"], p + ".leaf", d.leaf)) &&
+           r.number(j, "gravity", p, d.gravity, 0.0, 1000.0) &&
+           r.number(j, "dt", p, d.dt, 1e-5, double(kMaxDt)) &&
+           r.number(j, "response_time", p, d.windResponseTime, 1e-4, 100.0) &&
+           r.integer(j, "oscillation_cycles", p, d.oscillationCycles, 0, 100);
+}
+
+bool readWind(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "wind";
+    WindDef& w = scene.wind;
+    GustDef& g = scene.gust;
+    int seed = int(w.seed);
+    float cutAt = float(w.cutAt);
+    bool ok = r.object(j, p, {"vector", "randomised", "seed", "step", "range", "tick_rate",
+                              "cut_at", "gust"}) &&
+              r.vec3(j, "vector", p, w.vector, -100.0, 100.0) &&
+              r.boolean(j, "randomised", p, w.randomised) &&
+              r.integer(j, "seed", p, seed, 0, 2147483647) &&
+              r.number(j, "step", p, w.randomStep, 0.0, 10.0) &&
+              r.number(j, "range", p, w.randomRange, 0.0, 100.0) &&
+              r.number(j, "tick_rate", p, w.tickRate, 0.1, 10000.0) &&
+              r.number(j, "cut_at", p, cutAt, -1.0, 1e6);
+    w.seed = uint64_t(seed);
+    w.cutAt = double(cutAt);
+    if (ok && j.contains("gust")) {
+        const json& gj = j["gust"];
+        const std::string gp = p + ".gust";
+        ok = r.object(gj, gp, {"strength", "speed", "period"}) &&
+             r.number(gj, "strength", gp, g.strength, 0.0, 1.0) &&
+             r.number(gj, "speed", gp, g.speed, 1e-3, 1000.0) &&
+             r.number(gj, "period", gp, g.period, 1e-3, 1000.0);
+    }
+    return ok;
+}
+
 }  // namespace
 
 Scene defaultScene() { return Scene{}; }
@@ -158,12 +240,14 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     }
     Reader r{name, {}};
     Scene scene = defaultScene();
-    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "$schema", "description"});
+    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "motion", "wind", "$schema", "description"});
     if (ok && doc.contains("plant")) ok = readPlant(r, doc["plant"], scene);
     if (ok && doc.contains("camera")) ok = readCamera(r, doc["camera"], scene);
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
     if (ok && doc.contains("pose")) ok = readPose(r, doc["pose"], scene);
     if (ok && doc.contains("field")) ok = readField(r, doc["field"], scene);
+    if (ok && doc.contains("motion")) ok = readMotion(r, doc["motion"], scene);
+    if (ok && doc.contains("wind")) ok = readWind(r, doc["wind"], scene);
     if (!ok) return Error{r.error};
     return scene;
 }

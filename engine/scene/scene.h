@@ -7,15 +7,18 @@
 
 #include "engine/base/result.h"
 #include "engine/plant/plant.h"
+#include "engine/sim/sim.h"
+#include "engine/sim/wind.h"
 #include "engine/view/camera.h"
 
 namespace frond {
 
-// Stands in for the motion model where a deterministic pose is wanted (tests, --pose).
-enum class PoseKind { Rest, Bend, Sway };
+// Where each frame's pose comes from: the motion model (the default), or a deterministic test
+// pose that needs none (tests, --pose).
+enum class PoseKind { Sim, Rest, Bend, Sway };
 
 struct PoseDef {
-    PoseKind kind = PoseKind::Sway;
+    PoseKind kind = PoseKind::Sim;
     float bendDegrees = 3.0f;   // per stem segment; leaves twice (see bendPose)
     float swayPeriod = 2.0f;    // seconds, for Sway: bend(t) = bendDegrees * sin(2 pi t / period)
 };
@@ -37,6 +40,16 @@ struct FieldDef {
     uint32_t seed = 7;
 };
 
+// How the wind varies across a field, so that plants do not move in lockstep: a gust front
+// travels with the wind's direction, and each plant feels the wind scaled by
+//   1 + strength * sin(2 pi (t - d / speed) / period),  d = plant position . wind direction,
+// and delayed by d / speed (so a randomised wind reaches the far plants later).
+struct GustDef {
+    float strength = 0.25f;  // 0: every plant feels the same wind
+    float speed = 1.5f;      // m/s, how fast the front crosses the field
+    float period = 3.0f;     // s
+};
+
 struct Scene {
     PlantDef plant = defaultPlantDef();
     int segments = 20;          // per stem or leaf (paper section 2.1)
@@ -44,6 +57,9 @@ struct Scene {
     RenderDef render;
     PoseDef pose;
     FieldDef field;
+    SimDef motion = defaultSimDef();
+    WindDef wind = defaultWindDef();
+    GustDef gust;
 };
 
 Scene defaultScene();

@@ -106,6 +106,7 @@ void resegmentStage(Stage& s, int segments) {
 void poseStage(Stage& s, const PoseDef& pose, double t) {
     float degrees = 0.0f;
     switch (pose.kind) {
+    case PoseKind::Sim:  // the motion model poses the stage itself: see advanceStage
     case PoseKind::Rest: break;
     case PoseKind::Bend: degrees = pose.bendDegrees; break;
     case PoseKind::Sway:
@@ -122,12 +123,112 @@ void poseStage(Stage& s, const PoseDef& pose, double t) {
 }
 
 void updateMatrices(Stage& s) {
-    for (const PlantInstance& p : s.plants) {
+    for (size_t i = 0; i < s.plants.size(); ++i) {
+        const PlantInstance& p = s.plants[i];
         const Skeleton& skeleton = s.variants[p.variant].skeleton;
         const size_t n = skeleton.segments.size();
-        computeSegmentMatrices(skeleton, std::span(s.local).subspan(p.segmentBase, n),
-                               p.placement, std::span(s.matrices).subspan(p.segmentBase, n));
+        const std::span<const glm::quat> local =
+            s.motion.active ? std::span<const glm::quat>(s.motion.sims[i].local)
+                            : std::span<const glm::quat>(s.local).subspan(p.segmentBase, n);
+        computeSegmentMatrices(skeleton, local, p.placement,
+                               std::span(s.matrices).subspan(p.segmentBase, n));
     }
+}
+
+namespace {
+
+// The gust front's delay for each plant: its distance along the wind's horizontal direction
+// from the most upwind plant, over the front's speed.
+void computeDelays(Stage& s) {
+    StageMotion& m = s.motion;
+    glm::vec2 dir(m.windDef.vector.x, m.windDef.vector.z);
+    dir = glm::length(dir) > 1e-6f ? glm::normalize(dir) : glm::vec2(1.0f, 0.0f);
+    m.delay.assign(s.plants.size(), 0.0f);
+    if (s.plants.size() < 2) return;  // a single plant feels the wind as given
+    float nearest = 0.0f;
+    for (size_t i = 0; i < s.plants.size(); ++i) {
+        const glm::vec3 at(s.plants[i].placement[3]);
+        m.delay[i] = glm::dot(glm::vec2(at.x, at.z), dir) / m.gust.speed;
+        nearest = i == 0 ? m.delay[i] : std::min(nearest, m.delay[i]);
+    }
+    for (float& d : m.delay) d -= nearest;
+}
+
+}  // namespace
+
+Result<bool> startMotion(Stage& s, const Scene& scene) {
+    if (std::optional<Error> e = validateSimDef(scene.motion)) return *e;
+    if (std::optional<Error> e = validateWindDef(scene.wind)) return *e;
+    StageMotion& m = s.motion;
+    m = StageMotion();
+    m.def = scene.motion;
+    m.gust = scene.gust;
+    std::vector<SimState> perVariant;
+    for (const PlantVariant& v : s.variants) {
+        Result<SimState> sim = createSim(v.skeleton, v.mesh.parts, m.def);
+        if (!sim) return Error{sim.error()};
+        perVariant.push_back(std::move(*sim));
+    }
+    for (const PlantInstance& p : s.plants) {
+        m.sims.push_back(perVariant[p.variant]);
+        // Placement is a turn R about +Y times a uniform scale s: world directions reach the
+        // model frame through R^T = transpose(s R) / s.
+        const glm::mat3 linear(p.placement);
+        m.toModel.push_back(glm::transpose(linear) / glm::length(linear[0]));
+    }
+    m.active = true;
+    setStageWind(s, scene.wind);
+    updateMatrices(s);
+    return true;
+}
+
+void setStageWind(Stage& s, const WindDef& def) {
+    StageMotion& m = s.motion;
+    m.windDef = def;
+    computeDelays(s);
+    m.winds.assign(s.plants.size(), createWind(def));
+    m.reference = createWind(def);
+}
+
+void stepStage(Stage& s) {
+    StageMotion& m = s.motion;
+    const double t = m.time + double(m.def.dt);
+    const bool gusts = s.plants.size() > 1 && m.gust.strength > 0.0f;
+    for (size_t i = 0; i < m.sims.size(); ++i) {
+        const double local = std::max(0.0, t - double(m.delay[i]));
+        glm::vec3 wind = sampleWind(m.winds[i], local);
+        if (gusts)
+            wind *= 1.0f + m.gust.strength *
+                               float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
+        stepSim(m.sims[i], m.toModel[i] * wind, m.def.dt);
+    }
+    m.time = t;
+    m.wind = sampleWind(m.reference, t);
+}
+
+int advanceStage(Stage& s, double frameSeconds, int maxSteps) {
+    StageMotion& m = s.motion;
+    if (!m.active) return 0;
+    m.accumulator += frameSeconds;
+    int steps = 0;
+    while (m.accumulator >= double(m.def.dt) && steps < maxSteps) {
+        stepStage(s);
+        m.accumulator -= double(m.def.dt);
+        ++steps;
+    }
+    if (steps == maxSteps) m.accumulator = 0.0;  // a stall must not spiral
+    updateMatrices(s);
+    return steps;
+}
+
+ModeCounts stageModes(const Stage& s) {
+    ModeCounts total;
+    for (const SimState& sim : s.motion.sims) {
+        const ModeCounts c = countModes(sim);
+        total.restoring += c.restoring;
+        total.oscillating += c.oscillating;
+    }
+    return total;
 }
 
 size_t stageVertexCount(const Stage& s) {

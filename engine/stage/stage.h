@@ -8,6 +8,9 @@
 
 #include "engine/plant/plant.h"
 #include "engine/scene/scene.h"
+#include "engine/sim/sim.h"
+#include "engine/sim/wind.h"
+#include "engine/view/camera.h"
 #include "engine/skin/skin.h"
 
 namespace frond {
@@ -25,12 +28,31 @@ struct PlantInstance {
     glm::mat4 placement{1.0f};     // model to world: position, turn about +Y, uniform scale
 };
 
+// The motion model running over every plant of the field (engine/sim), at a fixed timestep
+// against frame time. Each plant has its own state; the wind reaches each plant in its own
+// model frame (its placement's turn undone), shaped by the gust front (GustDef) when the
+// field has more than one plant.
+struct StageMotion {
+    bool active = false;
+    SimDef def;
+    WindDef windDef;
+    GustDef gust;
+    std::vector<SimState> sims;       // per plant
+    std::vector<Wind> winds;          // per plant: one wind, each sampled at its own delay
+    Wind reference;                   // the same wind, undelayed: what the user set
+    std::vector<float> delay;         // per plant, s: when the gust front reaches it
+    std::vector<glm::mat3> toModel;   // per plant: world directions into its model frame
+    double time = 0.0, accumulator = 0.0;
+    glm::vec3 wind{0.0f};             // the wind as given (before gusts) at `time`
+};
+
 struct Stage {
     std::vector<PlantVariant> variants;
     std::vector<PlantInstance> plants;
     std::vector<glm::quat> local;          // per segment of every plant: the pose
     std::vector<SegmentMatrix> matrices;   // per segment of every plant
     Bounds bounds;                         // world-space bounds of the field at rest
+    StageMotion motion;
 };
 
 // Lays out scene.field.plants plants; deterministic in scene.plant.seed and scene.field.seed.
@@ -41,8 +63,27 @@ void resegmentStage(Stage& stage, int segments);
 
 // A deterministic test pose at time t seconds (see PoseDef), then the matrices from it.
 void poseStage(Stage& stage, const PoseDef& pose, double t);
-// Matrices of every plant from Stage::local.
+// Matrices of every plant from the motion model's rotations when it runs, else Stage::local.
 void updateMatrices(Stage& stage);
+
+// Starts the motion model on every plant with the scene's motion, wind and gust definitions:
+// computes each plant's drooped rest shape and poses the stage in it. An invalid definition is
+// an Error naming the field and value.
+Result<bool> startMotion(Stage& stage, const Scene& scene);
+
+// Adds frameSeconds of real time and takes as many fixed steps as fit (at most maxSteps; see
+// advanceSim), then updates the matrices. Returns the steps taken. No allocation.
+int advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16);
+
+// One fixed step of every plant, without updating matrices.
+void stepStage(Stage& stage);
+
+// Replaces the wind from now on (the viewer's controls); its random walk restarts from `def`.
+// `def` must pass validateWindDef.
+void setStageWind(Stage& stage, const WindDef& def);
+
+// Segment-axes in restoration and in oscillation mode, over every plant.
+ModeCounts stageModes(const Stage& stage);
 
 size_t stageVertexCount(const Stage& stage);  // over all plants
 

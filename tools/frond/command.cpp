@@ -1,5 +1,7 @@
 #include "command.h"
 
+#include "engine/sim/wind.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -39,6 +41,54 @@ CLI::Validator finiteNumber() {
             return "expected a finite number, got " + text;
         },
         "FINITE");
+}
+
+std::string parseVec3(const std::string& flag, const std::string& text, float out[3]) {
+    const std::string bad = flag + " " + text + ": expected X,Y,Z of three finite numbers (for example 0.8,0,0)";
+    size_t at = 0;
+    for (int i = 0; i < 3; ++i) {
+        const size_t comma = text.find(',', at);
+        if ((i < 2) != (comma != std::string::npos)) return bad;
+        const std::string part = text.substr(at, i < 2 ? comma - at : std::string::npos);
+        try {
+            size_t end = 0;
+            const double v = std::stod(part, &end);
+            if (end != part.size() || !std::isfinite(v) || std::abs(v) > 100.0) return bad;
+            out[i] = float(v);
+        } catch (const std::exception&) {
+            return bad;
+        }
+        at = comma + 1;
+    }
+    return {};
+}
+
+void addWindFlags(CLI::App& app, WindFlags& flags) {
+    app.add_option("--wind", flags.wind,
+                   "Wind vector in world space, +Y up (paper 5.1; the paper's Figure 11 uses "
+                   "x from 0.5 to 1.2). Default 0,0,0")
+        ->option_text("X,Y,Z");
+    app.add_flag("--random-wind", flags.randomWind,
+                 "Randomise the wind: a seeded random walk of small bounded steps around --wind "
+                 "(paper 5.1.1)");
+    app.add_option("--cut-at", flags.cutAt,
+                   "Cut the wind to zero at this time, like a window closing (paper 4.1): "
+                   "restoration and oscillation follow")
+        ->check(finiteNumber() & CLI::Range(0.0, 1e6))->option_text("SECONDS");
+    app.add_option("--wind-seed", flags.windSeed, "Seed of the randomised wind (default 1)")
+        ->check(CLI::Range(int64_t(0), int64_t(2147483647)))->option_text("S");
+}
+
+std::string applyWindFlags(const WindFlags& flags, WindDef& wind) {
+    if (!flags.wind.empty()) {
+        float v[3];
+        if (std::string error = parseVec3("--wind", flags.wind, v); !error.empty()) return error;
+        wind.vector = glm::vec3(v[0], v[1], v[2]);
+    }
+    if (flags.randomWind) wind.randomised = true;
+    if (flags.cutAt >= 0.0) wind.cutAt = flags.cutAt;
+    if (flags.windSeed >= 0) wind.seed = uint64_t(flags.windSeed);
+    return {};
 }
 
 std::string parseSize(const std::string& text, int maxSide, int& width, int& height) {

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/gpu/context.h"
+#include "engine/sim/wind.h"
 
 namespace frond::cli {
 
@@ -30,6 +31,20 @@ gpu::ContextOptions contextOptions(const DeviceFlags& flags);
 // Rejects NaN and infinities, which CLI::Range lets through.
 CLI::Validator finiteNumber();
 
+// "X,Y,Z" of finite numbers. Returns an empty string on success, else what was wrong.
+std::string parseVec3(const std::string& flag, const std::string& text, float out[3]);
+
+// The motion flags render, view, trace and bench share (paper 5.1): they override the scene.
+struct WindFlags {
+    std::string wind;        // --wind X,Y,Z
+    bool randomWind = false; // --random-wind
+    double cutAt = -1.0;     // --cut-at SECONDS
+    int64_t windSeed = -1;   // --wind-seed S
+};
+void addWindFlags(CLI::App& app, WindFlags& flags);
+// Applies the flags to the scene's wind; returns an empty string or the error.
+std::string applyWindFlags(const WindFlags& flags, WindDef& wind);
+
 // "WxH" with 1 <= W, H <= maxSide. Returns an empty string on success, else what was wrong.
 std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
 
@@ -43,5 +58,6 @@ struct Command {
 };
 
 Command addRenderCommand(CLI::App& root);
+Command addBenchCommand(CLI::App& root);
 
 }  // namespace frond::cli

@@ -21,6 +21,7 @@ struct RenderArgs {
     float fps = 0.0f;
     int64_t seed = -1;
     DeviceFlags device;
+    WindFlags wind;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -45,7 +46,9 @@ std::string resolveScene(const RenderArgs& a, Scene& scene, gpu::Skinning& skinn
         std::string error = parseSize(a.size, kMaxImageSide, scene.render.width, scene.render.height);
         if (!error.empty()) return error;
     }
-    if (a.pose == "rest") scene.pose.kind = PoseKind::Rest;
+    if (std::string error = applyWindFlags(a.wind, scene.wind); !error.empty()) return error;
+    if (a.pose == "sim") scene.pose.kind = PoseKind::Sim;
+    else if (a.pose == "rest") scene.pose.kind = PoseKind::Rest;
     else if (a.pose == "bend") scene.pose.kind = PoseKind::Bend;
     else if (a.pose == "sway") scene.pose.kind = PoseKind::Sway;
     skinning = a.skinning == "cpu" ? gpu::Skinning::Cpu
@@ -80,6 +83,10 @@ int run(const RenderArgs& a) {
     gpu::Context& ctx = *created;
 
     Stage stage = createStage(scene);
+    if (scene.pose.kind == PoseKind::Sim) {
+        Result<bool> started = startMotion(stage, scene);
+        if (!started) return fail(cmd, started.error(), kExitUsage);
+    }
     gpu::RendererOptions options;
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
     options.cpuPath = skinning == gpu::Skinning::Cpu;
@@ -108,7 +115,13 @@ int run(const RenderArgs& a) {
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, uint32_t(frame));
         if (frame >= int(inFlight)) collect(slot, frame - int(inFlight));
         if (frame >= frames) continue;
-        poseStage(stage, scene.pose, double(frame) / double(scene.render.fps));
+        // Frame 0 shows the rest shape; each later frame advances the simulation by 1/fps of
+        // animation time in fixed steps.
+        if (scene.pose.kind == PoseKind::Sim) {
+            if (frame > 0) advanceStage(stage, 1.0 / double(scene.render.fps), 1 << 20);
+        } else {
+            poseStage(stage, scene.pose, double(frame) / double(scene.render.fps));
+        }
         if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, threads);
         else gpu::writeSegments(renderer, slot, stage.matrices);
         gpu::submitFrame(ctx, renderer, slot, skinning, constants);
@@ -160,10 +173,12 @@ Command addRenderCommand(CLI::App& root) {
     app->add_option("--seed", args->seed, "Seed of the generated plant (default 1)")
         ->check(CLI::Range(int64_t(0), int64_t(2147483647)))->option_text("S");
     app->add_option("--pose", args->pose,
-                    "Test pose in place of the motion model: rest, bend, sway (default sway)")
-        ->check(CLI::IsMember({"rest", "bend", "sway"}));
+                    "sim: the motion model (default); rest, bend, sway: deterministic test poses "
+                    "that need no simulation")
+        ->check(CLI::IsMember({"sim", "rest", "bend", "sway"}));
     app->add_option("--sheet", args->sheet, "Also write up to 12 frames as one contact sheet PNG")
         ->option_text("FILE.png");
+    addWindFlags(*app, args->wind);
     addDeviceFlags(*app, args->device);
     return {app, [args] { return run(*args); }};
 }

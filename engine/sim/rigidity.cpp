@@ -1,0 +1,42 @@
+// Rigidity falloff profiles. The distance is measured to the segment's middle, as a fraction of
+// its part's length, so that 1/distance stays finite at the root and the profile does not change
+// with the segment count (paper 2.1: the count sets only the detail of the movement).
+#include "engine/sim/rigidity.h"
+
+#include <algorithm>
+
+namespace frond {
+
+const char* rigidityProfileName(RigidityProfile profile) {
+    switch (profile) {
+    case RigidityProfile::InverseDistance: return "inverse-distance";
+    case RigidityProfile::Linear: return "linear";
+    case RigidityProfile::Constant: return "constant";
+    }
+    return "unknown";
+}
+
+RigidityDef defaultRigidityDef(PartKind kind) {
+    RigidityDef def;
+    def.profile = RigidityProfile::InverseDistance;
+    if (kind == PartKind::Stem) {
+        def.rigidity = glm::vec3(0.9f, 0.7f, 8.0f);
+    } else {
+        // A leaf blade bends easily through its surface (y) and hardly in its own plane (x).
+        def.rigidity = glm::vec3(0.8f, 0.3f, 4.0f);
+    }
+    return def;
+}
+
+glm::vec3 rigidityAt(const RigidityDef& def, float u) {
+    // Guard a degenerate u (a zero-length part) rather than divide by zero.
+    float clamped = std::clamp(u, 1e-3f, 1.0f);
+    switch (def.profile) {
+    case RigidityProfile::InverseDistance: return def.rigidity / clamped;
+    case RigidityProfile::Linear: return def.rigidity * (def.rootRatio + (1.0f - def.rootRatio) * clamped);
+    case RigidityProfile::Constant: return def.rigidity;
+    }
+    return def.rigidity;
+}
+
+}  // namespace frond

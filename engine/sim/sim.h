@@ -1,0 +1,126 @@
+// The motion model of Wong & Datta (paper sections 2.2 to 4.2): rigidity and gravity give the
+// drooped rest shape; the wind, taken into each segment's frame through its tracker and divided
+// by its rigidity, sets a pitch/yaw and (for leaves) a roll rotation per segment; when the wind
+// drops each segment-axis restores toward its rest and then oscillates about it. The state is a
+// set of flat arrays, one entry per skeleton segment, stepped at a fixed dt without allocation.
+// Choices the paper leaves open are documented in docs/motion-model.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "engine/base/result.h"
+#include "engine/plant/plant.h"
+#include "engine/sim/rigidity.h"
+
+namespace frond {
+
+// Documented timestep range: within it the motion is the same within the tolerances that
+// tests/unit/sim_motion_test.cpp states. validateSimDef rejects dt outside (0, kMaxDt].
+inline constexpr float kMinTestedDt = 1.0f / 240.0f;
+inline constexpr float kMaxDt = 1.0f / 30.0f;
+
+struct SimDef {
+    RigidityDef stem = defaultRigidityDef(PartKind::Stem);
+    RigidityDef leaf = defaultRigidityDef(PartKind::Leaf);
+    float gravity = 1.0f;               // wind units, along model -Y on every segment (2.3)
+    float windResponseTime = 0.1f;      // s: time constant with which a segment follows its target
+    float restorationWindDrop = 0.1f;   // wind units: a wind falling faster than the plant
+                                        // follows (windResponseTime), by more than this, is cut
+    float restorationThreshold = 0.05f; // rad over a whole part: on a drop, the axes whose target
+                                        // moved toward rest by more than this (per segment:
+                                        // times 1 / segmentsPerPart) enter restoration mode
+    float restorationStart = 1.0f;      // 1/s: initial restoration speed per unit of deflection
+    float restorationGrowth = 20.0f;    // 1/s^2 per unit rigidity: linear growth of that speed
+    float oscillationSpeed = 0.078f;    // s * sqrt(rigidity): `speed` = this / sqrt(rigidity)
+    int oscillationCycles = 3;          // totalTime = cycles * 2 pi * speed (ends at rest)
+    float dt = 1.0f / 120.0f;           // s, fixed timestep
+};
+
+SimDef defaultSimDef();
+
+// Names the first bad field and its value, e.g. "sim.leaf.rigidity.y: must be a finite number
+// > 0, got -1". Rejects non-positive or non-finite rigidity, dt outside (0, kMaxDt], and so on.
+std::optional<Error> validateSimDef(const SimDef& def);
+
+// Seconds after a cut within which every segment-axis has left restoration and oscillation mode
+// and the plant is back at its rest shape: the longest restoration plus oscillation of any
+// part-axis, plus 10 response times (docs/motion-model.md).
+float settleTime(const SimDef& def);
+
+enum class AxisMode : uint8_t { None, Restoration, Oscillation };
+
+// Restoration and oscillation timing of one kind of part, per axis (x, y, z = roll).
+struct AxisTiming {
+    glm::vec3 growth{0.0f};       // 1/s^2, restorationGrowth * rigidity
+    glm::vec3 restoreTime{1.0f};  // s, restoration of a still deflection to a still target
+    glm::vec3 speed{1.0f};        // s, the paper's `speed` in cos(t / speed)
+    glm::vec3 totalTime{1.0f};    // s, the paper's totalTime
+};
+
+// Per-segment flat arrays (index = skeleton segment; [0] the anchor, never moved). Deflections
+// are "chord" coordinates per axis: 2 sin(angle / 2) of the rotation that tips the segment
+// toward its local +x (yaw), +y (pitch), and of its roll about z; about the angle in radians.
+struct SimState {
+    // Constant after createSim.
+    std::vector<int32_t> parent;
+    std::vector<uint8_t> isLeaf;            // leaves roll (3.1.2); stems do not
+    std::vector<glm::quat> relativeFrame;   // C_s = F_parent^-1 F_s, rest frame in the parent's
+    std::vector<glm::vec3> relativeOffset;  // F_parent^-1 (o_s - o_parent), F and o as in plant.h
+    std::vector<float> length;
+    std::vector<glm::vec3> rigidity;        // per local axis (2.2)
+    std::vector<glm::vec3> inverseRigidity;
+    std::vector<glm::vec3> restDeflection;  // the gravity-drooped rest shape (2.3)
+    std::vector<glm::quat> restLocal;
+    // Advanced by stepSim.
+    std::vector<glm::vec3> deflection;      // what restoration and following move (no oscillation)
+    std::vector<glm::vec3> effectiveWind;   // Algorithm 1, local frame, divided by rigidity
+    std::vector<std::array<AxisMode, 3>> mode;
+    std::vector<glm::vec3> timer;           // s in the current mode
+    std::vector<glm::vec3> force;           // restoration: signed start deflection; oscillation: rF
+    std::vector<glm::quat> local;           // output: local rotation per segment, anchor identity
+    std::vector<glm::quat> chainRotation;   // C_s q_s
+    std::vector<glm::quat> worldFrame;      // W_s = D_s F_s: the segment's current frame in model
+                                            // space (D_s as in skin.h); +y its normal, +z along it
+    // Constants.
+    AxisTiming timing[2];                   // [0] stems, [1] leaves
+    float segmentFraction = 1.0f;           // 1 / segmentsPerPart
+    float gravity = 0.0f, windResponseTime = 0.1f, restorationThreshold = 0.0f;
+    float restorationStart = 0.0f, restorationWindDrop = 0.1f;
+    float heldWind = 0.0f;                  // wind magnitude the plant follows (drop detection)
+    double time = 0.0;                      // s simulated
+    int stemTip = -1, leafTip = -1;         // probe segments: the first stem's and leaf 0's tips
+};
+
+// Builds the state for `skeleton`, whose segments' `part` index `parts` (PlantMesh::parts), and
+// computes the rest shape from gravity and rigidity alone. The pose starts at rest.
+Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts, const SimDef& def);
+
+// Advances by dt seconds under `wind` (model space). Returns false and leaves the state untouched
+// when wind is not finite or dt is outside (0, kMaxDt]. No allocation.
+bool stepSim(SimState& state, glm::vec3 wind, float dt);
+
+// Fixed timestep against frame time: adds frameSeconds to accumulator and steps by dt while a
+// whole step fits, sampling the wind source at each step's start; at most maxSteps steps (the rest
+// of the accumulator is dropped so that a stall cannot spiral). Returns the steps taken.
+struct Wind;
+int advanceSim(SimState& state, Wind& wind, float dt, double frameSeconds, double& accumulator,
+               int maxSteps = 16);
+
+// Current positions and normals (model space) computed from worldFrame by walking up the
+// chain; O(depth), no allocation. Segment index must be valid.
+glm::vec3 segmentTipPosition(const SimState& state, int segment);
+glm::vec3 segmentNormal(const SimState& state, int segment);  // unit, the frame's +y
+
+struct ModeCounts {
+    int restoring = 0, oscillating = 0;  // segment-axes in each mode
+};
+ModeCounts countModes(const SimState& state);
+
+}  // namespace frond

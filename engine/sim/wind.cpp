@@ -1,0 +1,80 @@
+// Wind sources. The paper randomises the wind "by simply randomly increasing or decreasing the
+// wind vector components ... by very small steps" (5.1.1); frond draws each step uniformly in
+// [-randomStep, randomStep], reflects it at the bounds of the range, and ticks at a fixed rate
+// so that the wind does not depend on the frame rate or on the simulation's dt.
+#include "engine/sim/wind.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace frond {
+
+namespace {
+
+std::optional<Error> fieldError(const char* field, const char* rule, double value) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "%s: must be %s, got %g", field, rule, value);
+    return Error{buffer};
+}
+
+// Keeps a walked component inside [lo, hi] by reflecting the overshoot.
+float reflectInto(float v, float lo, float hi) {
+    if (v > hi) v = hi - (v - hi);
+    if (v < lo) v = lo + (lo - v);
+    return std::fmin(std::fmax(v, lo), hi);  // a step larger than the range
+}
+
+glm::vec3 walk(const WindDef& def, Rng& rng, glm::vec3 from) {
+    glm::vec3 to = from;
+    for (int i = 0; i < 3; ++i) {
+        float step = rng.uniform(-def.randomStep, def.randomStep);
+        to[i] = reflectInto(from[i] + step, def.vector[i] - def.randomRange, def.vector[i] + def.randomRange);
+    }
+    return to;
+}
+
+}  // namespace
+
+WindDef defaultWindDef() { return WindDef{}; }
+
+std::optional<Error> validateWindDef(const WindDef& def) {
+    const char* names[3] = {"wind.vector.x", "wind.vector.y", "wind.vector.z"};
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(def.vector[i])) return fieldError(names[i], "finite", def.vector[i]);
+    }
+    if (!(std::isfinite(def.randomStep) && def.randomStep >= 0.0f))
+        return fieldError("wind.randomStep", "a finite number >= 0", def.randomStep);
+    if (!(std::isfinite(def.randomRange) && def.randomRange >= 0.0f))
+        return fieldError("wind.randomRange", "a finite number >= 0", def.randomRange);
+    if (!(std::isfinite(def.tickRate) && def.tickRate > 0.0f))
+        return fieldError("wind.tickRate", "a finite number > 0", def.tickRate);
+    if (!std::isfinite(def.cutAt)) return fieldError("wind.cutAt", "finite (negative: never)", def.cutAt);
+    return std::nullopt;
+}
+
+Wind createWind(const WindDef& def) {
+    Wind wind;
+    wind.def = def;
+    wind.rng = Rng(def.seed);
+    wind.previous = def.vector;
+    wind.next = def.randomised ? walk(def, wind.rng, def.vector) : def.vector;
+    return wind;
+}
+
+glm::vec3 sampleWind(Wind& wind, double t) {
+    const WindDef& def = wind.def;
+    if (def.cutAt >= 0.0 && t >= def.cutAt) return glm::vec3(0.0f);
+    if (!def.randomised) return def.vector;
+    double ticks = t * static_cast<double>(def.tickRate);
+    while (ticks >= static_cast<double>(wind.tick + 1)) {
+        wind.previous = wind.next;
+        wind.next = walk(def, wind.rng, wind.next);
+        ++wind.tick;
+    }
+    float f = static_cast<float>(ticks - static_cast<double>(wind.tick));
+    f = std::fmin(std::fmax(f, 0.0f), 1.0f);
+    return wind.previous + (wind.next - wind.previous) * f;
+}
+
+}  // namespace frond

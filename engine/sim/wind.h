@@ -1,0 +1,47 @@
+// The wind that drives the motion model (paper 5.1 and 5.1.1): a user vector, optionally
+// randomised as a seeded random walk of small bounded steps on each component, and optionally
+// cut to zero at a given time (the closed window of section 4.1). Model space, +Y up.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include <glm/glm.hpp>
+
+#include "engine/base/result.h"
+#include "engine/plant/random.h"
+
+namespace frond {
+
+struct WindDef {
+    glm::vec3 vector{0.0f};    // wind units (the paper's Figure 11 uses 0.5 to 1.2)
+    bool randomised = false;   // random walk around `vector`
+    uint64_t seed = 1;
+    float randomStep = 0.02f;  // largest change of one component per tick, wind units
+    float randomRange = 0.6f;  // each component stays within vector +- randomRange
+    float tickRate = 30.0f;    // random-walk ticks per second, independent of the sim's dt
+    double cutAt = -1.0;       // seconds; the wind is zero from then on; negative: never
+};
+
+WindDef defaultWindDef();
+
+// Names the first bad field and its value, e.g. "wind.vector.x: must be finite, got nan".
+std::optional<Error> validateWindDef(const WindDef& def);
+
+// A wind source. The random walk advances in fixed ticks and is interpolated linearly between
+// them, so the wind at time t is the same for every simulation dt and every seed gives one
+// sequence on every platform.
+struct Wind {
+    WindDef def;
+    Rng rng;
+    int64_t tick = 0;         // `previous` is the walk at tick / tickRate, `next` one tick later
+    glm::vec3 previous{0.0f}, next{0.0f};
+};
+
+// def must have passed validateWindDef.
+Wind createWind(const WindDef& def);
+
+// Wind at time t (seconds, t >= 0). Calls must come with non-decreasing t; no allocation.
+glm::vec3 sampleWind(Wind& wind, double t);
+
+}  // namespace frond

@@ -1,0 +1,87 @@
+// Small skeletons built by hand and the generated default plant, for the motion model's tests.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "engine/plant/plant.h"
+#include "engine/sim/sim.h"
+#include "engine/sim/trace.h"
+
+namespace frond::test {
+
+// One part of `count` segments of `length` metres from the origin along `direction`, with
+// surface normal `normal` (perpendicular to direction), hanging from the anchor.
+struct Chain {
+    std::vector<Part> parts;
+    Skeleton skeleton;
+};
+
+inline Chain makeChain(PartKind kind, glm::vec3 direction, glm::vec3 normal, int count = 20, float length = 0.2f) {
+    Chain chain;
+    Part part;
+    part.kind = kind;
+    part.axisStart = glm::vec3(0.0f);
+    part.axisEnd = direction * length;
+    part.normal = normal;
+    chain.parts.push_back(part);
+    chain.skeleton.segmentsPerPart = count;
+    chain.skeleton.partFirstSegment = {1};
+    chain.skeleton.segments.push_back(Segment{});
+    glm::vec3 x = glm::cross(normal, direction);
+    glm::quat frame = glm::normalize(glm::quat_cast(glm::mat3(x, normal, direction)));
+    float segmentLength = length / static_cast<float>(count);
+    for (int i = 0; i < count; ++i) {
+        Segment s;
+        s.parent = i == 0 ? 0 : i;
+        s.part = 0;
+        s.indexInPart = i;
+        s.origin = direction * (segmentLength * static_cast<float>(i));
+        s.frame = frame;
+        s.length = segmentLength;
+        s.distance = s.distanceInPart = segmentLength * static_cast<float>(i);
+        chain.skeleton.segments.push_back(s);
+    }
+    return chain;
+}
+
+// The paper's test plant: generatePlant(defaultPlantDef()) cut into 20 segments per part.
+struct DefaultPlant {
+    PlantMesh mesh;
+    Skeleton skeleton;
+};
+
+inline const DefaultPlant& defaultPlant() {
+    static const DefaultPlant plant = [] {
+        DefaultPlant p;
+        p.mesh = generatePlant(defaultPlantDef());
+        p.skeleton = segmentPlant(p.mesh, 20);
+        return p;
+    }();
+    return plant;
+}
+
+// Runs `steps` steps under a constant wind and returns the state.
+inline SimState settleUnder(const Skeleton& skeleton, const std::vector<Part>& parts, const SimDef& def,
+                            glm::vec3 wind, int steps) {
+    SimState state = *createSim(skeleton, parts, def);
+    for (int i = 0; i < steps; ++i) stepSim(state, wind, def.dt);
+    return state;
+}
+
+// FNV-1a over the bytes of every row.
+inline uint64_t hashRows(const std::vector<TraceRow>& rows) {
+    uint64_t h = 1469598103934665603ULL;
+    for (const TraceRow& row : rows) {
+        unsigned char bytes[sizeof(TraceRow)];
+        std::memcpy(bytes, &row, sizeof row);
+        for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
+    }
+    return h;
+}
+
+}  // namespace frond::test
