@@ -4,8 +4,6 @@
 #include <cassert>
 #include <cstddef>
 #include <cstring>
-#include <functional>
-#include <thread>
 
 #include "shaders/plant.frag.h"
 #include "shaders/skin.vert.h"
@@ -379,23 +377,16 @@ void skinInstances(const Renderer& r, std::span<const SegmentMatrix> matrices, g
 }  // namespace
 
 void skinOnCpu(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices,
-               uint32_t threads) {
+               ThreadPool* pool) {
     assert(r.options.cpuPath && "the renderer was created without the CPU path's buffers");
     auto* positions = static_cast<glm::vec3*>(slot.skinned.mapped);
     glm::vec3* normals = positions + r.worldVertexCount;
+    auto work = [&](size_t first, size_t last) {
+        skinInstances(r, matrices, positions, normals, first, last);
+    };
     const size_t count = r.geometry.instances.size();
-    threads = std::max(1u, std::min<uint32_t>(threads, uint32_t(count)));
-    if (threads == 1) {
-        skinInstances(r, matrices, positions, normals, 0, count);
-        return;
-    }
-    std::vector<std::thread> workers;
-    workers.reserve(threads - 1);
-    for (uint32_t t = 1; t < threads; ++t)
-        workers.emplace_back(skinInstances, std::cref(r), matrices, positions, normals,
-                             count * t / threads, count * (t + 1) / threads);
-    skinInstances(r, matrices, positions, normals, 0, count / threads);
-    for (std::thread& w : workers) w.join();
+    if (pool) pool->parallelFor(count, work);
+    else work(0, count);
 }
 
 void placeStatic(const Context& ctx, Renderer& r, std::span<const SegmentMatrix> rest) {

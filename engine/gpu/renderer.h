@@ -14,6 +14,7 @@
 
 #include <glm/glm.hpp>
 
+#include "engine/base/thread_pool.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/resources.h"
 #include "engine/skin/skin.h"
@@ -110,11 +111,11 @@ void resizeRenderer(const Context& ctx, Renderer& renderer, VkExtent2D size);
 FrameSlot& acquireSlot(const Context& ctx, Renderer& renderer, uint32_t index);
 
 // The CPU side of a frame, written into the slot's mapped memory: segment matrices for the
-// GPU path, or, for the CPU path, every instance's vertices skinned by them (on `threads`
-// threads; 1 runs on the caller's thread).
+// GPU path, or, for the CPU path, every instance's vertices skinned by them (plants split
+// across the pool's threads; without a pool, on the caller's thread).
 void writeSegments(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices);
 void skinOnCpu(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices,
-               uint32_t threads = 1);
+               ThreadPool* pool = nullptr);
 // The static path's world-space vertices, from matrices of the rest pose; once, at load.
 void placeStatic(const Context& ctx, Renderer& renderer, std::span<const SegmentMatrix> rest);
 

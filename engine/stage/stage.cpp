@@ -122,8 +122,14 @@ void poseStage(Stage& s, const PoseDef& pose, double t) {
     updateMatrices(s);
 }
 
-void updateMatrices(Stage& s) {
-    for (size_t i = 0; i < s.plants.size(); ++i) {
+void updateMatrices(Stage& s, ThreadPool* pool) {
+    auto work = [&s](size_t first, size_t last) { updatePlantMatrices(s, first, last); };
+    if (pool) pool->parallelFor(s.plants.size(), work);
+    else work(0, s.plants.size());
+}
+
+void updatePlantMatrices(Stage& s, size_t first, size_t last) {
+    for (size_t i = first; i < last; ++i) {
         const PlantInstance& p = s.plants[i];
         const Skeleton& skeleton = s.variants[p.variant].skeleton;
         const size_t n = skeleton.segments.size();
@@ -190,34 +196,50 @@ void setStageWind(Stage& s, const WindDef& def) {
     m.reference = createWind(def);
 }
 
-void stepStage(Stage& s) {
+namespace {
+
+// Steps plants [first, last) by `steps` fixed steps from time t0. Plants are independent, so
+// any split across threads gives the same result.
+void stepPlants(Stage& s, size_t first, size_t last, int steps, double t0) {
     StageMotion& m = s.motion;
-    const double t = m.time + double(m.def.dt);
     const bool gusts = s.plants.size() > 1 && m.gust.strength > 0.0f;
-    for (size_t i = 0; i < m.sims.size(); ++i) {
-        const double local = std::max(0.0, t - double(m.delay[i]));
-        glm::vec3 wind = sampleWind(m.winds[i], local);
-        if (gusts)
-            wind *= 1.0f + m.gust.strength *
-                               float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
-        stepSim(m.sims[i], m.toModel[i] * wind, m.def.dt);
+    const double dt = double(m.def.dt);
+    for (size_t i = first; i < last; ++i) {
+        for (int k = 1; k <= steps; ++k) {
+            const double local = std::max(0.0, t0 + dt * k - double(m.delay[i]));
+            glm::vec3 wind = sampleWind(m.winds[i], local);
+            if (gusts)
+                wind *= 1.0f + m.gust.strength *
+                                   float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
+            stepSim(m.sims[i], m.toModel[i] * wind, m.def.dt);
+        }
     }
-    m.time = t;
-    m.wind = sampleWind(m.reference, t);
 }
 
-int advanceStage(Stage& s, double frameSeconds, int maxSteps) {
+void stepAll(Stage& s, int steps, ThreadPool* pool) {
+    StageMotion& m = s.motion;
+    const double t0 = m.time;
+    auto work = [&](size_t first, size_t last) { stepPlants(s, first, last, steps, t0); };
+    if (pool) pool->parallelFor(s.plants.size(), work);
+    else work(0, s.plants.size());
+    m.time = t0 + double(m.def.dt) * steps;
+    m.wind = sampleWind(m.reference, m.time);
+}
+
+}  // namespace
+
+void stepStage(Stage& s) { stepAll(s, 1, nullptr); }
+
+int advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool) {
     StageMotion& m = s.motion;
     if (!m.active) return 0;
     m.accumulator += frameSeconds;
-    int steps = 0;
-    while (m.accumulator >= double(m.def.dt) && steps < maxSteps) {
-        stepStage(s);
-        m.accumulator -= double(m.def.dt);
-        ++steps;
-    }
+    const double dt = double(m.def.dt);
+    int steps = int(std::min(double(maxSteps), std::floor(m.accumulator / dt)));
+    m.accumulator -= dt * steps;
     if (steps == maxSteps) m.accumulator = 0.0;  // a stall must not spiral
-    updateMatrices(s);
+    if (steps > 0) stepAll(s, steps, pool);
+    updateMatrices(s, pool);
     return steps;
 }
 

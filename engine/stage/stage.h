@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "engine/base/thread_pool.h"
 #include "engine/plant/plant.h"
 #include "engine/scene/scene.h"
 #include "engine/sim/sim.h"
@@ -63,8 +64,10 @@ void resegmentStage(Stage& stage, int segments);
 
 // A deterministic test pose at time t seconds (see PoseDef), then the matrices from it.
 void poseStage(Stage& stage, const PoseDef& pose, double t);
-// Matrices of every plant from the motion model's rotations when it runs, else Stage::local.
-void updateMatrices(Stage& stage);
+// Matrices of every plant from the motion model's rotations when it runs, else Stage::local;
+// plants split across the pool's threads when one is given.
+void updateMatrices(Stage& stage, ThreadPool* pool = nullptr);
+void updatePlantMatrices(Stage& stage, size_t firstPlant, size_t lastPlant);
 
 // Starts the motion model on every plant with the scene's motion, wind and gust definitions:
 // computes each plant's drooped rest shape and poses the stage in it. An invalid definition is
@@ -73,7 +76,8 @@ Result<bool> startMotion(Stage& stage, const Scene& scene);
 
 // Adds frameSeconds of real time and takes as many fixed steps as fit (at most maxSteps; see
 // advanceSim), then updates the matrices. Returns the steps taken. No allocation.
-int advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16);
+// Plants are stepped in parallel on `pool` when given; the result is the same either way.
+int advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, ThreadPool* pool = nullptr);
 
 // One fixed step of every plant, without updating matrices.
 void stepStage(Stage& stage);

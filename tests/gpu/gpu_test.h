@@ -33,7 +33,7 @@ protected:
         gpu::Renderer renderer = gpu::createRenderer(ctx, options, stageGeometry(stage));
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);
         if (skinning == gpu::Skinning::Static) gpu::placeStatic(ctx, renderer, stage.matrices);
-        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, 2);
+        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, &pool);
         gpu::writeSegments(renderer, slot, stage.matrices);
         gpu::submitFrame(ctx, renderer, slot, skinning,
                          gpu::makePushConstants(stageViewProjection(stage, scene)));
@@ -45,6 +45,7 @@ protected:
     }
 
     gpu::Context ctx;
+    ThreadPool pool{2};
 };
 
 }  // namespace frond::test

@@ -49,7 +49,7 @@ struct RunResult {
 // Per-frame samples are stored in vectors sized before the loop, so the timed loop of the GPU
 // path allocates nothing: motion step, one memcpy of matrices, record and submit.
 PathResult runPath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
-                   const BenchArgs& a, uint32_t threads) {
+                   const BenchArgs& a, ThreadPool& pool) {
     Stage stage = createStage(scene);
     (void)startMotion(stage, scene);  // validated by the caller
     gpu::RendererOptions options;
@@ -70,9 +70,9 @@ PathResult runPath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning sk
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, uint32_t(f));
         if (f >= int(inFlight)) gpuMs[size_t(f) - inFlight] = gpu::gpuMilliseconds(ctx, renderer, uint32_t(f));
         const Clock::time_point t0 = Clock::now();
-        if (skinning != gpu::Skinning::Static) advanceStage(stage, dt, 1 << 20);
+        if (skinning != gpu::Skinning::Static) advanceStage(stage, dt, 1 << 20, &pool);
         const Clock::time_point t1 = Clock::now();
-        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, threads);
+        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, &pool);
         else if (skinning == gpu::Skinning::Gpu) gpu::writeSegments(renderer, slot, stage.matrices);
         const Clock::time_point t2 = Clock::now();
         gpu::submitFrame(ctx, renderer, slot, skinning, constants);
@@ -165,9 +165,9 @@ int runBench(const BenchArgs& a) {
     Result<gpu::Context> created = gpu::createContext(contextOptions(a.device));
     if (!created) return fail(cmd, created.error(), kExitFailure);
     gpu::Context& ctx = *created;
-    const uint32_t threads = a.threads > 0 ? uint32_t(a.threads)
-                                           : std::max(1u, std::thread::hardware_concurrency());
-    std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, CPU skinning on %u threads, "
+    ThreadPool pool(a.threads > 0 ? unsigned(a.threads) : 0u);
+    const unsigned threads = pool.size();
+    std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, simulation and CPU skinning on %u threads, "
                 "commit %s\n", ctx.properties.deviceName, scene.render.width, scene.render.height,
                 a.frames, a.warmup, threads, FROND_COMMIT);
     std::printf("  medians per frame; sim = motion model + segment matrices, skin = CPU skinning or "
@@ -186,9 +186,9 @@ int runBench(const BenchArgs& a) {
         std::printf("plants %d: %zu vertices, %zu segments\n", n, run.vertices, run.segments);
         std::printf("  %-7s %9s %10s %9s %9s %9s\n", "path", "fps", "frame ms", "sim ms", "skin ms", "gpu ms");
         std::fflush(stdout);
-        if (runGpu) run.gpu = runPath(ctx, scene, gpu::Skinning::Gpu, a, threads), run.hasGpu = true, printRow("gpu", run.gpu);
-        if (runCpu) run.cpu = runPath(ctx, scene, gpu::Skinning::Cpu, a, threads), run.hasCpu = true, printRow("cpu", run.cpu);
-        if (runStatic) run.stat = runPath(ctx, scene, gpu::Skinning::Static, a, threads), run.hasStatic = true, printRow("static", run.stat);
+        if (runGpu) run.gpu = runPath(ctx, scene, gpu::Skinning::Gpu, a, pool), run.hasGpu = true, printRow("gpu", run.gpu);
+        if (runCpu) run.cpu = runPath(ctx, scene, gpu::Skinning::Cpu, a, pool), run.hasCpu = true, printRow("cpu", run.cpu);
+        if (runStatic) run.stat = runPath(ctx, scene, gpu::Skinning::Static, a, pool), run.hasStatic = true, printRow("static", run.stat);
         if (run.hasGpu && run.hasCpu && run.cpu.fps > 0)
             std::printf("  gpu/cpu fps: %.2f\n", run.gpu.fps / run.cpu.fps);
         std::fflush(stdout);
@@ -243,7 +243,7 @@ Command addBenchCommand(CLI::App& root) {
     app->add_option("--size", args->size, "Image size WxH")->capture_default_str()->option_text("WxH");
     app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static")
         ->capture_default_str();
-    app->add_option("--threads", args->threads, "CPU skinning threads (default: all cores)")
+    app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
     app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md)")->option_text("FILE");
     app->add_option("--json", args->json, "Also write the figures as JSON")->option_text("FILE");

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <thread>
 
 #include "command.h"
 #include "engine/gpu/renderer.h"
@@ -92,7 +91,7 @@ int run(const RenderArgs& a) {
     options.cpuPath = skinning == gpu::Skinning::Cpu;
     gpu::Renderer renderer = gpu::createRenderer(ctx, options, stageGeometry(stage));
     if (skinning == gpu::Skinning::Static) gpu::placeStatic(ctx, renderer, stage.matrices);
-    const uint32_t threads = std::max(1u, std::thread::hardware_concurrency());
+    ThreadPool pool;
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(stage, scene));
 
     std::vector<ImageRgba> sheetFrames;
@@ -118,11 +117,11 @@ int run(const RenderArgs& a) {
         // Frame 0 shows the rest shape; each later frame advances the simulation by 1/fps of
         // animation time in fixed steps.
         if (scene.pose.kind == PoseKind::Sim) {
-            if (frame > 0) advanceStage(stage, 1.0 / double(scene.render.fps), 1 << 20);
+            if (frame > 0) advanceStage(stage, 1.0 / double(scene.render.fps), 1 << 20, &pool);
         } else {
             poseStage(stage, scene.pose, double(frame) / double(scene.render.fps));
         }
-        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, threads);
+        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, &pool);
         else gpu::writeSegments(renderer, slot, stage.matrices);
         gpu::submitFrame(ctx, renderer, slot, skinning, constants);
     }
