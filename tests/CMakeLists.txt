@@ -4,10 +4,14 @@ include(GoogleTest)
 # Unit tests: the engine without Vulkan. Also run under AddressSanitizer + UBSan (preset asan).
 file(GLOB FROND_UNIT_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(frond_unit_tests ${FROND_UNIT_TEST_SOURCES})
-target_link_libraries(frond_unit_tests PRIVATE frond_core frond_io GTest::gtest_main frond_warnings)
+target_link_libraries(frond_unit_tests PRIVATE frond_core frond_io frond_model GTest::gtest_main frond_warnings)
+# The real plant models the model tests load (tests fail, not skip, when it is missing).
+target_compile_definitions(frond_unit_tests PRIVATE
+    FROND_EXTERNAL_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/testdata/external")
 gtest_discover_tests(frond_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(FROND_BUILD_TOOLS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/gpu/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/tests.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/view/tests.cmake OPTIONAL)
 endif()

@@ -4,6 +4,7 @@ set(CLI_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_test(NAME cli.render_writes_frames COMMAND ${CLI_DIR}/render_ok.sh ${FROND_BIN})
 add_test(NAME cli.help_describes_every_flag COMMAND ${CLI_DIR}/help_ok.sh ${FROND_BIN})
+add_test(NAME cli.bench_writes_every_documented_key COMMAND ${CLI_DIR}/bench_ok.sh ${FROND_BIN})
 
 # name, exit code, text stderr must contain, then the arguments.
 function(frond_bad_input name code text)

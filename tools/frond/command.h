@@ -59,5 +59,6 @@ struct Command {
 
 Command addRenderCommand(CLI::App& root);
 Command addBenchCommand(CLI::App& root);
+Command addViewCommand(CLI::App& root);
 
 }  // namespace frond::cli

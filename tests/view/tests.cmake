@@ -1,0 +1,16 @@
+# frond view, the interactive viewer, as CI can run it: under Xvfb (xvfb-run, installed by
+# tools/setup), where Vulkan is lavapipe presenting through VK_KHR_xcb_surface, with the
+# validation layer on. The screenshot check is Python's standard library (png_check.py).
+set(FROND_BIN $<TARGET_FILE:frond>)
+set(VIEW_DIR ${CMAKE_CURRENT_LIST_DIR})
+
+add_test(NAME view.runs_resizes_and_screenshots
+         COMMAND ${VIEW_DIR}/view_ok.sh ${FROND_BIN} 800x600)
+add_test(NAME view.cpu_skinning_field_window_grows
+         COMMAND ${VIEW_DIR}/view_ok.sh ${FROND_BIN} 1024x640 --skinning cpu --plants 9 --size 640x360)
+add_test(NAME view.keys_drive_wind_field_and_pause COMMAND ${VIEW_DIR}/keys_ok.sh ${FROND_BIN})
+add_test(NAME view.no_display_exits_2_in_one_line COMMAND ${VIEW_DIR}/no_display.sh ${FROND_BIN})
+
+set_tests_properties(view.runs_resizes_and_screenshots view.cpu_skinning_field_window_grows
+                     view.keys_drive_wind_field_and_pause view.no_display_exits_2_in_one_line
+                     PROPERTIES LABELS view ENVIRONMENT FROND_VALIDATION=1 TIMEOUT 180)

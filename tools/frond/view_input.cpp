@@ -1,0 +1,201 @@
+// GLFW input: the camera (orbit with the left button, pan with the right or middle button,
+// zoom with the wheel) and the keys (wind as in the paper's 5.1, pause, step, screenshot, key
+// map), and the user's wind as the keys and the panel set it. Dear ImGui's GLFW backend chains to these callbacks; input it wants (a slider being
+// dragged, a field being typed in) does not reach the camera or the key map.
+#include <algorithm>
+#include <cmath>
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include "view_state.h"
+
+namespace frond::cli {
+
+namespace {
+
+constexpr float kOrbitPerPixel = 0.008f;  // radians
+constexpr float kZoomPerNotch = 0.88f;    // distance factor per wheel notch
+constexpr float kMaxPitch = 1.5f;         // just short of straight up or down
+
+ViewerState& stateOf(GLFWwindow* window) {
+    return *static_cast<ViewerState*>(glfwGetWindowUserPointer(window));
+}
+
+// Keeps the clip planes around the field as the camera moves: near as far out as the field
+// allows (depth precision), far just behind it.
+void fitClipPlanes(ViewerState& st) {
+    Camera& c = st.camera;
+    const Bounds& b = st.stage.bounds;
+    const glm::vec3 centre = 0.5f * (b.min + b.max);
+    const float radius = std::max(0.5f * glm::length(b.max - b.min), 1e-4f) * 1.5f;
+    const float d = glm::length(cameraPosition(c) - centre);
+    c.nearPlane = std::max(d - radius, 0.01f * c.distance);
+    c.farPlane = std::max(d + radius, c.nearPlane * 2.0f);
+}
+
+void orbit(ViewerState& st, float dx, float dy) {
+    st.camera.yaw -= dx * kOrbitPerPixel;
+    st.camera.pitch = std::clamp(st.camera.pitch + dy * kOrbitPerPixel, -kMaxPitch, kMaxPitch);
+    fitClipPlanes(st);
+}
+
+// Moves the target in the view plane so the point under the cursor follows it.
+void pan(ViewerState& st, float dx, float dy) {
+    Camera& c = st.camera;
+    int width = 0, height = 0;
+    glfwGetWindowSize(st.window, &width, &height);
+    const float worldPerPixel = 2.0f * c.distance * std::tan(0.5f * c.fovY) / float(std::max(height, 1));
+    const glm::vec3 back = glm::normalize(cameraPosition(c) - c.target);
+    const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), back));
+    const glm::vec3 up = glm::cross(back, right);
+    c.target += (-dx * right + dy * up) * worldPerPixel;
+    fitClipPlanes(st);
+}
+
+void onCursor(GLFWwindow* window, double x, double y) {
+    ViewerState& st = stateOf(window);
+    const float dx = float(x - st.cursorX), dy = float(y - st.cursorY);
+    st.cursorX = x;
+    st.cursorY = y;
+    if (st.orbiting) orbit(st, dx, dy);
+    if (st.panning) pan(st, dx, dy);
+}
+
+void onMouseButton(GLFWwindow* window, int button, int action, int /*mods*/) {
+    ViewerState& st = stateOf(window);
+    const bool press = action == GLFW_PRESS;
+    if (press && ImGui::GetIO().WantCaptureMouse) return;
+    glfwGetCursorPos(window, &st.cursorX, &st.cursorY);
+    if (button == GLFW_MOUSE_BUTTON_LEFT) st.orbiting = press;
+    if (button == GLFW_MOUSE_BUTTON_RIGHT || button == GLFW_MOUSE_BUTTON_MIDDLE) st.panning = press;
+}
+
+void onScroll(GLFWwindow* window, double /*dx*/, double dy) {
+    ViewerState& st = stateOf(window);
+    if (ImGui::GetIO().WantCaptureMouse) return;
+    st.camera.distance *= std::pow(kZoomPerNotch, float(dy));
+    st.camera.distance = std::clamp(st.camera.distance, 1e-3f, 1e4f);
+    fitClipPlanes(st);
+}
+
+void onFramebufferSize(GLFWwindow* window, int /*width*/, int /*height*/) {
+    stateOf(window).framebufferResized = true;
+}
+
+// X/Y/Z raise that wind component, with Shift lower it.
+bool windKey(ViewerState& st, int key, bool shift) {
+    int axis = -1;
+    if (key == GLFW_KEY_X) axis = 0;
+    if (key == GLFW_KEY_Y) axis = 1;
+    if (key == GLFW_KEY_Z) axis = 2;
+    if (axis < 0) return false;
+    st.wind.vector[axis] += shift ? -st.wind.keyStep : st.wind.keyStep;
+    applyWind(st);
+    return true;
+}
+
+// [ and ] halve and double the segments per part, - and = the plants: the panel's sliders.
+bool fieldKey(ViewerState& st, int key) {
+    if (key == GLFW_KEY_LEFT_BRACKET || key == GLFW_KEY_RIGHT_BRACKET) {
+        const int n = key == GLFW_KEY_RIGHT_BRACKET ? st.scene.segments * 2 : st.scene.segments / 2;
+        st.changes.segments = st.editSegments = std::clamp(n, 1, kMaxViewSegments);
+        return true;
+    }
+    if (key == GLFW_KEY_MINUS || key == GLFW_KEY_EQUAL) {
+        const int n = key == GLFW_KEY_EQUAL ? st.scene.field.plants * 2 : st.scene.field.plants / 2;
+        st.changes.plants = st.editPlants = std::clamp(n, 1, kMaxViewPlants);
+        return true;
+    }
+    return false;
+}
+
+void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) {
+    ViewerState& st = stateOf(window);
+    if (action == GLFW_RELEASE || ImGui::GetIO().WantCaptureKeyboard) return;
+    pressKey(st, key, mods, action == GLFW_REPEAT);
+}
+
+}  // namespace
+
+// The scene's wind (seed, step, range, tick rate) with the user's vector and mode. The
+// viewer's cut is immediate (cutWind), so the scene's timed cut does not apply.
+WindDef viewWindDef(const ViewerState& st) {
+    WindDef def = st.scene.wind;
+    def.vector = st.wind.vector;
+    def.randomised = st.wind.randomised;
+    def.cutAt = -1.0;
+    return def;
+}
+
+void pressKey(ViewerState& st, int key, int mods, bool repeat) {
+    if (windKey(st, key, (mods & GLFW_MOD_SHIFT) != 0) || repeat || fieldKey(st, key)) return;
+    switch (key) {
+    case GLFW_KEY_R:
+        st.wind.randomised = !st.wind.randomised;
+        applyWind(st);
+        break;
+    case GLFW_KEY_C: cutWind(st); break;
+    case GLFW_KEY_SPACE: st.paused = !st.paused; break;
+    case GLFW_KEY_N: st.stepOnce = st.paused; break;
+    case GLFW_KEY_F: reframe(st); break;
+    case GLFW_KEY_P:
+    case GLFW_KEY_F12: st.screenshotRequested = true; break;
+    case GLFW_KEY_H:
+    case GLFW_KEY_F1: st.showHelp = !st.showHelp; break;
+    case GLFW_KEY_TAB: st.showPanel = !st.showPanel; break;
+    case GLFW_KEY_G:
+        st.skinning = st.skinning == gpu::Skinning::Gpu ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
+        break;
+    case GLFW_KEY_ESCAPE:
+    case GLFW_KEY_Q: glfwSetWindowShouldClose(st.window, GLFW_TRUE); break;
+    default: break;
+    }
+}
+
+int parseKey(const std::string& name, int& mods) {
+    std::string k = name;
+    mods = 0;
+    if (k.rfind("shift+", 0) == 0) {
+        mods = GLFW_MOD_SHIFT;
+        k = k.substr(6);
+    }
+    if (k.size() == 1 && k[0] >= 'a' && k[0] <= 'z') return GLFW_KEY_A + (k[0] - 'a');
+    if (k == "[") return GLFW_KEY_LEFT_BRACKET;
+    if (k == "]") return GLFW_KEY_RIGHT_BRACKET;
+    if (k == "-") return GLFW_KEY_MINUS;
+    if (k == "=") return GLFW_KEY_EQUAL;
+    if (k == "space") return GLFW_KEY_SPACE;
+    if (k == "tab") return GLFW_KEY_TAB;
+    if (k == "f1") return GLFW_KEY_F1;
+    if (k == "f12") return GLFW_KEY_F12;
+    return -1;
+}
+
+void applyWind(ViewerState& st) {
+    if (st.stage.motion.active) setStageWind(st.stage, viewWindDef(st));
+}
+
+void cutWind(ViewerState& st) {
+    // The paper's closed window (4.1): the wind drops to zero at once; restoration and then
+    // oscillation bring every segment back to rest.
+    st.wind.vector = glm::vec3(0.0f);
+    st.wind.randomised = false;
+    applyWind(st);
+}
+
+void installCallbacks(ViewerState& st) {
+    glfwSetWindowUserPointer(st.window, &st);
+    glfwSetCursorPosCallback(st.window, onCursor);
+    glfwSetMouseButtonCallback(st.window, onMouseButton);
+    glfwSetScrollCallback(st.window, onScroll);
+    glfwSetKeyCallback(st.window, onKey);
+    glfwSetFramebufferSizeCallback(st.window, onFramebufferSize);
+}
+
+void reframe(ViewerState& st) {
+    st.camera = frameBounds(st.stage.bounds, st.scene.camera, aspectRatio(st));
+}
+
+}  // namespace frond::cli
