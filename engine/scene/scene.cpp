@@ -195,7 +195,7 @@ bool readMotion(Reader& r, const json& j, Scene& scene) {
            r.number(j, "gravity", p, d.gravity, 0.0, 1000.0) &&
            r.number(j, "dt", p, d.dt, 1e-5, double(kMaxDt)) &&
            r.number(j, "response_time", p, d.windResponseTime, 1e-4, 100.0) &&
-           r.integer(j, "oscillation_cycles", p, d.oscillationCycles, 0, 100);
+           r.integer(j, "oscillation_cycles", p, d.oscillationCycles, 1, 100);
 }
 
 bool readWind(Reader& r, const json& j, Scene& scene) {
@@ -203,18 +203,21 @@ bool readWind(Reader& r, const json& j, Scene& scene) {
     WindDef& w = scene.wind;
     GustDef& g = scene.gust;
     int seed = int(w.seed);
-    float cutAt = float(w.cutAt);
+    float cutAt = float(w.cutAt), rampSeconds = float(w.rampSeconds);
     bool ok = r.object(j, p, {"vector", "randomised", "seed", "step", "range", "tick_rate",
-                              "cut_at", "gust"}) &&
+                              "cut_at", "ramp_to", "ramp_seconds", "gust"}) &&
               r.vec3(j, "vector", p, w.vector, -100.0, 100.0) &&
               r.boolean(j, "randomised", p, w.randomised) &&
               r.integer(j, "seed", p, seed, 0, 2147483647) &&
               r.number(j, "step", p, w.randomStep, 0.0, 10.0) &&
               r.number(j, "range", p, w.randomRange, 0.0, 100.0) &&
               r.number(j, "tick_rate", p, w.tickRate, 0.1, 10000.0) &&
-              r.number(j, "cut_at", p, cutAt, -1.0, 1e6);
+              r.number(j, "cut_at", p, cutAt, -1.0, 1e6) &&
+              r.vec3(j, "ramp_to", p, w.rampTo, -100.0, 100.0) &&
+              r.number(j, "ramp_seconds", p, rampSeconds, 0.0, 1e6);
     w.seed = uint64_t(seed);
     w.cutAt = double(cutAt);
+    w.rampSeconds = double(rampSeconds);
     if (ok && j.contains("gust")) {
         const json& gj = j["gust"];
         const std::string gp = p + ".gust";

@@ -35,7 +35,10 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     SimState& state = *created;
     Wind wind = createWind(windDef);
 
-    auto steps = static_cast<int64_t>(std::ceil(seconds / static_cast<double>(def.dt) - 1e-9));
+    // dt is a float: --dt 0.01 is 0.00999999978, and 2 s over that is 200.0000045, which must be
+    // 200 steps, not 201. The slack covers the float's relative rounding (2^-24) with margin.
+    const double ratio = seconds / static_cast<double>(def.dt);
+    auto steps = static_cast<int64_t>(std::ceil(ratio * (1.0 - 1e-7) - 1e-9));
     std::vector<TraceRow> rows;
     rows.reserve(static_cast<size_t>(steps) + 1);
     rows.push_back(traceRow(state, sampleWind(wind, 0.0)));

@@ -28,8 +28,9 @@ struct TraceRow {
 TraceRow traceRow(const SimState& state, glm::vec3 wind);
 
 // Creates a sim and a wind from the definitions and steps it for `seconds` at def.dt,
-// ceil(seconds / dt) steps; rows receives steps + 1 rows. An invalid definition or a negative or
-// non-finite `seconds` is an error naming the field.
+// ceil(seconds / dt) steps (with a relative slack of 1e-7, so that a dt rounded to float adds
+// no step); rows receives steps + 1 rows. An invalid definition or a negative or non-finite
+// `seconds` is an error naming the field.
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
                                        const SimDef& def, const WindDef& wind, double seconds);
 

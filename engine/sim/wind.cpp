@@ -1,7 +1,9 @@
 // Wind sources. The paper randomises the wind "by simply randomly increasing or decreasing the
 // wind vector components ... by very small steps" (5.1.1); frond draws each step uniformly in
 // [-randomStep, randomStep], reflects it at the bounds of the range, and ticks at a fixed rate
-// so that the wind does not depend on the frame rate or on the simulation's dt.
+// so that the wind does not depend on the frame rate or on the simulation's dt. A ramp moves the
+// base linearly; the walk is kept around `vector` and shifted by the ramp's offset, so that a
+// wind without a ramp is bit for bit what it was before ramps existed.
 #include "engine/sim/wind.h"
 
 #include <cmath>
@@ -34,6 +36,13 @@ glm::vec3 walk(const WindDef& def, Rng& rng, glm::vec3 from) {
     return to;
 }
 
+// The ramped base vector at time t: `vector` at t <= 0, exactly `rampTo` from rampSeconds on.
+glm::vec3 rampedBase(const WindDef& def, double t) {
+    if (t >= def.rampSeconds) return def.rampTo;
+    const float f = static_cast<float>(std::fmax(t / def.rampSeconds, 0.0));
+    return def.vector * (1.0f - f) + def.rampTo * f;
+}
+
 }  // namespace
 
 WindDef defaultWindDef() { return WindDef{}; }
@@ -50,6 +59,12 @@ std::optional<Error> validateWindDef(const WindDef& def) {
     if (!(std::isfinite(def.tickRate) && def.tickRate > 0.0f))
         return fieldError("wind.tickRate", "a finite number > 0", def.tickRate);
     if (!std::isfinite(def.cutAt)) return fieldError("wind.cutAt", "finite (negative: never)", def.cutAt);
+    const char* rampNames[3] = {"wind.rampTo.x", "wind.rampTo.y", "wind.rampTo.z"};
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(def.rampTo[i])) return fieldError(rampNames[i], "finite", def.rampTo[i]);
+    }
+    if (!(std::isfinite(def.rampSeconds) && def.rampSeconds >= 0.0))
+        return fieldError("wind.rampSeconds", "a finite number >= 0 (0: no ramp)", def.rampSeconds);
     return std::nullopt;
 }
 
@@ -65,7 +80,8 @@ Wind createWind(const WindDef& def) {
 glm::vec3 sampleWind(Wind& wind, double t) {
     const WindDef& def = wind.def;
     if (def.cutAt >= 0.0 && t >= def.cutAt) return glm::vec3(0.0f);
-    if (!def.randomised) return def.vector;
+    const bool ramped = def.rampSeconds > 0.0;
+    if (!def.randomised) return ramped ? rampedBase(def, t) : def.vector;
     double ticks = t * static_cast<double>(def.tickRate);
     while (ticks >= static_cast<double>(wind.tick + 1)) {
         wind.previous = wind.next;
@@ -74,7 +90,8 @@ glm::vec3 sampleWind(Wind& wind, double t) {
     }
     float f = static_cast<float>(ticks - static_cast<double>(wind.tick));
     f = std::fmin(std::fmax(f, 0.0f), 1.0f);
-    return wind.previous + (wind.next - wind.previous) * f;
+    glm::vec3 walked = wind.previous + (wind.next - wind.previous) * f;
+    return ramped ? walked + (rampedBase(def, t) - def.vector) : walked;
 }
 
 }  // namespace frond

@@ -1,6 +1,7 @@
-// The wind that drives the motion model (paper 5.1 and 5.1.1): a user vector, optionally
-// randomised as a seeded random walk of small bounded steps on each component, and optionally
-// cut to zero at a given time (the closed window of section 4.1). Model space, +Y up.
+// The wind that drives the motion model (paper 5.1 and 5.1.1): a user vector, optionally ramped
+// linearly to a second vector (the paper's Figures 11 and 12 vary one component over time),
+// optionally randomised as a seeded random walk of small bounded steps on each component, and
+// optionally cut to zero at a given time (the closed window of section 4.1). Model space, +Y up.
 #pragma once
 
 #include <cstdint>
@@ -21,11 +22,16 @@ struct WindDef {
     float randomRange = 0.6f;  // each component stays within vector +- randomRange
     float tickRate = 30.0f;    // random-walk ticks per second, independent of the sim's dt
     double cutAt = -1.0;       // seconds; the wind is zero from then on; negative: never
+    // Ramp: when rampSeconds > 0 the base vector moves linearly from `vector` at t = 0 to
+    // `rampTo` at t = rampSeconds and stays there; a random walk rides on the moving base.
+    glm::vec3 rampTo{0.0f};    // wind units; ignored when rampSeconds is 0
+    double rampSeconds = 0.0;  // seconds, >= 0; 0: no ramp
 };
 
 WindDef defaultWindDef();
 
 // Names the first bad field and its value, e.g. "wind.vector.x: must be finite, got nan".
+// Also rejects a non-finite rampTo and a negative or non-finite rampSeconds.
 std::optional<Error> validateWindDef(const WindDef& def);
 
 // A wind source. The random walk advances in fixed ticks and is interpolated linearly between
@@ -41,7 +47,8 @@ struct Wind {
 // def must have passed validateWindDef.
 Wind createWind(const WindDef& def);
 
-// Wind at time t (seconds, t >= 0). Calls must come with non-decreasing t; no allocation.
+// Wind at time t (seconds, t >= 0): the ramped base plus the random walk's offset from
+// `vector`, or zero from cutAt on. Calls must come with non-decreasing t; no allocation.
 glm::vec3 sampleWind(Wind& wind, double t);
 
 }  // namespace frond

@@ -26,5 +26,40 @@ frond_bad_input(fps_nan 2 "--fps" render --fps nan)
 frond_bad_input(unknown_flag 2 "--bogus" render --bogus)
 frond_bad_input(unknown_skinning 2 "--skinning" render --skinning gpux)
 
+# frond trace (the motion model without rendering) and the paper's figure scenes.
+add_test(NAME cli.trace_csv_format COMMAND ${CLI_DIR}/trace_csv_ok.sh ${FROND_BIN})
+add_test(NAME cli.trace_same_seed_same_bytes COMMAND ${CLI_DIR}/trace_seed.sh ${FROND_BIN})
+add_test(NAME cli.trace_svg_plot COMMAND ${CLI_DIR}/trace_svg_ok.sh ${FROND_BIN})
+add_test(NAME cli.scenes_load COMMAND ${CLI_DIR}/scenes_load.sh ${FROND_BIN} ${PROJECT_SOURCE_DIR}/scenes)
+
+# As frond_bad_input, for trace: the CSV and SVG go to @OUT@, which must stay empty.
+function(frond_trace_bad_input name code text)
+  add_test(NAME cli.trace_bad_input.${name}
+           COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} ${code} ${text} -- trace ${ARGN}
+                   --csv @OUT@/trace.csv --svg @OUT@/trace.svg)
+endfunction()
+frond_trace_bad_input(dt_zero 2 "--dt" --dt 0)
+frond_trace_bad_input(dt_negative 2 "--dt" --dt -1)
+frond_trace_bad_input(dt_nan 2 "--dt" --dt nan)
+frond_trace_bad_input(dt_too_large 2 "--dt" --dt 0.1)
+frond_trace_bad_input(seconds_negative 2 "--seconds" --seconds -1)
+frond_trace_bad_input(seconds_absurd 2 "--seconds" --seconds 1e9)
+frond_trace_bad_input(too_many_steps 2 "steps" --seconds 3600 --dt 0.0001)
+frond_trace_bad_input(wind_garbled 2 "--wind 1,x" --wind 1,x)
+frond_trace_bad_input(wind_two_values 2 "--wind 1,0" --wind 1,0)
+frond_trace_bad_input(wind_nan 2 "--wind nan,0,0" --wind nan,0,0)
+frond_trace_bad_input(missing_scene 2 "no-such-scene.json" --scene @WORK@/no-such-scene.json)
+frond_trace_bad_input(scene_negative_rigidity 2 "motion.leaf.rigidity[1]"
+                      --scene ${CLI_DIR}/data/negative_rigidity.json)
+frond_trace_bad_input(scene_bad_ramp 2 "wind.ramp_seconds" --scene ${CLI_DIR}/data/bad_ramp.json)
+add_test(NAME cli.trace_bad_input.unwritable_csv
+         COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 1 "no-such-dir" --
+                 trace --csv @OUT@/no-such-dir/t.csv --svg @OUT@/trace.svg)
+add_test(NAME cli.trace_bad_input.missing_csv
+         COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 2 "--csv" -- trace --svg @OUT@/trace.svg)
+add_test(NAME cli.trace_bad_input.unwritable_svg_writes_no_csv
+         COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 1 "no-such-dir" --
+                 trace --csv @OUT@/trace.csv --svg @OUT@/no-such-dir/t.svg)
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli ENVIRONMENT FROND_VALIDATION=1)

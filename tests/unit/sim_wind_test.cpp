@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/scene/scene.h"
 #include "engine/sim/rigidity.h"
 #include "engine/sim/wind.h"
 
@@ -79,6 +80,98 @@ TEST(WindSource, ValidationNamesTheField) {
     auto error = validateWindDef(def);
     ASSERT_TRUE(error.has_value());
     EXPECT_NE(error->message.find("wind.randomStep"), std::string::npos) << error->message;
+}
+
+constexpr float kRampTolerance = 1e-6f;
+
+TEST(WindRamp, MovesLinearlyFromVectorToRampToThenHolds) {
+    WindDef def = defaultWindDef();
+    def.vector = glm::vec3(0.5f, 0.0f, 0.0f);  // the paper's Figure 11: x from 0.5 to 1.2
+    def.rampTo = glm::vec3(1.2f, 0.0f, 0.0f);
+    def.rampSeconds = 4.0;
+    Wind wind = createWind(def);
+    EXPECT_EQ(sampleWind(wind, 0.0), def.vector);
+    EXPECT_NEAR(sampleWind(wind, 1.0).x, 0.675f, kRampTolerance);
+    EXPECT_NEAR(sampleWind(wind, 2.0).x, 0.85f, kRampTolerance);
+    EXPECT_EQ(sampleWind(wind, 4.0), def.rampTo);
+    EXPECT_EQ(sampleWind(wind, 100.0), def.rampTo);
+}
+
+TEST(WindRamp, KeepsTheOtherComponentsConstant) {
+    WindDef def = defaultWindDef();
+    def.vector = glm::vec3(0.4f, 0.3f, 0.1f);  // the paper's Figure 12: y from 0.3 to 0.6
+    def.rampTo = glm::vec3(0.4f, 0.6f, 0.1f);
+    def.rampSeconds = 3.0;
+    Wind wind = createWind(def);
+    float previousY = 0.0f;
+    for (int i = 0; i <= 40; ++i) {
+        glm::vec3 w = sampleWind(wind, i * 0.1);
+        EXPECT_NEAR(w.x, 0.4f, kRampTolerance);
+        EXPECT_NEAR(w.z, 0.1f, kRampTolerance);
+        EXPECT_GE(w.y, previousY);
+        previousY = w.y;
+    }
+    EXPECT_EQ(previousY, 0.6f);
+}
+
+TEST(WindRamp, ZeroRampSecondsIgnoresRampTo) {
+    WindDef def = defaultWindDef();
+    def.vector = glm::vec3(0.7f, 0.0f, 0.0f);
+    def.rampTo = glm::vec3(5.0f, 5.0f, 5.0f);
+    Wind wind = createWind(def);
+    EXPECT_EQ(sampleWind(wind, 10.0), def.vector);
+}
+
+TEST(WindRamp, CutStillZeroesARampedWind) {
+    WindDef def = defaultWindDef();
+    def.vector = glm::vec3(0.5f, 0.0f, 0.0f);
+    def.rampTo = glm::vec3(1.2f, 0.0f, 0.0f);
+    def.rampSeconds = 4.0;
+    def.cutAt = 2.0;
+    Wind wind = createWind(def);
+    EXPECT_GT(sampleWind(wind, 1.9).x, 0.5f);
+    EXPECT_EQ(sampleWind(wind, 2.0), glm::vec3(0.0f));
+}
+
+TEST(WindRamp, RandomWalkRidesOnTheRampedBase) {
+    WindDef def = defaultWindDef();
+    def.vector = glm::vec3(0.5f, 0.0f, 0.0f);
+    def.rampTo = glm::vec3(1.5f, 0.0f, 0.0f);
+    def.rampSeconds = 10.0;
+    def.randomised = true;
+    WindDef flat = def;
+    flat.rampSeconds = 0.0;
+    Wind ramped = createWind(def), walk = createWind(flat);
+    for (int i = 0; i <= 200; ++i) {
+        double t = i * 0.05;
+        glm::vec3 offset = sampleWind(ramped, t) - sampleWind(walk, t);
+        EXPECT_NEAR(offset.x, float(t / 10.0), kRampTolerance) << "t = " << t;
+        EXPECT_NEAR(offset.y, 0.0f, kRampTolerance);
+    }
+}
+
+TEST(WindRamp, ValidationRejectsABadRamp) {
+    WindDef def = defaultWindDef();
+    def.rampSeconds = -1.0;
+    auto error = validateWindDef(def);
+    ASSERT_TRUE(error.has_value());
+    EXPECT_NE(error->message.find("wind.rampSeconds"), std::string::npos) << error->message;
+    def = defaultWindDef();
+    def.rampTo.y = std::nanf("");
+    error = validateWindDef(def);
+    ASSERT_TRUE(error.has_value());
+    EXPECT_NE(error->message.find("wind.rampTo.y"), std::string::npos) << error->message;
+}
+
+TEST(WindRamp, SceneFileSetsTheRamp) {
+    Result<Scene> scene = parseScene(
+        R"({"wind": {"vector": [0.5, 0, 0], "ramp_to": [1.2, 0, 0], "ramp_seconds": 4}})", "inline");
+    ASSERT_TRUE(scene) << scene.error();
+    EXPECT_EQ(scene->wind.rampTo, glm::vec3(1.2f, 0.0f, 0.0f));
+    EXPECT_EQ(scene->wind.rampSeconds, 4.0);
+    Result<Scene> bad = parseScene(R"({"wind": {"ramp_seconds": -1}})", "inline");
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().find("wind.ramp_seconds"), std::string::npos) << bad.error();
 }
 
 TEST(SimRigidityProfile, InverseDistanceIsOneOverDistance) {

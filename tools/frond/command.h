@@ -59,6 +59,7 @@ struct Command {
 
 Command addRenderCommand(CLI::App& root);
 Command addBenchCommand(CLI::App& root);
+Command addTraceCommand(CLI::App& root);
 Command addViewCommand(CLI::App& root);
 
 }  // namespace frond::cli

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     std::vector<frond::cli::Command> commands;
     commands.push_back(frond::cli::addRenderCommand(app));
     commands.push_back(frond::cli::addBenchCommand(app));
+    commands.push_back(frond::cli::addTraceCommand(app));
     commands.push_back(frond::cli::addViewCommand(app));
 
     try {
