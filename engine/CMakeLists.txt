@@ -8,7 +8,7 @@ target_link_libraries(frond_core PUBLIC glm::glm Threads::Threads PRIVATE frond_
 # frond_io: scene files (JSON), images, and the stage (what a frame draws, built from a scene).
 file(GLOB FROND_IO_SOURCES CONFIGURE_DEPENDS scene/*.cpp io/*.cpp stage/*.cpp)
 add_library(frond_io STATIC ${FROND_IO_SOURCES})
-target_link_libraries(frond_io PUBLIC frond_core nlohmann_json::nlohmann_json PRIVATE frond_warnings stb)
+target_link_libraries(frond_io PUBLIC frond_core frond_model nlohmann_json::nlohmann_json PRIVATE frond_warnings stb)
 
 # frond_model: plant models from glTF files. tinygltf's implementation is compiled in
 # (engine/model/tinygltf.cpp) so that sanitizers see it; only the package's header is used.

@@ -5,9 +5,10 @@ include(GoogleTest)
 file(GLOB FROND_UNIT_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(frond_unit_tests ${FROND_UNIT_TEST_SOURCES})
 target_link_libraries(frond_unit_tests PRIVATE frond_core frond_io frond_model GTest::gtest_main frond_warnings)
-# The real plant models the model tests load (tests fail, not skip, when it is missing).
+# The real plant models the model tests load, copied from ../shared/testdata/external with
+# their SOURCE.txt licences (tests fail, not skip, when they are missing).
 target_compile_definitions(frond_unit_tests PRIVATE
-    FROND_EXTERNAL_MODELS_DIR="${PROJECT_SOURCE_DIR}/../shared/testdata/external")
+    FROND_EXTERNAL_MODELS_DIR="${PROJECT_SOURCE_DIR}/tests/data/external")
 gtest_discover_tests(frond_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(FROND_BUILD_TOOLS)

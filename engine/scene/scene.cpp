@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -157,6 +158,33 @@ bool readPose(Reader& r, const json& j, Scene& scene) {
            r.number(j, "sway_period", p, d.swayPeriod, 0.01, 1000.0);
 }
 
+bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneDir) {
+    const std::string p = "model";
+    if (!r.object(j, p, {"file", "parts"})) return false;
+    if (j.contains("file")) {
+        if (!j["file"].is_string() || j["file"].get<std::string>().empty())
+            return r.fail(p + ".file", "expected a path to a .gltf or .glb file, got " + j["file"].dump());
+        const std::filesystem::path file = j["file"].get<std::string>();
+        scene.model.file = file.is_absolute() || sceneDir.empty() ? file.string()
+                                                                  : (std::filesystem::path(sceneDir) / file).string();
+    }
+    if (j.contains("parts")) {
+        const json& parts = j["parts"];
+        if (!parts.is_object())
+            return r.fail(p + ".parts", "expected an object of name: \"stem\" | \"leaf\" | \"static\"");
+        for (auto it = parts.begin(); it != parts.end(); ++it) {
+            const std::string where = p + ".parts." + it.key();
+            PartKind kind;
+            if (*it == "stem") kind = PartKind::Stem;
+            else if (*it == "leaf") kind = PartKind::Leaf;
+            else if (*it == "static") kind = PartKind::Static;
+            else return r.fail(where, "expected \"stem\", \"leaf\" or \"static\", got " + it->dump());
+            scene.model.parts.emplace_back(it.key(), kind);
+        }
+    }
+    return true;
+}
+
 bool readField(Reader& r, const json& j, Scene& scene) {
     const std::string p = "field";
     FieldDef& f = scene.field;
@@ -234,6 +262,7 @@ bool readWind(Reader& r, const json& j, Scene& scene) {
 Scene defaultScene() { return Scene{}; }
 
 Result<Scene> parseScene(const std::string& text, const std::string& name) {
+    const std::string sceneDir = std::filesystem::path(name).parent_path().string();
     json doc;
     try {
         doc = json::parse(text);
@@ -243,12 +272,13 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     }
     Reader r{name, {}};
     Scene scene = defaultScene();
-    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "motion", "wind", "$schema", "description"});
+    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "motion", "wind", "model", "$schema", "description"});
     if (ok && doc.contains("plant")) ok = readPlant(r, doc["plant"], scene);
     if (ok && doc.contains("camera")) ok = readCamera(r, doc["camera"], scene);
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
     if (ok && doc.contains("pose")) ok = readPose(r, doc["pose"], scene);
     if (ok && doc.contains("field")) ok = readField(r, doc["field"], scene);
+    if (ok && doc.contains("model")) ok = readModel(r, doc["model"], scene, sceneDir);
     if (ok && doc.contains("motion")) ok = readMotion(r, doc["motion"], scene);
     if (ok && doc.contains("wind")) ok = readWind(r, doc["wind"], scene);
     if (!ok) return Error{r.error};

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/base/result.h"
 #include "engine/plant/plant.h"
@@ -50,8 +52,16 @@ struct GustDef {
     float period = 3.0f;     // s
 };
 
+// A plant from a glTF file instead of the generated one (engine/model). `parts` maps node,
+// mesh or material names to kinds, overriding extras, names and geometry.
+struct ModelDef {
+    std::string file;  // empty: the generated plant; relative paths are relative to the scene
+    std::vector<std::pair<std::string, PartKind>> parts;
+};
+
 struct Scene {
     PlantDef plant = defaultPlantDef();
+    ModelDef model;
     int segments = 20;          // per stem or leaf (paper section 2.1)
     CameraDef camera = defaultCameraDef();
     RenderDef render;

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "engine/model/model.h"
 #include "engine/plant/random.h"
 #include "engine/view/camera.h"
 
@@ -17,6 +18,11 @@ uint32_t packColor(glm::vec3 c) {
 }
 
 namespace {
+
+uint32_t packRgba(glm::vec4 c) {
+    const glm::vec4 q = glm::clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f;
+    return uint32_t(q.r) | (uint32_t(q.g) << 8) | (uint32_t(q.b) << 16) | (uint32_t(q.a) << 24);
+}
 
 PlantVariant createVariant(PlantDef def) {
     PlantVariant v;
@@ -70,6 +76,16 @@ void computeStageBounds(Stage& s) {
     }
 }
 
+
+// Lays out the field over the variants already in the stage, cuts and tags them.
+void finishStage(Stage& s, const Scene& scene) {
+    const Bounds b = computeBounds(s.variants[0].mesh.positions);
+    const float width = std::max(b.max.x - b.min.x, b.max.z - b.min.z);
+    layOutField(s, scene.field, 1.2f * width);
+    resegmentStage(s, scene.segments);
+    computeStageBounds(s);
+}
+
 }  // namespace
 
 Stage createStage(const Scene& scene) {
@@ -80,11 +96,24 @@ Stage createStage(const Scene& scene) {
         def.seed = scene.plant.seed + uint32_t(v);
         s.variants.push_back(createVariant(def));
     }
-    const Bounds b = computeBounds(s.variants[0].mesh.positions);
-    const float width = std::max(b.max.x - b.min.x, b.max.z - b.min.z);
-    layOutField(s, scene.field, 1.2f * width);
-    resegmentStage(s, scene.segments);
-    computeStageBounds(s);
+    finishStage(s, scene);
+    return s;
+}
+
+Result<Stage> buildStage(const Scene& scene) {
+    if (scene.model.file.empty()) return createStage(scene);
+    ModelOptions options = defaultModelOptions();
+    for (const auto& [name, kind] : scene.model.parts) options.partKinds[name] = kind;
+    Result<ModelMesh> model = loadModel(scene.model.file, options);
+    if (!model) return Error{model.error()};
+    PlantVariant v;
+    v.mesh = model->plant;
+    v.colors.resize(model->colors.size());
+    for (size_t i = 0; i < model->colors.size(); ++i) v.colors[i] = packRgba(model->colors[i]);
+    v.model = std::make_shared<const ModelMesh>(std::move(*model));
+    Stage s;
+    s.variants.push_back(std::move(v));
+    finishStage(s, scene);
     return s;
 }
 

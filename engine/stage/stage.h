@@ -4,6 +4,7 @@
 // No Vulkan: engine/gpu uploads these arrays (see engine/stage/geometry.h).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "engine/base/thread_pool.h"
@@ -16,8 +17,11 @@
 
 namespace frond {
 
+struct ModelMesh;
+
 struct PlantVariant {
     PlantMesh mesh;
+    std::shared_ptr<const ModelMesh> model;  // set when the plant came from a glTF file
     Skeleton skeleton;
     std::vector<uint32_t> tags;    // per vertex: segment within the plant
     std::vector<uint32_t> colors;  // per vertex: packed RGBA8, linear
@@ -56,8 +60,14 @@ struct Stage {
     StageMotion motion;
 };
 
-// Lays out scene.field.plants plants; deterministic in scene.plant.seed and scene.field.seed.
+// Lays out scene.field.plants generated plants; deterministic in scene.plant.seed and
+// scene.field.seed. Ignores scene.model.
 Stage createStage(const Scene& scene);
+
+// The stage of a scene: its model file's plant when scene.model.file is set (every plant of the
+// field an instance of it), else generated plants as createStage. A model that cannot be read
+// is an Error naming the file and what is wrong.
+Result<Stage> buildStage(const Scene& scene);
 
 // Re-cuts every variant into `segments` per part and re-tags every vertex; meshes untouched.
 void resegmentStage(Stage& stage, int segments);
