@@ -77,6 +77,12 @@ Wind createWind(const WindDef& def) {
     return wind;
 }
 
+Wind createWindAt(const WindDef& def, double start) {
+    Wind wind = createWind(def);
+    wind.tick = static_cast<int64_t>(std::floor(std::fmax(start, 0.0) * static_cast<double>(def.tickRate)));
+    return wind;
+}
+
 glm::vec3 sampleWind(Wind& wind, double t) {
     const WindDef& def = wind.def;
     if (def.cutAt >= 0.0 && t >= def.cutAt) return glm::vec3(0.0f);

@@ -47,6 +47,11 @@ struct Wind {
 // def must have passed validateWindDef.
 Wind createWind(const WindDef& def);
 
+// A wind that starts blowing at time `start` (seconds >= 0), for a wind changed while a
+// simulation runs (the viewer's controls): its random walk begins at def.vector at the tick of
+// `start` instead of replaying every step since t = 0. Sample it only at t >= start.
+Wind createWindAt(const WindDef& def, double start);
+
 // Wind at time t (seconds, t >= 0): the ramped base plus the random walk's offset from
 // `vector`, or zero from cutAt on. Calls must come with non-decreasing t; no allocation.
 glm::vec3 sampleWind(Wind& wind, double t);

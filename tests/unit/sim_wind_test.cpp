@@ -205,3 +205,23 @@ TEST(SimRigidityProfile, StemsAreStifferThanLeavesAndSoftestAlongTheNormal) {
 
 }  // namespace
 }  // namespace frond
+
+namespace frond {
+TEST(WindSource, WindCreatedLaterStartsItsWalkAtItsVector) {
+    WindDef def = defaultWindDef();
+    def.vector = glm::vec3(0.5f, 0.0f, 0.2f);
+    def.randomised = true;
+    def.randomStep = 0.05f;
+    const double start = 100.0;  // 3000 ticks in
+    Wind late = createWindAt(def, start);
+    // At its start the wind is its vector, not wherever a walk from t = 0 would have drifted.
+    const glm::vec3 first = sampleWind(late, start);
+    EXPECT_NEAR(glm::length(first - def.vector), 0.0f, 1e-6f);
+    // Then it walks by small steps: one tick later it has moved at most one step per component.
+    const glm::vec3 next = sampleWind(late, start + 1.0 / double(def.tickRate));
+    for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(next[i] - def.vector[i]), def.randomStep + 1e-6f);
+    // And it is deterministic for the seed and the start time.
+    Wind again = createWindAt(def, start);
+    EXPECT_EQ(sampleWind(again, start + 0.5), sampleWind(late, start + 0.5));
+}
+}  // namespace frond
