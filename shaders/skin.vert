@@ -9,15 +9,17 @@ layout(location = FROND_ATTR_POSITION) in vec3 inPosition;
 layout(location = FROND_ATTR_NORMAL) in vec3 inNormal;
 layout(location = FROND_ATTR_SEGMENT) in uint inSegment;
 layout(location = FROND_ATTR_COLOR) in vec4 inColor;
+layout(location = FROND_ATTR_UV) in vec2 inUv;
 layout(location = FROND_ATTR_SEGMENT_BASE) in uint inSegmentBase;
 
-layout(std430, set = 0, binding = FROND_BINDING_SEGMENTS) readonly buffer Segments {
+layout(std430, set = FROND_SET_FRAME, binding = FROND_BINDING_SEGMENTS) readonly buffer Segments {
     SegmentMatrix segments[];
 };
 
 layout(location = 0) out vec3 outNormal;
-layout(location = 1) out vec3 outColor;
+layout(location = 1) out vec4 outColor;
 layout(location = 2) out vec3 outWorld;
+layout(location = 3) out vec2 outUv;
 
 void main() {
     SegmentMatrix m = segments[inSegmentBase + inSegment];
@@ -26,7 +28,8 @@ void main() {
     vec3 n = vec3(dot(m.rows[0].xyz, inNormal), dot(m.rows[1].xyz, inNormal),
                   dot(m.rows[2].xyz, inNormal));
     outNormal = n;
-    outColor = inColor.rgb;
+    outColor = inColor;
+    outUv = inUv;
     outWorld = world;
     gl_Position = pc.viewProj * vec4(world, 1.0);
 }

@@ -8,14 +8,17 @@
 layout(location = FROND_ATTR_POSITION) in vec3 inPosition;
 layout(location = FROND_ATTR_NORMAL) in vec3 inNormal;
 layout(location = FROND_ATTR_COLOR) in vec4 inColor;
+layout(location = FROND_ATTR_UV) in vec2 inUv;
 
 layout(location = 0) out vec3 outNormal;
-layout(location = 1) out vec3 outColor;
+layout(location = 1) out vec4 outColor;
 layout(location = 2) out vec3 outWorld;
+layout(location = 3) out vec2 outUv;
 
 void main() {
     outNormal = inNormal;
-    outColor = inColor.rgb;
+    outColor = inColor;
+    outUv = inUv;
     outWorld = inPosition;
     gl_Position = pc.viewProj * vec4(inPosition, 1.0);
 }

@@ -16,3 +16,9 @@ if(FROND_BUILD_TOOLS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/view/tests.cmake OPTIONAL)
 endif()
+
+# libFuzzer targets for the glTF and scene readers: preset fuzz (clang), run by tools/fuzz.
+option(FROND_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(FROND_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -15,6 +15,10 @@ static_assert(sizeof(SegmentMatrix) == 48 && offsetof(SegmentMatrix, rows) == 0,
               "SegmentMatrix must match shaders/shared.h");
 static_assert(offsetof(PushConstants, sunDir) == 64 && offsetof(PushConstants, ambient) == 96,
               "PushConstants must match shaders/shared.h");
+static_assert(kMaterialConstantsOffset == 112 && sizeof(MaterialConstants) == 16 &&
+                  offsetof(MaterialConstants, alphaCutoff) == 0 &&
+                  offsetof(MaterialConstants, unlit) == 4,
+              "MaterialConstants must match PushConstants.material in shaders/shared.h");
 
 namespace {
 
@@ -37,6 +41,7 @@ VkSampleCountFlagBits pickSamples(const Context& ctx, uint32_t wanted) {
     return VK_SAMPLE_COUNT_1_BIT;
 }
 
+// Set 0: the frame's segments; set 1: the material (engine/gpu/material.h).
 void createLayouts(const Context& ctx, Renderer& r) {
     VkDescriptorSetLayoutBinding binding = {};
     binding.binding = FROND_BINDING_SEGMENTS;
@@ -48,18 +53,45 @@ void createLayouts(const Context& ctx, Renderer& r) {
     setInfo.pBindings = &binding;
     VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &r.setLayout));
 
+    createMaterialLayout(ctx, r.materials);
+
     VkPushConstantRange range = {VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                                 sizeof(PushConstants)};
+                                 sizeof(PushConstants) + sizeof(MaterialConstants)};
+    const VkDescriptorSetLayout sets[2] = {r.setLayout, r.materials.layout};
+    static_assert(FROND_SET_FRAME == 0 && FROND_SET_MATERIAL == 1);
     VkPipelineLayoutCreateInfo layoutInfo = {VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    layoutInfo.setLayoutCount = 1;
-    layoutInfo.pSetLayouts = &r.setLayout;
+    layoutInfo.setLayoutCount = 2;
+    layoutInfo.pSetLayouts = sets;
     layoutInfo.pushConstantRangeCount = 1;
     layoutInfo.pPushConstantRanges = &range;
     VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &r.pipelineLayout));
 }
 
-// Vertex input: binding 0 positions, 1 normals (rest, or CPU-skinned), 2 {segment, colour}.
-// The static shader does not read the segment, so its pipeline does not declare it.
+// Vertex input: binding 0 positions, 1 normals (rest, or CPU-skinned), 2 {segment, colour},
+// 3 the instance's segment base, 4 uvs. The static shader reads neither segment attribute, so
+// its pipeline declares neither (nor binding 3).
+VkPipelineVertexInputStateCreateInfo vertexInputState(bool gpuSkin) {
+    static const VkVertexInputBindingDescription kSkinBindings[5] = {
+        {0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
+        {1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
+        {2, 2 * sizeof(uint32_t), VK_VERTEX_INPUT_RATE_VERTEX},
+        {FROND_VERTEX_BINDING_UV, sizeof(glm::vec2), VK_VERTEX_INPUT_RATE_VERTEX},
+        {3, sizeof(uint32_t), VK_VERTEX_INPUT_RATE_INSTANCE}};
+    static const VkVertexInputAttributeDescription kSkinAttributes[6] = {
+        {FROND_ATTR_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+        {FROND_ATTR_NORMAL, 1, VK_FORMAT_R32G32B32_SFLOAT, 0},
+        {FROND_ATTR_COLOR, 2, VK_FORMAT_R8G8B8A8_UNORM, 4},
+        {FROND_ATTR_UV, FROND_VERTEX_BINDING_UV, VK_FORMAT_R32G32_SFLOAT, 0},
+        {FROND_ATTR_SEGMENT, 2, VK_FORMAT_R32_UINT, 0},
+        {FROND_ATTR_SEGMENT_BASE, 3, VK_FORMAT_R32_UINT, 0}};
+    VkPipelineVertexInputStateCreateInfo info = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    info.vertexBindingDescriptionCount = gpuSkin ? 5 : 4;
+    info.pVertexBindingDescriptions = kSkinBindings;
+    info.vertexAttributeDescriptionCount = gpuSkin ? 6 : 4;
+    info.pVertexAttributeDescriptions = kSkinAttributes;
+    return info;
+}
+
 VkPipeline createPipeline(const Context& ctx, const Renderer& r, bool gpuSkin) {
     VkShaderModule vert = gpuSkin ? createShader(ctx, skin_vert, sizeof(skin_vert))
                                   : createShader(ctx, static_vert, sizeof(static_vert));
@@ -75,24 +107,7 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, bool gpuSkin) {
     stages[1].module = frag;
     stages[1].pName = "main";
 
-    const VkVertexInputBindingDescription bindings[4] = {
-        {0, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
-        {1, sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX},
-        {2, 2 * sizeof(uint32_t), VK_VERTEX_INPUT_RATE_VERTEX},
-        {3, sizeof(uint32_t), VK_VERTEX_INPUT_RATE_INSTANCE}};
-    VkVertexInputAttributeDescription attributes[5] = {
-        {FROND_ATTR_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-        {FROND_ATTR_NORMAL, 1, VK_FORMAT_R32G32B32_SFLOAT, 0},
-        {FROND_ATTR_COLOR, 2, VK_FORMAT_R8G8B8A8_UNORM, 4},
-        {FROND_ATTR_SEGMENT, 2, VK_FORMAT_R32_UINT, 0},
-        {FROND_ATTR_SEGMENT_BASE, 3, VK_FORMAT_R32_UINT, 0}};
-    VkPipelineVertexInputStateCreateInfo vertexInput = {
-        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    // The static shader reads neither segment attribute, so its pipeline declares neither.
-    vertexInput.vertexBindingDescriptionCount = gpuSkin ? 4 : 3;
-    vertexInput.pVertexBindingDescriptions = bindings;
-    vertexInput.vertexAttributeDescriptionCount = gpuSkin ? 5 : 3;
-    vertexInput.pVertexAttributeDescriptions = attributes;
+    const VkPipelineVertexInputStateCreateInfo vertexInput = vertexInputState(gpuSkin);
 
     VkPipelineInputAssemblyStateCreateInfo assembly = {
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -103,7 +118,9 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, bool gpuSkin) {
     VkPipelineRasterizationStateCreateInfo raster = {
         VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.polygonMode = VK_POLYGON_MODE_FILL;
-    raster.cullMode = VK_CULL_MODE_NONE;  // leaves are single sheets seen from both sides
+    raster.cullMode = VK_CULL_MODE_NONE;  // dynamic: none for double-sided materials, else back
+    // glTF's front faces wind counter-clockwise; the projection's y flip (camera.h) keeps them so
+    // in Vulkan's framebuffer coordinates.
     raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     raster.lineWidth = 1.0f;
     VkPipelineMultisampleStateCreateInfo multisample = {
@@ -120,9 +137,11 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, bool gpuSkin) {
     VkPipelineColorBlendStateCreateInfo blend = {VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = 1;
     blend.pAttachments = &blendAttachment;
-    const VkDynamicState dynamicStates[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    // Cull mode is core dynamic state in Vulkan 1.3: one pipeline serves every material.
+    const VkDynamicState dynamicStates[3] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                                             VK_DYNAMIC_STATE_CULL_MODE};
     VkPipelineDynamicStateCreateInfo dynamic = {VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dynamic.dynamicStateCount = 2;
+    dynamic.dynamicStateCount = 3;
     dynamic.pDynamicStates = dynamicStates;
 
     VkPipelineRenderingCreateInfo rendering = {VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
@@ -156,13 +175,30 @@ Buffer createStaticBuffer(const Context& ctx, VkCommandPool pool, const void* da
     return b;
 }
 
+// The mesh's sections with absolute first indices, clamped to its index range; a mesh without
+// sections is one section of material 0.
+void addSections(Renderer& r, const MeshData& mesh, MeshRange& range) {
+    range.firstSection = uint32_t(r.sections.size());
+    const uint32_t materials = uint32_t(r.materials.materials.size());
+    const uint32_t count = uint32_t(mesh.indices.size());
+    if (mesh.sections.empty()) r.sections.push_back({range.firstIndex, count, 0});
+    for (const MeshSection& s : mesh.sections) {
+        const uint32_t first = std::min(s.firstIndex, count);
+        const uint32_t n = std::min(s.indexCount, count - first);
+        if (n > 0) r.sections.push_back({range.firstIndex + first, n, s.material < materials ? s.material : 0});
+    }
+    range.sectionCount = uint32_t(r.sections.size()) - range.firstSection;
+}
+
 // Concatenates every mesh into one set of rest buffers; records each mesh's ranges and each
 // instance's place in the world-space (CPU and static path) vertex buffers.
 void uploadGeometry(const Context& ctx, Renderer& r) {
     const Geometry& g = r.geometry;
     std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec2> uvs;
     std::vector<uint32_t> packed, indices, bases;
     r.ranges.assign(g.meshes.size(), MeshRange{});
+    r.sections.clear();
     for (size_t m = 0; m < g.meshes.size(); ++m) {
         const MeshData& mesh = g.meshes[m];
         MeshRange& range = r.ranges[m];
@@ -176,7 +212,10 @@ void uploadGeometry(const Context& ctx, Renderer& r) {
             packed.push_back(mesh.tags[v]);
             packed.push_back(mesh.colors[v]);
         }
+        uvs.insert(uvs.end(), mesh.uvs.begin(), mesh.uvs.begin() + std::min(mesh.uvs.size(), mesh.positions.size()));
+        uvs.resize(positions.size(), glm::vec2(0.0f));
         indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
+        addSections(r, mesh, range);
     }
     r.instanceVertex.clear();
     uint32_t world = 0;
@@ -200,6 +239,7 @@ void uploadGeometry(const Context& ctx, Renderer& r) {
     r.indices = createStaticBuffer(ctx, r.pool, indices.data(), indices.size() * sizeof(uint32_t),
                                    VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     r.instanceBases = createStaticBuffer(ctx, r.pool, bases.data(), bases.size() * sizeof(uint32_t), vb);
+    r.uvs = createStaticBuffer(ctx, r.pool, uvs.data(), uvs.size() * sizeof(glm::vec2), vb);
 }
 
 void createSlot(const Context& ctx, Renderer& r, FrameSlot& slot) {
@@ -298,6 +338,8 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     createLayouts(ctx, r);
     r.skinPipeline = createPipeline(ctx, r, true);
     r.staticPipeline = createPipeline(ctx, r, false);
+    createMaterials(ctx, r.pool, r.geometry.textures, r.geometry.materials, r.materials);
+    r.geometry.textures.clear();  // their pixels belong to the caller and are on the GPU now
     uploadGeometry(ctx, r);
 
     uint32_t familyCount = 0;
@@ -324,8 +366,9 @@ void destroyRenderer(const Context& ctx, Renderer& r) {
     for (FrameSlot& slot : r.slots) destroySlot(ctx, slot);
     if (r.timestamps) vkDestroyQueryPool(ctx.device, r.timestamps, nullptr);
     for (Buffer* b : {&r.restPositions, &r.restNormals, &r.attributes, &r.indices,
-                      &r.instanceBases, &r.placedVertices})
+                      &r.instanceBases, &r.uvs, &r.placedVertices})
         destroyBuffer(ctx, *b);
+    destroyMaterials(ctx, r.materials);
     vkDestroyPipeline(ctx.device, r.skinPipeline, nullptr);
     vkDestroyPipeline(ctx.device, r.staticPipeline, nullptr);
     vkDestroyPipelineLayout(ctx.device, r.pipelineLayout, nullptr);
@@ -409,19 +452,27 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
                        VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(PushConstants), &constants);
     vkCmdBindIndexBuffer(cmd, r.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    uint32_t bound = UINT32_MAX;  // the material bound last: rebound only where it changes
+    auto drawSections = [&](const MeshRange& m, uint32_t instances, int32_t vertexOffset,
+                            uint32_t firstInstance) {
+        for (uint32_t i = m.firstSection; i < m.firstSection + m.sectionCount; ++i) {
+            const MeshSection& s = r.sections[i];
+            if (s.material != bound) bindMaterial(cmd, r.pipelineLayout, r.materials, bound = s.material);
+            vkCmdDrawIndexed(cmd, s.indexCount, instances, s.firstIndex, vertexOffset, firstInstance);
+        }
+    };
     if (gpu) {
-        const VkBuffer buffers[4] = {r.restPositions.buffer, r.restNormals.buffer,
-                                     r.attributes.buffer, r.instanceBases.buffer};
-        const VkDeviceSize offsets[4] = {0, 0, 0, 0};
-        vkCmdBindVertexBuffers(cmd, 0, 4, buffers, offsets);
+        const VkBuffer buffers[5] = {r.restPositions.buffer, r.restNormals.buffer,
+                                     r.attributes.buffer, r.instanceBases.buffer, r.uvs.buffer};
+        const VkDeviceSize offsets[5] = {0, 0, 0, 0, 0};
+        static_assert(FROND_VERTEX_BINDING_UV == 4);
+        vkCmdBindVertexBuffers(cmd, 0, 5, buffers, offsets);
         for (const MeshRange& m : r.ranges)
-            if (m.instanceCount)
-                vkCmdDrawIndexed(cmd, m.indexCount, m.instanceCount, m.firstIndex, m.vertexOffset,
-                                 m.firstInstance);
+            if (m.instanceCount) drawSections(m, m.instanceCount, m.vertexOffset, m.firstInstance);
         return;
     }
     // World-space vertices: each instance has its own run, so its positions and normals are
-    // bound at its offset while its colours come from its mesh's run of the attribute buffer.
+    // bound at its offset while its colours and uvs come from its mesh's runs.
     const Buffer& world = skinning == Skinning::Cpu ? slot.skinned : r.placedVertices;
     const VkDeviceSize normalsAt = VkDeviceSize(r.worldVertexCount) * sizeof(glm::vec3);
     for (size_t i = 0; i < r.geometry.instances.size(); ++i) {
@@ -431,7 +482,9 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
         const VkDeviceSize offsets[3] = {at, normalsAt + at,
                                          VkDeviceSize(m.vertexOffset) * 2 * sizeof(uint32_t)};
         vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
-        vkCmdDrawIndexed(cmd, m.indexCount, 1, m.firstIndex, 0, 0);
+        const VkDeviceSize uvOffset = VkDeviceSize(m.vertexOffset) * sizeof(glm::vec2);
+        vkCmdBindVertexBuffers(cmd, FROND_VERTEX_BINDING_UV, 1, &r.uvs.buffer, &uvOffset);
+        drawSections(m, 1, 0, 0);
     }
 }
 

@@ -6,6 +6,8 @@
 // one with its own run of segment matrices (its placement lives in its anchor's matrix). The
 // GPU path draws each variant's instances with one instanced draw; skin.vert reads matrix
 // segmentBase + tag. The CPU and static paths draw world-space vertices, one draw per plant.
+// Each mesh is drawn in sections, one per run of triangles sharing a material (engine/gpu/
+// material.h): a generated plant is one section; a glTF model one per material it uses.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +18,7 @@
 
 #include "engine/base/thread_pool.h"
 #include "engine/gpu/context.h"
+#include "engine/gpu/material.h"
 #include "engine/gpu/resources.h"
 #include "engine/skin/skin.h"
 #include "shaders/shared.h"
@@ -30,14 +33,23 @@ enum class Skinning {
 
 const char* skinningName(Skinning skinning);
 
+// A run of a mesh's indices drawn with one material.
+struct MeshSection {
+    uint32_t firstIndex = 0, indexCount = 0;  // into MeshData::indices
+    uint32_t material = 0;                    // into Geometry::materials
+};
+
 // One mesh in rest pose. tags[v] indexes the segments of one plant; colours are packed RGBA8
-// (linear). Spans must stay valid for the renderer's lifetime (the CPU path reads them).
+// (linear, alpha included). Spans must stay valid for the renderer's lifetime (the CPU path
+// reads them).
 struct MeshData {
     std::span<const glm::vec3> positions;
     std::span<const glm::vec3> normals;
     std::span<const uint32_t> tags;
     std::span<const uint32_t> colors;
     std::span<const uint32_t> indices;
+    std::span<const glm::vec2> uvs;     // per vertex, or empty: all (0, 0)
+    std::vector<MeshSection> sections;  // in index order; empty: all indices, material 0
 };
 
 struct Instance {
@@ -49,6 +61,8 @@ struct Geometry {
     std::vector<MeshData> meshes;
     std::vector<Instance> instances;  // grouped by mesh (instances of a mesh contiguous)
     uint32_t segmentCount = 0;        // matrices per frame, all plants
+    std::vector<TextureData> textures;   // read only by createRenderer
+    std::vector<MaterialData> materials; // empty: one opaque, double-sided, lit, white material
 };
 
 struct RendererOptions {
@@ -79,6 +93,7 @@ struct MeshRange {
     int32_t vertexOffset = 0;  // into the rest buffers
     uint32_t vertexCount = 0;
     uint32_t firstInstance = 0, instanceCount = 0;
+    uint32_t firstSection = 0, sectionCount = 0;  // into Renderer::sections
 };
 
 struct Renderer {
@@ -86,6 +101,7 @@ struct Renderer {
     Geometry geometry;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
     std::vector<MeshRange> ranges;        // per mesh
+    std::vector<MeshSection> sections;    // every mesh's, firstIndex into the index buffer
     std::vector<uint32_t> instanceVertex; // per instance: first vertex in world-space buffers
     uint32_t vertexCount = 0;             // rest vertices, all meshes
     uint32_t worldVertexCount = 0;        // vertices of all instances
@@ -94,7 +110,8 @@ struct Renderer {
     VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
     VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
     VkPipeline skinPipeline = VK_NULL_HANDLE, staticPipeline = VK_NULL_HANDLE;
-    Buffer restPositions, restNormals, attributes, indices, instanceBases;
+    Buffer restPositions, restNormals, attributes, indices, instanceBases, uvs;
+    Materials materials;
     Buffer placedVertices;  // static path: world positions then normals, built on first use
     VkQueryPool timestamps = VK_NULL_HANDLE;  // two per slot; null if the queue has none
     std::vector<FrameSlot> slots;

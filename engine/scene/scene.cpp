@@ -269,6 +269,9 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     } catch (const json::parse_error& e) {
         return Error{name + ": malformed JSON at byte " + std::to_string(e.byte) + ": " +
                      std::string(e.what()).substr(std::string(e.what()).find(':') + 2)};
+    } catch (const json::exception& e) {
+        // For example a number too large for a double (found by tests/fuzz/fuzz_scene.cpp).
+        return Error{name + ": malformed JSON: " + std::string(e.what()).substr(std::string(e.what()).find(' ') + 1)};
     }
     Reader r{name, {}};
     Scene scene = defaultScene();

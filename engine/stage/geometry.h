@@ -1,16 +1,88 @@
-// The stage as the renderer draws it: one MeshData per plant variant, one Instance per plant.
-// The spans point into the stage, which must outlive the renderer.
+// The stage as the renderer draws it: one MeshData per plant variant, one Instance per plant,
+// and the materials: one default (opaque, double-sided, lit, white) for generated plants, and a
+// model's own materials and base colour textures for a plant from a glTF file. The spans point
+// into the stage, which must outlive the renderer.
 #pragma once
 
+#include <algorithm>
+#include <numeric>
+
 #include "engine/gpu/renderer.h"
+#include "engine/model/model.h"
 #include "engine/stage/stage.h"
 
 namespace frond {
 
+namespace detail {
+
+// glTF's alpha modes as the renderer draws them. BLEND is drawn as a mask at 0.5: frond does
+// not sort transparent triangles (docs/scene-format.md, "model").
+inline gpu::MaterialData gpuMaterial(const ModelMaterial& m, int textureBase) {
+    gpu::MaterialData g;
+    g.texture = m.baseColorImage < 0 ? -1 : textureBase + m.baseColorImage;
+    g.alphaCutoff = m.alphaMode == AlphaMode::Mask ? m.alphaCutoff
+                  : m.alphaMode == AlphaMode::Blend ? 0.5f : 0.0f;
+    g.doubleSided = m.doubleSided;
+    g.unlit = m.unlit;
+    return g;
+}
+
+// The model's parts in index order, merged where neighbours share a material; indices that no
+// part covers draw with the model's first material.
+inline std::vector<gpu::MeshSection> modelSections(const ModelMesh& model, uint32_t materialBase) {
+    const std::vector<Part>& parts = model.plant.parts;
+    std::vector<size_t> order(parts.size());
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return parts[a].firstIndex < parts[b].firstIndex; });
+    std::vector<gpu::MeshSection> sections;
+    auto add = [&](uint32_t first, uint32_t end, uint32_t material) {
+        if (end <= first) return;
+        if (!sections.empty() && sections.back().material == material &&
+            sections.back().firstIndex + sections.back().indexCount == first)
+            sections.back().indexCount += end - first;
+        else
+            sections.push_back({first, end - first, material});
+    };
+    uint32_t cursor = 0;
+    for (size_t i : order) {
+        const uint32_t first = std::max(parts[i].firstIndex, cursor);
+        const uint32_t end = parts[i].firstIndex + parts[i].indexCount;
+        add(cursor, first, materialBase);
+        const int material = i < model.partInfo.size() ? model.partInfo[i].material : 0;
+        add(first, end, materialBase + uint32_t(std::max(material, 0)));
+        cursor = std::max(cursor, end);
+    }
+    add(cursor, uint32_t(model.plant.indices.size()), materialBase);
+    return sections;
+}
+
+}  // namespace detail
+
 inline gpu::Geometry stageGeometry(const Stage& stage) {
     gpu::Geometry g;
-    for (const PlantVariant& v : stage.variants)
-        g.meshes.push_back({v.mesh.positions, v.mesh.normals, v.tags, v.colors, v.mesh.indices});
+    int generatedMaterial = -1;  // shared by every generated variant
+    for (const PlantVariant& v : stage.variants) {
+        gpu::MeshData mesh{v.mesh.positions, v.mesh.normals, v.tags, v.colors, v.mesh.indices, {}, {}};
+        if (v.model) {
+            const uint32_t materialBase = uint32_t(g.materials.size());
+            const int textureBase = int(g.textures.size());
+            for (const ModelImage& image : v.model->images)
+                g.textures.push_back({image.width, image.height, image.rgba});
+            for (const ModelMaterial& m : v.model->materials)
+                g.materials.push_back(detail::gpuMaterial(m, textureBase));
+            if (v.model->materials.empty()) g.materials.push_back({});
+            mesh.uvs = v.model->uvs;
+            mesh.sections = detail::modelSections(*v.model, materialBase);
+        } else {
+            if (generatedMaterial < 0) {
+                generatedMaterial = int(g.materials.size());
+                g.materials.push_back({});
+            }
+            mesh.sections.push_back({0, uint32_t(v.mesh.indices.size()), uint32_t(generatedMaterial)});
+        }
+        g.meshes.push_back(std::move(mesh));
+    }
     // Instances of one mesh must be contiguous for its instanced draw.
     for (uint32_t m = 0; m < stage.variants.size(); ++m)
         for (const PlantInstance& p : stage.plants)

@@ -100,21 +100,31 @@ Stage createStage(const Scene& scene) {
     return s;
 }
 
-Result<Stage> buildStage(const Scene& scene) {
-    if (scene.model.file.empty()) return createStage(scene);
+Result<std::shared_ptr<const ModelMesh>> loadStageModel(const Scene& scene) {
     ModelOptions options = defaultModelOptions();
     for (const auto& [name, kind] : scene.model.parts) options.partKinds[name] = kind;
     Result<ModelMesh> model = loadModel(scene.model.file, options);
     if (!model) return Error{model.error()};
+    return std::make_shared<const ModelMesh>(std::move(*model));
+}
+
+Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model) {
     PlantVariant v;
     v.mesh = model->plant;
     v.colors.resize(model->colors.size());
     for (size_t i = 0; i < model->colors.size(); ++i) v.colors[i] = packRgba(model->colors[i]);
-    v.model = std::make_shared<const ModelMesh>(std::move(*model));
+    v.model = std::move(model);
     Stage s;
     s.variants.push_back(std::move(v));
     finishStage(s, scene);
     return s;
+}
+
+Result<Stage> buildStage(const Scene& scene) {
+    if (scene.model.file.empty()) return createStage(scene);
+    Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
+    if (!model) return Error{model.error()};
+    return createModelStage(scene, std::move(*model));
 }
 
 void resegmentStage(Stage& s, int segments) {

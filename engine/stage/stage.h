@@ -1,5 +1,6 @@
 // What is drawn: a field of one or more plants. Plants share a few mesh variants (each a
-// generated plant with its own leaf arrangement, its skeleton and vertex tags); each plant has
+// generated plant with its own leaf arrangement, or the one plant of a glTF model, with its
+// skeleton and vertex tags); each plant has
 // its placement and its own run of segments in one array of all plants' poses and matrices.
 // No Vulkan: engine/gpu uploads these arrays (see engine/stage/geometry.h).
 #pragma once
@@ -68,6 +69,12 @@ Stage createStage(const Scene& scene);
 // field an instance of it), else generated plants as createStage. A model that cannot be read
 // is an Error naming the file and what is wrong.
 Result<Stage> buildStage(const Scene& scene);
+
+// The model of scene.model.file as buildStage reads it (scene.model.parts applied), for callers
+// that build several stages of one model (frond bench); an Error names the file.
+Result<std::shared_ptr<const ModelMesh>> loadStageModel(const Scene& scene);
+// A stage whose every plant is an instance of `model`, laid out as scene.field says.
+Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model);
 
 // Re-cuts every variant into `segments` per part and re-tags every vertex; meshes untouched.
 void resegmentStage(Stage& stage, int segments);

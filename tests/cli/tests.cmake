@@ -61,5 +61,42 @@ add_test(NAME cli.trace_bad_input.unwritable_svg_writes_no_csv
          COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 1 "no-such-dir" --
                  trace --csv @OUT@/trace.csv --svg @OUT@/no-such-dir/t.svg)
 
+# frond export: skinned glTF files the Khronos glTF Validator accepts (tools/setup installs it
+# into build/node/), and its bad input, which leaves @OUT@ empty.
+add_test(NAME cli.export_files_validate
+         COMMAND ${CLI_DIR}/export_ok.sh ${FROND_BIN} ${PROJECT_SOURCE_DIR}/tools/gltf-validate.mjs
+                 ${PROJECT_SOURCE_DIR}/tests/data/external ${CLI_DIR}/data/textured_leaf.gltf)
+function(frond_export_bad_input name code text)
+  add_test(NAME cli.export_bad_input.${name}
+           COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} ${code} ${text} -- export ${ARGN})
+endfunction()
+frond_export_bad_input(unknown_extension 2 "plant.obj" --out @OUT@/plant.obj)
+frond_export_bad_input(missing_out 2 "--out" --bake 1)
+frond_export_bad_input(missing_model 2 "no-such-model.glb" --model @WORK@/no-such-model.glb --out @OUT@/p.glb)
+frond_export_bad_input(model_not_gltf 2 "malformed.json" --model ${CLI_DIR}/data/malformed.json --out @OUT@/p.glb)
+frond_export_bad_input(missing_scene 2 "no-such-scene.json" --scene @WORK@/no-such-scene.json --out @OUT@/p.glb)
+frond_export_bad_input(bake_negative 2 "--bake" --bake -1 --out @OUT@/p.glb)
+frond_export_bad_input(bake_nan 2 "--bake" --bake nan --out @OUT@/p.glb)
+frond_export_bad_input(bake_absurd 2 "--bake" --bake 1e9 --out @OUT@/p.glb)
+frond_export_bad_input(bake_below_one_frame 2 "one frame" --bake 0.01 --out @OUT@/p.glb)
+frond_export_bad_input(too_many_keyframes 2 "keyframes" --bake 3600 --fps 1000 --out @OUT@/p.glb)
+frond_export_bad_input(fps_zero 2 "--fps" --bake 1 --fps 0 --out @OUT@/p.glb)
+frond_export_bad_input(fps_nan 2 "--fps" --bake 1 --fps nan --out @OUT@/p.glb)
+frond_export_bad_input(wind_garbled 2 "--wind 1,x" --bake 1 --wind 1,x --out @OUT@/p.glb)
+frond_export_bad_input(unwritable_path 1 "no-such-dir" --out @OUT@/no-such-dir/p.glb)
+
+# glTF models: --model on every command that takes one, and frond info.
+set(MODELS_DIR ${PROJECT_SOURCE_DIR}/tests/data/external)
+add_test(NAME cli.model_render_and_trace COMMAND ${CLI_DIR}/model_render_ok.sh ${FROND_BIN} ${MODELS_DIR})
+add_test(NAME cli.model_info_tables COMMAND ${CLI_DIR}/model_info_ok.sh ${FROND_BIN} ${MODELS_DIR})
+foreach(kind missing truncated garbage empty)
+  foreach(command render view trace bench info)
+    add_test(NAME cli.model_bad_input.${kind}_${command}
+             COMMAND ${CLI_DIR}/model_bad_input.sh ${FROND_BIN} ${MODELS_DIR} ${kind} ${command})
+  endforeach()
+endforeach()
+add_test(NAME cli.model_bad_input.info_without_model
+         COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 2 "no model" -- info)
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli ENVIRONMENT FROND_VALIDATION=1)

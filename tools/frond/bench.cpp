@@ -17,7 +17,7 @@ namespace frond::cli {
 namespace {
 
 struct BenchArgs {
-    std::string plants = "1,10,100,1000", size = "1280x720", json, scene, paths = "gpu,cpu,static";
+    std::string plants = "1,10,100,1000", size = "1280x720", json, scene, model, paths = "gpu,cpu,static";
     int frames = 120, warmup = 20, threads = 0;
     DeviceFlags device;
     WindFlags wind;
@@ -46,11 +46,16 @@ struct RunResult {
     bool hasGpu = false, hasCpu = false, hasStatic = false;
 };
 
+// The field of generated plants, or of instances of the model (read once by the caller).
+Stage benchStage(const Scene& scene, const std::shared_ptr<const ModelMesh>& model) {
+    return model ? createModelStage(scene, model) : createStage(scene);
+}
+
 // Per-frame samples are stored in vectors sized before the loop, so the timed loop of the GPU
 // path allocates nothing: motion step, one memcpy of matrices, record and submit.
 PathResult runPath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
-                   const BenchArgs& a, ThreadPool& pool) {
-    Stage stage = createStage(scene);
+                   const BenchArgs& a, ThreadPool& pool, const std::shared_ptr<const ModelMesh>& model) {
+    Stage stage = benchStage(scene, model);
     (void)startMotion(stage, scene);  // validated by the caller
     gpu::RendererOptions options;
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
@@ -143,6 +148,13 @@ int runBench(const BenchArgs& a) {
         if (!loaded) return fail(cmd, loaded.error(), kExitUsage);
         scene = *loaded;
     }
+    if (!a.model.empty()) scene.model.file = a.model;
+    std::shared_ptr<const ModelMesh> model;
+    if (!scene.model.file.empty()) {
+        Result<std::shared_ptr<const ModelMesh>> loaded = loadStageModel(scene);
+        if (!loaded) return fail(cmd, loaded.error(), kExitUsage);
+        model = *loaded;
+    }
     if (std::string e = parseSize(a.size, kMaxImageSide, scene.render.width, scene.render.height); !e.empty())
         return fail(cmd, e, kExitUsage);
     if (std::string e = applyWindFlags(a.wind, scene.wind); !e.empty()) return fail(cmd, e, kExitUsage);
@@ -157,7 +169,7 @@ int runBench(const BenchArgs& a) {
     const bool runCpu = a.paths.find("cpu") != std::string::npos;
     const bool runStatic = a.paths.find("static") != std::string::npos;
     {
-        Stage probe = createStage(scene);
+        Stage probe = benchStage(scene, model);
         Result<bool> ok = startMotion(probe, scene);
         if (!ok) return fail(cmd, ok.error(), kExitUsage);
     }
@@ -179,16 +191,16 @@ int runBench(const BenchArgs& a) {
         RunResult run;
         run.plants = n;
         {
-            const Stage stage = createStage(scene);
+            const Stage stage = benchStage(scene, model);
             run.vertices = stageVertexCount(stage);
             run.segments = stage.matrices.size();
         }
         std::printf("plants %d: %zu vertices, %zu segments\n", n, run.vertices, run.segments);
         std::printf("  %-7s %9s %10s %9s %9s %9s\n", "path", "fps", "frame ms", "sim ms", "skin ms", "gpu ms");
         std::fflush(stdout);
-        if (runGpu) run.gpu = runPath(ctx, scene, gpu::Skinning::Gpu, a, pool), run.hasGpu = true, printRow("gpu", run.gpu);
-        if (runCpu) run.cpu = runPath(ctx, scene, gpu::Skinning::Cpu, a, pool), run.hasCpu = true, printRow("cpu", run.cpu);
-        if (runStatic) run.stat = runPath(ctx, scene, gpu::Skinning::Static, a, pool), run.hasStatic = true, printRow("static", run.stat);
+        if (runGpu) run.gpu = runPath(ctx, scene, gpu::Skinning::Gpu, a, pool, model), run.hasGpu = true, printRow("gpu", run.gpu);
+        if (runCpu) run.cpu = runPath(ctx, scene, gpu::Skinning::Cpu, a, pool, model), run.hasCpu = true, printRow("cpu", run.cpu);
+        if (runStatic) run.stat = runPath(ctx, scene, gpu::Skinning::Static, a, pool, model), run.hasStatic = true, printRow("static", run.stat);
         if (run.hasGpu && run.hasCpu && run.cpu.fps > 0)
             std::printf("  gpu/cpu fps: %.2f\n", run.gpu.fps / run.cpu.fps);
         std::fflush(stdout);
@@ -246,6 +258,7 @@ Command addBenchCommand(CLI::App& root) {
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
     app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md)")->option_text("FILE");
+    addModelFlag(*app, args->model);
     app->add_option("--json", args->json, "Also write the figures as JSON")->option_text("FILE");
     addWindFlags(*app, args->wind);
     addDeviceFlags(*app, args->device);

@@ -45,6 +45,15 @@ void addWindFlags(CLI::App& app, WindFlags& flags);
 // Applies the flags to the scene's wind; returns an empty string or the error.
 std::string applyWindFlags(const WindFlags& flags, WindDef& wind);
 
+// --model FILE.gltf|FILE.glb: the plant from a glTF file instead of the generated one (it
+// replaces the scene's model.file; the scene's model.parts still apply).
+inline void addModelFlag(CLI::App& app, std::string& file) {
+    app.add_option("--model", file,
+                   "Plant from a glTF 2.0 file (.gltf or .glb) instead of the generated one; "
+                   "`frond info FILE` shows how it is cut into parts")
+        ->option_text("FILE");
+}
+
 // "WxH" with 1 <= W, H <= maxSide. Returns an empty string on success, else what was wrong.
 std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
 
@@ -61,5 +70,7 @@ Command addRenderCommand(CLI::App& root);
 Command addBenchCommand(CLI::App& root);
 Command addTraceCommand(CLI::App& root);
 Command addViewCommand(CLI::App& root);
+Command addInfoCommand(CLI::App& root);
+Command addExportCommand(CLI::App& root);
 
 }  // namespace frond::cli

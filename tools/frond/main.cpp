@@ -12,7 +12,7 @@ constexpr const char* kDescription =
     "equal-length segments, each turned by quaternions from wind and gravity, and the\n"
     "segment matrices skin the mesh in a Vulkan vertex shader.\n\n"
     "Exit codes: 0 success, 1 the work failed (device, file system), 2 bad input\n"
-    "(flag, scene file), 3 the Vulkan validation layer reported a message.\n";
+    "(flag, scene file, model), 3 the Vulkan validation layer reported a message.\n";
 
 }  // namespace
 
@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
     commands.push_back(frond::cli::addBenchCommand(app));
     commands.push_back(frond::cli::addTraceCommand(app));
     commands.push_back(frond::cli::addViewCommand(app));
+    commands.push_back(frond::cli::addInfoCommand(app));
+    commands.push_back(frond::cli::addExportCommand(app));
 
     try {
         app.parse(argc, argv);

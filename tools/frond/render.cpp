@@ -15,7 +15,7 @@ namespace frond::cli {
 namespace {
 
 struct RenderArgs {
-    std::string scene, size, out = "out", skinning = "gpu", pose, sheet;
+    std::string scene, model, size, out = "out", skinning = "gpu", pose, sheet;
     int frames = 0, segments = 0, plants = 0;
     float fps = 0.0f;
     int64_t seed = -1;
@@ -36,6 +36,7 @@ std::string resolveScene(const RenderArgs& a, Scene& scene, gpu::Skinning& skinn
         if (!loaded) return loaded.error();
         scene = *loaded;
     }
+    if (!a.model.empty()) scene.model.file = a.model;
     if (a.frames != 0) scene.render.frames = a.frames;
     if (a.fps != 0.0f) scene.render.fps = a.fps;
     if (a.segments != 0) scene.segments = a.segments;
@@ -73,6 +74,15 @@ int run(const RenderArgs& a) {
     if (std::string error = resolveScene(a, scene, skinning); !error.empty())
         return fail(cmd, error, kExitUsage);
 
+    // Bad input (a model, the motion) is found before anything is written.
+    Result<Stage> built = buildStage(scene);
+    if (!built) return fail(cmd, built.error(), kExitUsage);
+    Stage& stage = *built;
+    if (scene.pose.kind == PoseKind::Sim) {
+        Result<bool> started = startMotion(stage, scene);
+        if (!started) return fail(cmd, started.error(), kExitUsage);
+    }
+
     std::error_code ec;
     std::filesystem::create_directories(a.out, ec);
     if (ec) return fail(cmd, a.out + ": cannot create output directory (" + ec.message() + ")", kExitFailure);
@@ -80,12 +90,6 @@ int run(const RenderArgs& a) {
     Result<gpu::Context> created = gpu::createContext(contextOptions(a.device));
     if (!created) return fail(cmd, created.error(), kExitFailure);
     gpu::Context& ctx = *created;
-
-    Stage stage = createStage(scene);
-    if (scene.pose.kind == PoseKind::Sim) {
-        Result<bool> started = startMotion(stage, scene);
-        if (!started) return fail(cmd, started.error(), kExitUsage);
-    }
     gpu::RendererOptions options;
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
     options.cpuPath = skinning == gpu::Skinning::Cpu;
@@ -153,6 +157,7 @@ Command addRenderCommand(CLI::App& root) {
     CLI::App* app = root.add_subcommand("render", "Render frames of the animated plant offscreen to PNG");
     app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md)")
         ->option_text("FILE");
+    addModelFlag(*app, args->model);
     app->add_option("--frames", args->frames, "Number of frames (default 48)")
         ->check(CLI::Range(1, kMaxFrames))->option_text("N");
     app->add_option("--fps", args->fps, "Frames per second of animation time (default 24)")

@@ -7,8 +7,10 @@
 
 #include "command.h"
 #include "engine/io/plot.h"
+#include "engine/model/model.h"
 #include "engine/scene/scene.h"
 #include "engine/sim/trace.h"
+#include "engine/stage/stage.h"
 
 namespace frond::cli {
 
@@ -24,7 +26,7 @@ constexpr const char* kCsvHeader =
     "leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating\n";
 
 struct TraceArgs {
-    std::string scene, csv, svg;
+    std::string scene, model, csv, svg;
     double seconds = -1.0;  // negative: the scene's render duration
     double dt = 0.0;        // 0: the scene's motion.dt
     int segments = 0;
@@ -40,6 +42,7 @@ std::string resolveScene(const TraceArgs& a, Scene& scene, double& seconds) {
         if (!loaded) return loaded.error();
         scene = *loaded;
     }
+    if (!a.model.empty()) scene.model.file = a.model;
     WindFlags wind = a.wind;
     if (a.seed >= 0) wind.windSeed = a.seed;
     if (std::string error = applyWindFlags(wind, scene.wind); !error.empty()) return error;
@@ -53,7 +56,8 @@ std::string resolveScene(const TraceArgs& a, Scene& scene, double& seconds) {
                       seconds, double(scene.motion.dt), steps, kMaxTraceSteps);
         return buffer;
     }
-    const std::string where = a.scene.empty() ? std::string("default scene") : a.scene;
+    const std::string where = !a.scene.empty() ? a.scene : !a.model.empty() ? a.model
+                                                                            : std::string("default scene");
     if (std::optional<Error> e = validateSimDef(scene.motion)) return where + ": " + e->message;
     if (std::optional<Error> e = validateWindDef(scene.wind)) return where + ": " + e->message;
     return {};
@@ -128,6 +132,13 @@ Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std:
     return plot;
 }
 
+// The plot's name for what was traced: the model's or the scene's file name.
+std::string traceName(const TraceArgs& a) {
+    if (!a.model.empty()) return std::filesystem::path(a.model).filename().string();
+    if (!a.scene.empty()) return std::filesystem::path(a.scene).filename().string();
+    return "default scene";
+}
+
 int run(const TraceArgs& a) {
     const std::string cmd = "trace";
     Scene scene = defaultScene();
@@ -136,16 +147,23 @@ int run(const TraceArgs& a) {
         return fail(cmd, error, kExitUsage);
 
     // The trace runs the scene's plant alone, at the origin and unturned: its model space is
-    // the world's. A field's other plants and its gusts play no part.
-    const PlantMesh mesh = generatePlant(scene.plant);
+    // the world's. A field's other plants and its gusts play no part. A model's probes are its
+    // first stem part's tip and its first leaf part's tip (zero when it has none).
+    PlantMesh mesh;
+    if (scene.model.file.empty()) {
+        mesh = generatePlant(scene.plant);
+    } else {
+        Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
+        if (!model) return fail(cmd, model.error(), kExitUsage);
+        mesh = (*model)->plant;
+    }
     const Skeleton skeleton = segmentPlant(mesh, scene.segments);
     Result<std::vector<TraceRow>> rows = traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds);
     if (!rows) return fail(cmd, rows.error(), kExitUsage);
 
     std::string svg;
     if (!a.svg.empty())
-        svg = plotSvg(tracePlot(*rows, scene, a.scene.empty() ? std::string("default scene")
-                                      : std::filesystem::path(a.scene).filename().string()));
+        svg = plotSvg(tracePlot(*rows, scene, traceName(a)));
     if (Result<bool> ok = writeTextFile(a.csv, csvText(*rows)); !ok)
         return fail(cmd, ok.error(), kExitFailure);
     if (!a.svg.empty()) {
@@ -176,6 +194,7 @@ Command addTraceCommand(CLI::App& root) {
     app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md): its plant, "
                                             "motion and wind")
         ->option_text("FILE");
+    addModelFlag(*app, args->model);
     app->add_option("--seconds", args->seconds,
                     "Simulated time (default: the scene's frames / fps, 2 s for the default scene; "
                     "at most 3600, and at most 1000000 steps)")

@@ -63,6 +63,7 @@ std::string resolveView(const ViewArgs& a, Scene& scene, gpu::Skinning& skinning
         if (!loaded) return loaded.error();
         scene = *loaded;
     }
+    if (!a.model.empty()) scene.model.file = a.model;
     if (a.plants != 0) scene.field.plants = a.plants;
     if (!a.size.empty()) {
         std::string error = parseSize(a.size, kMaxImageSide, scene.render.width, scene.render.height);
@@ -86,7 +87,7 @@ std::string resolveView(const ViewArgs& a, Scene& scene, gpu::Skinning& skinning
 }
 
 // Everything between the context and the first frame. Returns an empty string or the error.
-std::string setUp(ViewerState& st, const Scene& scene, bool hasSceneFile) {
+std::string setUp(ViewerState& st, const Scene& scene, Stage stage, bool hasSceneFile) {
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     st.window = glfwCreateWindow(scene.render.width, scene.render.height, "frond view", nullptr, nullptr);
     if (!st.window) return "cannot create a window";
@@ -102,7 +103,7 @@ std::string setUp(ViewerState& st, const Scene& scene, bool hasSceneFile) {
     st.swapchain = std::move(*swapchain);
 
     st.scene = scene;
-    st.stage = createStage(scene);
+    st.stage = std::move(stage);
     createViewRenderer(st);
     st.editSegments = scene.segments;
     st.editPlants = scene.field.plants;
@@ -182,6 +183,9 @@ int run(const ViewArgs& a) {
     ViewPlan plan;
     if (std::string error = resolveView(a, scene, skinning, plan); !error.empty())
         return fail(kCmd, error, kExitUsage);
+    // A bad model is bad input whether or not there is a display.
+    Result<Stage> stage = buildStage(scene);
+    if (!stage) return fail(kCmd, stage.error(), kExitUsage);
     if (!envSet("DISPLAY") && !envSet("WAYLAND_DISPLAY")) return noDisplay("DISPLAY is not set");
     if (!glfwInit()) {
         const char* description = nullptr;
@@ -207,7 +211,7 @@ int run(const ViewArgs& a) {
     st->ctx = &*created;
     st->skinning = skinning;
     int code = kExitOk;
-    if (std::string error = setUp(*st, scene, !a.scene.empty()); !error.empty()) {
+    if (std::string error = setUp(*st, scene, std::move(*stage), !a.scene.empty()); !error.empty()) {
         code = fail(kCmd, error, kExitFailure);
     } else {
         ViewUi ui = createViewUi(*st);
@@ -231,6 +235,7 @@ Command addViewCommand(CLI::App& root) {
         "view", "Interactive viewer: the field in wind in a window (F1 or H in it lists the keys)");
     app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md)")
         ->option_text("FILE");
+    addModelFlag(*app, args->model);
     app->add_option("--plants", args->plants, "Plants in the field (default 1)")
         ->check(CLI::Range(1, kMaxPlants))->option_text("N");
     app->add_option("--skinning", args->skinning,

@@ -200,7 +200,9 @@ void applyChanges(ViewerState& st) {
         stopViewSim(st);
         if (c.plants) {
             st.scene.field.plants = c.plants;
-            st.stage = createStage(st.scene);
+            // A model is read once: the new field shares it.
+            std::shared_ptr<const ModelMesh> model = st.stage.variants[0].model;
+            st.stage = model ? createModelStage(st.scene, std::move(model)) : createStage(st.scene);
             reframe(st);
         }
         if (c.segments) {

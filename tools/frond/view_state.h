@@ -30,7 +30,7 @@ inline constexpr int kMaxViewSegments = 64;   // the panel's and the keys' limit
 inline constexpr int kMaxViewPlants = 1000;
 
 struct ViewArgs {
-    std::string scene, size, skinning = "gpu", screenshot;
+    std::string scene, model, size, skinning = "gpu", screenshot;
     std::vector<std::string> resize;  // --resize-at FRAME WxH
     std::vector<std::pair<int, std::string>> presses;  // --press-at FRAME KEY, repeatable
     int plants = 0, frames = 0;

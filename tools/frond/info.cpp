@@ -1,0 +1,185 @@
+// frond info: what frond made of a glTF model, so that a user sees why it moves as it does:
+// its parts (stem, leaf or static, and the rule that decided), their vertices and segments,
+// where each hangs from, the bounds, the materials and the loader's warnings. No Vulkan.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "engine/model/model.h"
+#include "engine/scene/scene.h"
+#include "engine/stage/stage.h"
+
+namespace frond::cli {
+
+namespace {
+
+struct InfoArgs {
+    std::string file, scene;
+    int segments = 0;
+    bool json = false;
+};
+
+// Where a part hangs from: the plant's anchor, or segment `segment` (1-based) of part `part`.
+struct Attachment {
+    int part = -1;
+    int segment = 0;
+};
+
+Attachment attachmentOf(const Skeleton& skeleton, size_t part) {
+    const int first = skeleton.partFirstSegment[part];
+    if (first < 0) return {};
+    const int parent = skeleton.segments[size_t(first)].parent;
+    if (parent <= 0) return {};  // segment 0 is the anchor
+    const Segment& s = skeleton.segments[size_t(parent)];
+    return {s.part, s.indexInPart + 1};
+}
+
+const char* alphaName(AlphaMode mode) {
+    switch (mode) {
+    case AlphaMode::Opaque: return "opaque";
+    case AlphaMode::Mask: return "mask";
+    case AlphaMode::Blend: return "blend";
+    }
+    return "?";
+}
+
+std::string hangsFrom(const Attachment& at, int segmentsPerPart) {
+    if (at.part < 0) return "anchor";
+    return "part " + std::to_string(at.part) + " seg " + std::to_string(at.segment) + "/" +
+           std::to_string(segmentsPerPart);
+}
+
+std::string textureText(const ModelMesh& m, const ModelMaterial& mat) {
+    if (mat.baseColorImage < 0) return "no texture";
+    const ModelImage& image = m.images[size_t(mat.baseColorImage)];
+    return "image " + std::to_string(mat.baseColorImage) + " (" + std::to_string(image.width) + "x" +
+           std::to_string(image.height) + ")";
+}
+
+void printTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton) {
+    const std::vector<Part>& parts = m.plant.parts;
+    int counts[3] = {0, 0, 0};
+    for (const Part& p : parts) ++counts[int(p.kind)];
+    const glm::vec3 lo = m.boundsMin, hi = m.boundsMax;
+    std::printf("%s: %zu vertices, %zu triangles, %zu parts (%d stem, %d leaf, %d static), "
+                "%d segments per stem or leaf\n",
+                file.c_str(), m.plant.positions.size(), m.plant.indices.size() / 3, parts.size(),
+                counts[0], counts[1], counts[2], skeleton.segmentsPerPart);
+    std::printf("bounds: (%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m; size %.4g x %.4g x %.4g m\n",
+                double(lo.x), double(lo.y), double(lo.z), double(hi.x), double(hi.y), double(hi.z),
+                double(hi.x - lo.x), double(hi.y - lo.y), double(hi.z - lo.z));
+    int nameWidth = 4;
+    for (const Part& p : parts) nameWidth = std::max(nameWidth, int(std::min<size_t>(p.name.size(), 40)));
+    std::printf("\n%4s  %-6s  %-*s  %8s  %9s  %8s  %-18s  %9s  %-8s  %s\n", "part", "kind", nameWidth,
+                "name", "vertices", "triangles", "segments", "hangs from", "axis (m)", "material",
+                "why this kind");
+    for (size_t i = 0; i < parts.size(); ++i) {
+        const Part& p = parts[i];
+        const ModelPart& info = m.partInfo[i];
+        const int segments = skeleton.partFirstSegment[i] < 0 ? 0 : skeleton.segmentsPerPart;
+        std::printf("%4zu  %-6s  %-*.*s  %8u  %9u  %8d  %-18s  %9.4g  %-8d  %s\n", i,
+                    partKindName(p.kind), nameWidth, nameWidth, p.name.c_str(), p.vertexCount,
+                    p.indexCount / 3, segments,
+                    p.kind == PartKind::Static ? "-" : hangsFrom(attachmentOf(skeleton, i), skeleton.segmentsPerPart).c_str(),
+                    double(glm::length(p.axisEnd - p.axisStart)), info.material, info.reason.c_str());
+    }
+    std::printf("\n%8s  %-24s  %-30s  %-22s  %-12s  %s\n", "material", "name", "base colour (linear RGBA)",
+                "texture", "alpha", "sides, shading");
+    for (size_t i = 0; i < m.materials.size(); ++i) {
+        const ModelMaterial& mat = m.materials[i];
+        char colour[64], alpha[32];
+        const glm::vec4 c = mat.baseColorFactor;
+        std::snprintf(colour, sizeof colour, "%.3f %.3f %.3f %.3f", double(c.r), double(c.g),
+                      double(c.b), double(c.a));
+        std::snprintf(alpha, sizeof alpha, mat.alphaMode == AlphaMode::Mask ? "%s %.3g" : "%s",
+                      alphaName(mat.alphaMode), double(mat.alphaCutoff));
+        std::printf("%8zu  %-24.24s  %-30s  %-22s  %-12s  %s, %s\n", i, mat.name.c_str(), colour,
+                    textureText(m, mat).c_str(), alpha, mat.doubleSided ? "double-sided" : "single-sided",
+                    mat.unlit ? "unlit" : "lit");
+    }
+    std::printf("\n%zu warning(s)\n", m.warnings.size());
+    for (const std::string& w : m.warnings) std::printf("  %s\n", w.c_str());
+}
+
+nlohmann::json vec3Json(glm::vec3 v) { return {v.x, v.y, v.z}; }
+
+nlohmann::json infoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton) {
+    nlohmann::json doc = {{"file", file},
+                          {"vertices", m.plant.positions.size()},
+                          {"triangles", m.plant.indices.size() / 3},
+                          {"segments_per_part", skeleton.segmentsPerPart},
+                          {"bounds", {{"min", vec3Json(m.boundsMin)}, {"max", vec3Json(m.boundsMax)}}},
+                          {"parts", nlohmann::json::array()},
+                          {"materials", nlohmann::json::array()},
+                          {"warnings", m.warnings}};
+    for (size_t i = 0; i < m.plant.parts.size(); ++i) {
+        const Part& p = m.plant.parts[i];
+        const Attachment at = attachmentOf(skeleton, i);
+        nlohmann::json j = {{"kind", partKindName(p.kind)}, {"name", p.name},
+                            {"reason", m.partInfo[i].reason}, {"vertices", p.vertexCount},
+                            {"triangles", p.indexCount / 3},
+                            {"segments", skeleton.partFirstSegment[i] < 0 ? 0 : skeleton.segmentsPerPart},
+                            {"material", m.partInfo[i].material},
+                            {"axis_start", vec3Json(p.axisStart)}, {"axis_end", vec3Json(p.axisEnd)},
+                            {"axis_length", glm::length(p.axisEnd - p.axisStart)}};
+        j["parent_part"] = p.kind == PartKind::Static || at.part < 0 ? nlohmann::json(nullptr) : nlohmann::json(at.part);
+        j["parent_segment"] = p.kind == PartKind::Static || at.part < 0 ? nlohmann::json(nullptr) : nlohmann::json(at.segment);
+        doc["parts"].push_back(j);
+    }
+    for (const ModelMaterial& mat : m.materials) {
+        const glm::vec4 c = mat.baseColorFactor;
+        nlohmann::json j = {{"name", mat.name}, {"base_color_factor", {c.r, c.g, c.b, c.a}},
+                            {"alpha_mode", alphaName(mat.alphaMode)}, {"alpha_cutoff", mat.alphaCutoff},
+                            {"double_sided", mat.doubleSided}, {"unlit", mat.unlit}};
+        j["texture"] = mat.baseColorImage < 0 ? nlohmann::json(nullptr) : nlohmann::json(textureText(m, mat));
+        doc["materials"].push_back(j);
+    }
+    return doc;
+}
+
+int run(const InfoArgs& a) {
+    const std::string cmd = "info";
+    Scene scene = defaultScene();
+    if (!a.scene.empty()) {
+        Result<Scene> loaded = loadScene(a.scene);
+        if (!loaded) return fail(cmd, loaded.error(), kExitUsage);
+        scene = *loaded;
+    }
+    if (!a.file.empty()) scene.model.file = a.file;
+    if (scene.model.file.empty())
+        return fail(cmd, "no model: give FILE.gltf|FILE.glb, or a --scene with model.file", kExitUsage);
+    if (a.segments != 0) scene.segments = a.segments;
+    Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
+    if (!model) return fail(cmd, model.error(), kExitUsage);
+    const ModelMesh& m = **model;
+    const Skeleton skeleton = segmentPlant(m.plant, scene.segments);
+    if (a.json) std::printf("%s\n", infoJson(scene.model.file, m, skeleton).dump(2).c_str());
+    else printTable(scene.model.file, m, skeleton);
+    return kExitOk;
+}
+
+}  // namespace
+
+Command addInfoCommand(CLI::App& root) {
+    auto args = std::make_shared<InfoArgs>();
+    CLI::App* app = root.add_subcommand(
+        "info", "Show what frond makes of a glTF model: parts, kinds and why, segments, attachments");
+    app->footer(
+        "Each part is a stem, a leaf or static (docs/scene-format.md, \"model\", gives the rules);\n"
+        "'why this kind' names the rule that decided. A stem or leaf is cut into the given number\n"
+        "of segments along its axis and hangs from the plant's anchor or from a segment of\n"
+        "another part (counted from that part's root).");
+    app->add_option("file", args->file, "The model (.gltf or .glb); default: the scene's model.file")
+        ->option_text("FILE");
+    app->add_option("--scene", args->scene, "Scene file whose model.parts (and segments) apply")
+        ->option_text("FILE");
+    app->add_option("--segments", args->segments, "Segments per stem or leaf (default 20)")
+        ->check(CLI::Range(1, kMaxSegments))->option_text("N");
+    app->add_flag("--json", args->json, "Print the same as JSON");
+    return {app, [args] { return run(*args); }};
+}
+
+}  // namespace frond::cli
