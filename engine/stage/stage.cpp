@@ -127,6 +127,10 @@ Result<Stage> buildStage(const Scene& scene) {
     return createModelStage(scene, std::move(*model));
 }
 
+namespace {
+Result<bool> createSims(Stage& s);
+}  // namespace
+
 void resegmentStage(Stage& s, int segments) {
     for (PlantVariant& v : s.variants) {
         v.skeleton = segmentPlant(v.mesh, segments);
@@ -139,6 +143,9 @@ void resegmentStage(Stage& s, int segments) {
     }
     s.local.assign(base, glm::quat(1, 0, 0, 0));
     s.matrices.resize(base);
+    // A running motion model restarts from the new skeletons' rest shapes, keeping its time,
+    // wind and definitions (the viewer re-tags live).
+    if (s.motion.active && !createSims(s)) s.motion.active = false;
     updateMatrices(s);
 }
 
@@ -201,19 +208,20 @@ void computeDelays(Stage& s) {
 
 }  // namespace
 
-Result<bool> startMotion(Stage& s, const Scene& scene) {
-    if (std::optional<Error> e = validateSimDef(scene.motion)) return *e;
-    if (std::optional<Error> e = validateWindDef(scene.wind)) return *e;
+namespace {
+
+// One state per plant from the skeletons as they are now: each plant's drooped rest shape,
+// posed at rest. m.def must be valid.
+Result<bool> createSims(Stage& s) {
     StageMotion& m = s.motion;
-    m = StageMotion();
-    m.def = scene.motion;
-    m.gust = scene.gust;
     std::vector<SimState> perVariant;
     for (const PlantVariant& v : s.variants) {
         Result<SimState> sim = createSim(v.skeleton, v.mesh.parts, m.def);
         if (!sim) return Error{sim.error()};
         perVariant.push_back(std::move(*sim));
     }
+    m.sims.clear();
+    m.toModel.clear();
     for (const PlantInstance& p : s.plants) {
         m.sims.push_back(perVariant[p.variant]);
         // Placement is a turn R about +Y times a uniform scale s: world directions reach the
@@ -221,6 +229,19 @@ Result<bool> startMotion(Stage& s, const Scene& scene) {
         const glm::mat3 linear(p.placement);
         m.toModel.push_back(glm::transpose(linear) / glm::length(linear[0]));
     }
+    return true;
+}
+
+}  // namespace
+
+Result<bool> startMotion(Stage& s, const Scene& scene) {
+    if (std::optional<Error> e = validateSimDef(scene.motion)) return *e;
+    if (std::optional<Error> e = validateWindDef(scene.wind)) return *e;
+    StageMotion& m = s.motion;
+    m = StageMotion();
+    m.def = scene.motion;
+    m.gust = scene.gust;
+    if (Result<bool> ok = createSims(s); !ok) return ok;
     m.active = true;
     setStageWind(s, scene.wind);
     updateMatrices(s);
@@ -231,8 +252,12 @@ void setStageWind(Stage& s, const WindDef& def) {
     StageMotion& m = s.motion;
     m.windDef = def;
     computeDelays(s);
-    m.winds.assign(s.plants.size(), createWind(def));
-    m.reference = createWind(def);
+    // Each plant's wind starts now, at its own delay, so a change mid-run neither replays the
+    // random walk since t = 0 nor jumps.
+    m.winds.clear();
+    for (size_t i = 0; i < s.plants.size(); ++i)
+        m.winds.push_back(createWindAt(def, std::max(0.0, m.time - double(m.delay[i]))));
+    m.reference = createWindAt(def, m.time);
 }
 
 namespace {
