@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <unistd.h>
+
 #include "command.h"
 #include "engine/gpu/renderer.h"
 #include "engine/io/image.h"
@@ -114,9 +116,13 @@ int run(const RenderArgs& a) {
 
     const auto start = Clock::now();
     const uint32_t inFlight = uint32_t(renderer.slots.size());
+    const bool interactive = isatty(fileno(stderr)) != 0 && frames >= 20;
     for (int frame = 0; frame < frames + int(inFlight); ++frame) {
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, uint32_t(frame));
         if (frame >= int(inFlight)) collect(slot, frame - int(inFlight));
+        // Progress for a person watching a long render; nothing when stderr is not a terminal.
+        if (interactive && frame > 0 && frame % std::max(1, frames / 20) == 0 && frame < frames)
+            std::fprintf(stderr, "\rfrond render: frame %d of %d", frame, frames);
         if (frame >= frames) continue;
         // Frame 0 shows the rest shape; each later frame advances the simulation by 1/fps of
         // animation time in fixed steps.
@@ -130,6 +136,7 @@ int run(const RenderArgs& a) {
         gpu::submitFrame(ctx, renderer, slot, skinning, constants);
     }
     const double totalMs = msSince(start);
+    if (interactive) std::fprintf(stderr, "\r\033[K");
     std::string deviceName = ctx.properties.deviceName;
     gpu::destroyRenderer(ctx, renderer);
 
