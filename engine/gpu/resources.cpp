@@ -65,25 +65,10 @@ void uploadBuffer(const Context& ctx, VkCommandPool pool, Buffer& dst, const voi
     Buffer staging = createBuffer(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, MemoryUse::Upload);
     std::memcpy(staging.mapped, data, size);
 
-    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = pool;
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    VkCommandBuffer cmd;
-    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &cmd));
-    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    VkBufferCopy region = {0, 0, size};
-    vkCmdCopyBuffer(cmd, staging.buffer, dst.buffer, 1, &region);
-    VK_CHECK(vkEndCommandBuffer(cmd));
-
-    VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &cmd;
-    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, VK_NULL_HANDLE));
-    VK_CHECK(vkQueueWaitIdle(ctx.queue));
-    vkFreeCommandBuffers(ctx.device, pool, 1, &cmd);
+    submitOnce(ctx, pool, [&](VkCommandBuffer cmd) {
+        VkBufferCopy region = {0, 0, size};
+        vkCmdCopyBuffer(cmd, staging.buffer, dst.buffer, 1, &region);
+    });
     destroyBuffer(ctx, staging);
 }
 

@@ -19,6 +19,29 @@ enum class MemoryUse { Device, Upload, Readback };
 Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use);
 void destroyBuffer(const Context& ctx, Buffer& buffer);
 
+// Records commands with `record(cmd)` into a one-time command buffer from `pool`, submits it
+// and waits for the queue: for uploads at load time, never in a frame loop.
+template <class Record>
+void submitOnce(const Context& ctx, VkCommandPool pool, Record&& record) {
+    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = pool;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    VkCommandBuffer cmd;
+    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &cmd));
+    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+    record(cmd);
+    VK_CHECK(vkEndCommandBuffer(cmd));
+    VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd;
+    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, VK_NULL_HANDLE));
+    VK_CHECK(vkQueueWaitIdle(ctx.queue));
+    vkFreeCommandBuffers(ctx.device, pool, 1, &cmd);
+}
+
 // Copies `size` bytes into a device-local buffer through a staging buffer; waits for the copy.
 void uploadBuffer(const Context& ctx, VkCommandPool pool, Buffer& dst, const void* data,
                   VkDeviceSize size);

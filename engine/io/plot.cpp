@@ -2,6 +2,8 @@
 // a pixel), which keeps files small and the drawing exact to the eye.
 #include "engine/io/plot.h"
 
+#include "engine/base/file.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -199,22 +201,7 @@ std::string plotSvg(const Plot& plot) {
 }
 
 Result<bool> writeTextFile(const std::string& path, std::string_view text) {
-    const std::string tmp = path + ".tmp";
-    std::FILE* file = std::fopen(tmp.c_str(), "wb");
-    if (!file) return Error{path + ": cannot write (" + std::strerror(errno) + ")"};
-    const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
-    const int savedErrno = errno;
-    const bool closed = std::fclose(file) == 0;
-    if (!written || !closed) {
-        std::remove(tmp.c_str());
-        return Error{path + ": cannot write (" + std::strerror(written ? errno : savedErrno) + ")"};
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string reason = std::strerror(errno);
-        std::remove(tmp.c_str());
-        return Error{path + ": cannot write (" + reason + ")"};
-    }
-    return true;
+    return writeFileAtomically(path, text);
 }
 
 }  // namespace frond

@@ -11,6 +11,7 @@
 
 #include <stb_image_write.h>
 
+#include "engine/base/file.h"
 #include "engine/model/tinygltf_include.h"
 
 namespace frond {
@@ -383,22 +384,7 @@ void addAnimation(Builder& b, const ExportPlant& plant, const BakedClip& clip) {
 // ---- file ----
 
 Result<bool> writeAtomically(const std::string& path, const std::string& bytes) {
-    const std::string tmp = path + ".tmp";
-    std::FILE* file = std::fopen(tmp.c_str(), "wb");
-    if (!file) return Error{path + ": cannot write (" + std::strerror(errno) + ")"};
-    const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
-    const int savedErrno = errno;
-    const bool closed = std::fclose(file) == 0;
-    if (!written || !closed) {
-        std::remove(tmp.c_str());
-        return Error{path + ": cannot write (" + std::strerror(written ? errno : savedErrno) + ")"};
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        const std::string reason = std::strerror(errno);
-        std::remove(tmp.c_str());
-        return Error{path + ": cannot write (" + reason + ")"};
-    }
-    return true;
+    return writeFileAtomically(path, bytes);
 }
 
 Value sceneExtras(const ExportPlant& plant, const BakedClip* clip) {

@@ -24,22 +24,7 @@ void uploadFonts(const gpu::Context& ctx) {
     poolInfo.queueFamilyIndex = ctx.queueFamily;
     VkCommandPool pool;
     VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool));
-    VkCommandBufferAllocateInfo alloc = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = pool;
-    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    alloc.commandBufferCount = 1;
-    VkCommandBuffer cmd;
-    VK_CHECK(vkAllocateCommandBuffers(ctx.device, &alloc, &cmd));
-    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    ImGui_ImplVulkan_CreateFontsTexture(cmd);
-    VK_CHECK(vkEndCommandBuffer(cmd));
-    VkSubmitInfo submit = {VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &cmd;
-    VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, VK_NULL_HANDLE));
-    VK_CHECK(vkQueueWaitIdle(ctx.queue));
+    gpu::submitOnce(ctx, pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
     ImGui_ImplVulkan_DestroyFontUploadObjects();
     vkDestroyCommandPool(ctx.device, pool, nullptr);
 }
