@@ -10,25 +10,12 @@ namespace {
 
 constexpr VkFormat kTextureFormat = VK_FORMAT_R8G8B8A8_SRGB;  // the sampler decodes to linear
 
-// One mip level's layout change.
+// A layout change of mip levels [level, level + levels) of a colour texture.
 void levelBarrier(VkCommandBuffer cmd, VkImage image, uint32_t level, uint32_t levels,
                   VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage,
                   VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-    VkImageMemoryBarrier2 barrier = {VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    barrier.srcStageMask = srcStage;
-    barrier.srcAccessMask = srcAccess;
-    barrier.dstStageMask = dstStage;
-    barrier.dstAccessMask = dstAccess;
-    barrier.oldLayout = from;
-    barrier.newLayout = to;
-    barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    barrier.image = image;
-    barrier.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, level, levels, 0, 1};
-    VkDependencyInfo dep = {VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.imageMemoryBarrierCount = 1;
-    dep.pImageMemoryBarriers = &barrier;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    imageBarrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, from, to, srcStage, srcAccess, dstStage,
+                 dstAccess, level, levels);
 }
 
 // Mipmaps need linear blits of the format; without them a texture has one level.
