@@ -1,30 +1,52 @@
-# frond_core: the paper's model and everything that needs neither Vulkan nor files.
-file(GLOB FROND_CORE_SOURCES CONFIGURE_DEPENDS
-    plant/*.cpp sim/*.cpp skin/*.cpp view/*.cpp)
-add_library(frond_core STATIC ${FROND_CORE_SOURCES})
-target_include_directories(frond_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(frond_core PUBLIC glm::glm Threads::Threads PRIVATE frond_warnings)
+# One library per room of engine/, linked only downward (docs/architecture.md gives the order;
+# tools/check-layers keeps the includes true to it). Each room's sources are its folder's .cpp.
+function(frond_room name)
+  cmake_parse_arguments(ROOM "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(frond_${name} STATIC ${ROOM_SOURCES})
+  target_include_directories(frond_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(frond_${name} PUBLIC ${ROOM_PUBLIC} PRIVATE frond_warnings ${ROOM_PRIVATE})
+endfunction()
 
-# frond_io: scene files (JSON), images, and the stage (what a frame draws, built from a scene).
-file(GLOB FROND_IO_SOURCES CONFIGURE_DEPENDS scene/*.cpp io/*.cpp stage/*.cpp)
-add_library(frond_io STATIC ${FROND_IO_SOURCES})
-target_link_libraries(frond_io PUBLIC frond_core frond_model nlohmann_json::nlohmann_json PRIVATE frond_warnings stb)
+# base: Result, files, the thread pool; headers only.
+add_library(frond_base INTERFACE)
+target_include_directories(frond_base INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(frond_base INTERFACE frond::threads)
 
-# frond_model: plant models from glTF files. tinygltf's implementation is compiled in
-# (engine/model/tinygltf.cpp) so that sanitizers see it; only the package's header is used.
-find_package(TinyGLTF REQUIRED)
-file(GLOB FROND_MODEL_SOURCES CONFIGURE_DEPENDS model/*.cpp)
-add_library(frond_model STATIC ${FROND_MODEL_SOURCES})
-target_include_directories(frond_model SYSTEM PRIVATE
-    $<TARGET_PROPERTY:TinyGLTF::TinyGLTF,INTERFACE_INCLUDE_DIRECTORIES>)
-target_link_libraries(frond_model PUBLIC frond_core
-    PRIVATE nlohmann_json::nlohmann_json stb frond_warnings)
+file(GLOB PLANT CONFIGURE_DEPENDS plant/*.cpp)
+frond_room(plant SOURCES ${PLANT} PUBLIC frond_base frond::glm)
+file(GLOB SIM CONFIGURE_DEPENDS sim/*.cpp)
+frond_room(sim SOURCES ${SIM} PUBLIC frond_plant)
+file(GLOB SKIN CONFIGURE_DEPENDS skin/*.cpp)
+frond_room(skin SOURCES ${SKIN} PUBLIC frond_plant)
+file(GLOB MODEL CONFIGURE_DEPENDS model/*.cpp)
+frond_room(model SOURCES ${MODEL} PUBLIC frond_plant PRIVATE frond::tinygltf frond::json frond::stb)
+file(GLOB CAMERA CONFIGURE_DEPENDS camera/*.cpp)
+frond_room(camera SOURCES ${CAMERA} PUBLIC frond::glm)
+file(GLOB IMAGE CONFIGURE_DEPENDS image/*.cpp)
+frond_room(image SOURCES ${IMAGE} PUBLIC frond_base PRIVATE frond::stb)
+file(GLOB PLOT CONFIGURE_DEPENDS plot/*.cpp)
+frond_room(plot SOURCES ${PLOT} PUBLIC frond_base)
+file(GLOB SCENE CONFIGURE_DEPENDS scene/*.cpp)
+frond_room(scene SOURCES ${SCENE} PUBLIC frond_sim frond_camera PRIVATE frond::json)
+file(GLOB STAGE CONFIGURE_DEPENDS stage/*.cpp)
+frond_room(stage SOURCES ${STAGE} PUBLIC frond_scene frond_sim frond_skin frond_model frond_camera)
 
-# frond_gpu: the only code that includes Vulkan.
+# gpu: the only code that includes Vulkan (and the window surface and overlay that need it).
 if(FROND_BUILD_TOOLS)
-  find_package(Vulkan REQUIRED)
-  file(GLOB FROND_GPU_SOURCES CONFIGURE_DEPENDS gpu/*.cpp)
-  add_library(frond_gpu STATIC ${FROND_GPU_SOURCES})
-  target_link_libraries(frond_gpu PUBLIC frond_core Vulkan::Vulkan PRIVATE frond_warnings)
+  file(GLOB GPU CONFIGURE_DEPENDS gpu/*.cpp)
+  frond_room(gpu SOURCES ${GPU} PUBLIC frond_stage frond::vulkan PRIVATE frond::glfw frond::imgui)
   target_include_directories(frond_gpu PUBLIC ${PROJECT_BINARY_DIR}/generated)
+  add_dependencies(frond_gpu frond_shaders)
+endif()
+
+# app: what every command shares. frond_app needs no Vulkan (flags to scene, bake sampling,
+# trace files), so the unit tests link it under the sanitizers too; frond_player is the frame
+# player over engine/gpu.
+set(APP_PLAYER ${CMAKE_CURRENT_SOURCE_DIR}/app/player.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/cpu_skinning.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/bench.cpp)
+file(GLOB APP CONFIGURE_DEPENDS app/*.cpp)
+list(REMOVE_ITEM APP ${APP_PLAYER})
+frond_room(app SOURCES ${APP} PUBLIC frond_stage frond_image frond_plot frond::cli11)
+if(FROND_BUILD_TOOLS)
+  frond_room(player SOURCES ${APP_PLAYER} PUBLIC frond_app frond_gpu)
 endif()

@@ -1,10 +1,9 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
+include(GoogleTest)  # GTest itself is found in third_party/
 
 # Unit tests: the engine without Vulkan. Also run under AddressSanitizer + UBSan (preset asan).
 file(GLOB FROND_UNIT_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(frond_unit_tests ${FROND_UNIT_TEST_SOURCES})
-target_link_libraries(frond_unit_tests PRIVATE frond_core frond_io frond_model GTest::gtest_main frond_warnings)
+target_link_libraries(frond_unit_tests PRIVATE frond_app frond::gtest_main frond_warnings)
 # The real plant models the model tests load, copied from ../shared/testdata/external with
 # their SOURCE.txt licences (tests fail, not skip, when they are missing).
 target_compile_definitions(frond_unit_tests PRIVATE

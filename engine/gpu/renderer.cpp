@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cstddef>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "shaders/plant.frag.h"
@@ -398,46 +400,29 @@ FrameSlot& acquireSlot(const Context& ctx, Renderer& r, uint32_t index) {
 }
 
 void writeSegments(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices) {
-    std::memcpy(slot.segments.mapped, matrices.data(),
-                std::min<size_t>(matrices.size(), r.geometry.segmentCount) * sizeof(SegmentMatrix));
-}
-
-namespace {
-
-// Skins instances [first, last) into world-space position and normal arrays.
-void skinInstances(const Renderer& r, std::span<const SegmentMatrix> matrices, glm::vec3* positions,
-                   glm::vec3* normals, size_t first, size_t last) {
-    for (size_t i = first; i < last; ++i) {
-        const Instance& inst = r.geometry.instances[i];
-        const MeshData& mesh = r.geometry.meshes[inst.mesh];
-        const size_t n = mesh.positions.size();
-        const uint32_t v = r.instanceVertex[i];
-        skinVertices(mesh.positions, mesh.normals, mesh.tags, inst.segmentBase, matrices,
-                     {positions + v, n}, {normals + v, n});
+    // A stage re-cut or re-laid without a new renderer would draw with stale tags: stop with the
+    // two counts rather than draw a wrong field or write past the buffer.
+    if (matrices.size() != r.geometry.segmentCount) {
+        std::fprintf(stderr, "frond: writeSegments: %zu segment matrices for a renderer built for %u; "
+                             "re-create the renderer after changing the stage\n",
+                     matrices.size(), r.geometry.segmentCount);
+        std::abort();
     }
+    std::memcpy(slot.segments.mapped, matrices.data(), matrices.size() * sizeof(SegmentMatrix));
 }
 
-}  // namespace
-
-void skinOnCpu(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices,
-               ThreadPool* pool) {
-    assert(r.options.cpuPath && "the renderer was created without the CPU path's buffers");
+CpuSkinTarget cpuSkinTarget(Renderer& r, FrameSlot& slot) {
+    if (!r.options.cpuPath) {
+        std::fprintf(stderr, "frond: cpuSkinTarget: the renderer was created without the CPU path's buffers\n");
+        std::abort();
+    }
     auto* positions = static_cast<glm::vec3*>(slot.skinned.mapped);
-    glm::vec3* normals = positions + r.worldVertexCount;
-    auto work = [&](size_t first, size_t last) {
-        skinInstances(r, matrices, positions, normals, first, last);
-    };
-    const size_t count = r.geometry.instances.size();
-    if (pool) pool->parallelFor(count, work);
-    else work(0, count);
+    return {{positions, r.worldVertexCount}, {positions + r.worldVertexCount, r.worldVertexCount}};
 }
 
-void placeStatic(const Context& ctx, Renderer& r, std::span<const SegmentMatrix> rest) {
+void placeStatic(const Context& ctx, Renderer& r, std::span<const glm::vec3> world) {
     destroyBuffer(ctx, r.placedVertices);
-    std::vector<glm::vec3> world(2 * size_t(r.worldVertexCount));
-    skinInstances(r, rest, world.data(), world.data() + r.worldVertexCount, 0,
-                  r.geometry.instances.size());
-    const VkDeviceSize bytes = world.size() * sizeof(glm::vec3);
+    const VkDeviceSize bytes = world.size_bytes();
     r.placedVertices = createStaticBuffer(ctx, r.pool, world.data(), bytes,
                                           VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
 }
@@ -594,10 +579,11 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skin
     submit.pCommandBufferInfos = &cmdInfo;
     VK_CHECK(vkQueueSubmit2(ctx.queue, 1, &submit, slot.fence));
     slot.pending = true;
+    slot.submitted = true;
 }
 
 double gpuMilliseconds(const Context& ctx, const Renderer& r, uint32_t index) {
-    if (!r.timestamps) return -1.0;
+    if (!r.timestamps || !r.slots[index % r.slots.size()].submitted) return -1.0;
     uint64_t ticks[2] = {};
     const uint32_t first = 2 * (index % uint32_t(r.slots.size()));
     if (vkGetQueryPoolResults(ctx.device, r.timestamps, first, 2, sizeof(ticks), ticks,

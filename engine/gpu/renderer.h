@@ -16,7 +16,6 @@
 
 #include <glm/glm.hpp>
 
-#include "engine/base/thread_pool.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/material.h"
 #include "engine/gpu/resources.h"
@@ -80,6 +79,7 @@ struct FrameSlot {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     bool pending = false;       // submitted and not yet waited for
+    bool submitted = false;     // has been submitted at least once (its timestamps are written)
     Buffer segments;            // SegmentMatrix[segmentCount], mapped
     Buffer skinned;             // CPU path: every instance's world positions then normals
     VkDescriptorSet descriptors = VK_NULL_HANDLE;
@@ -127,14 +127,22 @@ void resizeRenderer(const Context& ctx, Renderer& renderer, VkExtent2D size);
 // buffer then holds that previous frame's pixels, and its mapped buffers may be written.
 FrameSlot& acquireSlot(const Context& ctx, Renderer& renderer, uint32_t index);
 
-// The CPU side of a frame, written into the slot's mapped memory: segment matrices for the
-// GPU path, or, for the CPU path, every instance's vertices skinned by them (plants split
-// across the pool's threads; without a pool, on the caller's thread).
+// The GPU path's side of a frame: the segment matrices into the slot's mapped buffer. Their
+// count must be the renderer's (Geometry::segmentCount); anything else is a programming error
+// that stops the program with both counts.
 void writeSegments(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices);
-void skinOnCpu(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices,
-               ThreadPool* pool = nullptr);
-// The static path's world-space vertices, from matrices of the rest pose; once, at load.
-void placeStatic(const Context& ctx, Renderer& renderer, std::span<const SegmentMatrix> rest);
+
+// The CPU path's side of a frame: where the caller writes every instance's skinned vertices
+// (world space; instance i's vertices start at Renderer::instanceVertex[i], in the order of
+// Geometry::instances), mapped memory of the slot. engine/gpu skins nothing itself.
+struct CpuSkinTarget {
+    std::span<glm::vec3> positions, normals;  // worldVertexCount each
+};
+CpuSkinTarget cpuSkinTarget(Renderer& renderer, FrameSlot& slot);
+
+// The static path's world-space vertices (positions then normals, laid out as CpuSkinTarget),
+// uploaded once at load.
+void placeStatic(const Context& ctx, Renderer& renderer, std::span<const glm::vec3> world);
 
 // Records the draws of the whole field with the given path, inside a rendering the caller
 // began, with viewport and scissor set.
@@ -152,7 +160,7 @@ void beginSlotRendering(VkCommandBuffer cmd, const Renderer& renderer, const Fra
                         VkImageView target, VkExtent2D extent);
 
 // GPU milliseconds of the slot's last finished frame (timestamp queries); negative when the
-// device has no timestamps.
+// device has no timestamps or the slot was never submitted.
 double gpuMilliseconds(const Context& ctx, const Renderer& renderer, uint32_t index);
 void writeTimestamp(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot, bool end);
 

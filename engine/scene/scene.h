@@ -11,7 +11,7 @@
 #include "engine/plant/plant.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
-#include "engine/view/camera.h"
+#include "engine/camera/camera.h"
 
 namespace frond {
 

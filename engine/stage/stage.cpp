@@ -8,7 +8,7 @@
 
 #include "engine/model/model.h"
 #include "engine/plant/random.h"
-#include "engine/view/camera.h"
+#include "engine/camera/camera.h"
 
 namespace frond {
 

@@ -13,7 +13,7 @@
 #include "engine/scene/scene.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
-#include "engine/view/camera.h"
+#include "engine/camera/camera.h"
 #include "engine/skin/skin.h"
 
 namespace frond {

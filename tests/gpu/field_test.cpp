@@ -104,7 +104,7 @@ TEST_F(GpuTest, GpuPathFrameWorkDoesNotAllocate) {
     options.size = {64, 48};
     options.readback = false;
     options.cpuPath = false;
-    gpu::Renderer renderer = gpu::createRenderer(ctx, options, stageGeometry(stage));
+    gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(stage));
     auto counted = [](auto&& work) {
         countAllocations = true;
         work();

@@ -4,9 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/app/player.h"
 #include "engine/gpu/renderer.h"
-#include "engine/io/image.h"
-#include "engine/stage/geometry.h"
+#include "engine/gpu/stage_geometry.h"
+#include "tests/support/image_diff.h"
 
 namespace frond::test {
 
@@ -30,10 +31,17 @@ protected:
         gpu::RendererOptions options;
         options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
         options.framesInFlight = 1;
-        gpu::Renderer renderer = gpu::createRenderer(ctx, options, stageGeometry(stage));
+        gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(stage));
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);
-        if (skinning == gpu::Skinning::Static) gpu::placeStatic(ctx, renderer, stage.matrices);
-        if (skinning == gpu::Skinning::Cpu) gpu::skinOnCpu(renderer, slot, stage.matrices, &pool);
+        if (skinning == gpu::Skinning::Static) {
+            std::vector<glm::vec3> world(2 * size_t(renderer.worldVertexCount));
+            const std::span<glm::vec3> all(world);
+            app::skinOnCpu(renderer, {all.first(renderer.worldVertexCount), all.subspan(renderer.worldVertexCount)},
+                           stage.matrices, nullptr);
+            gpu::placeStatic(ctx, renderer, world);
+        }
+        if (skinning == gpu::Skinning::Cpu)
+            app::skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), stage.matrices, &pool);
         gpu::writeSegments(renderer, slot, stage.matrices);
         gpu::submitFrame(ctx, renderer, slot, skinning,
                          gpu::makePushConstants(stageViewProjection(stage, scene)));

@@ -9,7 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/io/image.h"
+#include "engine/app/bake.h"
+#include "engine/image/image.h"
 #include "engine/model/export.h"
 #include "engine/model/model.h"
 #include "engine/model/skin_reader.h"
@@ -44,19 +45,6 @@ ExportPlant view(const Stage& stage) {
 // `frond export --bake` samples it.
 void stepTo(Stage& stage, double t) {
     while (stage.motion.time + 0.5 * double(stage.motion.def.dt) <= t) stepStage(stage);
-}
-
-BakedClip bake(Stage& stage, double seconds, float fps) {
-    BakedClip clip;
-    clip.fps = fps;
-    clip.frames = size_t(std::floor(seconds * double(fps) + 1e-9)) + 1;
-    clip.segments = stage.motion.sims[0].local.size();
-    for (size_t k = 0; k < clip.frames; ++k) {
-        stepTo(stage, double(k) / double(fps));
-        const std::vector<glm::quat>& local = stage.motion.sims[0].local;
-        clip.local.insert(clip.local.end(), local.begin(), local.end());
-    }
-    return clip;
 }
 
 std::string exportTo(const Stage& stage, const std::string& name, const BakedClip* clip = nullptr) {
@@ -142,7 +130,7 @@ TEST(ExportGltf, BakedClipReplayedFromTheFileMatchesTheSimulation) {
     Stage baked = createStage(scene);
     ASSERT_TRUE(startMotion(baked, scene));
     const float fps = 30.0f;
-    const BakedClip clip = bake(baked, 1.0, fps);
+    const BakedClip clip = app::bakeMotion(baked, 1.0, fps);  // what frond export --bake runs
     Result<SkinnedFile> file = readSkinnedGltf(exportTo(baked, "baked.glb", &clip));
     ASSERT_TRUE(file) << file.error();
     EXPECT_NEAR(file->duration, 1.0f, 1e-6f);

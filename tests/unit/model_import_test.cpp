@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/io/image.h"
+#include "engine/image/image.h"
 #include "engine/model/model.h"
 #include "tests/unit/model_builder.h"
 

@@ -1,5 +1,5 @@
-// What every frond subcommand shares: exit codes, one-line errors, the flags that set up a
-// Vulkan device, and the parsing of values CLI11 does not know (WxH sizes).
+// What every frond subcommand shares: exit codes, one-line errors, and the device set-up from
+// the shared flags (engine/app/flags.h holds the table of flags itself).
 #pragma once
 
 #include <functional>
@@ -7,8 +7,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "engine/app/flags.h"
 #include "engine/gpu/context.h"
-#include "engine/sim/wind.h"
+#include "engine/gpu/renderer.h"
+#include "engine/stage/stage.h"
 
 namespace frond::cli {
 
@@ -21,41 +23,14 @@ inline constexpr int kExitValidation = 3;  // the Vulkan validation layer report
 // Prints "frond <command>: <message>" on stderr; returns `code`.
 int fail(const std::string& command, const std::string& message, int code);
 
-struct DeviceFlags {
-    std::string device;     // --device NAME
-    bool validate = false;  // --validate
-};
-void addDeviceFlags(CLI::App& app, DeviceFlags& flags);
-gpu::ContextOptions contextOptions(const DeviceFlags& flags);
+// The context options of --device and --validate.
+gpu::ContextOptions contextOptions(const app::SceneFlags& flags);
 
-// Rejects NaN and infinities, which CLI::Range lets through.
-CLI::Validator finiteNumber();
+// --skinning's path.
+gpu::Skinning skinningOf(const app::SceneFlags& flags);
 
-// "X,Y,Z" of finite numbers. Returns an empty string on success, else what was wrong.
-std::string parseVec3(const std::string& flag, const std::string& text, float out[3]);
-
-// The motion flags render, view, trace and bench share (paper 5.1): they override the scene.
-struct WindFlags {
-    std::string wind;        // --wind X,Y,Z
-    bool randomWind = false; // --random-wind
-    double cutAt = -1.0;     // --cut-at SECONDS
-    int64_t windSeed = -1;   // --wind-seed S
-};
-void addWindFlags(CLI::App& app, WindFlags& flags);
-// Applies the flags to the scene's wind; returns an empty string or the error.
-std::string applyWindFlags(const WindFlags& flags, WindDef& wind);
-
-// --model FILE.gltf|FILE.glb: the plant from a glTF file instead of the generated one (it
-// replaces the scene's model.file; the scene's model.parts still apply).
-inline void addModelFlag(CLI::App& app, std::string& file) {
-    app.add_option("--model", file,
-                   "Plant from a glTF 2.0 file (.gltf or .glb) instead of the generated one; "
-                   "`frond info FILE` shows how it is cut into parts")
-        ->option_text("FILE");
-}
-
-// "WxH" with 1 <= W, H <= maxSide. Returns an empty string on success, else what was wrong.
-std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
+// The model loader's warnings (ignored primitives, unreadable textures), one stderr line each.
+void printModelWarnings(const std::string& command, const std::string& file, const Stage& stage);
 
 // Exit code for the end of a command that used Vulkan: kExitValidation if the layer spoke.
 int finishWithValidation(const std::string& command, const gpu::Context& ctx, int code);

@@ -17,8 +17,8 @@ namespace frond::cli {
 namespace {
 
 struct InfoArgs {
-    std::string file, scene;
-    int segments = 0;
+    app::SceneFlags flags;
+    std::string file;
     bool json = false;
 };
 
@@ -142,16 +142,12 @@ nlohmann::json infoJson(const std::string& file, const ModelMesh& m, const Skele
 
 int run(const InfoArgs& a) {
     const std::string cmd = "info";
-    Scene scene = defaultScene();
-    if (!a.scene.empty()) {
-        Result<Scene> loaded = loadScene(a.scene);
-        if (!loaded) return fail(cmd, loaded.error(), kExitUsage);
-        scene = *loaded;
-    }
+    Result<Scene> loaded = app::sceneFromFlags(a.flags);
+    if (!loaded) return fail(cmd, loaded.error(), kExitUsage);
+    Scene& scene = *loaded;
     if (!a.file.empty()) scene.model.file = a.file;
     if (scene.model.file.empty())
         return fail(cmd, "no model: give FILE.gltf|FILE.glb, or a --scene with model.file", kExitUsage);
-    if (a.segments != 0) scene.segments = a.segments;
     Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
     if (!model) return fail(cmd, model.error(), kExitUsage);
     const ModelMesh& m = **model;
@@ -174,10 +170,7 @@ Command addInfoCommand(CLI::App& root) {
         "another part (counted from that part's root).");
     app->add_option("file", args->file, "The model (.gltf or .glb); default: the scene's model.file")
         ->option_text("FILE");
-    app->add_option("--scene", args->scene, "Scene file whose model.parts (and segments) apply")
-        ->option_text("FILE");
-    app->add_option("--segments", args->segments, "Segments per stem or leaf (default 20)")
-        ->check(CLI::Range(1, kMaxSegments))->option_text("N");
+    app::addSceneFlags(*app, args->flags, app::kSceneFlag | app::kSegmentsFlag);
     app->add_flag("--json", args->json, "Print the same as JSON");
     return {app, [args] { return run(*args); }};
 }

@@ -7,10 +7,8 @@
 #include <cstdlib>
 #include <memory>
 
-#define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
-#include "engine/stage/geometry.h"
 #include "view_state.h"
 
 namespace frond::cli {
@@ -19,8 +17,8 @@ namespace {
 
 const std::string kCmd = "view";
 
-int noDisplay(const std::string& why) {
-    return fail(kCmd, "no display (" + why + "); use frond render for offscreen frames", kExitUsage);
+std::string noDisplay(const std::string& why) {
+    return "no display (" + why + "); use frond render for offscreen frames";
 }
 
 bool envSet(const char* name) {
@@ -28,72 +26,14 @@ bool envSet(const char* name) {
     return value && *value;
 }
 
-// The test hooks of --frames and --resize-at, checked before each frame.
-struct ViewPlan {
-    int frames = 0;            // 0: until the window closes
-    std::string screenshot;    // written after the last of `frames`
-    int resizeAt = -1;         // frame at which the window is resized to resizeSize
-    int resizeWidth = 0, resizeHeight = 0;
-    bool resized = false;
-    struct Press {
-        int frame = 0, key = 0, mods = 0;
-    };
-    std::vector<Press> presses;  // in the order given; each pressed before its frame
-    size_t pressed = 0;
-};
-
-std::string resolvePresses(const ViewArgs& a, ViewPlan& plan) {
-    for (const auto& [frame, name] : a.presses) {
-        int mods = 0;
-        const int key = parseKey(name, mods);
-        if (key < 0)
-            return "--press-at " + std::to_string(frame) + " " + name +
-                   ": unknown key (a-z, shift+a-z, space, tab, f1, f12, [, ], -, =)";
-        if (frame < 0) return "--press-at " + std::to_string(frame) + ": expected a frame >= 0";
-        plan.presses.push_back({frame, key, mods});
-    }
-    std::stable_sort(plan.presses.begin(), plan.presses.end(),
-                     [](const ViewPlan::Press& x, const ViewPlan::Press& y) { return x.frame < y.frame; });
-    return {};
-}
-
-std::string resolveView(const ViewArgs& a, Scene& scene, gpu::Skinning& skinning, ViewPlan& plan) {
-    if (!a.scene.empty()) {
-        Result<Scene> loaded = loadScene(a.scene);
-        if (!loaded) return loaded.error();
-        scene = *loaded;
-    }
-    if (!a.model.empty()) scene.model.file = a.model;
-    if (a.plants != 0) scene.field.plants = a.plants;
-    if (!a.size.empty()) {
-        std::string error = parseSize(a.size, kMaxImageSide, scene.render.width, scene.render.height);
-        if (!error.empty()) return error;
-    }
-    skinning = a.skinning == "cpu" ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
-    plan.frames = a.frames;
-    plan.screenshot = a.screenshot;
-    if (!a.resize.empty()) {
-        try {
-            size_t end = 0;
-            plan.resizeAt = std::stoi(a.resize[0], &end);
-            if (end != a.resize[0].size() || plan.resizeAt < 0) throw std::invalid_argument("");
-        } catch (const std::exception&) {
-            return "--resize-at " + a.resize[0] + ": expected a frame number >= 0";
-        }
-        std::string error = parseSize(a.resize[1], kMaxImageSide, plan.resizeWidth, plan.resizeHeight);
-        if (!error.empty()) return "--resize-at: " + error.substr(error.find(' ') + 1);
-    }
-    return resolvePresses(a, plan);
-}
-
 // Everything between the context and the first frame. Returns an empty string or the error.
-std::string setUp(ViewerState& st, const Scene& scene, Stage stage, bool hasSceneFile) {
+std::string setUp(ViewerState& st, const Scene& scene, app::Player player) {
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     st.window = glfwCreateWindow(scene.render.width, scene.render.height, "frond view", nullptr, nullptr);
     if (!st.window) return "cannot create a window";
-    if (VkResult r = glfwCreateWindowSurface(st.ctx->instance, st.window, nullptr, &st.surface);
-        r != VK_SUCCESS)
-        return std::string("cannot create a Vulkan surface for the window (") + gpu::vkResultName(r) + ")";
+    Result<VkSurfaceKHR> surface = gpu::createWindowSurface(*st.ctx, st.window);
+    if (!surface) return surface.error();
+    st.surface = *surface;
     int width = 0, height = 0;
     glfwGetFramebufferSize(st.window, &width, &height);
     const uint32_t framesInFlight = gpu::RendererOptions{}.framesInFlight;
@@ -103,18 +43,15 @@ std::string setUp(ViewerState& st, const Scene& scene, Stage stage, bool hasScen
     st.swapchain = std::move(*swapchain);
 
     st.scene = scene;
-    st.stage = std::move(stage);
+    st.player = std::move(player);
+    st.player.maxSteps = 16;
+    st.player.pose.kind = PoseKind::Sway;  // shown when the motion model cannot run (sim.error)
     createViewRenderer(st);
     st.editSegments = scene.segments;
     st.editPlants = scene.field.plants;
-    // The scene's wind; without a scene file a gentle randomised breeze, so that the field
-    // moves from the start (C cuts it).
     st.wind.vector = scene.wind.vector;
     st.wind.randomised = scene.wind.randomised;
-    if (!hasSceneFile) {
-        st.wind.vector = glm::vec3(0.5f, 0.0f, 0.2f);
-        st.wind.randomised = true;
-    }
+    st.wind.cutAt = scene.wind.cutAt;
     st.sim.def = scene.motion;
     createViewSim(st);
     reframe(st);
@@ -125,26 +62,10 @@ std::string setUp(ViewerState& st, const Scene& scene, Stage stage, bool hasScen
 void tearDown(ViewerState& st) {
     if (st.renderer.pool) gpu::destroyRenderer(*st.ctx, st.renderer);
     if (st.swapchain.overlayPass) gpu::destroySwapchain(*st.ctx, st.swapchain);
-    if (st.surface) vkDestroySurfaceKHR(st.ctx->instance, st.surface, nullptr);
+    gpu::destroyWindowSurface(*st.ctx, st.surface);
     if (st.window) glfwDestroyWindow(st.window);
     st.surface = VK_NULL_HANDLE;
     st.window = nullptr;
-}
-
-// Test hooks before frame st.frame: the mid-run resize, and the last frame's screenshot.
-void applyPlan(ViewerState& st, ViewPlan& plan) {
-    if (plan.resizeAt >= 0 && !plan.resized && st.frame >= uint64_t(plan.resizeAt)) {
-        glfwSetWindowSize(st.window, plan.resizeWidth, plan.resizeHeight);
-        plan.resized = true;
-    }
-    for (; plan.pressed < plan.presses.size() &&
-           uint64_t(plan.presses[plan.pressed].frame) <= st.frame;
-         ++plan.pressed)
-        pressKey(st, plan.presses[plan.pressed].key, plan.presses[plan.pressed].mods);
-    if (plan.frames > 0 && !plan.screenshot.empty() && st.frame + 1 == uint64_t(plan.frames)) {
-        st.screenshotRequested = true;
-        st.screenshotPath = plan.screenshot;
-    }
 }
 
 void frameLoop(ViewerState& st, ViewPlan& plan) {
@@ -158,7 +79,7 @@ void frameLoop(ViewerState& st, ViewPlan& plan) {
         }
         if (st.framebufferResized) updateSwapchain(st);
         applyChanges(st);
-        applyPlan(st, plan);
+        applyViewPlan(st, plan);
         buildViewUi(st);
         drawFrame(st);
         if (plan.frames > 0 && st.frame >= uint64_t(plan.frames)) break;
@@ -172,57 +93,62 @@ void printSummary(const ViewerState& st) {
                 "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, %.2f ms/frame\n",
                 static_cast<unsigned long long>(st.frame), st.swapchain.extent.width,
                 st.swapchain.extent.height, st.ctx->properties.deviceName,
-                gpu::skinningName(st.skinning), st.stage.plants.size(), st.stage.matrices.size(),
+                gpu::skinningName(st.player.skinning), st.player.stage.plants.size(),
+                st.player.stage.matrices.size(),
                 double(w.x), double(w.y), double(w.z), st.wind.randomised ? " randomised" : "",
                 st.sim.modes.restoring, st.sim.modes.oscillating, st.timings.frameMs);
 }
 
-int run(const ViewArgs& a) {
-    Scene scene = defaultScene();
-    gpu::Skinning skinning = gpu::Skinning::Gpu;
-    ViewPlan plan;
-    if (std::string error = resolveView(a, scene, skinning, plan); !error.empty())
-        return fail(kCmd, error, kExitUsage);
-    // A bad model is bad input whether or not there is a display.
-    Result<Stage> stage = buildStage(scene);
-    if (!stage) return fail(kCmd, stage.error(), kExitUsage);
+// GLFW and a Vulkan context that can present; an empty string, or the error and its exit code.
+std::string startWindowing(const ViewArgs& a, std::optional<gpu::Context>& ctx, int& code) {
+    code = kExitUsage;
     if (!envSet("DISPLAY") && !envSet("WAYLAND_DISPLAY")) return noDisplay("DISPLAY is not set");
     if (!glfwInit()) {
         const char* description = nullptr;
         glfwGetError(&description);
         return noDisplay(description ? description : "GLFW cannot start");
     }
-    if (!glfwVulkanSupported()) {
-        glfwTerminate();
-        return fail(kCmd, "GLFW finds no Vulkan loader or no surface extension", kExitFailure);
-    }
-    gpu::ContextOptions options = contextOptions(a.device);
-    uint32_t count = 0;
-    const char** required = glfwGetRequiredInstanceExtensions(&count);
-    options.instanceExtensions.assign(required, required + count);
+    code = kExitFailure;
+    if (!glfwVulkanSupported()) return "GLFW finds no Vulkan loader or no surface extension";
+    gpu::ContextOptions options = contextOptions(a.flags);
+    options.instanceExtensions = gpu::windowInstanceExtensions();
     options.swapchain = true;
     Result<gpu::Context> created = gpu::createContext(options);
-    if (!created) {
-        glfwTerminate();
-        return fail(kCmd, created.error(), kExitFailure);
-    }
+    if (!created) return created.error();
+    ctx = std::move(*created);
+    code = kExitOk;
+    return {};
+}
 
-    auto st = std::make_unique<ViewerState>();  // its address is the window's user pointer
-    st->ctx = &*created;
-    st->skinning = skinning;
+int run(const ViewArgs& a) {
+    ViewPlan plan;
+    Result<Scene> scene = app::sceneFromFlags(a.flags);
+    if (!scene) return fail(kCmd, scene.error(), kExitUsage);
+    if (std::string error = resolveViewPlan(a, plan); !error.empty()) return fail(kCmd, error, kExitUsage);
+    // A bad model is bad input whether or not there is a display.
+    Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags));
+    if (!player) return fail(kCmd, player.error(), kExitUsage);
+    printModelWarnings(kCmd, scene->model.file, player->stage);
+    std::optional<gpu::Context> ctx;
     int code = kExitOk;
-    if (std::string error = setUp(*st, scene, std::move(*stage), !a.scene.empty()); !error.empty()) {
+    if (std::string error = startWindowing(a, ctx, code); !error.empty()) {
+        glfwTerminate();
+        return fail(kCmd, error, code);
+    }
+    auto st = std::make_unique<ViewerState>();  // its address is the window's user pointer
+    st->ctx = &*ctx;
+    if (std::string error = setUp(*st, *scene, std::move(*player)); !error.empty()) {
         code = fail(kCmd, error, kExitFailure);
     } else {
-        ViewUi ui = createViewUi(*st);
+        createViewUi(*st);
         frameLoop(*st, plan);
         if (plan.frames > 0) printSummary(*st);
-        destroyViewUi(*st, ui);
+        destroyViewUi(*st);
         if (st->failed) code = kExitFailure;
     }
     tearDown(*st);
-    code = finishWithValidation(kCmd, *created, code);
-    gpu::destroyContext(*created);
+    code = finishWithValidation(kCmd, *ctx, code);
+    gpu::destroyContext(*ctx);
     glfwTerminate();
     return code;
 }
@@ -233,17 +159,11 @@ Command addViewCommand(CLI::App& root) {
     auto args = std::make_shared<ViewArgs>();
     CLI::App* app = root.add_subcommand(
         "view", "Interactive viewer: the field in wind in a window (F1 or H in it lists the keys)");
-    app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md)")
-        ->option_text("FILE");
-    addModelFlag(*app, args->model);
-    app->add_option("--plants", args->plants, "Plants in the field (default 1)")
-        ->check(CLI::Range(1, kMaxPlants))->option_text("N");
-    app->add_option("--skinning", args->skinning,
-                    "gpu: segment matrices skin in the vertex shader; cpu: the CPU skins every "
-                    "vertex (switchable in the window with G)")
-        ->check(CLI::IsMember({"gpu", "cpu"}))->capture_default_str();
-    app->add_option("--size", args->size, "Window size WxH in pixels (default 1280x720)")
-        ->option_text("WxH");
+    app::addSceneFlags(*app, args->flags,
+                       app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
+                           app::kPlantsFlag | app::kSeedFlag | app::kSkinningFlag | app::kWindFlags |
+                           app::kDeviceFlags,
+                       {"gpu", "cpu"});
     CLI::Option* frames =
         app->add_option("--frames", args->frames, "Draw N frames, then exit (for tests and scripts)")
             ->check(CLI::Range(1, kMaxFrames))->option_text("N");
@@ -258,7 +178,6 @@ Command addViewCommand(CLI::App& root) {
                     "Testing aid, repeatable: before frame FRAME, press KEY as if typed (x, "
                     "shift+x, space, tab, f1, f12, [, ], -, =; see the key map)")
         ->option_text("FRAME KEY");
-    addDeviceFlags(*app, args->device);
     return {app, [args] { return run(*args); }};
 }
 

@@ -1,11 +1,10 @@
 // GLFW input: the camera (orbit with the left button, pan with the right or middle button,
-// zoom with the wheel) and the keys (wind as in the paper's 5.1, pause, step, screenshot, key
-// map), and the user's wind as the keys and the panel set it. Dear ImGui's GLFW backend chains to these callbacks; input it wants (a slider being
-// dragged, a field being typed in) does not reach the camera or the key map.
+// zoom with the wheel), the keys (wind as in the paper's 5.1, pause, step, screenshot, key
+// map), and the user's wind as the keys and the panel set it. Dear ImGui's GLFW backend chains
+// to these callbacks; input it wants (a slider dragged, a field typed in) goes no further.
 #include <algorithm>
 #include <cmath>
 
-#define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
@@ -27,7 +26,7 @@ ViewerState& stateOf(GLFWwindow* window) {
 // allows (depth precision), far just behind it.
 void fitClipPlanes(ViewerState& st) {
     Camera& c = st.camera;
-    const Bounds& b = st.stage.bounds;
+    const Bounds& b = st.player.stage.bounds;
     const glm::vec3 centre = 0.5f * (b.min + b.max);
     const float radius = std::max(0.5f * glm::length(b.max - b.min), 1e-4f) * 1.5f;
     const float d = glm::length(cameraPosition(c) - centre);
@@ -119,13 +118,13 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
 
 }  // namespace
 
-// The scene's wind (seed, step, range, tick rate) with the user's vector and mode. The
-// viewer's cut is immediate (cutWind), so the scene's timed cut does not apply.
+// The scene's wind (seed, step, range, tick rate) with the user's vector and mode, and the
+// timed cut until the user changes the wind (the viewer's own cut is immediate: cutWind).
 WindDef viewWindDef(const ViewerState& st) {
     WindDef def = st.scene.wind;
     def.vector = st.wind.vector;
     def.randomised = st.wind.randomised;
-    def.cutAt = -1.0;
+    def.cutAt = st.wind.cutAt;
     return def;
 }
 
@@ -146,7 +145,7 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
     case GLFW_KEY_F1: st.showHelp = !st.showHelp; break;
     case GLFW_KEY_TAB: st.showPanel = !st.showPanel; break;
     case GLFW_KEY_G:
-        st.skinning = st.skinning == gpu::Skinning::Gpu ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
+        st.player.skinning = st.player.skinning == gpu::Skinning::Gpu ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
         break;
     case GLFW_KEY_ESCAPE:
     case GLFW_KEY_Q: glfwSetWindowShouldClose(st.window, GLFW_TRUE); break;
@@ -174,7 +173,8 @@ int parseKey(const std::string& name, int& mods) {
 }
 
 void applyWind(ViewerState& st) {
-    if (st.stage.motion.active) setStageWind(st.stage, viewWindDef(st));
+    st.wind.cutAt = -1.0;  // the user has taken over from the timed cut
+    if (st.player.stage.motion.active) setStageWind(st.player.stage, viewWindDef(st));
 }
 
 void cutWind(ViewerState& st) {
@@ -195,7 +195,7 @@ void installCallbacks(ViewerState& st) {
 }
 
 void reframe(ViewerState& st) {
-    st.camera = frameBounds(st.stage.bounds, st.scene.camera, aspectRatio(st));
+    st.camera = frameBounds(st.player.stage.bounds, st.scene.camera, aspectRatio(st));
 }
 
 }  // namespace frond::cli

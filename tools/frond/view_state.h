@@ -1,8 +1,9 @@
 // frond view's state: one struct that the frame loop owns and the GLFW callbacks reach through
 // glfwSetWindowUserPointer, and the functions of view_*.cpp that act on it:
 //   view.cpp        the command, its flags, set-up, the frame loop and tear-down;
-//   view_frame.cpp  one frame: slot, swapchain image, pose (the stage's motion model),
-//                   upload, record, submit, present;
+//   view_plan.cpp   the test hooks (--frames, --resize-at, --press-at);
+//   view_frame.cpp  one frame through the frame player (engine/app/player.h), the motion
+//                   model's (re)starts, the swapchain's re-creation;
 //   view_input.cpp  GLFW callbacks: camera (orbit, pan, zoom), keys, the user's wind (5.1);
 //   view_ui.cpp     the Dear ImGui panel and key map.
 #pragma once
@@ -15,12 +16,12 @@
 #include <glm/glm.hpp>
 
 #include "command.h"
+#include "engine/app/player.h"
 #include "engine/base/thread_pool.h"
-#include "engine/gpu/renderer.h"
+#include "engine/camera/camera.h"
 #include "engine/gpu/swapchain.h"
+#include "engine/gpu/window.h"
 #include "engine/scene/scene.h"
-#include "engine/stage/stage.h"
-#include "engine/view/camera.h"
 
 struct GLFWwindow;
 
@@ -30,11 +31,11 @@ inline constexpr int kMaxViewSegments = 64;   // the panel's and the keys' limit
 inline constexpr int kMaxViewPlants = 1000;
 
 struct ViewArgs {
-    std::string scene, model, size, skinning = "gpu", screenshot;
+    app::SceneFlags flags;
+    std::string screenshot;
     std::vector<std::string> resize;  // --resize-at FRAME WxH
     std::vector<std::pair<int, std::string>> presses;  // --press-at FRAME KEY, repeatable
-    int plants = 0, frames = 0;
-    DeviceFlags device;
+    int frames = 0;
 };
 
 // The user's wind, as in the paper's section 5.1: a vector raised and lowered per axis, and a
@@ -42,6 +43,7 @@ struct ViewArgs {
 struct WindControl {
     glm::vec3 vector{0.0f};
     bool randomised = false;
+    double cutAt = -1.0;   // the scene's or --cut-at's timed cut; gone once the user takes over
     float keyStep = 0.1f;  // wind units per key press
 };
 
@@ -69,17 +71,15 @@ struct ViewerState {
     gpu::Context* ctx = nullptr;
     VkSurfaceKHR surface = VK_NULL_HANDLE;
     gpu::Swapchain swapchain;
+    gpu::Overlay overlay;
     Scene scene;
-    Stage stage;
+    app::Player player;      // the stage, its path, the test pose when no motion model runs
     gpu::Renderer renderer;  // reads the stage's meshes: re-created whenever the stage is
-    gpu::Skinning skinning = gpu::Skinning::Gpu;
-    std::vector<bool> slotSubmitted;  // per frame slot: has timestamps to read
     Camera camera;
     ThreadPool pool;  // motion and CPU skinning, one thread per core
 
     WindControl wind;
     ViewSim sim;
-    double poseTime = 0.0;  // seconds of animation (stops while paused)
     bool paused = false, stepOnce = false;
 
     // Input.
@@ -98,6 +98,24 @@ struct ViewerState {
     uint64_t frame = 0;  // frames presented
     bool failed = false; // a screenshot could not be written (the exit code says so)
 };
+
+// view_plan.cpp: the test hooks of --frames, --screenshot, --resize-at and --press-at.
+struct ViewPlan {
+    int frames = 0;            // 0: until the window closes
+    std::string screenshot;    // written after the last of `frames`
+    int resizeAt = -1;         // frame at which the window is resized to resizeSize
+    int resizeWidth = 0, resizeHeight = 0;
+    bool resized = false;
+    struct Press {
+        int frame = 0, key = 0, mods = 0;
+    };
+    std::vector<Press> presses;  // in the order given; each pressed before its frame
+    size_t pressed = 0;
+};
+// Parses the hooks' flags; an empty string or the error.
+std::string resolveViewPlan(const ViewArgs& args, ViewPlan& plan);
+// Before frame state.frame: the mid-run resize, the key presses, the last frame's screenshot.
+void applyViewPlan(ViewerState& state, ViewPlan& plan);
 
 // view_frame.cpp
 // Draws and presents one frame; false when no frame was drawn (swapchain re-created, or the
@@ -125,9 +143,6 @@ int parseKey(const std::string& name, int& mods);
 void createViewSim(ViewerState& state);
 // Stops the motion model (before the stage is re-segmented or replaced).
 void stopViewSim(ViewerState& state);
-// The one per-frame pose update: advances the motion by frameSeconds and writes
-// state.stage.matrices.
-void updatePose(ViewerState& state, double frameSeconds);
 // view_input.cpp: the wind
 // The scene's wind definition with the user's vector and randomised mode.
 WindDef viewWindDef(const ViewerState& state);
@@ -137,13 +152,10 @@ void applyWind(ViewerState& state);
 void cutWind(ViewerState& state);
 
 // view_ui.cpp
-struct ViewUi {
-    VkDescriptorPool pool = VK_NULL_HANDLE;
-};
-ViewUi createViewUi(ViewerState& state);
-void destroyViewUi(ViewerState& state, ViewUi& ui);
+// The panel: Dear ImGui's context, its GLFW backend, and its Vulkan side (state.overlay).
+void createViewUi(ViewerState& state);
+void destroyViewUi(ViewerState& state);
 // Builds this frame's ImGui draw lists (panel, key map); the frame records them.
 void buildViewUi(ViewerState& state);
-void recordViewUi(VkCommandBuffer cmd);
 
 }  // namespace frond::cli

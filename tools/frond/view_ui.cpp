@@ -1,12 +1,9 @@
-// The viewer's panel and key map (Dear ImGui 1.86 from Debian's libimgui-dev, GLFW and Vulkan
-// backends). ImGui draws inside the swapchain's overlay pass (see engine/gpu/swapchain.h).
-// Its vertex buffers are a ring of ImageCount entries advanced once per recorded frame; one
-// more entry than frames in flight means it never rewrites a buffer a pending frame reads.
-#define GLFW_INCLUDE_VULKAN
+// The viewer's panel and key map (Dear ImGui 1.86 from Debian's libimgui-dev). The GLFW
+// backend is here; the Vulkan backend, which draws inside the swapchain's overlay pass, is
+// engine/gpu/window.h's Overlay.
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
-#include <imgui_impl_vulkan.h>
 
 #include "view_state.h"
 
@@ -14,30 +11,15 @@ namespace frond::cli {
 
 namespace {
 
-void checkImgui(VkResult result) {
-    if (result != VK_SUCCESS) gpu::vkCheckFailed("Dear ImGui's Vulkan backend", __FILE__, __LINE__, result);
-}
-
-void uploadFonts(const gpu::Context& ctx) {
-    VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
-    poolInfo.queueFamilyIndex = ctx.queueFamily;
-    VkCommandPool pool;
-    VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pool));
-    gpu::submitOnce(ctx, pool, [](VkCommandBuffer cmd) { ImGui_ImplVulkan_CreateFontsTexture(cmd); });
-    ImGui_ImplVulkan_DestroyFontUploadObjects();
-    vkDestroyCommandPool(ctx.device, pool, nullptr);
-}
-
 void panelStats(ViewerState& st) {
     const ViewTimings& t = st.timings;
     ImGui::Text("%.1f fps  %.2f ms/frame", t.frameMs > 0.0 ? 1000.0 / t.frameMs : 0.0, t.frameMs);
     ImGui::Text("simulation     %7.3f ms", t.simMs);
-    ImGui::Text("skin + upload  %7.3f ms (%s)", t.skinMs, gpu::skinningName(st.skinning));
+    ImGui::Text("skin + upload  %7.3f ms (%s)", t.skinMs, gpu::skinningName(st.player.skinning));
     if (t.gpuMs >= 0.0) ImGui::Text("GPU            %7.3f ms", t.gpuMs);
     else ImGui::TextUnformatted("GPU            (no timestamps)");
-    ImGui::Text("%zu plants, %zu vertices, %zu segments", st.stage.plants.size(),
-                stageVertexCount(st.stage), st.stage.matrices.size());
+    ImGui::Text("%zu plants, %zu vertices, %zu segments", st.player.stage.plants.size(),
+                stageVertexCount(st.player.stage), st.player.stage.matrices.size());
     ImGui::Text("%s, %ux%u", st.ctx->properties.deviceName, st.swapchain.extent.width,
                 st.swapchain.extent.height);
 }
@@ -71,13 +53,13 @@ void panelModel(ViewerState& st) {
     if (ImGui::IsItemDeactivatedAfterEdit()) st.changes.segments = st.editSegments;
     ImGui::SliderInt("plants", &st.editPlants, 1, kMaxViewPlants);
     if (ImGui::IsItemDeactivatedAfterEdit()) st.changes.plants = st.editPlants;
-    int path = st.skinning == gpu::Skinning::Cpu ? 1 : 0;
+    int path = st.player.skinning == gpu::Skinning::Cpu ? 1 : 0;
     ImGui::TextUnformatted("skinning (G)");
     ImGui::SameLine();
     ImGui::RadioButton("GPU", &path, 0);
     ImGui::SameLine();
     ImGui::RadioButton("CPU", &path, 1);
-    st.skinning = path == 1 ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
+    st.player.skinning = path == 1 ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
     if (!st.message.empty()) ImGui::TextWrapped("%s", st.message.c_str());
     ImGui::TextDisabled("F1 or H: keys");
 }
@@ -109,50 +91,23 @@ void keyMap(ViewerState& st) {
 
 }  // namespace
 
-ViewUi createViewUi(ViewerState& st) {
-    const gpu::Context& ctx = *st.ctx;
-    ViewUi ui;
-    VkDescriptorPoolSize size = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 8};
-    VkDescriptorPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-    poolInfo.maxSets = 8;
-    poolInfo.poolSizeCount = 1;
-    poolInfo.pPoolSizes = &size;
-    VK_CHECK(vkCreateDescriptorPool(ctx.device, &poolInfo, nullptr, &ui.pool));
-
+void createViewUi(ViewerState& st) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the working directory
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForVulkan(st.window, true);  // chains to installCallbacks' callbacks
-    ImGui_ImplVulkan_InitInfo info = {};
-    info.Instance = ctx.instance;
-    info.PhysicalDevice = ctx.physicalDevice;
-    info.Device = ctx.device;
-    info.QueueFamily = ctx.queueFamily;
-    info.Queue = ctx.queue;
-    info.DescriptorPool = ui.pool;
-    info.Subpass = 0;
-    info.MinImageCount = 2;
-    info.ImageCount = uint32_t(st.renderer.slots.size()) + 1;
-    info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
-    info.CheckVkResultFn = checkImgui;
-    ImGui_ImplVulkan_Init(&info, st.swapchain.overlayPass);
-    uploadFonts(ctx);
-    return ui;
+    st.overlay = gpu::createOverlay(*st.ctx, st.swapchain, uint32_t(st.renderer.slots.size()));
 }
 
-void destroyViewUi(ViewerState& st, ViewUi& ui) {
-    VK_CHECK(vkDeviceWaitIdle(st.ctx->device));
-    ImGui_ImplVulkan_Shutdown();
+void destroyViewUi(ViewerState& st) {
+    gpu::destroyOverlay(*st.ctx, st.overlay);
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
-    vkDestroyDescriptorPool(st.ctx->device, ui.pool, nullptr);
-    ui = ViewUi{};
 }
 
 void buildViewUi(ViewerState& st) {
-    ImGui_ImplVulkan_NewFrame();
+    gpu::beginOverlayFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     if (st.showPanel) {
@@ -167,10 +122,6 @@ void buildViewUi(ViewerState& st) {
     }
     if (st.showHelp) keyMap(st);
     ImGui::Render();
-}
-
-void recordViewUi(VkCommandBuffer cmd) {
-    ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
 }
 
 }  // namespace frond::cli

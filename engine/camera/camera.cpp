@@ -1,4 +1,4 @@
-#include "engine/view/camera.h"
+#include "engine/camera/camera.h"
 
 #include <algorithm>
 #include <cmath>

@@ -49,8 +49,5 @@ std::string plotSvg(const Plot& plot);
 // `target` of them; the first is <= lo and the last >= hi. lo < hi, target >= 2.
 std::vector<double> niceTicks(double lo, double hi, int target);
 
-// Writes `text` to path + ".tmp" and renames it over `path`, so a failed write leaves neither a
-// partial file nor the .tmp behind. The error names the path and the reason.
-Result<bool> writeTextFile(const std::string& path, std::string_view text);
 
 }  // namespace frond

@@ -1,6 +1,6 @@
 // The SVG writer behind `frond trace --svg`. Coordinates are written with one decimal (a tenth of
 // a pixel), which keeps files small and the drawing exact to the eye.
-#include "engine/io/plot.h"
+#include "engine/plot/plot.h"
 
 #include "engine/base/file.h"
 
@@ -198,10 +198,6 @@ std::string plotSvg(const Plot& plot) {
     }
     svg += "</svg>\n";
     return svg;
-}
-
-Result<bool> writeTextFile(const std::string& path, std::string_view text) {
-    return writeFileAtomically(path, text);
 }
 
 }  // namespace frond

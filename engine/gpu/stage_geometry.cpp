@@ -1,24 +1,18 @@
-// The stage as the renderer draws it: one MeshData per plant variant, one Instance per plant,
-// and the materials: one default (opaque, double-sided, lit, white) for generated plants, and a
-// model's own materials and base colour textures for a plant from a glTF file. The spans point
-// into the stage, which must outlive the renderer.
-#pragma once
+#include "engine/gpu/stage_geometry.h"
 
 #include <algorithm>
 #include <numeric>
 
-#include "engine/gpu/renderer.h"
 #include "engine/model/model.h"
-#include "engine/stage/stage.h"
 
-namespace frond {
+namespace frond::gpu {
 
-namespace detail {
+namespace {
 
 // glTF's alpha modes as the renderer draws them. BLEND is drawn as a mask at 0.5: frond does
 // not sort transparent triangles (docs/scene-format.md, "model").
-inline gpu::MaterialData gpuMaterial(const ModelMaterial& m, int textureBase) {
-    gpu::MaterialData g;
+MaterialData gpuMaterial(const ModelMaterial& m, int textureBase) {
+    MaterialData g;
     g.texture = m.baseColorImage < 0 ? -1 : textureBase + m.baseColorImage;
     g.alphaCutoff = m.alphaMode == AlphaMode::Mask ? m.alphaCutoff
                   : m.alphaMode == AlphaMode::Blend ? 0.5f : 0.0f;
@@ -29,13 +23,13 @@ inline gpu::MaterialData gpuMaterial(const ModelMaterial& m, int textureBase) {
 
 // The model's parts in index order, merged where neighbours share a material; indices that no
 // part covers draw with the model's first material.
-inline std::vector<gpu::MeshSection> modelSections(const ModelMesh& model, uint32_t materialBase) {
+std::vector<MeshSection> modelSections(const ModelMesh& model, uint32_t materialBase) {
     const std::vector<Part>& parts = model.plant.parts;
     std::vector<size_t> order(parts.size());
     std::iota(order.begin(), order.end(), size_t(0));
     std::sort(order.begin(), order.end(),
               [&](size_t a, size_t b) { return parts[a].firstIndex < parts[b].firstIndex; });
-    std::vector<gpu::MeshSection> sections;
+    std::vector<MeshSection> sections;
     auto add = [&](uint32_t first, uint32_t end, uint32_t material) {
         if (end <= first) return;
         if (!sections.empty() && sections.back().material == material &&
@@ -57,23 +51,23 @@ inline std::vector<gpu::MeshSection> modelSections(const ModelMesh& model, uint3
     return sections;
 }
 
-}  // namespace detail
+}  // namespace
 
-inline gpu::Geometry stageGeometry(const Stage& stage) {
-    gpu::Geometry g;
+Geometry stageGeometry(const Stage& stage) {
+    Geometry g;
     int generatedMaterial = -1;  // shared by every generated variant
     for (const PlantVariant& v : stage.variants) {
-        gpu::MeshData mesh{v.mesh.positions, v.mesh.normals, v.tags, v.colors, v.mesh.indices, {}, {}};
+        MeshData mesh{v.mesh.positions, v.mesh.normals, v.tags, v.colors, v.mesh.indices, {}, {}};
         if (v.model) {
             const uint32_t materialBase = uint32_t(g.materials.size());
             const int textureBase = int(g.textures.size());
             for (const ModelImage& image : v.model->images)
                 g.textures.push_back({image.width, image.height, image.rgba});
             for (const ModelMaterial& m : v.model->materials)
-                g.materials.push_back(detail::gpuMaterial(m, textureBase));
+                g.materials.push_back(gpuMaterial(m, textureBase));
             if (v.model->materials.empty()) g.materials.push_back({});
             mesh.uvs = v.model->uvs;
-            mesh.sections = detail::modelSections(*v.model, materialBase);
+            mesh.sections = modelSections(*v.model, materialBase);
         } else {
             if (generatedMaterial < 0) {
                 generatedMaterial = int(g.materials.size());
@@ -91,4 +85,4 @@ inline gpu::Geometry stageGeometry(const Stage& stage) {
     return g;
 }
 
-}  // namespace frond
+}  // namespace frond::gpu

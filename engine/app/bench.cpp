@@ -1,0 +1,56 @@
+#include "engine/app/bench.h"
+
+#include <algorithm>
+#include <vector>
+
+namespace frond::app {
+
+namespace {
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+}  // namespace
+
+PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
+                        int frames, int warmup, ThreadPool& pool,
+                        const std::shared_ptr<const ModelMesh>& model) {
+    Player player;
+    player.stage = model ? createModelStage(scene, model) : createStage(scene);
+    player.skinning = skinning;
+    (void)startMotion(player.stage, scene);  // validated by the caller
+    gpu::RendererOptions options;
+    options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
+    options.readback = false;
+    gpu::Renderer renderer = createPlayerRenderer(ctx, player, options);
+    const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player.stage, scene));
+
+    // Sized before the loop, so that the timed loop of the GPU path allocates nothing.
+    const int total = warmup + frames;
+    std::vector<FrameRecord> records(static_cast<size_t>(total));
+    playOffscreen(ctx, player, renderer, constants, total, 1.0 / 60.0, &pool, records, {});
+    const bool timestamps = renderer.timestamps != VK_NULL_HANDLE;
+    gpu::destroyRenderer(ctx, renderer);
+
+    // Drop the warm-up. A frame's interval is from its start to the next frame's start.
+    std::vector<double> frameMs, simMs, skinMs, gpuMs;
+    for (int f = warmup; f < total; ++f) {
+        const FrameRecord& r = records[size_t(f)];
+        if (f + 1 < total) frameMs.push_back(records[size_t(f) + 1].startMs - r.startMs);
+        simMs.push_back(r.work.simMs);
+        skinMs.push_back(r.work.skinMs);
+        gpuMs.push_back(r.gpuMs);
+    }
+    PathFigures p;
+    p.frameMs = median(frameMs.empty() ? std::vector<double>{records.back().startMs} : frameMs);
+    p.fps = p.frameMs > 0 ? 1000.0 / p.frameMs : 0.0;
+    p.simMs = median(simMs);
+    p.skinMs = median(skinMs);
+    p.gpuMs = timestamps ? median(gpuMs) : -1.0;
+    return p;
+}
+
+}  // namespace frond::app

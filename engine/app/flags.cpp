@@ -1,0 +1,195 @@
+#include "engine/app/flags.h"
+
+#include <cmath>
+
+namespace frond::app {
+
+CLI::Validator finiteNumber() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            try {
+                size_t end = 0;
+                const double v = std::stod(text, &end);
+                if (end == text.size() && std::isfinite(v)) return {};
+            } catch (const std::exception&) {
+            }
+            return "expected a finite number, got " + text;
+        },
+        "FINITE");
+}
+
+std::string parseVec3(const std::string& flag, const std::string& text, float out[3]) {
+    const std::string bad = flag + " " + text + ": expected X,Y,Z of three finite numbers (for example 0.8,0,0)";
+    size_t at = 0;
+    for (int i = 0; i < 3; ++i) {
+        const size_t comma = text.find(',', at);
+        if ((i < 2) != (comma != std::string::npos)) return bad;
+        const std::string part = text.substr(at, i < 2 ? comma - at : std::string::npos);
+        try {
+            size_t end = 0;
+            const double v = std::stod(part, &end);
+            if (end != part.size() || !std::isfinite(v) || std::abs(v) > 100.0) return bad;
+            out[i] = float(v);
+        } catch (const std::exception&) {
+            return bad;
+        }
+        at = comma + 1;
+    }
+    return {};
+}
+
+std::string parseSize(const std::string& text, int maxSide, int& width, int& height) {
+    const size_t x = text.find('x');
+    auto bad = [&] {
+        return "--size " + text + ": expected WxH with 1 <= W, H <= " + std::to_string(maxSide) +
+               " (for example 1280x720)";
+    };
+    if (x == std::string::npos || x == 0 || x + 1 >= text.size()) return bad();
+    try {
+        size_t endW = 0, endH = 0;
+        const long w = std::stol(text.substr(0, x), &endW);
+        const long h = std::stol(text.substr(x + 1), &endH);
+        if (endW != x || endH != text.size() - x - 1) return bad();
+        if (w < 1 || h < 1 || w > maxSide || h > maxSide) return bad();
+        width = int(w);
+        height = int(h);
+    } catch (const std::exception&) {
+        return bad();
+    }
+    return {};
+}
+
+namespace {
+
+void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
+    if (groups & kSceneFlag)
+        app.add_option("--scene", f.scene, "Scene file (JSON; docs/scene-format.md)")->option_text("FILE");
+    if (groups & kModelFlag)
+        app.add_option("--model", f.model,
+                       "Plant from a glTF 2.0 file (.gltf or .glb) instead of the generated one; "
+                       "`frond info FILE` shows how it is cut into parts")
+            ->option_text("FILE");
+    if (groups & kFramesFlag)
+        app.add_option("--frames", f.frames, "Number of frames (default: the scene's, 48)")
+            ->check(CLI::Range(1, kMaxFrames))->option_text("N");
+    if (groups & kFpsFlag)
+        app.add_option("--fps", f.fps, "Frames per second of animation time (default: the scene's, 24)")
+            ->check(finiteNumber() & CLI::Range(0.1f, 1000.0f))->option_text("F");
+    if (groups & kSizeFlag)
+        app.add_option("--size", f.size, "Image or window size WxH in pixels (default: the scene's, 1280x720)")
+            ->option_text("WxH");
+    if (groups & kSegmentsFlag)
+        app.add_option("--segments", f.segments, "Segments per stem or leaf (default 20)")
+            ->check(CLI::Range(1, kMaxSegments))->option_text("N");
+    if (groups & kPlantsFlag)
+        app.add_option("--plants", f.plants, "Plants in the field (default: the scene's, 1)")
+            ->check(CLI::Range(1, kMaxPlants))->option_text("N");
+    if (groups & kSeedFlag)
+        app.add_option("--seed", f.seed, "Seed of the generated plant's leaf arrangement (default 1)")
+            ->check(CLI::Range(int64_t(0), int64_t(2147483647)))->option_text("S");
+    if (groups & kPoseFlag)
+        app.add_option("--pose", f.pose,
+                       "sim: the motion model (default); rest, bend, sway: deterministic test poses "
+                       "that need no simulation")
+            ->check(CLI::IsMember({"sim", "rest", "bend", "sway"}));
+}
+
+void addWindGroup(CLI::App& app, SceneFlags& f) {
+    app.add_option("--wind", f.wind,
+                   "Wind vector in world space, +Y up (paper 5.1; the paper's Figure 11 uses x from "
+                   "0.5 to 1.2). Default: the scene's; without a scene and without wind flags, a "
+                   "light randomised breeze of 0.5,0,0.2")
+        ->option_text("X,Y,Z");
+    app.add_flag("--random-wind", f.randomWind,
+                 "Randomise the wind: a seeded random walk of small bounded steps around --wind "
+                 "(paper 5.1.1)");
+    app.add_option("--cut-at", f.cutAt,
+                   "Cut the wind to zero at this time, like a window closing (paper 4.1): "
+                   "restoration and oscillation follow")
+        ->check(finiteNumber() & CLI::Range(0.0, 1e6))->option_text("SECONDS");
+    app.add_option("--wind-seed", f.windSeed, "Seed of the randomised wind (default 1)")
+        ->check(CLI::Range(int64_t(0), int64_t(2147483647)))->option_text("S");
+}
+
+}  // namespace
+
+void addSceneFlags(CLI::App& app, SceneFlags& f, unsigned groups,
+                   const std::vector<std::string>& skinningChoices) {
+    addSceneGroup(app, f, groups);
+    if (groups & kSkinningFlag)
+        app.add_option("--skinning", f.skinning,
+                       "gpu: segment matrices skin in the vertex shader; cpu: the CPU skins every "
+                       "vertex (the baseline); static: the unskinned rest mesh")
+            ->check(CLI::IsMember(skinningChoices))->capture_default_str();
+    if (groups & kWindFlags) addWindGroup(app, f);
+    if (groups & kDeviceFlags) {
+        app.add_option("--device", f.device,
+                       "Use the Vulkan device whose name contains NAME (default: $FROND_DEVICE, else "
+                       "a discrete or integrated GPU if present, else any, lavapipe included)")
+            ->option_text("NAME");
+        app.add_flag("--validate", f.validate,
+                     "Enable VK_LAYER_KHRONOS_validation (also FROND_VALIDATION=1); any warning or "
+                     "error makes the command exit 3");
+    }
+}
+
+bool windFlagsGiven(const SceneFlags& f) {
+    return !f.wind.empty() || f.randomWind || f.cutAt >= 0.0 || f.windSeed >= 0;
+}
+
+WindDef defaultBreeze(const WindDef& base) {
+    WindDef wind = base;
+    wind.vector = glm::vec3(0.5f, 0.0f, 0.2f);
+    wind.randomised = true;
+    return wind;
+}
+
+namespace {
+
+std::string applyWind(const SceneFlags& f, WindDef& wind) {
+    if (!f.wind.empty()) {
+        float v[3];
+        if (std::string error = parseVec3("--wind", f.wind, v); !error.empty()) return error;
+        wind.vector = glm::vec3(v[0], v[1], v[2]);
+    }
+    if (f.randomWind) wind.randomised = true;
+    if (f.cutAt >= 0.0) wind.cutAt = f.cutAt;
+    if (f.windSeed >= 0) wind.seed = uint64_t(f.windSeed);
+    return {};
+}
+
+PoseKind poseKind(const std::string& name, PoseKind otherwise) {
+    if (name == "sim") return PoseKind::Sim;
+    if (name == "rest") return PoseKind::Rest;
+    if (name == "bend") return PoseKind::Bend;
+    if (name == "sway") return PoseKind::Sway;
+    return otherwise;
+}
+
+}  // namespace
+
+Result<Scene> sceneFromFlags(const SceneFlags& f) {
+    Scene scene = defaultScene();
+    if (!f.scene.empty()) {
+        Result<Scene> loaded = loadScene(f.scene);
+        if (!loaded) return Error{loaded.error()};
+        scene = *loaded;
+    } else if (!windFlagsGiven(f)) {
+        scene.wind = defaultBreeze(scene.wind);
+    }
+    if (!f.model.empty()) scene.model.file = f.model;
+    if (f.frames != 0) scene.render.frames = f.frames;
+    if (f.fps != 0.0f) scene.render.fps = f.fps;
+    if (f.segments != 0) scene.segments = f.segments;
+    if (f.plants != 0) scene.field.plants = f.plants;
+    if (f.seed >= 0) scene.plant.seed = uint32_t(f.seed);
+    if (!f.size.empty()) {
+        if (std::string e = parseSize(f.size, kMaxImageSide, scene.render.width, scene.render.height); !e.empty())
+            return Error{e};
+    }
+    if (std::string e = applyWind(f, scene.wind); !e.empty()) return Error{e};
+    scene.pose.kind = poseKind(f.pose, scene.pose.kind);
+    return scene;
+}
+
+}  // namespace frond::app

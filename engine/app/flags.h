@@ -1,0 +1,71 @@
+// The command line's one table of flags. Every command registers the groups of flags it takes
+// from here, so a flag has one name, one help text and one meaning wherever it appears, and
+// one function (sceneFromFlags) turns them into the Scene every command then runs.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/base/result.h"
+#include "engine/scene/scene.h"
+
+namespace frond::app {
+
+// Which groups of flags a command takes (a bitmask of Flag values).
+enum Flag : unsigned {
+    kSceneFlag = 1u << 0,     // --scene FILE
+    kModelFlag = 1u << 1,     // --model FILE
+    kFramesFlag = 1u << 2,    // --frames N
+    kFpsFlag = 1u << 3,       // --fps F
+    kSizeFlag = 1u << 4,      // --size WxH
+    kSegmentsFlag = 1u << 5,  // --segments N
+    kPlantsFlag = 1u << 6,    // --plants N
+    kSeedFlag = 1u << 7,      // --seed S (the generated plant)
+    kPoseFlag = 1u << 8,      // --pose sim|rest|bend|sway
+    kSkinningFlag = 1u << 9,  // --skinning gpu|cpu|static
+    kWindFlags = 1u << 10,    // --wind, --random-wind, --cut-at, --wind-seed
+    kDeviceFlags = 1u << 11,  // --device, --validate
+};
+
+// What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
+struct SceneFlags {
+    std::string scene, model, size, pose, wind;
+    std::string skinning = "gpu";
+    int frames = 0, segments = 0, plants = 0;
+    float fps = 0.0f;
+    int64_t seed = -1, windSeed = -1;
+    double cutAt = -1.0;
+    bool randomWind = false;
+    std::string device;
+    bool validate = false;
+};
+
+// Registers the flags of `groups` on `app`. `skinningChoices` limits --skinning (the viewer
+// has no static path).
+void addSceneFlags(CLI::App& app, SceneFlags& flags, unsigned groups,
+                   const std::vector<std::string>& skinningChoices = {"gpu", "cpu", "static"});
+
+// The default scene, or --scene's file, with every given flag applied over it. Without a
+// scene file and without any wind flag the plant stands in the default breeze (defaultBreeze),
+// so that every command that animates shows motion. An unreadable scene or model, or a bad
+// flag value, is an Error naming the file or flag and the value.
+Result<Scene> sceneFromFlags(const SceneFlags& flags);
+
+// A light randomised wind: what a plant moves in when nothing says otherwise.
+WindDef defaultBreeze(const WindDef& base);
+
+// True when any of the wind flags was given.
+bool windFlagsGiven(const SceneFlags& flags);
+
+// Rejects NaN and infinities, which CLI::Range lets through.
+CLI::Validator finiteNumber();
+
+// "X,Y,Z" of three finite numbers with |value| <= 100. Empty string on success, else the error.
+std::string parseVec3(const std::string& flag, const std::string& text, float out[3]);
+// "WxH" with 1 <= W, H <= maxSide. Empty string on success, else the error.
+std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
+
+}  // namespace frond::app

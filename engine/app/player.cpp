@@ -1,0 +1,119 @@
+#include "engine/app/player.h"
+
+#include <chrono>
+#include <vector>
+
+#include "engine/gpu/stage_geometry.h"
+
+namespace frond::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msBetween(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+}  // namespace
+
+Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning) {
+    Result<Stage> stage = buildStage(scene);
+    if (!stage) return Error{stage.error()};
+    Player player;
+    player.stage = std::move(*stage);
+    player.pose = scene.pose;
+    player.skinning = skinning;
+    if (scene.pose.kind == PoseKind::Sim) {
+        if (Result<bool> started = startMotion(player.stage, scene); !started) return Error{started.error()};
+    } else {
+        poseStage(player.stage, player.pose, 0.0);
+    }
+    return player;
+}
+
+gpu::Renderer createPlayerRenderer(const gpu::Context& ctx, const Player& player,
+                                   gpu::RendererOptions options) {
+    options.cpuPath = options.cpuPath || player.skinning == gpu::Skinning::Cpu;
+    gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(player.stage));
+    if (player.skinning == gpu::Skinning::Static) {
+        // Placed once at load, from the pose the player starts in.
+        std::vector<glm::vec3> world(2 * size_t(renderer.worldVertexCount));
+        const std::span<glm::vec3> all(world);
+        skinOnCpu(renderer, {all.first(renderer.worldVertexCount), all.subspan(renderer.worldVertexCount)},
+                  player.stage.matrices, nullptr);
+        gpu::placeStatic(ctx, renderer, world);
+    }
+    return renderer;
+}
+
+FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot, double seconds,
+                       ThreadPool* pool) {
+    FrameWork work;
+    if (p.skinning == gpu::Skinning::Static) return work;  // drawn as placed at load
+    const Clock::time_point t0 = Clock::now();
+    p.time += seconds;
+    if (p.stage.motion.active) {
+        if (seconds > 0.0) work.steps = advanceStage(p.stage, seconds, p.maxSteps, pool);
+    } else if (seconds > 0.0) {
+        poseStage(p.stage, p.pose, p.time);
+    }
+    const Clock::time_point t1 = Clock::now();
+    if (p.skinning == gpu::Skinning::Cpu)
+        skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), p.stage.matrices, pool);
+    else
+        gpu::writeSegments(renderer, slot, p.stage.matrices);
+    work.simMs = msBetween(t0, t1);
+    work.skinMs = msBetween(t1, Clock::now());
+    return work;
+}
+
+void playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer,
+                   const gpu::PushConstants& constants, int frames, double frameSeconds,
+                   ThreadPool* pool, std::span<FrameRecord> records,
+                   const std::function<void(int, gpu::FrameSlot&)>& finished) {
+    const int inFlight = int(renderer.slots.size());
+    auto done = [&](int f, gpu::FrameSlot& slot) {
+        if (!records.empty()) records[size_t(f)].gpuMs = gpu::gpuMilliseconds(ctx, renderer, uint32_t(f));
+        if (finished) finished(f, slot);
+    };
+    const Clock::time_point start = Clock::now();
+    for (int f = 0; f < frames; ++f) {
+        gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, uint32_t(f));
+        if (f >= inFlight) done(f - inFlight, slot);
+        const Clock::time_point t0 = Clock::now();
+        const FrameWork work = advanceFrame(player, renderer, slot, f == 0 ? 0.0 : frameSeconds, pool);
+        gpu::submitFrame(ctx, renderer, slot, player.skinning, constants);
+        if (!records.empty()) {
+            records[size_t(f)].startMs = msBetween(start, t0);
+            records[size_t(f)].work = work;
+        }
+    }
+    for (int f = std::max(0, frames - inFlight); f < frames; ++f)
+        done(f, gpu::acquireSlot(ctx, renderer, uint32_t(f)));
+}
+
+SwapchainFrame playSwapchainFrame(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer,
+                                  const gpu::Swapchain& swapchain, uint64_t frame, double seconds,
+                                  const gpu::PushConstants& constants, const gpu::Overlay* overlay,
+                                  const gpu::Buffer* copy, ThreadPool* pool) {
+    SwapchainFrame out;
+    const uint32_t slotIndex = uint32_t(frame % renderer.slots.size());
+    gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, slotIndex);
+    out.gpuMs = gpu::gpuMilliseconds(ctx, renderer, slotIndex);
+    uint32_t image = 0;
+    const gpu::SwapchainStatus acquired = gpu::acquireSwapchainImage(ctx, swapchain, slotIndex, image);
+    if (acquired == gpu::SwapchainStatus::OutOfDate) {
+        out.swapchainStale = true;
+        return out;
+    }
+    out.work = advanceFrame(player, renderer, slot, seconds, pool);
+    gpu::submitSwapchainFrame(ctx, renderer, slot, slotIndex, swapchain, image, player.skinning,
+                              constants, overlay, copy);
+    const gpu::SwapchainStatus presented = gpu::presentSwapchainImage(ctx, swapchain, image);
+    out.drawn = true;
+    out.swapchainStale = acquired == gpu::SwapchainStatus::Suboptimal || presented != gpu::SwapchainStatus::Ok;
+    return out;
+}
+
+}  // namespace frond::app

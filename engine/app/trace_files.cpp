@@ -1,0 +1,111 @@
+#include "engine/app/trace_files.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "engine/model/model.h"
+#include "engine/stage/stage.h"
+
+namespace frond::app {
+
+const char* const kTraceCsvHeader =
+    "t,wind_x,wind_y,wind_z,stem_tip_x,stem_tip_y,stem_tip_z,leaf_tip_x,leaf_tip_y,leaf_tip_z,"
+    "leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating\n";
+
+std::string checkTraceLength(const Scene& scene, double seconds) {
+    const double steps = std::ceil(seconds / double(scene.motion.dt) * (1.0 - 1e-7) - 1e-9);  // as traceSim
+    if (steps <= kMaxTraceSteps) return {};
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "--seconds %g at --dt %g is %.3g steps; at most %.0f",
+                  seconds, double(scene.motion.dt), steps, kMaxTraceSteps);
+    return buffer;
+}
+
+Result<std::vector<TraceRow>> traceScene(const Scene& scene, double seconds) {
+    PlantMesh mesh;
+    if (scene.model.file.empty()) {
+        mesh = generatePlant(scene.plant);
+    } else {
+        Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
+        if (!model) return Error{model.error()};
+        mesh = (*model)->plant;
+    }
+    const Skeleton skeleton = segmentPlant(mesh, scene.segments);
+    return traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds);
+}
+
+namespace {
+
+// A tip's displacement from its rest position (row 0), signed along the direction of its
+// largest displacement, in mm: a swing past rest shows as a crossing of zero, as in Figure 9.
+std::vector<double> signedDisplacement(const std::vector<TraceRow>& rows, glm::vec3 TraceRow::*tip) {
+    const glm::vec3 rest = rows.front().*tip;
+    glm::vec3 largest(0.0f);
+    for (const TraceRow& r : rows)
+        if (glm::length(r.*tip - rest) > glm::length(largest)) largest = r.*tip - rest;
+    const glm::vec3 direction = glm::length(largest) > 0.0f ? glm::normalize(largest) : glm::vec3(0.0f);
+    std::vector<double> out;
+    out.reserve(rows.size());
+    for (const TraceRow& r : rows) out.push_back(1000.0 * double(glm::dot(r.*tip - rest, direction)));
+    return out;
+}
+
+std::string windTitle(const WindDef& w) {
+    char buffer[200];
+    int n = std::snprintf(buffer, sizeof buffer, "wind (%g, %g, %g)", double(w.vector.x),
+                          double(w.vector.y), double(w.vector.z));
+    if (w.rampSeconds > 0.0)
+        n += std::snprintf(buffer + n, sizeof buffer - size_t(n), " ramped to (%g, %g, %g) over %g s",
+                           double(w.rampTo.x), double(w.rampTo.y), double(w.rampTo.z), w.rampSeconds);
+    if (w.randomised)
+        n += std::snprintf(buffer + n, sizeof buffer - size_t(n), ", randomised (seed %llu)",
+                           static_cast<unsigned long long>(w.seed));
+    if (w.cutAt >= 0.0) std::snprintf(buffer + n, sizeof buffer - size_t(n), ", cut at %g s", w.cutAt);
+    return buffer;
+}
+
+}  // namespace
+
+std::string traceCsv(const std::vector<TraceRow>& rows) {
+    std::string text = kTraceCsvHeader;
+    text.reserve(rows.size() * 200 + text.size());
+    char line[512];
+    for (const TraceRow& r : rows) {
+        // %.9g: every float column reads back to the same float; t is step * dt.
+        const int n = std::snprintf(
+            line, sizeof line,
+            "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", r.t,
+            double(r.wind.x), double(r.wind.y), double(r.wind.z), double(r.stemTip.x),
+            double(r.stemTip.y), double(r.stemTip.z), double(r.leafTip.x), double(r.leafTip.y),
+            double(r.leafTip.z), double(r.leafNormal.x), double(r.leafNormal.y),
+            double(r.leafNormal.z), r.restoring, r.oscillating);
+        text.append(line, size_t(n));
+    }
+    return text;
+}
+
+Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name) {
+    Plot plot;
+    plot.title = "frond trace: " + name + ", " + windTitle(scene.wind);
+    plot.xLabel = "time (s)";
+    std::vector<double> wind, restoring, oscillating;
+    for (const TraceRow& r : rows) {
+        plot.x.push_back(r.t);
+        wind.push_back(double(glm::length(r.wind)));
+        restoring.push_back(double(r.restoring));
+        oscillating.push_back(double(r.oscillating));
+    }
+    PlotPanel tips{"tip displacement (mm)", {}, 2.2, true};
+    tips.series.push_back({"stem tip", signedDisplacement(rows, &TraceRow::stemTip), "#1f5fa8", false});
+    tips.series.push_back({"leaf 0 tip", signedDisplacement(rows, &TraceRow::leafTip), "#2e9e3e", false});
+    PlotPanel windPanel{"|wind| (wind units)", {{"wind magnitude", wind, "#444444", false}}, 1.0, true};
+    PlotPanel modes{"segment-axes", {}, 1.0, true};
+    modes.series.push_back({"restoring", restoring, "#e07b00", false});
+    modes.series.push_back({"oscillating", oscillating, "#8a4fbf", true});
+    plot.panels = {tips, windPanel, modes};
+    if (scene.wind.cutAt >= 0.0) plot.markers.push_back({scene.wind.cutAt, "wind cut"});
+    return plot;
+}
+
+}  // namespace frond::app

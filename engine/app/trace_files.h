@@ -1,0 +1,38 @@
+// frond trace's work and outputs: the motion model of a scene's plant without rendering, one
+// row per fixed step, written as CSV, and plotted like the paper's Figure 9. No Vulkan.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/plot/plot.h"
+#include "engine/scene/scene.h"
+#include "engine/sim/trace.h"
+
+namespace frond::app {
+
+// The CSV's header line (with its newline); `frond trace --help` documents each column.
+extern const char* const kTraceCsvHeader;
+
+// Documented limits (docs/scene-format.md, `frond trace --help`): an hour of simulated time,
+// and a million steps, which keeps the rows in memory and the CSV under about 200 MB.
+inline constexpr double kMaxTraceSeconds = 3600.0;
+inline constexpr double kMaxTraceSteps = 1e6;
+
+// An empty string, or why `seconds` at the scene's dt is more steps than kMaxTraceSteps.
+std::string checkTraceLength(const Scene& scene, double seconds);
+
+// The scene's plant alone, at the origin and unturned (its model space is the world's), traced
+// for `seconds`: a field's other plants and its gusts play no part. A model's probes are its
+// first stem part's tip and its first leaf part's tip (zero when it has none). An Error names
+// the model file or the motion field.
+Result<std::vector<TraceRow>> traceScene(const Scene& scene, double seconds);
+
+// The rows as CSV: the header, then one line per row, numbers as %.9g.
+std::string traceCsv(const std::vector<TraceRow>& rows);
+
+// The tips' displacement from rest over time, the wind and the mode counts, the cut marked;
+// `name` (the model's or scene's file name) goes in the title.
+Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name);
+
+}  // namespace frond::app
