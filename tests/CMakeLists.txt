@@ -21,3 +21,9 @@ option(FROND_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 if(FROND_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The layers of docs/architecture.md (tools/check-layers), and that the check catches what it
+# is for.
+add_test(NAME check.layers_hold_and_violations_are_caught
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check/check_layers_catches.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(check.layers_hold_and_violations_are_caught PROPERTIES LABELS check)

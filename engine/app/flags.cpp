@@ -116,11 +116,16 @@ void addWindGroup(CLI::App& app, SceneFlags& f) {
 void addSceneFlags(CLI::App& app, SceneFlags& f, unsigned groups,
                    const std::vector<std::string>& skinningChoices) {
     addSceneGroup(app, f, groups);
-    if (groups & kSkinningFlag)
-        app.add_option("--skinning", f.skinning,
-                       "gpu: segment matrices skin in the vertex shader; cpu: the CPU skins every "
-                       "vertex (the baseline); static: the unskinned rest mesh")
-            ->check(CLI::IsMember(skinningChoices))->capture_default_str();
+    if (groups & kSkinningFlag) {
+        std::string help;
+        for (const std::string& choice : skinningChoices) {
+            if (!help.empty()) help += "; ";
+            help += choice == "gpu"   ? "gpu: segment matrices skin in the vertex shader"
+                    : choice == "cpu" ? "cpu: the CPU skins every vertex (the baseline)"
+                                      : "static: the unskinned rest mesh";
+        }
+        app.add_option("--skinning", f.skinning, help)->check(CLI::IsMember(skinningChoices))->capture_default_str();
+    }
     if (groups & kWindFlags) addWindGroup(app, f);
     if (groups & kDeviceFlags) {
         app.add_option("--device", f.device,

@@ -26,6 +26,7 @@ frond_bad_input(fps_nan 2 "--fps" render --fps nan)
 frond_bad_input(unknown_flag 2 "--bogus" render --bogus)
 frond_bad_input(unknown_skinning 2 "--skinning" render --skinning gpux)
 
+
 # frond trace (the motion model without rendering) and the paper's figure scenes.
 add_test(NAME cli.trace_csv_format COMMAND ${CLI_DIR}/trace_csv_ok.sh ${FROND_BIN})
 add_test(NAME cli.trace_same_seed_same_bytes COMMAND ${CLI_DIR}/trace_seed.sh ${FROND_BIN})
@@ -84,6 +85,19 @@ frond_export_bad_input(fps_zero 2 "--fps" --bake 1 --fps 0 --out @OUT@/p.glb)
 frond_export_bad_input(fps_nan 2 "--fps" --bake 1 --fps nan --out @OUT@/p.glb)
 frond_export_bad_input(wind_garbled 2 "--wind 1,x" --bake 1 --wind 1,x --out @OUT@/p.glb)
 frond_export_bad_input(unwritable_path 1 "no-such-dir" --out @OUT@/no-such-dir/p.glb)
+
+# The shared flags mean the same in every command: the viewer's wind flags and bench's paths.
+foreach(case "bench_unknown_path|--paths gpu,cpux|bench|--paths|gpu,cpux"
+             "view_static_skinning|--skinning|view|--skinning|static"
+             "view_wind_garbled|--wind 1,x|view|--wind|1,x"
+             "view_cut_negative|--cut-at|view|--cut-at|-1")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 text)
+  list(SUBLIST parts 2 -1 command)
+  add_test(NAME cli.bad_input.${name}
+           COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 2 ${text} -- ${command})
+endforeach()
 
 # glTF models: --model on every command that takes one, and frond info.
 set(MODELS_DIR ${PROJECT_SOURCE_DIR}/tests/data/external)

@@ -118,6 +118,10 @@ int runBench(const BenchArgs& a) {
     std::string error;
     const std::vector<int> counts = parsePlantCounts(a.plants, error);
     if (!error.empty()) return fail(kCmd, error, kExitUsage);
+    std::stringstream paths(a.paths);
+    for (std::string path; std::getline(paths, path, ',');)
+        if (path != "gpu" && path != "cpu" && path != "static")
+            return fail(kCmd, "--paths " + a.paths + ": '" + path + "' is not one of gpu, cpu, static", kExitUsage);
     std::shared_ptr<const ModelMesh> model;
     if (!scene->model.file.empty()) {
         Result<std::shared_ptr<const ModelMesh>> loaded = loadStageModel(*scene);
@@ -166,8 +170,8 @@ Command addBenchCommand(CLI::App& root) {
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
                            app::kSeedFlag | app::kWindFlags | app::kDeviceFlags);
-    app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static")
-        ->capture_default_str();
+    app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: all three)")
+        ->option_text("P,P,...");
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
     app->add_option("--json", args->json, "Also write the figures as JSON")->option_text("FILE");

@@ -153,25 +153,6 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
     }
 }
 
-int parseKey(const std::string& name, int& mods) {
-    std::string k = name;
-    mods = 0;
-    if (k.rfind("shift+", 0) == 0) {
-        mods = GLFW_MOD_SHIFT;
-        k = k.substr(6);
-    }
-    if (k.size() == 1 && k[0] >= 'a' && k[0] <= 'z') return GLFW_KEY_A + (k[0] - 'a');
-    if (k == "[") return GLFW_KEY_LEFT_BRACKET;
-    if (k == "]") return GLFW_KEY_RIGHT_BRACKET;
-    if (k == "-") return GLFW_KEY_MINUS;
-    if (k == "=") return GLFW_KEY_EQUAL;
-    if (k == "space") return GLFW_KEY_SPACE;
-    if (k == "tab") return GLFW_KEY_TAB;
-    if (k == "f1") return GLFW_KEY_F1;
-    if (k == "f12") return GLFW_KEY_F12;
-    return -1;
-}
-
 void applyWind(ViewerState& st) {
     st.wind.cutAt = -1.0;  // the user has taken over from the timed cut
     if (st.player.stage.motion.active) setStageWind(st.player.stage, viewWindDef(st));

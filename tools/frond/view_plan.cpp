@@ -8,6 +8,25 @@
 
 namespace frond::cli {
 
+int parseKey(const std::string& name, int& mods) {
+    std::string k = name;
+    mods = 0;
+    if (k.rfind("shift+", 0) == 0) {
+        mods = GLFW_MOD_SHIFT;
+        k = k.substr(6);
+    }
+    if (k.size() == 1 && k[0] >= 'a' && k[0] <= 'z') return GLFW_KEY_A + (k[0] - 'a');
+    if (k == "[") return GLFW_KEY_LEFT_BRACKET;
+    if (k == "]") return GLFW_KEY_RIGHT_BRACKET;
+    if (k == "-") return GLFW_KEY_MINUS;
+    if (k == "=") return GLFW_KEY_EQUAL;
+    if (k == "space") return GLFW_KEY_SPACE;
+    if (k == "tab") return GLFW_KEY_TAB;
+    if (k == "f1") return GLFW_KEY_F1;
+    if (k == "f12") return GLFW_KEY_F12;
+    return -1;
+}
+
 namespace {
 
 std::string resolvePresses(const ViewArgs& a, ViewPlan& plan) {

@@ -134,7 +134,7 @@ void reframe(ViewerState& state);
 // A key press as the key callback handles it (GLFW key and modifier codes); also the test
 // hook --press-at.
 void pressKey(ViewerState& state, int key, int mods, bool repeat = false);
-// "x", "shift+x", "space", "tab", "f1", "f12", "[", "]", "-", "="; -1 for others.
+// view_plan.cpp: "x", "shift+x", "space", "tab", "f1", "f12", "[", "]", "-", "="; -1 for others.
 int parseKey(const std::string& name, int& mods);
 
 // view_frame.cpp: the motion
