@@ -17,29 +17,12 @@ SegmentMatrix toSegmentMatrix(const glm::mat4& m) {
 
 void computeSegmentMatrices(const Skeleton& skeleton, std::span<const glm::quat> local,
                             const glm::mat4& placement, std::span<SegmentMatrix> out,
-                            std::span<glm::quat> worldRotation) {
+                            std::span<glm::quat> D, std::span<glm::vec3> P) {
     const size_t count = skeleton.segments.size();
-    assert(local.size() == count && out.size() == count);
-    assert(worldRotation.empty() || worldRotation.size() == count);
+    assert(local.size() == count && out.size() == count && D.size() == count && P.size() == count);
 
     // Parents precede children, so one forward pass suffices. The accumulated rotations D and
-    // posed origins P live on the stack for skeletons of up to kStackSegments segments (a
-    // generated plant has 421), so the frame loop does not allocate; larger ones fall back to
-    // the heap.
-    constexpr size_t kStackSegments = 2048;
-    glm::quat stackD[kStackSegments];
-    glm::vec3 stackP[kStackSegments];
-    std::vector<glm::quat> heapD;
-    std::vector<glm::vec3> heapP;
-    glm::quat* D = stackD;
-    glm::vec3* P = stackP;
-    if (count > kStackSegments) {
-        heapD.resize(count);
-        heapP.resize(count);
-        D = heapD.data();
-        P = heapP.data();
-    }
-
+    // posed origins P are the caller's arrays, so that no skeleton, however large, allocates.
     for (size_t s = 0; s < count; ++s) {
         const Segment& seg = skeleton.segments[s];
         if (seg.parent < 0) {
@@ -56,7 +39,6 @@ void computeSegmentMatrices(const Skeleton& skeleton, std::span<const glm::quat>
         glm::mat4 m(R);
         m[3] = glm::vec4(P[s] - R * seg.origin, 1.0f);
         out[s] = toSegmentMatrix(placement * m);
-        if (!worldRotation.empty()) worldRotation[s] = D[s];
     }
 }
 

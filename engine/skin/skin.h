@@ -29,11 +29,12 @@ static_assert(sizeof(SegmentMatrix) == 48);
 //   M_s(x) = placement * (p_s + D_s (x - o_s)),  D_s = D_parent * F_s * q_s * F_s^-1,
 //   p_s = p_parent + D_parent (o_s - o_parent),
 // where o_s is the rest origin, F_s the rest frame and q_s = local[s]; the anchor has D = 1,
-// p = o = 0. `worldRotation`, when not empty, receives D_s (the tracker after the segment's own
-// rotation). One forward pass; parents before children. out.size() == skeleton.segments.size().
+// p = o = 0. `worldRotation` receives D_s (the tracker after the segment's own rotation) and
+// `posedOrigin` p_s; both are the caller's, one entry per segment, so that nothing is allocated.
+// One forward pass; parents before children. Every span has skeleton.segments.size() entries.
 void computeSegmentMatrices(const Skeleton& skeleton, std::span<const glm::quat> local,
                             const glm::mat4& placement, std::span<SegmentMatrix> out,
-                            std::span<glm::quat> worldRotation = {});
+                            std::span<glm::quat> worldRotation, std::span<glm::vec3> posedOrigin);
 
 glm::vec3 transformPoint(const SegmentMatrix& m, glm::vec3 p);
 glm::vec3 transformNormal(const SegmentMatrix& m, glm::vec3 n);  // normalised

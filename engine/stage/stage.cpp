@@ -143,6 +143,8 @@ void resegmentStage(Stage& s, int segments) {
     }
     s.local.assign(base, glm::quat(1, 0, 0, 0));
     s.matrices.resize(base);
+    s.worldRotation.resize(base);
+    s.posedOrigin.resize(base);
     // A running motion model restarts from the new skeletons' rest shapes, keeping its time,
     // wind and definitions (the viewer re-tags live).
     if (s.motion.active && !createSims(s)) s.motion.active = false;
@@ -183,7 +185,9 @@ void updatePlantMatrices(Stage& s, size_t first, size_t last) {
             s.motion.active ? std::span<const glm::quat>(s.motion.sims[i].local)
                             : std::span<const glm::quat>(s.local).subspan(p.segmentBase, n);
         computeSegmentMatrices(skeleton, local, p.placement,
-                               std::span(s.matrices).subspan(p.segmentBase, n));
+                               std::span(s.matrices).subspan(p.segmentBase, n),
+                               std::span(s.worldRotation).subspan(p.segmentBase, n),
+                               std::span(s.posedOrigin).subspan(p.segmentBase, n));
     }
 }
 

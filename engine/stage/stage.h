@@ -57,6 +57,8 @@ struct Stage {
     std::vector<PlantInstance> plants;
     std::vector<glm::quat> local;          // per segment of every plant: the pose
     std::vector<SegmentMatrix> matrices;   // per segment of every plant
+    std::vector<glm::quat> worldRotation;  // per segment: D_s of skin.h, from the last matrices
+    std::vector<glm::vec3> posedOrigin;    // per segment: p_s of skin.h, likewise
     Bounds bounds;                         // world-space bounds of the field at rest
     StageMotion motion;
 };

@@ -5,8 +5,9 @@
 
 #include "gpu_test.h"
 
-// Counts operator new on threads that asked to be counted: the frame loop of the GPU path must
-// not allocate. (The Vulkan driver's own threads are not counted; frond's code is.)
+// Counts operator new on threads that asked to be counted: frond's frame work must not allocate,
+// on the frame thread or on the thread pool's workers. (The Vulkan driver's own threads, and
+// the Vulkan calls, are not counted; frond's code is.)
 namespace {
 thread_local bool countAllocations = false;
 std::atomic<int> allocations{0};
@@ -16,14 +17,21 @@ std::atomic<int> allocations{0};
 // (tools/test runs the rendering tests in Release).
 #ifndef __SANITIZE_ADDRESS__
 #define FROND_COUNT_ALLOCATIONS 1
-// Only the throwing forms are replaced; libstdc++'s other forms of new call these, and its
-// default operator delete frees what malloc returned.
+// GCC sees malloc inside the replaced new and free inside the replaced delete, and warns that
+// they pair across the replacement; they are this file's own pair.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// Only the throwing forms of new are replaced (libstdc++'s other forms call these); the deletes
+// that pair with them free what malloc returned.
 void* operator new(size_t size) {
     if (countAllocations) allocations.fetch_add(1, std::memory_order_relaxed);
     if (void* p = std::malloc(size ? size : 1)) return p;
     throw std::bad_alloc();
 }
 void* operator new[](size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
+void operator delete[](void* p, size_t) noexcept { std::free(p); }
 #endif
 
 namespace frond::test {
@@ -92,40 +100,68 @@ TEST(Field, ThreadedStepIsIdenticalToSingleThreaded) {
 }
 
 #ifdef FROND_COUNT_ALLOCATIONS
-// frond's side of a GPU-path frame (stepping every plant, its matrices, the upload into the
-// mapped buffer, and recording the frame) must not allocate. The Vulkan calls in between are
-// the driver's and the validation layer's, which allocates on nearly every call, so counting
-// stops around them; the calls themselves are the same as in the validated tests above.
-TEST_F(GpuTest, GpuPathFrameWorkDoesNotAllocate) {
-    const Scene scene = fieldScene(10);
-    Stage stage = createStage(scene);
-    ASSERT_TRUE(startMotion(stage, scene));
+// frond's side of a frame as the frame player does it (app::advanceFrame: the motion model's
+// steps, the segment matrices, and the upload into the mapped buffer or the CPU skinning into
+// it) must not allocate on any of frond's threads: the frame thread and every worker of the
+// pool, which count from the first frame on. The Vulkan calls in between are the driver's and
+// the validation layer's, which allocate on nearly every call, so counting on the frame thread
+// stops around them; the calls themselves are those of the validated tests above.
+struct AllocationCase {
+    const char* name;
+    gpu::Skinning skinning;
+    const char* model;  // under tests/data/external; null: a field of generated plants
+    int segments;       // per part
+};
+
+class FrameWorkAllocations : public GpuTest, public ::testing::WithParamInterface<AllocationCase> {};
+
+TEST_P(FrameWorkAllocations, NoHeapAllocationOnAnyFrondThread) {
+    const AllocationCase c = GetParam();
+    Scene scene = fieldScene(c.model ? 2 : 10);
+    scene.segments = c.segments;
+    if (c.model) scene.model.file = std::string(FROND_EXTERNAL_MODELS_DIR) + "/" + c.model;
+    Result<app::Player> player = app::createPlayer(scene, c.skinning);
+    ASSERT_TRUE(player) << player.error();
+    if (c.model) {  // the point of this case: a skeleton past skin.cpp's old 2,048-segment stack
+        const size_t perPlant = player->stage.matrices.size() / player->stage.plants.size();
+        ASSERT_GT(perPlant, 2048u);
+    }
     gpu::RendererOptions options;
     options.size = {64, 48};
     options.readback = false;
-    options.cpuPath = false;
-    gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(stage));
-    auto counted = [](auto&& work) {
-        countAllocations = true;
-        work();
-        countAllocations = false;
-    };
+    gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
+    // Every worker of the pool counts from now on: chunk i of size() runs on thread i.
+    auto markWorkers = [](size_t first, size_t) { if (first > 0) countAllocations = true; };
+    pool.parallelFor(pool.size(), markWorkers);
+    const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player->stage, scene));
+    int steps = 0;
     auto frame = [&](uint32_t f) {
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, f);
-        gpu::PushConstants constants;
-        counted([&] {
-            advanceStage(stage, 1.0 / 60.0, 16, &pool);
-            gpu::writeSegments(renderer, slot, stage.matrices);
-            constants = gpu::makePushConstants(stageViewProjection(stage, scene));
-        });
-        gpu::submitFrame(ctx, renderer, slot, gpu::Skinning::Gpu, constants);
+        countAllocations = true;
+        steps += app::advanceFrame(*player, renderer, slot, 1.0 / 60.0, &pool).steps;
+        countAllocations = false;
+        gpu::submitFrame(ctx, renderer, slot, c.skinning, constants);
     };
     for (uint32_t f = 0; f < 4; ++f) frame(f);  // warm-up: first use of every slot
     allocations = 0;
+    steps = 0;
     for (uint32_t f = 4; f < 24; ++f) frame(f);
-    EXPECT_EQ(allocations.load(), 0) << "the GPU path's frame work allocated on the heap";
+    auto unmark = [](size_t, size_t) { countAllocations = false; };
+    pool.parallelFor(pool.size(), unmark);
+    EXPECT_GT(steps, 0) << "the motion model did not run, so nothing was measured";
+    EXPECT_EQ(allocations.load(), 0) << "frond's frame work allocated on the heap";
     gpu::destroyRenderer(ctx, renderer);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Paths, FrameWorkAllocations,
+    ::testing::Values(AllocationCase{"GpuPathField", gpu::Skinning::Gpu, nullptr, 20},
+                      AllocationCase{"CpuPathField", gpu::Skinning::Cpu, nullptr, 20},
+                      AllocationCase{"GpuPathModelOver2048Segments", gpu::Skinning::Gpu,
+                                     "kenney_grass/grass.glb", 256},
+                      AllocationCase{"CpuPathModelOver2048Segments", gpu::Skinning::Cpu,
+                                     "kenney_grass/grass.glb", 256}),
+    [](const ::testing::TestParamInfo<AllocationCase>& p) { return std::string(p.param.name); });
 #endif
 
 }  // namespace

@@ -140,11 +140,14 @@ TEST(ExportGltf, BakedClipReplayedFromTheFileMatchesTheSimulation) {
     ASSERT_TRUE(startMotion(reference, scene));
     const PlantVariant& plant = reference.variants[0];
     std::vector<SegmentMatrix> matrices(plant.skeleton.segments.size());
+    std::vector<glm::quat> worldRotation(matrices.size());
+    std::vector<glm::vec3> posedOrigin(matrices.size());
     float largestMotion = 0.0f;
     for (int k : {0, 1, 9, 15, 16, 24, 30}) {
         const float t = float(k) / fps;
         stepTo(reference, double(k) / double(fps));
-        computeSegmentMatrices(plant.skeleton, reference.motion.sims[0].local, glm::mat4(1.0f), matrices);
+        computeSegmentMatrices(plant.skeleton, reference.motion.sims[0].local, glm::mat4(1.0f), matrices,
+                               worldRotation, posedOrigin);
         const std::vector<glm::mat4> joints = evaluateJoints(*file, t);
         float worst = 0.0f;
         for (size_t v = 0; v < plant.mesh.positions.size(); ++v) {
