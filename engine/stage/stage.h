@@ -2,7 +2,7 @@
 // generated plant with its own leaf arrangement, or the one plant of a glTF model, with its
 // skeleton and vertex tags); each plant has
 // its placement and its own run of segments in one array of all plants' poses and matrices.
-// No Vulkan: engine/gpu uploads these arrays (see engine/stage/geometry.h).
+// No Vulkan: engine/gpu reads these arrays (engine/gpu/stage_geometry.h) and uploads them.
 #pragma once
 
 #include <memory>
