@@ -8,8 +8,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/sim/wind.h"
-
 namespace frond {
 
 namespace {
@@ -234,7 +232,6 @@ void copySkeleton(SimState& st, const Skeleton& skeleton, std::span<const Part> 
     st.relativeFrame.assign(n, glm::quat(1, 0, 0, 0));
     st.relativeOffset.assign(n, glm::vec3(0.0f));
     st.length.resize(n);
-    st.rigidity.assign(n, glm::vec3(1.0f));
     st.inverseRigidity.assign(n, glm::vec3(1.0f));
     float partLength = static_cast<float>(std::max(skeleton.segmentsPerPart, 1));
     for (size_t s = 0; s < n; ++s) {
@@ -252,8 +249,7 @@ void copySkeleton(SimState& st, const Skeleton& skeleton, std::span<const Part> 
         st.isLeaf[s] = leaf ? 1 : 0;
         // Fraction of the part's length at the segment's middle (rigidity.cpp).
         float u = seg.length > 0.0f ? (seg.distanceInPart / seg.length + 0.5f) / partLength : 1.0f;
-        st.rigidity[s] = rigidityAt(leaf ? def.leaf : def.stem, u);
-        st.inverseRigidity[s] = 1.0f / st.rigidity[s];
+        st.inverseRigidity[s] = 1.0f / rigidityAt(leaf ? def.leaf : def.stem, u);
         bool last = seg.indexInPart == skeleton.segmentsPerPart - 1;
         PartKind kind = parts[static_cast<size_t>(seg.part)].kind;
         if (last && kind == PartKind::Stem && st.stemTip < 0) st.stemTip = static_cast<int>(s);
@@ -341,8 +337,7 @@ Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts
     st.restorationStart = def.restorationStart;
     st.restorationWindDrop = def.restorationWindDrop;
     st.restDeflection.assign(n, glm::vec3(0.0f));
-    st.restLocal.assign(n, glm::quat(1, 0, 0, 0));
-    st.effectiveWind.assign(n, glm::vec3(0.0f));
+    st.local.assign(n, glm::quat(1, 0, 0, 0));
     st.mode.assign(n, {AxisMode::None, AxisMode::None, AxisMode::None});
     st.timer.assign(n, glm::vec3(0.0f));
     st.force.assign(n, glm::vec3(0.0f));
@@ -355,12 +350,12 @@ Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts
         const glm::quat& parentFrame = st.worldFrame[static_cast<size_t>(st.parent[s])];
         Targets t = computeTargets(st, s, parentFrame * st.relativeFrame[s], glm::vec3(0.0f), st.gravity);
         st.restDeflection[s] = t.deflection;
-        st.restLocal[s] = rotationFromDeflection(t.deflection);
-        st.chainRotation[s] = st.relativeFrame[s] * st.restLocal[s];
+        st.local[s] = rotationFromDeflection(t.deflection);
+        st.chainRotation[s] = st.relativeFrame[s] * st.local[s];
         st.worldFrame[s] = renormalise(parentFrame * st.chainRotation[s]);
     }
     st.deflection = st.restDeflection;
-    st.local = st.restLocal;
+    st.shown = st.restDeflection;
     return st;
 }
 
@@ -387,7 +382,6 @@ bool stepSim(SimState& st, glm::vec3 wind, float dt) {
     for (size_t s = 1; s < n; ++s) {
         glm::quat tracker = st.worldFrame[static_cast<size_t>(st.parent[s])] * st.relativeFrame[s];
         Targets t = computeTargets(st, s, tracker, wind, st.gravity);
-        st.effectiveWind[s] = t.effectiveWind;
         const AxisTiming& timing = st.timing[st.isLeaf[s]];
         glm::vec3 shown(0.0f);
         int axes = st.isLeaf[s] ? 3 : 2;
@@ -397,6 +391,7 @@ bool stepSim(SimState& st, glm::vec3 wind, float dt) {
             shown[a] = updateAxis(st.mode[s][static_cast<size_t>(a)], st.deflection[s][a], st.timer[s][a],
                                   st.force[s][a], t.deflection[a], st.restDeflection[s][a], k, dt, windDropped);
         }
+        st.shown[s] = shown;
         glm::quat q = rotationFromDeflection(shown);
         st.local[s] = q;
         st.chainRotation[s] = st.relativeFrame[s] * q;
@@ -406,19 +401,6 @@ bool stepSim(SimState& st, glm::vec3 wind, float dt) {
     }
     st.time += static_cast<double>(dt);
     return true;
-}
-
-int advanceSim(SimState& state, Wind& wind, float dt, double frameSeconds, double& accumulator, int maxSteps) {
-    accumulator += frameSeconds;
-    int steps = 0;
-    while (accumulator >= static_cast<double>(dt) && steps < maxSteps) {
-        glm::vec3 w = sampleWind(wind, state.time);  // the wind at the step's start, as traceSim
-        if (!stepSim(state, w, dt)) break;
-        accumulator -= static_cast<double>(dt);
-        ++steps;
-    }
-    if (steps == maxSteps) accumulator = std::min(accumulator, static_cast<double>(dt));
-    return steps;
 }
 
 // p_s = p_parent + D_parent (o_s - o_parent) = p_parent + W_parent (F_parent^-1 (o_s - o_parent))

@@ -74,13 +74,12 @@ struct SimState {
     std::vector<glm::quat> relativeFrame;   // C_s = F_parent^-1 F_s, rest frame in the parent's
     std::vector<glm::vec3> relativeOffset;  // F_parent^-1 (o_s - o_parent), F and o as in plant.h
     std::vector<float> length;
-    std::vector<glm::vec3> rigidity;        // per local axis (2.2)
-    std::vector<glm::vec3> inverseRigidity;
+    std::vector<glm::vec3> inverseRigidity; // 1 / rigidity per local axis (2.2)
     std::vector<glm::vec3> restDeflection;  // the gravity-drooped rest shape (2.3)
-    std::vector<glm::quat> restLocal;
     // Advanced by stepSim.
     std::vector<glm::vec3> deflection;      // what restoration and following move (no oscillation)
-    std::vector<glm::vec3> effectiveWind;   // Algorithm 1, local frame, divided by rigidity
+    std::vector<glm::vec3> shown;           // the deflection shown this step: `deflection` plus
+                                            // any oscillation offset; what `local` is built from
     std::vector<std::array<AxisMode, 3>> mode;
     std::vector<glm::vec3> timer;           // s in the current mode
     std::vector<glm::vec3> force;           // restoration: signed start deflection; oscillation: rF
@@ -106,12 +105,10 @@ Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts
 // when wind is not finite or dt is outside (0, kMaxDt]. No allocation.
 bool stepSim(SimState& state, glm::vec3 wind, float dt);
 
-// Fixed timestep against frame time: adds frameSeconds to accumulator and steps by dt while a
-// whole step fits, sampling the wind source at each step's start; at most maxSteps steps (the rest
-// of the accumulator is dropped so that a stall cannot spiral). Returns the steps taken.
-struct Wind;
-int advanceSim(SimState& state, Wind& wind, float dt, double frameSeconds, double& accumulator,
-               int maxSteps = 16);
+// The motion model's one clock, used by traceSim and the stage alike: step k (k = 0, 1, ...)
+// advances from stepStartTime(k, dt) to stepStartTime(k + 1, dt) and blows with the wind sampled
+// at its start. Time is the step count times dt, never a running sum, so it cannot drift.
+inline double stepStartTime(int64_t step, float dt) { return static_cast<double>(step) * static_cast<double>(dt); }
 
 // Current positions and normals (model space) computed from worldFrame by walking up the
 // chain; O(depth), no allocation. Segment index must be valid.

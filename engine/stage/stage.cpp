@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <numbers>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -82,7 +84,7 @@ void finishStage(Stage& s, const Scene& scene) {
     const Bounds b = computeBounds(s.variants[0].mesh.positions);
     const float width = std::max(b.max.x - b.min.x, b.max.z - b.min.z);
     layOutField(s, scene.field, 1.2f * width);
-    resegmentStage(s, scene.segments);
+    resegmentStage(s, scene.segments);  // no motion yet: cannot fail
     computeStageBounds(s);
 }
 
@@ -131,7 +133,7 @@ namespace {
 Result<bool> createSims(Stage& s);
 }  // namespace
 
-void resegmentStage(Stage& s, int segments) {
+Result<bool> resegmentStage(Stage& s, int segments) {
     for (PlantVariant& v : s.variants) {
         v.skeleton = segmentPlant(v.mesh, segments);
         tagVertices(v.mesh, v.skeleton, v.tags);
@@ -145,8 +147,18 @@ void resegmentStage(Stage& s, int segments) {
     s.matrices.resize(base);
     // A running motion model restarts from the new skeletons' rest shapes, keeping its time,
     // wind and definitions (the viewer re-tags live).
-    if (s.motion.active && !createSims(s)) s.motion.active = false;
+    if (s.motion.active) {
+        if (Result<bool> ok = createSims(s); !ok) {
+            s.motion.active = false;
+            s.motion.sims.clear();
+            s.motion.error = "motion stopped on re-cutting to " + std::to_string(segments) +
+                             " segments: " + ok.error();
+            updateMatrices(s);
+            return Error{s.motion.error};
+        }
+    }
     updateMatrices(s);
+    return true;
 }
 
 void poseStage(Stage& s, const PoseDef& pose, double t) {
@@ -222,6 +234,7 @@ Result<bool> createSims(Stage& s) {
     }
     m.sims.clear();
     m.toModel.clear();
+    m.refusedAt.assign(s.plants.size(), -1.0);
     for (const PlantInstance& p : s.plants) {
         m.sims.push_back(perVariant[p.variant]);
         // Placement is a turn R about +Y times a uniform scale s: world directions reach the
@@ -262,39 +275,56 @@ void setStageWind(Stage& s, const WindDef& def) {
 
 namespace {
 
-// Steps plants [first, last) by `steps` fixed steps from time t0. Plants are independent, so
-// any split across threads gives the same result.
-void stepPlants(Stage& s, size_t first, size_t last, int steps, double t0) {
+// Steps plants [first, last) by `steps` fixed steps, the first being step `firstStep` of the
+// one clock (sim.h). Plants are independent, so any split across threads gives the same result.
+// A refused step stops that plant's stepping and is recorded in refused[i] (its wind's time).
+void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstStep) {
     StageMotion& m = s.motion;
     const bool gusts = s.plants.size() > 1 && m.gust.strength > 0.0f;
-    const double dt = double(m.def.dt);
     for (size_t i = first; i < last; ++i) {
-        for (int k = 1; k <= steps; ++k) {
-            const double local = std::max(0.0, t0 + dt * k - double(m.delay[i]));
+        for (int k = 0; k < steps; ++k) {
+            const double local = std::max(0.0, stepStartTime(firstStep + k, m.def.dt) - double(m.delay[i]));
             glm::vec3 wind = sampleWind(m.winds[i], local);
             if (gusts)
                 wind *= 1.0f + m.gust.strength *
                                    float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
-            stepSim(m.sims[i], m.toModel[i] * wind, m.def.dt);
+            if (!stepSim(m.sims[i], m.toModel[i] * wind, m.def.dt)) {
+                m.refusedAt[i] = local;
+                break;
+            }
+            m.sims[i].time = stepStartTime(firstStep + k + 1, m.def.dt);
         }
     }
 }
 
-void stepAll(Stage& s, int steps, ThreadPool* pool) {
+Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool) {
     StageMotion& m = s.motion;
-    const double t0 = m.time;
-    auto work = [&](size_t first, size_t last) { stepPlants(s, first, last, steps, t0); };
+    const int64_t firstStep = m.steps;
+    auto work = [&](size_t first, size_t last) { stepPlants(s, first, last, steps, firstStep); };
     if (pool) pool->parallelFor(s.plants.size(), work);
     else work(0, s.plants.size());
-    m.time = t0 + double(m.def.dt) * steps;
+    m.steps = firstStep + steps;
+    m.time = stepStartTime(m.steps, m.def.dt);
     m.wind = sampleWind(m.reference, m.time);
+    for (size_t i = 0; i < m.refusedAt.size(); ++i) {
+        if (m.refusedAt[i] < 0.0) continue;
+        char buffer[200];
+        std::snprintf(buffer, sizeof buffer,
+                      "motion stopped: plant %zu's wind at t = %.4g s is not finite in its model "
+                      "frame (wind.vector and gust.strength too large?)",
+                      i, m.refusedAt[i]);
+        m.error = buffer;
+        m.active = false;
+        return Error{m.error};
+    }
+    return true;
 }
 
 }  // namespace
 
-void stepStage(Stage& s) { stepAll(s, 1, nullptr); }
+Result<bool> stepStage(Stage& s) { return stepAll(s, 1, nullptr); }
 
-int advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool) {
+Result<int> advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool) {
     StageMotion& m = s.motion;
     if (!m.active) return 0;
     m.accumulator += frameSeconds;
@@ -302,8 +332,9 @@ int advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool) 
     int steps = int(std::min(double(maxSteps), std::floor(m.accumulator / dt)));
     m.accumulator -= dt * steps;
     if (steps == maxSteps) m.accumulator = 0.0;  // a stall must not spiral
-    if (steps > 0) stepAll(s, steps, pool);
+    Result<bool> ok = steps > 0 ? stepAll(s, steps, pool) : Result<bool>(true);
     updateMatrices(s, pool);
+    if (!ok) return Error{ok.error()};
     return steps;
 }
 

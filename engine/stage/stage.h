@@ -5,7 +5,9 @@
 // No Vulkan: engine/gpu uploads these arrays (see engine/stage/geometry.h).
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/base/thread_pool.h"
@@ -48,8 +50,12 @@ struct StageMotion {
     Wind reference;                   // the same wind, undelayed: what the user set
     std::vector<float> delay;         // per plant, s: when the gust front reaches it
     std::vector<glm::mat3> toModel;   // per plant: world directions into its model frame
+    int64_t steps = 0;                // fixed steps taken; time = stepStartTime(steps, def.dt)
     double time = 0.0, accumulator = 0.0;
-    glm::vec3 wind{0.0f};             // the wind as given (before gusts) at `time`
+    glm::vec3 wind{0.0f};             // the wind as given (before gusts) at `time`: the next
+                                      // step's wind (the one clock of sim.h)
+    std::vector<double> refusedAt;    // per plant: the time of a step stepSim refused, or -1
+    std::string error;                // why the motion stopped (a step was refused); empty if not
 };
 
 struct Stage {
@@ -77,7 +83,9 @@ Result<std::shared_ptr<const ModelMesh>> loadStageModel(const Scene& scene);
 Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model);
 
 // Re-cuts every variant into `segments` per part and re-tags every vertex; meshes untouched.
-void resegmentStage(Stage& stage, int segments);
+// A running motion model restarts on the new skeletons; when it cannot (createSim refuses
+// them), the motion stops and the Error says why.
+Result<bool> resegmentStage(Stage& stage, int segments);
 
 // A deterministic test pose at time t seconds (see PoseDef), then the matrices from it.
 void poseStage(Stage& stage, const PoseDef& pose, double t);
@@ -91,13 +99,17 @@ void updatePlantMatrices(Stage& stage, size_t firstPlant, size_t lastPlant);
 // an Error naming the field and value.
 Result<bool> startMotion(Stage& stage, const Scene& scene);
 
-// Adds frameSeconds of real time and takes as many fixed steps as fit (at most maxSteps; see
-// advanceSim), then updates the matrices. Returns the steps taken. No allocation.
+// Adds frameSeconds of real time and takes as many fixed steps as fit, at most maxSteps (after
+// a stall of more than that the rest of the accumulator is dropped, so that it cannot spiral),
+// then updates the matrices. Returns the steps taken. No allocation. Step k blows with the wind
+// at stepStartTime(k, dt), as traceSim does, so a single plant moves exactly as `frond trace`.
 // Plants are stepped in parallel on `pool` when given; the result is the same either way.
-int advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, ThreadPool* pool = nullptr);
+// A step that stepSim refuses (a wind that overflowed to infinity) stops the motion: the
+// Error, also kept in motion.error, names the plant, the time and the wind.
+Result<int> advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, ThreadPool* pool = nullptr);
 
-// One fixed step of every plant, without updating matrices.
-void stepStage(Stage& stage);
+// One fixed step of every plant, without updating matrices; an Error as advanceStage.
+Result<bool> stepStage(Stage& stage);
 
 // Replaces the wind from now on (the viewer's controls); its random walk restarts from `def`.
 // `def` must pass validateWindDef.

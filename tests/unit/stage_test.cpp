@@ -1,7 +1,10 @@
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "engine/sim/trace.h"
 #include "engine/stage/stage.h"
 
 namespace frond {
@@ -29,7 +32,7 @@ TEST(Stage, ResegmentingARunningFieldRestartsItsMotionOnTheNewSkeletons) {
     ASSERT_TRUE(startMotion(stage, scene));
     advanceStage(stage, 0.5);
     const double before = stage.motion.time;
-    resegmentStage(stage, 40);
+    ASSERT_TRUE(resegmentStage(stage, 40));
     ASSERT_TRUE(stage.motion.active);
     for (size_t i = 0; i < stage.plants.size(); ++i)
         EXPECT_EQ(stage.motion.sims[i].local.size(),
@@ -40,17 +43,102 @@ TEST(Stage, ResegmentingARunningFieldRestartsItsMotionOnTheNewSkeletons) {
     EXPECT_GT(stage.motion.time, before);
 }
 
-TEST(Stage, ChangingTheWindMidRunContinuesFromTheNewVector) {
+// A plant's stem tip in world space.
+glm::vec3 worldStemTip(const Stage& stage, size_t plant) {
+    const SimState& sim = stage.motion.sims[plant];
+    return glm::vec3(stage.plants[plant].placement * glm::vec4(segmentTipPosition(sim, sim.stemTip), 1.0f));
+}
+
+TEST(Stage, ChangingTheWindMidRunBendsThePlantsTheNewWay) {
     Scene scene = smallField();
     scene.wind.randomised = false;
+    scene.wind.vector = glm::vec3(1.0f, 0.0f, 0.0f);
+    scene.gust.strength = 0.0f;
     Stage stage = createStage(scene);
     ASSERT_TRUE(startMotion(stage, scene));
-    advanceStage(stage, 1.0);
-    WindDef calm = scene.wind;
-    calm.vector = glm::vec3(0.0f);
-    setStageWind(stage, calm);
-    advanceStage(stage, 1.0 / 60.0);
-    EXPECT_NEAR(glm::length(stage.motion.wind), 0.0f, 1e-6f);
+    std::vector<glm::vec3> rest;
+    for (size_t i = 0; i < stage.plants.size(); ++i) rest.push_back(worldStemTip(stage, i));
+    ASSERT_TRUE(advanceStage(stage, 2.0, 1 << 20));
+    for (size_t i = 0; i < stage.plants.size(); ++i)
+        EXPECT_GT(worldStemTip(stage, i).x - rest[i].x, 0.01f) << "plant " << i << " bends along +x";
+    WindDef reversed = scene.wind;
+    reversed.vector = glm::vec3(-1.0f, 0.0f, 0.0f);
+    setStageWind(stage, reversed);
+    ASSERT_TRUE(advanceStage(stage, 3.0, 1 << 20));
+    for (size_t i = 0; i < stage.plants.size(); ++i)
+        EXPECT_LT(worldStemTip(stage, i).x - rest[i].x, -0.01f) << "plant " << i << " bends along -x";
+}
+
+// Issue 9: one clock. A single plant on the stage, advanced by uneven frames, has after every
+// frame exactly the tips `frond trace` (traceSim) has after as many steps, with a randomised
+// wind that is cut, so that a sample time off by one step would show.
+TEST(Stage, StageAndTraceGiveTheSameTipsForTheSameScene) {
+    Scene scene = defaultScene();
+    scene.wind.vector = glm::vec3(0.8f, 0.1f, 0.3f);
+    scene.wind.randomised = true;
+    scene.wind.cutAt = 1.0;
+    const double seconds = 2.0;
+    Stage stage = createStage(scene);
+    ASSERT_TRUE(startMotion(stage, scene));
+    const PlantVariant& v = stage.variants[0];
+    Result<std::vector<TraceRow>> rows = traceSim(v.skeleton, v.mesh.parts, scene.motion, scene.wind, seconds);
+    ASSERT_TRUE(rows);
+    int frames = 0;
+    while (stage.motion.steps + 4 < int64_t(rows->size())) {
+        ASSERT_TRUE(advanceStage(stage, frames % 2 ? 1.0 / 47.0 : 1.0 / 60.0, 1 << 20));
+        const SimState& sim = stage.motion.sims[0];
+        const TraceRow& row = (*rows)[size_t(stage.motion.steps)];
+        const glm::vec3 stem = segmentTipPosition(sim, sim.stemTip), leaf = segmentTipPosition(sim, sim.leafTip);
+        ASSERT_EQ(stem, row.stemTip) << "step " << stage.motion.steps;
+        ASSERT_EQ(leaf, row.leafTip) << "step " << stage.motion.steps;
+        EXPECT_EQ(stage.motion.time, row.t);
+        ++frames;
+    }
+    EXPECT_GT(frames, 100);
+}
+
+TEST(Stage, TheAnchorAndPotStayPutWhileThePlantMoves) {
+    const Scene scene = smallField();
+    Stage stage = createStage(scene);
+    ASSERT_TRUE(startMotion(stage, scene));
+    const std::vector<SegmentMatrix> rest = stage.matrices;
+    ASSERT_TRUE(advanceStage(stage, 1.0, 1 << 20));
+    for (const PlantInstance& p : stage.plants) {
+        const SegmentMatrix& anchor = stage.matrices[p.segmentBase];  // the pot is tagged to it
+        for (int r = 0; r < 3; ++r) EXPECT_EQ(anchor.rows[r], rest[p.segmentBase].rows[r]);
+        const SimState& sim = stage.motion.sims[&p - stage.plants.data()];
+        const SegmentMatrix& tip = stage.matrices[p.segmentBase + uint32_t(sim.stemTip)];
+        EXPECT_NE(tip.rows[0], rest[p.segmentBase + uint32_t(sim.stemTip)].rows[0]) << "the stem moved";
+    }
+}
+
+// A wind finite on its own but infinite once the gusts scale it: the stage stops the motion and
+// says why, instead of ignoring stepSim's refusal.
+TEST(Stage, ARefusedStepStopsTheMotionWithAnError) {
+    Scene scene = smallField();
+    scene.wind.randomised = false;
+    scene.wind.vector = glm::vec3(1000.0f, 0.0f, 0.0f);
+    scene.gust.strength = 3e38f;  // the first gusted step overflows
+    Stage stage = createStage(scene);
+    ASSERT_TRUE(startMotion(stage, scene));
+    Result<int> stepped = advanceStage(stage, 1.0, 1 << 20);
+    ASSERT_FALSE(stepped);
+    EXPECT_NE(stepped.error().find("not finite"), std::string::npos) << stepped.error();
+    EXPECT_FALSE(stage.motion.active);
+    EXPECT_EQ(stage.motion.error, stepped.error());
+    EXPECT_TRUE(allFinite(stage));
+}
+
+TEST(Stage, ResegmentingReportsWhyTheMotionCannotRestart) {
+    const Scene scene = smallField();
+    Stage stage = createStage(scene);
+    ASSERT_TRUE(startMotion(stage, scene));
+    stage.motion.def.dt = -1.0f;  // createSim refuses it on the new skeletons
+    Result<bool> ok = resegmentStage(stage, 10);
+    ASSERT_FALSE(ok);
+    EXPECT_NE(ok.error().find("sim.dt"), std::string::npos) << ok.error();
+    EXPECT_FALSE(stage.motion.active);
+    EXPECT_TRUE(allFinite(stage));
 }
 
 }  // namespace
