@@ -2,12 +2,48 @@
 // sum so that long traces do not drift.
 #include "engine/sim/trace.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace frond {
 
-TraceRow traceRow(const SimState& state, glm::vec3 wind) {
+namespace {
+
+// The first segment of the first part of `kind`, or -1.
+int firstSegmentOf(const Skeleton& skeleton, std::span<const Part> parts, PartKind kind) {
+    for (size_t p = 0; p < parts.size() && p < skeleton.partFirstSegment.size(); ++p)
+        if (parts[p].kind == kind && skeleton.partFirstSegment[p] >= 0) return skeleton.partFirstSegment[p];
+    return -1;
+}
+
+float chordToRadians(float c) { return 2.0f * std::asin(std::clamp(0.5f * c, -1.0f, 1.0f)); }
+
+}  // namespace
+
+Result<int> resolveProbe(const Skeleton& skeleton, std::span<const Part> parts, const std::string& name) {
+    const int count = static_cast<int>(skeleton.segments.size());
+    const int perPart = skeleton.segmentsPerPart;
+    auto named = [&](PartKind kind, int inPart, const char* what) -> Result<int> {
+        int first = firstSegmentOf(skeleton, parts, kind);
+        if (first < 0) return Error{"--probe " + name + ": the plant has no " + what};
+        return first + inPart;
+    };
+    if (name == "stem-tip") return named(PartKind::Stem, perPart - 1, "stem");
+    if (name == "stem-mid") return named(PartKind::Stem, perPart / 2, "stem");
+    if (name == "leaf-tip") return named(PartKind::Leaf, perPart - 1, "leaf");
+    char* end = nullptr;
+    errno = 0;
+    const long index = name.empty() ? 0 : std::strtol(name.c_str(), &end, 10);
+    if (name.empty() || *end != '\0' || errno != 0 || index < 1 || index >= count)
+        return Error{"--probe: \"" + name + "\" is not a segment index in 1.." + std::to_string(count - 1) +
+                     " nor stem-tip, stem-mid or leaf-tip"};
+    return static_cast<int>(index);
+}
+
+TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe) {
     TraceRow row;
     row.t = state.time;
     row.wind = wind;
@@ -19,16 +55,25 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind) {
     ModeCounts counts = countModes(state);
     row.restoring = counts.restoring;
     row.oscillating = counts.oscillating;
+    if (probe >= 0) {
+        const glm::vec3 c = state.shown[static_cast<size_t>(probe)];
+        row.probe = glm::vec3(chordToRadians(c.x), chordToRadians(c.y), chordToRadians(c.z));
+        row.probeMode = state.mode[static_cast<size_t>(probe)];
+    }
     return row;
 }
 
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
-                                       const SimDef& def, const WindDef& windDef, double seconds) {
+                                       const SimDef& def, const WindDef& windDef, double seconds,
+                                       int probe) {
     if (!(std::isfinite(seconds) && seconds >= 0.0 && seconds <= 1e6)) {
         char buffer[96];
         std::snprintf(buffer, sizeof buffer, "trace.seconds: must be in 0..1e6, got %g", seconds);
         return Error{buffer};
     }
+    if (probe != -1 && (probe < 1 || static_cast<size_t>(probe) >= skeleton.segments.size()))
+        return Error{"trace.probe: must be a segment index in 1.." + std::to_string(skeleton.segments.size() - 1) +
+                     ", got " + std::to_string(probe)};
     if (auto e = validateWindDef(windDef)) return *e;
     Result<SimState> created = createSim(skeleton, parts, def);
     if (!created) return Error{created.error()};
@@ -41,16 +86,22 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     auto steps = static_cast<int64_t>(std::ceil(ratio * (1.0 - 1e-7) - 1e-9));
     std::vector<TraceRow> rows;
     rows.reserve(static_cast<size_t>(steps) + 1);
-    rows.push_back(traceRow(state, sampleWind(wind, 0.0)));
-    for (int64_t i = 1; i <= steps; ++i) {
-        // The step from t - dt to t blows with the wind at its start: a cut at a multiple of
-        // dt then takes effect at the same instant for every dt.
-        glm::vec3 w = sampleWind(wind, static_cast<double>(i - 1) * static_cast<double>(def.dt));
+    rows.push_back(traceRow(state, sampleWind(wind, 0.0), probe));
+    for (int64_t k = 0; k < steps; ++k) {
+        // Step k blows with the wind at its start (the one clock, sim.h): a cut at a multiple
+        // of dt then takes effect at the same instant for every dt.
+        glm::vec3 w = sampleWind(wind, stepStartTime(k, def.dt));
         stepSim(state, w, def.dt);  // cannot fail: the wind and dt were validated
-        state.time = static_cast<double>(i) * static_cast<double>(def.dt);
-        rows.push_back(traceRow(state, w));
+        state.time = stepStartTime(k + 1, def.dt);
+        rows.push_back(traceRow(state, w, probe));
     }
     return rows;
+}
+
+int formatProbeCsv(char* out, size_t size, const TraceRow& row) {
+    return std::snprintf(out, size, ",%.9g,%.9g,%.9g,%d,%d,%d", double(row.probe.x), double(row.probe.y),
+                         double(row.probe.z), int(row.probeMode[0]), int(row.probeMode[1]),
+                         int(row.probeMode[2]));
 }
 
 }  // namespace frond

@@ -1,9 +1,13 @@
 // Runs the motion model without rendering and records what `frond trace` writes: one row per
 // step (plus the rest pose at t = 0) of the wind, the stem's and leaf 0's tip positions, leaf 0's
-// tip normal, and how many segment-axes are in restoration and oscillation mode. Model space.
+// tip normal, how many segment-axes are in restoration and oscillation mode, and optionally one
+// probed segment's shown deflection and modes per axis (the paper's Figure 9). Model space.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -22,16 +26,46 @@ struct TraceRow {
     glm::vec3 leafTip{0.0f};        // zero when it has no leaf
     glm::vec3 leafNormal{0.0f};
     int restoring = 0, oscillating = 0;
+    // The probed segment (traceSim's `probe`), zero without one: its shown deflection per axis of
+    // its own frame, radians (2 asin(c / 2) of the chord deflection c; x tips toward local +x, y
+    // toward +y, z the roll, which stems never have), including the rest droop of gravity, and
+    // its mode per axis.
+    glm::vec3 probe{0.0f};
+    std::array<AxisMode, 3> probeMode{AxisMode::None, AxisMode::None, AxisMode::None};
 };
 
-// The row for the state as it is now.
-TraceRow traceRow(const SimState& state, glm::vec3 wind);
+// How segments are numbered, for `frond info` and `frond trace --help`: one line.
+inline constexpr const char* kSegmentNumbering =
+    "Segments are numbered from 1 (0 is the plant's unmoving anchor): part by part, each part "
+    "after the part it hangs from and otherwise in the model's order, and within a part from "
+    "root to tip, segmentsPerPart each; so the segment k (1-based) of the i-th segmented part "
+    "is (i - 1) * segmentsPerPart + k.";
+
+// The segment a --probe names: a segment index (1 .. segments - 1), or `stem-tip` (the first
+// stem's last segment), `stem-mid` (the first stem's segment at half its length, index
+// segmentsPerPart / 2 in the part) or `leaf-tip` (the first leaf's last segment). An Error
+// names the flag and the value.
+Result<int> resolveProbe(const Skeleton& skeleton, std::span<const Part> parts, const std::string& name);
+
+// The row for the state as it is now; `probe` a segment index, or -1 for none.
+TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe = -1);
 
 // Creates a sim and a wind from the definitions and steps it for `seconds` at def.dt,
 // ceil(seconds / dt) steps (with a relative slack of 1e-7, so that a dt rounded to float adds
-// no step); rows receives steps + 1 rows. An invalid definition or a negative or non-finite
-// `seconds` is an error naming the field.
+// no step); rows receives steps + 1 rows. Step k blows with the wind at stepStartTime(k, dt)
+// (sim.h), as the stage does. `probe` is a segment index from resolveProbe, or -1. An invalid
+// definition, a probe out of range, or a negative or non-finite `seconds` is an error naming
+// the field.
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
-                                       const SimDef& def, const WindDef& wind, double seconds);
+                                       const SimDef& def, const WindDef& wind, double seconds,
+                                       int probe = -1);
+
+// The probe's CSV columns after the others, for `frond trace --probe`: the header text
+// ",probe_x,probe_y,probe_z,probe_mode_x,probe_mode_y,probe_mode_z" (no newline), and a row's
+// values in the same order (%.9g radians; modes 0 following, 1 restoration, 2 oscillation)
+// written to `out`, each after a comma; returns the characters written (as snprintf).
+inline constexpr const char* kProbeCsvHeader =
+    ",probe_x,probe_y,probe_z,probe_mode_x,probe_mode_y,probe_mode_z";
+int formatProbeCsv(char* out, size_t size, const TraceRow& row);
 
 }  // namespace frond

@@ -26,7 +26,7 @@ constexpr const char* kCsvHeader =
     "leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating\n";
 
 struct TraceArgs {
-    std::string scene, model, csv, svg;
+    std::string scene, model, csv, svg, probe;
     double seconds = -1.0;  // negative: the scene's render duration
     double dt = 0.0;        // 0: the scene's motion.dt
     int segments = 0;
@@ -63,8 +63,9 @@ std::string resolveScene(const TraceArgs& a, Scene& scene, double& seconds) {
     return {};
 }
 
-std::string csvText(const std::vector<TraceRow>& rows) {
+std::string csvText(const std::vector<TraceRow>& rows, bool probe) {
     std::string text = kCsvHeader;
+    if (probe) text.insert(text.size() - 1, kProbeCsvHeader);
     text.reserve(rows.size() * 200 + text.size());
     char line[512];
     for (const TraceRow& r : rows) {
@@ -76,7 +77,9 @@ std::string csvText(const std::vector<TraceRow>& rows) {
             double(r.stemTip.y), double(r.stemTip.z), double(r.leafTip.x), double(r.leafTip.y),
             double(r.leafTip.z), double(r.leafNormal.x), double(r.leafNormal.y),
             double(r.leafNormal.z), r.restoring, r.oscillating);
-        text.append(line, size_t(n));
+        text.append(line, size_t(n) - 1);  // the probe's columns go before the newline
+        if (probe) text.append(line, size_t(formatProbeCsv(line, sizeof line, r)));
+        text += '\n';
     }
     return text;
 }
@@ -109,7 +112,7 @@ std::string windTitle(const WindDef& w) {
     return buffer;
 }
 
-Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name) {
+Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name, int probe) {
     Plot plot;
     plot.title = "frond trace: " + name + ", " + windTitle(scene.wind);
     plot.xLabel = "time (s)";
@@ -128,6 +131,15 @@ Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std:
     modes.series.push_back({"restoring", restoring, "#e07b00", false});
     modes.series.push_back({"oscillating", oscillating, "#8a4fbf", true});
     plot.panels = {tips, windPanel, modes};
+    if (probe >= 0) {  // Figure 9: the probed segment's damped cosine about its rest, per axis
+        PlotPanel p{"segment " + std::to_string(probe) + " from rest (mrad)", {}, 1.6, true};
+        for (int a = 0; a < 3; ++a) {
+            std::vector<double> y;
+            for (const TraceRow& r : rows) y.push_back(1000.0 * double(r.probe[a] - rows.front().probe[a]));
+            p.series.push_back({std::string("probe ") + "xyz"[a], y, a == 0 ? "#c0392b" : a == 1 ? "#16a085" : "#7f8c8d", a == 2});
+        }
+        plot.panels.insert(plot.panels.begin() + 1, p);
+    }
     if (scene.wind.cutAt >= 0.0) plot.markers.push_back({scene.wind.cutAt, "wind cut"});
     return plot;
 }
@@ -158,13 +170,15 @@ int run(const TraceArgs& a) {
         mesh = (*model)->plant;
     }
     const Skeleton skeleton = segmentPlant(mesh, scene.segments);
-    Result<std::vector<TraceRow>> rows = traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds);
+    Result<int> probe = a.probe.empty() ? Result<int>(-1) : resolveProbe(skeleton, mesh.parts, a.probe);
+    if (!probe) return fail(cmd, probe.error(), kExitUsage);
+    Result<std::vector<TraceRow>> rows = traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds, *probe);
     if (!rows) return fail(cmd, rows.error(), kExitUsage);
 
     std::string svg;
     if (!a.svg.empty())
-        svg = plotSvg(tracePlot(*rows, scene, traceName(a)));
-    if (Result<bool> ok = writeTextFile(a.csv, csvText(*rows)); !ok)
+        svg = plotSvg(tracePlot(*rows, scene, traceName(a), *probe));
+    if (Result<bool> ok = writeTextFile(a.csv, csvText(*rows, *probe >= 0)); !ok)
         return fail(cmd, ok.error(), kExitFailure);
     if (!a.svg.empty()) {
         if (Result<bool> ok = writeTextFile(a.svg, svg); !ok) {
@@ -190,7 +204,10 @@ Command addTraceCommand(CLI::App& root) {
         "restoring,oscillating: seconds, the wind of the step (wind units), the first stem's tip\n"
         "and leaf 0's tip (metres, world space, +Y up, the plant alone at the origin), the normal\n"
         "of leaf 0's tip segment, and how many segment-axes are in restoration and oscillation\n"
-        "mode. Numbers are %.9g; the same flags and seed give a byte-identical file.");
+        "mode. Numbers are %.9g; the same flags and seed give a byte-identical file.\n"
+        "With --probe, then probe_x,probe_y,probe_z,probe_mode_x,probe_mode_y,probe_mode_z: the\n"
+        "segment's shown deflection per axis of its own frame (radians, with gravity's rest droop)\n"
+        "and its modes (0 following, 1 restoration, 2 oscillation). " + std::string(kSegmentNumbering));
     app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md): its plant, "
                                             "motion and wind")
         ->option_text("FILE");
@@ -212,6 +229,10 @@ Command addTraceCommand(CLI::App& root) {
                     "Also plot the stem and leaf tips' displacement from rest over time, with the "
                     "wind and the mode counts below and the cut marked (like the paper's Figure 9)")
         ->option_text("FILE");
+    app->add_option("--probe", args->probe,
+                    "Also write one segment's deflection and modes per step: a segment index, or "
+                    "stem-tip, stem-mid, leaf-tip (see below); --svg then plots it")
+        ->option_text("SEGMENT");
     addWindFlags(*app, args->wind);
     return {app, [args] { return run(*args); }};
 }
