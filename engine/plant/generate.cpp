@@ -135,8 +135,10 @@ void addStem(PlantMesh& mesh, const PlantDef& def, const StemShape& shape) {
     part.parent = -1;
     part.axisStart = shape.base;
     part.axisEnd = shape.tip;
+    // A stem's frame follows the model axes (segment.cpp): y is model -Z made perpendicular to
+    // the axis, so that its rigidity x and y act along model X and Z. The normal says the same.
     glm::vec3 axis = glm::normalize(shape.tip - shape.base);
-    part.normal = glm::normalize(glm::vec3(1, 0, 0) - axis * axis.x);
+    part.normal = glm::normalize(glm::vec3(0, 0, -1) + axis * axis.z);
     finishPart(mesh, std::move(part));
 }
 

@@ -26,7 +26,8 @@ struct Part {
     int parent = -1;              // part this one hangs from (a leaf's stem); -1: the plant anchor
     glm::vec3 axisStart{0.0f};    // the rest axis, root (attachment point) to tip
     glm::vec3 axisEnd{0.0f};
-    glm::vec3 normal{0.0f, 0.0f, 1.0f};  // surface normal of a leaf at rest; any perpendicular for a stem
+    glm::vec3 normal{0.0f, 0.0f, 1.0f};  // surface normal of a leaf at rest; not used for a stem,
+                                         // whose frame follows the model axes (segment.cpp)
     glm::vec3 color{1.0f};        // linear RGB base colour
 };
 
@@ -46,7 +47,8 @@ struct Segment {
     int indexInPart = 0;          // 0 at the part's root
     glm::vec3 origin{0.0f};       // rest position of the segment's bottom end, model space
     glm::quat frame{1, 0, 0, 0};  // rest local frame: z along the segment, y the leaf's surface
-                                  // normal (orthogonalised), x = y cross z
+                                  // normal (orthogonalised), x = y cross z; for a stem y is
+                                  // model -Z and x model +X, made perpendicular to z
     float length = 0.0f;          // metres, equal for all segments of a part
     float distance = 0.0f;        // distance along the chain from the plant's root to this
                                   // segment's origin, metres (rigidity falls off with it)

@@ -62,6 +62,14 @@ glm::quat restFrame(glm::vec3 z, glm::vec3 normal) {
     return glm::normalize(glm::quat_cast(glm::mat3(x, y, z)));
 }
 
+// A stem's frame comes from the plant's model axes, not from its mesh: y is model -Z made
+// perpendicular to the stem's axis, so x = y cross z is model +X made perpendicular (for an
+// upright stem). The stem's rigidity x then resists wind along model X and y wind along model
+// Z, whatever the mesh's faces; a round stem (rigidity x = y) bends alike from every side, and
+// in a field the axes turn with each plant's placement. Leaves keep their blade frame (y the
+// surface normal). The paper gives rigidity per direction (2.2) but no stem frame.
+constexpr glm::vec3 kStemNormal{0.0f, 0.0f, -1.0f};
+
 // Parts in an order where every part comes after the part it hangs from, keeping the mesh's
 // order otherwise; segments are appended in this order so parents precede children. A parent
 // index that is out of range or forms a cycle is treated as hanging from the anchor.
@@ -127,7 +135,7 @@ Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart) {
         Segment segment;
         segment.part = p;
         segment.length = axis.length / static_cast<float>(n);
-        segment.frame = restFrame(axis.direction, part.normal);
+        segment.frame = restFrame(axis.direction, part.kind == PartKind::Stem ? kStemNormal : part.normal);
         for (int i = 0; i < n; ++i) {
             segment.parent = i == 0 ? at.segment : first + i - 1;
             segment.indexInPart = i;

@@ -20,7 +20,9 @@ RigidityDef defaultRigidityDef(PartKind kind) {
     RigidityDef def;
     def.profile = RigidityProfile::InverseDistance;
     if (kind == PartKind::Stem) {
-        def.rigidity = glm::vec3(0.9f, 0.7f, 8.0f);
+        // Round: the same across model X and model Z (the stem's x and y, segment.cpp), so the
+        // stem bends alike for wind from any side; stiff along itself.
+        def.rigidity = glm::vec3(0.85f, 0.85f, 8.0f);
     } else {
         // A leaf blade bends easily through its surface (y) and hardly in its own plane (x).
         def.rigidity = glm::vec3(0.8f, 0.3f, 4.0f);

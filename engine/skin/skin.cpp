@@ -90,13 +90,18 @@ void bendPose(const Skeleton& skeleton, float radians, std::span<glm::quat> loca
     for (size_t s = 0; s < local.size(); ++s) {
         const Segment& seg = skeleton.segments[s];
         float angle = 0.0f;
+        glm::vec3 axis(1, 0, 0);
         if (seg.part >= 0) {
             // A part's segments are contiguous; its root hangs from the anchor (a stem) or from
             // another part's segment (a leaf). Leaves curl twice as much.
             const Segment& root = skeleton.segments[s - size_t(seg.indexInPart)];
             angle = root.parent > 0 ? 2.0f * radians : radians;
+            // A part rooted on the anchor (the generated plant's stem) bends about its local -y,
+            // model +Z for a stem (segment.cpp), the axis its local x was before stems took
+            // their frame from the model axes; the bend golden image is unchanged.
+            if (root.parent == 0) axis = glm::vec3(0, -1, 0);
         }
-        local[s] = glm::angleAxis(angle, glm::vec3(1, 0, 0));
+        local[s] = glm::angleAxis(angle, axis);
     }
 }
 

@@ -46,8 +46,9 @@ void skinVertices(std::span<const glm::vec3> positions, std::span<const glm::vec
                   std::span<const SegmentMatrix> matrices, std::span<glm::vec3> outPositions,
                   std::span<glm::vec3> outNormals);
 
-// A deterministic test pose: every stem and leaf segment bends by `radians` about its local x
-// axis, leaves twice as much, so the plant curls visibly. Stands in for the motion model in
+// A deterministic test pose: the segments of a part rooted on the anchor (a stem) bend by
+// `radians` about their local -y (model +Z for a stem), those of every other part by 2 `radians`
+// about their local x (across a leaf's blade), so the plant curls visibly. Stands in for the motion model in
 // rendering tests.
 void bendPose(const Skeleton& skeleton, float radians, std::span<glm::quat> local);
 

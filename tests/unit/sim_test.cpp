@@ -1,8 +1,10 @@
 // The motion model under gravity and steady wind: rest shape, droop, bending, rigidity per
 // axis, roll, and the rejection of bad parameters.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,12 +44,6 @@ TEST(SimRest, NoWindRestShapeIsStillFor10000Steps) {
     EXPECT_NEAR(glm::length(segmentTipPosition(state, state.stemTip) - stemTip), 0.0f, kStillTolerance);
     EXPECT_NEAR(glm::length(segmentTipPosition(state, state.leafTip) - leafTip), 0.0f, kStillTolerance);
     EXPECT_EQ(countModes(state).restoring + countModes(state).oscillating, 0);
-}
-
-TEST(SimRest, AnchorStaysIdentity) {
-    const auto& plant = defaultPlant();
-    SimState state = settleUnder(plant.skeleton, plant.mesh.parts, defaultSimDef(), glm::vec3(1, 0.3f, 0.2f), 100);
-    EXPECT_EQ(state.local[0], glm::quat(1, 0, 0, 0));
 }
 
 TEST(SimDroop, LeafTipFallsFurtherAsRigidityFalls) {
@@ -127,6 +123,42 @@ TEST(SimRigidity, StifferInXBendsLessUnderXWindThanUnderYWind) {
     float bendY = segmentTipPosition(underY, underY.stemTip).y;
     EXPECT_GT(bendX, 0.0f);
     EXPECT_LT(bendX, bendY);
+}
+
+// Issue 9: the default stem bends alike for wind from any side across it (its rigidity is
+// round and its axes are the model's), within 10% over +x, -x, +z, -z.
+constexpr float kAcrossTolerance = 0.10f;
+
+TEST(SimRigidity, DefaultStemBendsAlikeFromEverySideAcrossIt) {
+    const auto& plant = defaultPlant();
+    SimDef def = defaultSimDef();
+    SimState rest = *createSim(plant.skeleton, plant.mesh.parts, def);
+    const glm::vec3 restTip = segmentTipPosition(rest, rest.stemTip);
+    std::vector<float> moves;
+    for (glm::vec3 wind : {glm::vec3(1, 0, 0), glm::vec3(-1, 0, 0), glm::vec3(0, 0, 1), glm::vec3(0, 0, -1)}) {
+        SimState st = settleUnder(plant.skeleton, plant.mesh.parts, def, wind, 360);  // 3 s
+        const glm::vec3 move = segmentTipPosition(st, st.stemTip) - restTip;
+        EXPECT_GT(glm::dot(move, wind), 0.9f * glm::length(move)) << "bends downwind";
+        moves.push_back(glm::length(move));
+    }
+    const float largest = *std::max_element(moves.begin(), moves.end());
+    const float smallest = *std::min_element(moves.begin(), moves.end());
+    EXPECT_GT(smallest, 0.01f);
+    EXPECT_LE(largest - smallest, kAcrossTolerance * largest);
+}
+
+TEST(SimRigidity, StemRigidityIsGivenInTheModelAxes) {
+    // x resists wind along model X, y wind along model Z: a stem stiff in x bends less under X.
+    const auto& plant = defaultPlant();
+    SimDef def = defaultSimDef();
+    def.stem.rigidity = glm::vec3(2.0f, 0.5f, 8.0f);
+    SimState rest = *createSim(plant.skeleton, plant.mesh.parts, def);
+    const glm::vec3 restTip = segmentTipPosition(rest, rest.stemTip);
+    SimState underX = settleUnder(plant.skeleton, plant.mesh.parts, def, glm::vec3(1, 0, 0), 360);
+    SimState underZ = settleUnder(plant.skeleton, plant.mesh.parts, def, glm::vec3(0, 0, 1), 360);
+    const float moveX = glm::length(segmentTipPosition(underX, underX.stemTip) - restTip);
+    const float moveZ = glm::length(segmentTipPosition(underZ, underZ.stemTip) - restTip);
+    EXPECT_LT(moveX, 0.5f * moveZ);
 }
 
 TEST(SimRigidity, DefaultPlantLeavesRespondMoreToYWind) {

@@ -196,10 +196,10 @@ TEST(SimRigidityProfile, EveryProfileFallsOrStaysAlongThePart) {
     }
 }
 
-TEST(SimRigidityProfile, StemsAreStifferThanLeavesAndSoftestAlongTheNormal) {
+TEST(SimRigidityProfile, StemsAreStifferThanLeavesRoundAndLeavesSoftestAlongTheNormal) {
     RigidityDef stem = defaultRigidityDef(PartKind::Stem), leaf = defaultRigidityDef(PartKind::Leaf);
     for (int i = 0; i < 3; ++i) EXPECT_GT(stem.rigidity[i], leaf.rigidity[i]);
-    EXPECT_LT(stem.rigidity.y, stem.rigidity.x);
+    EXPECT_EQ(stem.rigidity.y, stem.rigidity.x);  // a round stem: alike across model X and Z
     EXPECT_LT(leaf.rigidity.y, leaf.rigidity.x);
 }
 
