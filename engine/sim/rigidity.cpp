@@ -1,6 +1,7 @@
-// Rigidity falloff profiles. The distance is measured to the segment's middle, as a fraction of
-// its part's length, so that 1/distance stays finite at the root and the profile does not change
-// with the segment count (paper 2.1: the count sets only the detail of the movement).
+// Rigidity falloff profiles. The distance is measured as a fraction of the part's length, so that
+// the profile does not change with the segment count (paper 2.1: the count sets only the detail
+// of the movement); sim.cpp samples it at each segment's origin. u = 0 (the part's root) is
+// clamped to 1e-3, so 1/distance stays finite.
 #include "engine/sim/rigidity.h"
 
 #include <algorithm>

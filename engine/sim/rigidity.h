@@ -33,7 +33,7 @@ struct RigidityDef {
 // stiffest.
 RigidityDef defaultRigidityDef(PartKind kind);
 
-// Rigidity of a segment whose middle lies at fraction u (0 < u <= 1) of its part's length.
+// Rigidity at fraction u (0 <= u <= 1, clamped below to 1e-3) of a part's length from its root.
 glm::vec3 rigidityAt(const RigidityDef& def, float u);
 
 }  // namespace frond

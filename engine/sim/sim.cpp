@@ -247,9 +247,18 @@ void copySkeleton(SimState& st, const Skeleton& skeleton, std::span<const Part> 
         st.relativeOffset[s] = glm::conjugate(parentFrame) * (seg.origin - parentOrigin);
         bool leaf = parts[static_cast<size_t>(seg.part)].kind == PartKind::Leaf;
         st.isLeaf[s] = leaf ? 1 : 0;
-        // Fraction of the part's length at the segment's middle (rigidity.cpp).
-        float u = seg.length > 0.0f ? (seg.distanceInPart / seg.length + 0.5f) / partLength : 1.0f;
-        st.inverseRigidity[s] = 1.0f / rigidityAt(leaf ? def.leaf : def.stem, u);
+        // The rigidity at the segment's origin, u its fraction of the part's length, and half of
+        // its effect for the first segment. A segment rotates about its origin and carries its
+        // whole length and every child with it, so the chain's segment i points the way a
+        // continuous part's tangent points at the middle of segment i only if the rotations up
+        // to and including i sum the bend over [0, (i + 1/2) L]: each segment takes the cell of
+        // length L centred on its origin, the first the half cell inside the part. Taking the
+        // segment's middle instead (as before issue 9) overshot every segment by half its own
+        // rotation, an error of order 1 / segmentsPerPart: the default plant's stem tip moved
+        // 6.5% further at 10 segments than at 20. Departs from the paper, which fixes 20.
+        float u = seg.length > 0.0f ? (seg.distanceInPart / seg.length) / partLength : 1.0f;
+        float share = seg.indexInPart == 0 ? 0.5f : 1.0f;
+        st.inverseRigidity[s] = share / rigidityAt(leaf ? def.leaf : def.stem, u);
         bool last = seg.indexInPart == skeleton.segmentsPerPart - 1;
         PartKind kind = parts[static_cast<size_t>(seg.part)].kind;
         if (last && kind == PartKind::Stem && st.stemTip < 0) st.stemTip = static_cast<int>(s);
