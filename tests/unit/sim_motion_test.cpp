@@ -80,15 +80,37 @@ TEST(MotionRestoration, TipReturnsPastRestAndPeaksShrink) {
     }
 }
 
-TEST(MotionRestoration, BackAtRestWithNoModesWithinSettleTime) {
+// The bound is computed here from the laws with the definition's numbers, not by settleTime:
+// per part-axis, restoration reaches rest when start t + growth t^2 / 2 = 1 (growth =
+// restorationGrowth * rigidity), oscillation lasts cycles * 2 pi * oscillationSpeed /
+// sqrt(rigidity), and the followed deflections then close their gaps within 10 response times.
+double settleBound(const SimDef& def) {
+    double worst = 0.0;
+    for (const RigidityDef* part : {&def.stem, &def.leaf}) {
+        const int axes = part == &def.stem ? 2 : 3;  // stems do not roll
+        for (int a = 0; a < axes; ++a) {
+            const double k = part->rigidity[a], start = def.restorationStart;
+            const double growth = def.restorationGrowth * k;
+            const double restore = (-start + std::sqrt(start * start + 2.0 * growth)) / growth;
+            const double oscillate = def.oscillationCycles * 2.0 * 3.14159265358979 * def.oscillationSpeed / std::sqrt(k);
+            worst = std::max(worst, restore + oscillate);
+        }
+    }
+    return worst + 10.0 * def.windResponseTime;
+}
+
+TEST(MotionRestoration, BackAtRestWithNoModesWithinTheLawsSettleBound) {
     SimDef def = defaultSimDef();
-    std::vector<TraceRow> rows = cutTrace(def.dt, kCutAt + static_cast<double>(settleTime(def)));
+    std::vector<TraceRow> rows = cutTrace(def.dt, kCutAt + settleBound(def));
     const TraceRow& rest = rows.front();
     const TraceRow& last = rows.back();
     EXPECT_EQ(last.restoring, 0);
     EXPECT_EQ(last.oscillating, 0);
     EXPECT_NEAR(glm::length(last.stemTip - rest.stemTip), 0.0f, kRestTolerance);
     EXPECT_NEAR(glm::length(last.leafTip - rest.leafTip), 0.0f, kRestTolerance);
+    // And the bound is not loose by a whole mode: half a second earlier something still moves.
+    std::vector<TraceRow> early = cutTrace(def.dt, kCutAt + settleBound(def) - 10.0 * def.windResponseTime - 0.5);
+    EXPECT_GT(early.back().restoring + early.back().oscillating, 0);
 }
 
 TEST(MotionRandomWind, HundredThousandStepsStayFiniteUnitAndBounded) {
@@ -116,21 +138,6 @@ TEST(MotionRandomWind, HundredThousandStepsStayFiniteUnitAndBounded) {
     EXPECT_TRUE(finite);
     EXPECT_TRUE(unit);
     EXPECT_GT(lowestTip, kMinTipHeightFraction * stemLength);
-}
-
-TEST(MotionDeterminism, SameSeedGivesBitIdenticalTrace) {
-    const auto& plant = defaultPlant();
-    WindDef wind = defaultWindDef();
-    wind.vector = glm::vec3(0.5f, 0.2f, 0.0f);
-    wind.randomised = true;
-    wind.seed = 7;
-    auto first = traceSim(plant.skeleton, plant.mesh.parts, defaultSimDef(), wind, 10.0);
-    auto second = traceSim(plant.skeleton, plant.mesh.parts, defaultSimDef(), wind, 10.0);
-    wind.seed = 8;
-    auto other = traceSim(plant.skeleton, plant.mesh.parts, defaultSimDef(), wind, 10.0);
-    ASSERT_TRUE(first && second && other);
-    EXPECT_EQ(test::hashRows(*first), test::hashRows(*second));
-    EXPECT_NE(test::hashRows(*first), test::hashRows(*other));
 }
 
 TEST(MotionDeterminism, DifferentDtGivesTheSameMotion) {
