@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 #include <cstring>
+#include <string>
 
 namespace frond::gpu {
 
@@ -168,18 +170,36 @@ void createMaterials(const Context& ctx, VkCommandPool pool, std::span<const Tex
     m.textures.push_back(uploadTexture(ctx, pool, {1, 1, white}, false));
     const uint32_t maxSide = ctx.properties.limits.maxImageDimension2D;
     std::vector<bool> usable;
-    for (const TextureData& t : textures) {
-        const bool ok = t.width > 0 && t.height > 0 && t.width <= maxSide && t.height <= maxSide &&
-                        t.rgba.size() == size_t(t.width) * t.height * 4;
-        usable.push_back(ok);
-        m.textures.push_back(ok ? uploadTexture(ctx, pool, t, mips) : Image{});
+    for (size_t i = 0; i < textures.size(); ++i) {
+        const TextureData& t = textures[i];
+        const bool fits = t.width > 0 && t.height > 0 && t.width <= maxSide && t.height <= maxSide;
+        const bool sized = t.rgba.size() == size_t(t.width) * t.height * 4;
+        usable.push_back(fits && sized);
+        m.textures.push_back(fits && sized ? uploadTexture(ctx, pool, t, mips) : Image{});
+        char line[200];
+        if (!fits)
+            std::snprintf(line, sizeof line,
+                          "texture %zu: %ux%u is not within this device's 1..%u pixels a side, drawn "
+                          "untextured (white)",
+                          i, t.width, t.height, maxSide);
+        else if (!sized)
+            std::snprintf(line, sizeof line,
+                          "texture %zu: %zu bytes of data for %ux%u RGBA8, drawn untextured (white)", i,
+                          t.rgba.size(), t.width, t.height);
+        if (!fits || !sized) m.warnings.push_back(line);
     }
     m.materials.assign(materials.begin(), materials.end());
     if (m.materials.empty()) m.materials.push_back(MaterialData{});
-    for (MaterialData& material : m.materials)
+    for (size_t i = 0; i < m.materials.size(); ++i) {
+        MaterialData& material = m.materials[i];
+        if (material.texture >= 0 && size_t(material.texture) >= usable.size())
+            m.warnings.push_back("material " + std::to_string(i) + ": texture " +
+                                 std::to_string(material.texture) + " is not below the " +
+                                 std::to_string(usable.size()) + " textures, drawn untextured (white)");
         if (material.texture < 0 || size_t(material.texture) >= usable.size() ||
             !usable[size_t(material.texture)])
             material.texture = -1;
+    }
     writeMaterialSets(ctx, m);
 }
 

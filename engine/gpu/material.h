@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/gpu/context.h"
@@ -35,13 +36,16 @@ struct Materials {
     std::vector<Image> textures;             // [0] 1x1 white, then the given textures in order
     std::vector<MaterialData> materials;     // as given, or one default material if none
     std::vector<VkDescriptorSet> sets;       // per material
+    std::vector<std::string> warnings;       // one line per texture that draws white instead,
+                                             // naming it and why; for the caller to show
 };
 
 // The layout of set FROND_SET_MATERIAL; owned by `materials` and destroyed with it.
 void createMaterialLayout(const Context& ctx, Materials& materials);
 
 // Uploads the textures (waits for the copies) and writes one descriptor set per material.
-// A texture index out of range, or a texture larger than the device allows, draws white.
+// A texture index out of range, or a texture larger than the device allows or whose data is not
+// width * height * 4 bytes, draws white, and out.warnings says which and why.
 void createMaterials(const Context& ctx, VkCommandPool pool, std::span<const TextureData> textures,
                      std::span<const MaterialData> materials, Materials& out);
 void destroyMaterials(const Context& ctx, Materials& materials);
