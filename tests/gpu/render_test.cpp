@@ -119,5 +119,28 @@ TEST_F(GpuTest, DefaultPlantMatchesGoldenImage) {
     expectImagesMatch(image, *expected, "golden_default_plant");
 }
 
+// The motion model's pose, not a test pose: the default plant after 180 fixed steps (1.5 s at
+// dt 1/120) of a steady wind (1, 0.3, 0), rendered with GPU skinning.
+TEST_F(GpuTest, SimulatedPlantInWindMatchesGoldenImage) {
+    Scene scene = smallScene();
+    scene.wind.vector = glm::vec3(1.0f, 0.3f, 0.0f);
+    Stage stage = createStage(scene);
+    const ImageRgba rest = render(stage, scene, gpu::Skinning::Gpu);
+    ASSERT_TRUE(startMotion(stage, scene));
+    for (int i = 0; i < 180; ++i) ASSERT_TRUE(stepStage(stage));
+    updateMatrices(stage);
+    const ImageRgba image = render(stage, scene, gpu::Skinning::Gpu);
+    EXPECT_GT(compareImages(rest, image, kChannelTolerance).differingFraction, 0.01) << "the wind moved nothing";
+    const std::string golden = std::string(FROND_GOLDEN_DIR) + "/default_plant_sim_wind_1.5s_320x240.png";
+    if (std::getenv("FROND_UPDATE_GOLDEN")) {
+        ASSERT_TRUE(writePng(golden, image));
+        GTEST_SKIP() << "golden image rewritten: " << golden;
+    }
+    Result<ImageRgba> expected = readPng(golden);
+    ASSERT_TRUE(expected) << expected.error()
+                          << " (create it with FROND_UPDATE_GOLDEN=1 and check it by eye)";
+    expectImagesMatch(image, *expected, "golden_simulated_plant");
+}
+
 }  // namespace
 }  // namespace frond::test
