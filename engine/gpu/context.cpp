@@ -196,8 +196,16 @@ Result<Context> createContext(const ContextOptions& options) {
     messengerInfo.pfnUserCallback = onValidationMessage;
     messengerInfo.pUserData = ctx.log.get();
 
+    // Synchronization validation as well as the core checks: hazards between frames in flight
+    // and between the passes of one frame (missing or too narrow barriers) are errors too.
+    const VkValidationFeatureEnableEXT enabled[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT validationFeatures = {VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    validationFeatures.enabledValidationFeatureCount = 1;
+    validationFeatures.pEnabledValidationFeatures = enabled;
+    validationFeatures.pNext = &messengerInfo;  // the messenger also covers instance creation
+
     VkInstanceCreateInfo info = {VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
-    info.pNext = ctx.validation ? &messengerInfo : nullptr;  // also covers instance creation
+    info.pNext = ctx.validation ? &validationFeatures : nullptr;
     info.pApplicationInfo = &app;
     info.enabledLayerCount = uint32_t(layers.size());
     info.ppEnabledLayerNames = layers.data();

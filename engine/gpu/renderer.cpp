@@ -513,13 +513,17 @@ void beginSlotRendering(VkCommandBuffer cmd, const Renderer& r, const FrameSlot&
     const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     const VkPipelineStageFlags2 depthStage =
         VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    // The slot's images were written by its previous frame: the layout transitions (writes) wait
+    // for those writes and make them available (write-after-write), not only for their stages.
     if (msaa)
         imageBarrier(cmd, slot.color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, colorStage, 0, colorStage,
+                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, colorStage,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, colorStage,
                      VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     imageBarrier(cmd, slot.depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStage, 0, depthStage,
-                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+                 VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStage,
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, depthStage,
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
 
     VkRenderingInfo rendering = {VK_STRUCTURE_TYPE_RENDERING_INFO};
     rendering.renderArea = {{0, 0}, extent};
@@ -555,9 +559,11 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skin
     writeTimestamp(cmd, r, slot, false);
 
     const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    // The previous frame of this slot last read the image by a copy (readback) or, without
+    // readback, wrote it by the resolve at the colour attachment stage: wait for either.
     imageBarrier(cmd, slot.resolve.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, 0,
-                 colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT | colorStage,
+                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     const VkExtent2D size = r.options.size;
     beginSlotRendering(cmd, r, slot, slot.resolve.view, size);
     recordDraws(cmd, r, slot, skinning, constants);
