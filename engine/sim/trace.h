@@ -34,12 +34,12 @@ struct TraceRow {
     std::array<AxisMode, 3> probeMode{AxisMode::None, AxisMode::None, AxisMode::None};
 };
 
-// How segments are numbered, for `frond info` and `frond trace --help`: one line.
+// How segments are numbered, for `frond info` and `frond trace --help`: three lines, no final
+// newline.
 inline constexpr const char* kSegmentNumbering =
-    "Segments are numbered from 1 (0 is the plant's unmoving anchor): part by part, each part "
-    "after the part it hangs from and otherwise in the model's order, and within a part from "
-    "root to tip, segmentsPerPart each; so the segment k (1-based) of the i-th segmented part "
-    "is (i - 1) * segmentsPerPart + k.";
+    "Segments are numbered from 1 (0 is the plant's unmoving anchor): part by part, each part\n"
+    "after the part it hangs from and otherwise in the model's order, root to tip within a part,\n"
+    "so segment k (1-based) of the i-th segmented part in that order is (i - 1) * N + k.";
 
 // The segment a --probe names: a segment index (1 .. segments - 1), or `stem-tip` (the first
 // stem's last segment), `stem-mid` (the first stem's segment at half its length, index

@@ -18,6 +18,7 @@ check() {  # file summary-text part-rows [grep pattern for a row]...
   [ "$n" -eq "$rows" ] || fail "$file: $n part rows, expected $rows"
   for pattern in "$@"; do grep -qE "$pattern" "$work/out" || fail "$file: no line matching '$pattern'"; done
   grep -qE '^[0-9]+ warning\(s\)' "$work/out" || fail "$file: no warnings line"
+  grep -qF 'Segments are numbered from 1' "$work/out" || fail "$file: no line on segment numbering"
   "$frond" info --json "$file" >"$work/json"
   python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['parts'])==$rows, len(d['parts'])" \
     "$work/json" || fail "$file: --json"

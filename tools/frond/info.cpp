@@ -87,7 +87,7 @@ void printTable(const std::string& file, const ModelMesh& m, const Skeleton& ske
                     p.kind == PartKind::Static ? "-" : hangsFrom(attachmentOf(skeleton, i), skeleton.segmentsPerPart).c_str(),
                     double(glm::length(p.axisEnd - p.axisStart)), info.material, info.reason.c_str());
     }
-    std::printf("%s (frond trace --probe)\n", kSegmentNumbering);
+    std::printf("\n%s\nHere N = %d (frond trace --probe SEGMENT).\n", kSegmentNumbering, skeleton.segmentsPerPart);
     std::printf("\n%8s  %-24s  %-30s  %-22s  %-12s  %s\n", "material", "name", "base colour (linear RGBA)",
                 "texture", "alpha", "sides, shading");
     for (size_t i = 0; i < m.materials.size(); ++i) {

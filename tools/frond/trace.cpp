@@ -207,7 +207,9 @@ Command addTraceCommand(CLI::App& root) {
         "mode. Numbers are %.9g; the same flags and seed give a byte-identical file.\n"
         "With --probe, then probe_x,probe_y,probe_z,probe_mode_x,probe_mode_y,probe_mode_z: the\n"
         "segment's shown deflection per axis of its own frame (radians, with gravity's rest droop)\n"
-        "and its modes (0 following, 1 restoration, 2 oscillation). " + std::string(kSegmentNumbering));
+        "and its modes (0 following, 1 restoration, 2 oscillation). SEGMENT is an index or\n"
+        "stem-tip, stem-mid, leaf-tip (the first stem's or leaf's).\n" + std::string(kSegmentNumbering) +
+        "\nN is --segments, the segments per part.");
     app->add_option("--scene", args->scene, "Scene file (JSON; docs/scene-format.md): its plant, "
                                             "motion and wind")
         ->option_text("FILE");
