@@ -22,7 +22,7 @@ std::string checkTraceLength(const Scene& scene, double seconds) {
     return buffer;
 }
 
-Result<std::vector<TraceRow>> traceScene(const Scene& scene, double seconds) {
+Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::string& probe) {
     PlantMesh mesh;
     if (scene.model.file.empty()) {
         mesh = generatePlant(scene.plant);
@@ -32,7 +32,16 @@ Result<std::vector<TraceRow>> traceScene(const Scene& scene, double seconds) {
         mesh = (*model)->plant;
     }
     const Skeleton skeleton = segmentPlant(mesh, scene.segments);
-    return traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds);
+    SceneTrace out;
+    if (!probe.empty()) {
+        Result<int> segment = resolveProbe(skeleton, mesh.parts, probe);
+        if (!segment) return Error{segment.error()};
+        out.probe = *segment;
+    }
+    Result<std::vector<TraceRow>> rows = traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds, out.probe);
+    if (!rows) return Error{rows.error()};
+    out.rows = std::move(*rows);
+    return out;
 }
 
 namespace {
@@ -67,8 +76,9 @@ std::string windTitle(const WindDef& w) {
 
 }  // namespace
 
-std::string traceCsv(const std::vector<TraceRow>& rows) {
+std::string traceCsv(const std::vector<TraceRow>& rows, bool probe) {
     std::string text = kTraceCsvHeader;
+    if (probe) text.insert(text.size() - 1, kProbeCsvHeader);
     text.reserve(rows.size() * 200 + text.size());
     char line[512];
     for (const TraceRow& r : rows) {
@@ -80,12 +90,14 @@ std::string traceCsv(const std::vector<TraceRow>& rows) {
             double(r.stemTip.y), double(r.stemTip.z), double(r.leafTip.x), double(r.leafTip.y),
             double(r.leafTip.z), double(r.leafNormal.x), double(r.leafNormal.y),
             double(r.leafNormal.z), r.restoring, r.oscillating);
-        text.append(line, size_t(n));
+        text.append(line, size_t(n) - 1);  // the probe's columns go before the newline
+        if (probe) text.append(line, size_t(formatProbeCsv(line, sizeof line, r)));
+        text += '\n';
     }
     return text;
 }
 
-Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name) {
+Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name, int probe) {
     Plot plot;
     plot.title = "frond trace: " + name + ", " + windTitle(scene.wind);
     plot.xLabel = "time (s)";
@@ -104,6 +116,15 @@ Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std:
     modes.series.push_back({"restoring", restoring, "#e07b00", false});
     modes.series.push_back({"oscillating", oscillating, "#8a4fbf", true});
     plot.panels = {tips, windPanel, modes};
+    if (probe >= 0) {  // Figure 9: the probed segment's damped cosine about its rest, per axis
+        PlotPanel p{"segment " + std::to_string(probe) + " from rest (mrad)", {}, 1.6, true};
+        for (int a = 0; a < 3; ++a) {
+            std::vector<double> y;
+            for (const TraceRow& r : rows) y.push_back(1000.0 * double(r.probe[a] - rows.front().probe[a]));
+            p.series.push_back({std::string("probe ") + "xyz"[a], y, a == 0 ? "#c0392b" : a == 1 ? "#16a085" : "#7f8c8d", a == 2});
+        }
+        plot.panels.insert(plot.panels.begin() + 1, p);
+    }
     if (scene.wind.cutAt >= 0.0) plot.markers.push_back({scene.wind.cutAt, "wind cut"});
     return plot;
 }

@@ -22,17 +22,27 @@ inline constexpr double kMaxTraceSteps = 1e6;
 // An empty string, or why `seconds` at the scene's dt is more steps than kMaxTraceSteps.
 std::string checkTraceLength(const Scene& scene, double seconds);
 
+// What traceScene traced: one row per step, and the probed segment (-1: none).
+struct SceneTrace {
+    std::vector<TraceRow> rows;
+    int probe = -1;
+};
+
 // The scene's plant alone, at the origin and unturned (its model space is the world's), traced
 // for `seconds`: a field's other plants and its gusts play no part. A model's probes are its
-// first stem part's tip and its first leaf part's tip (zero when it has none). An Error names
-// the model file or the motion field.
-Result<std::vector<TraceRow>> traceScene(const Scene& scene, double seconds);
+// first stem part's tip and its first leaf part's tip (zero when it has none). `probe`, when
+// not empty, names one segment to follow as resolveProbe reads it (an index, stem-tip,
+// stem-mid, leaf-tip). An Error names the model file, the motion field or the probe.
+Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::string& probe = {});
 
-// The rows as CSV: the header, then one line per row, numbers as %.9g.
-std::string traceCsv(const std::vector<TraceRow>& rows);
+// The rows as CSV: the header, then one line per row, numbers as %.9g; with `probe`, the
+// probe's six columns after the others (kProbeCsvHeader).
+std::string traceCsv(const std::vector<TraceRow>& rows, bool probe = false);
 
 // The tips' displacement from rest over time, the wind and the mode counts, the cut marked;
-// `name` (the model's or scene's file name) goes in the title.
-Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name);
+// with a probe (a segment index; -1: none) its deflection per axis as well, the paper's
+// Figure 9. `name` (the model's or scene's file name) goes in the title.
+Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std::string& name,
+               int probe = -1);
 
 }  // namespace frond::app

@@ -1,6 +1,7 @@
-// Rigidity falloff profiles. The distance is measured to the segment's middle, as a fraction of
-// its part's length, so that 1/distance stays finite at the root and the profile does not change
-// with the segment count (paper 2.1: the count sets only the detail of the movement).
+// Rigidity falloff profiles. The distance is measured as a fraction of the part's length, so that
+// the profile does not change with the segment count (paper 2.1: the count sets only the detail
+// of the movement); sim.cpp samples it at each segment's origin. u = 0 (the part's root) is
+// clamped to 1e-3, so 1/distance stays finite.
 #include "engine/sim/rigidity.h"
 
 #include <algorithm>
@@ -20,7 +21,9 @@ RigidityDef defaultRigidityDef(PartKind kind) {
     RigidityDef def;
     def.profile = RigidityProfile::InverseDistance;
     if (kind == PartKind::Stem) {
-        def.rigidity = glm::vec3(0.9f, 0.7f, 8.0f);
+        // Round: the same across model X and model Z (the stem's x and y, segment.cpp), so the
+        // stem bends alike for wind from any side; stiff along itself.
+        def.rigidity = glm::vec3(0.85f, 0.85f, 8.0f);
     } else {
         // A leaf blade bends easily through its surface (y) and hardly in its own plane (x).
         def.rigidity = glm::vec3(0.8f, 0.3f, 4.0f);

@@ -15,7 +15,7 @@ expected = {
     "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet"] + wind + device,
     "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at"] + wind + device,
     "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json"] + wind + device,
-    "trace": scene + ["--seconds", "--dt", "--csv", "--svg"] + wind,
+    "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind,
     "export": scene + ["--fps", "--out", "--bake"] + wind,
     "info": ["--scene", "--segments", "--json"],
 }

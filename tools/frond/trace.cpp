@@ -17,7 +17,7 @@ const std::string kCmd = "trace";
 
 struct TraceArgs {
     app::SceneFlags flags;
-    std::string csv, svg;
+    std::string csv, svg, probe;
     double seconds = -1.0;  // negative: the scene's render duration
     double dt = 0.0;        // 0: the scene's motion.dt
 };
@@ -46,12 +46,13 @@ int run(const TraceArgs& a) {
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     double seconds = 0.0;
     if (std::string error = resolveTrace(a, *scene, seconds); !error.empty()) return fail(kCmd, error, kExitUsage);
-    Result<std::vector<TraceRow>> rows = app::traceScene(*scene, seconds);
-    if (!rows) return fail(kCmd, rows.error(), kExitUsage);
+    Result<app::SceneTrace> trace = app::traceScene(*scene, seconds, a.probe);
+    if (!trace) return fail(kCmd, trace.error(), kExitUsage);
+    const std::vector<TraceRow>& rows = trace->rows;
 
     std::string svg;
-    if (!a.svg.empty()) svg = plotSvg(app::tracePlot(*rows, *scene, traceName(a.flags)));
-    if (Result<bool> ok = writeFileAtomically(a.csv, app::traceCsv(*rows)); !ok)
+    if (!a.svg.empty()) svg = plotSvg(app::tracePlot(rows, *scene, traceName(a.flags), trace->probe));
+    if (Result<bool> ok = writeFileAtomically(a.csv, app::traceCsv(rows, trace->probe >= 0)); !ok)
         return fail(kCmd, ok.error(), kExitFailure);
     if (!a.svg.empty()) {
         if (Result<bool> ok = writeFileAtomically(a.svg, svg); !ok) {
@@ -59,7 +60,7 @@ int run(const TraceArgs& a) {
             return fail(kCmd, ok.error(), kExitFailure);
         }
     }
-    std::printf("frond trace: %zu rows, %g s at dt %g s -> %s%s%s\n", rows->size(), seconds,
+    std::printf("frond trace: %zu rows, %g s at dt %g s -> %s%s%s\n", rows.size(), seconds,
                 double(scene->motion.dt), a.csv.c_str(), a.svg.empty() ? "" : ", ", a.svg.c_str());
     return kExitOk;
 }
@@ -77,7 +78,12 @@ Command addTraceCommand(CLI::App& root) {
         "restoring,oscillating: seconds, the wind of the step (wind units), the first stem's tip\n"
         "and leaf 0's tip (metres, world space, +Y up, the plant alone at the origin), the normal\n"
         "of leaf 0's tip segment, and how many segment-axes are in restoration and oscillation\n"
-        "mode. Numbers are %.9g; the same flags and seed give a byte-identical file.");
+        "mode. Numbers are %.9g; the same flags and seed give a byte-identical file.\n"
+        "With --probe, then probe_x,probe_y,probe_z,probe_mode_x,probe_mode_y,probe_mode_z: the\n"
+        "segment's shown deflection per axis of its own frame (radians, with gravity's rest droop)\n"
+        "and its modes (0 following, 1 restoration, 2 oscillation). SEGMENT is an index or\n"
+        "stem-tip, stem-mid, leaf-tip (the first stem's or leaf's).\n" + std::string(kSegmentNumbering) +
+        "\nN is --segments, the segments per part.");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSegmentsFlag | app::kSeedFlag |
                            app::kWindFlags);
@@ -94,6 +100,10 @@ Command addTraceCommand(CLI::App& root) {
                     "Also plot the stem and leaf tips' displacement from rest over time, with the "
                     "wind and the mode counts below and the cut marked (like the paper's Figure 9)")
         ->option_text("FILE");
+    app->add_option("--probe", args->probe,
+                    "Also write one segment's deflection and modes per step: a segment index, or "
+                    "stem-tip, stem-mid, leaf-tip (see below); --svg then plots it")
+        ->option_text("SEGMENT");
     return {app, [args] { return run(*args); }};
 }
 
