@@ -17,7 +17,7 @@ std::string checkClipSize(double seconds, double fps, size_t joints) {
     return buffer;
 }
 
-BakedClip bakeMotion(Stage& stage, double seconds, double fps) {
+Result<BakedClip> bakeMotion(Stage& stage, double seconds, double fps) {
     BakedClip clip;
     clip.fps = float(fps);
     clip.frames = bakedFrameCount(seconds, fps);
@@ -27,7 +27,8 @@ BakedClip bakeMotion(Stage& stage, double seconds, double fps) {
     const double dt = double(stage.motion.def.dt);
     for (size_t k = 0; k < clip.frames; ++k) {
         const double t = double(k) / fps;
-        while (stage.motion.time + 0.5 * dt <= t) stepStage(stage);
+        while (stage.motion.time + 0.5 * dt <= t)
+            if (Result<bool> ok = stepStage(stage); !ok) return Error{ok.error()};
         clip.local.insert(clip.local.end(), sim.local.begin(), sim.local.end());
     }
     return clip;

@@ -33,6 +33,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     std::vector<FrameRecord> records(static_cast<size_t>(total));
     playOffscreen(ctx, player, renderer, constants, total, 1.0 / 60.0, &pool, records, {});
     const bool timestamps = renderer.timestamps != VK_NULL_HANDLE;
+    const std::string error = player.stage.motion.error;
     gpu::destroyRenderer(ctx, renderer);
 
     // Drop the warm-up. A frame's interval is from its start to the next frame's start.
@@ -50,6 +51,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.simMs = median(simMs);
     p.skinMs = median(skinMs);
     p.gpuMs = timestamps ? median(gpuMs) : -1.0;
+    p.error = error;
     return p;
 }
 

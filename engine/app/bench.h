@@ -12,6 +12,7 @@ namespace frond::app {
 
 struct PathFigures {
     double fps = 0, frameMs = 0, simMs = 0, skinMs = 0, gpuMs = -1;  // medians; gpuMs < 0: none
+    std::string error;  // why the motion model stopped during the run; empty if it did not
 };
 
 // `frames` timed frames after `warmup` untimed ones, each 1/60 s of animation apart. `model`

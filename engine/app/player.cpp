@@ -54,7 +54,11 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
     const Clock::time_point t0 = Clock::now();
     p.time += seconds;
     if (p.stage.motion.active) {
-        if (seconds > 0.0) work.steps = advanceStage(p.stage, seconds, p.maxSteps, pool);
+        // A refused step stops the motion; its error stays in stage.motion.error for the caller.
+        if (seconds > 0.0) {
+            const Result<int> steps = advanceStage(p.stage, seconds, p.maxSteps, pool);
+            work.steps = steps ? *steps : 0;
+        }
     } else if (seconds > 0.0) {
         poseStage(p.stage, p.pose, p.time);
     }

@@ -42,7 +42,8 @@ struct FrameWork {
 };
 
 // Advances by `seconds` of animation (0: the pose stays) and writes the slot's frame data
-// for the player's path. The slot must be acquired. Plants split across `pool` when given.
+// for the player's path. The slot must be acquired. Plants split across `pool` when given. A
+// step the motion model refuses stops the motion; player.stage.motion.error then says why.
 FrameWork advanceFrame(Player& player, gpu::Renderer& renderer, gpu::FrameSlot& slot,
                        double seconds, ThreadPool* pool);
 

@@ -130,7 +130,9 @@ TEST(ExportGltf, BakedClipReplayedFromTheFileMatchesTheSimulation) {
     Stage baked = createStage(scene);
     ASSERT_TRUE(startMotion(baked, scene));
     const float fps = 30.0f;
-    const BakedClip clip = app::bakeMotion(baked, 1.0, fps);  // what frond export --bake runs
+    const Result<BakedClip> bakedClip = app::bakeMotion(baked, 1.0, fps);  // what frond export --bake runs
+    ASSERT_TRUE(bakedClip) << bakedClip.error();
+    const BakedClip& clip = *bakedClip;
     Result<SkinnedFile> file = readSkinnedGltf(exportTo(baked, "baked.glb", &clip));
     ASSERT_TRUE(file) << file.error();
     EXPECT_NEAR(file->duration, 1.0f, 1e-6f);

@@ -101,6 +101,7 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
     auto measure = [&](const char* name, gpu::Skinning skinning, app::PathFigures& out, bool& has) {
         if (a.paths.find(name) == std::string::npos) return;
         out = app::measurePath(ctx, scene, skinning, a.frames, a.warmup, pool, model);
+        if (!out.error.empty()) std::fprintf(stderr, "frond bench: %s: %s\n", name, out.error.c_str());
         has = true;
         printRow(name, out);
         std::fflush(stdout);

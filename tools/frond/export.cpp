@@ -50,7 +50,9 @@ int run(const ExportArgs& a) {
             return fail(kCmd, error, kExitUsage);
         Result<bool> started = startMotion(stage, *scene);
         if (!started) return fail(kCmd, started.error(), kExitUsage);
-        clip = app::bakeMotion(stage, a.bake, fps);
+        Result<BakedClip> baked = app::bakeMotion(stage, a.bake, fps);
+        if (!baked) return fail(kCmd, baked.error(), kExitFailure);
+        clip = std::move(*baked);
     }
     ExportOptions options;
     options.path = a.out;

@@ -81,6 +81,8 @@ int run(const RenderArgs& a) {
     gpu::destroyRenderer(ctx, renderer);
 
     int code = files.error.empty() ? kExitOk : fail(kCmd, files.error, kExitFailure);
+    if (code == kExitOk && !player->stage.motion.error.empty())
+        code = fail(kCmd, player->stage.motion.error, kExitFailure);
     if (code == kExitOk && files.sheet) {
         Result<bool> ok = writePng(a.sheet, contactSheet(files.sheetFrames, 4, 2));
         if (!ok) code = fail(kCmd, ok.error(), kExitFailure);

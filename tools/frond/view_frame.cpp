@@ -122,7 +122,8 @@ void applyChanges(ViewerState& st) {
         }
         if (c.segments) {
             st.scene.segments = c.segments;
-            resegmentStage(stage, c.segments);  // re-tags: the renderer's tags are stale
+            // Re-tags (the renderer's tags are stale); a skeleton the motion model refuses stops it.
+            if (Result<bool> ok = resegmentStage(stage, c.segments); !ok) st.sim.error = ok.error();
         }
         createViewRenderer(st);
     }
@@ -159,6 +160,7 @@ bool drawFrame(ViewerState& st) {
         smooth(st.timings.simMs, f.work.simMs);
         smooth(st.timings.skinMs, f.work.skinMs);
         st.sim.modes = stageModes(st.player.stage);
+        if (!st.player.stage.motion.error.empty()) st.sim.error = st.player.stage.motion.error;
         st.sim.currentWind = st.player.stage.motion.wind;
         ++st.frame;
         if (screenshot) {
