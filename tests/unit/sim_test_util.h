@@ -73,13 +73,22 @@ inline SimState settleUnder(const Skeleton& skeleton, const std::vector<Part>& p
     return state;
 }
 
-// FNV-1a over the bytes of every row.
+// FNV-1a over every field of every row (field by field: a TraceRow has padding bytes, whose
+// values are not part of the row).
+inline void hashBytes(uint64_t& h, const void* data, size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * 1099511628211ULL;
+}
+
 inline uint64_t hashRows(const std::vector<TraceRow>& rows) {
     uint64_t h = 1469598103934665603ULL;
     for (const TraceRow& row : rows) {
-        unsigned char bytes[sizeof(TraceRow)];
-        std::memcpy(bytes, &row, sizeof row);
-        for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ULL;
+        hashBytes(h, &row.t, sizeof row.t);
+        for (const glm::vec3* v : {&row.wind, &row.stemTip, &row.leafTip, &row.leafNormal, &row.probe})
+            hashBytes(h, v, sizeof *v);
+        hashBytes(h, &row.restoring, sizeof row.restoring);
+        hashBytes(h, &row.oscillating, sizeof row.oscillating);
+        hashBytes(h, row.probeMode.data(), sizeof row.probeMode);
     }
     return h;
 }
