@@ -277,7 +277,7 @@ namespace {
 
 // Steps plants [first, last) by `steps` fixed steps, the first being step `firstStep` of the
 // one clock (sim.h). Plants are independent, so any split across threads gives the same result.
-// A refused step stops that plant's stepping and is recorded in refused[i] (its wind's time).
+// A refused step stops that plant's stepping and is recorded in m.refusedAt[i] (its wind's time).
 void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstStep) {
     StageMotion& m = s.motion;
     const bool gusts = s.plants.size() > 1 && m.gust.strength > 0.0f;
