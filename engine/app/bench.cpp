@@ -26,6 +26,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
     options.readback = false;
     gpu::Renderer renderer = createPlayerRenderer(ctx, player, options);
+    const std::vector<std::string> warnings = renderer.materials.warnings;
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player.stage, scene));
 
     // Sized before the loop, so that the timed loop of the GPU path allocates nothing.
@@ -52,6 +53,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.skinMs = median(skinMs);
     p.gpuMs = timestamps ? median(gpuMs) : -1.0;
     p.error = error;
+    p.warnings = warnings;
     return p;
 }
 

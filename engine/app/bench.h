@@ -4,6 +4,8 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "engine/app/player.h"
 #include "engine/model/model.h"
@@ -13,6 +15,7 @@ namespace frond::app {
 struct PathFigures {
     double fps = 0, frameMs = 0, simMs = 0, skinMs = 0, gpuMs = -1;  // medians; gpuMs < 0: none
     std::string error;  // why the motion model stopped during the run; empty if it did not
+    std::vector<std::string> warnings;  // the renderer's material warnings (textures drawn white)
 };
 
 // `frames` timed frames after `warmup` untimed ones, each 1/60 s of animation apart. `model`

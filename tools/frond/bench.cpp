@@ -102,6 +102,7 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
         if (a.paths.find(name) == std::string::npos) return;
         out = app::measurePath(ctx, scene, skinning, a.frames, a.warmup, pool, model);
         if (!out.error.empty()) std::fprintf(stderr, "frond bench: %s: %s\n", name, out.error.c_str());
+        if (!run.hasGpu && !run.hasCpu && !run.hasStatic) printMaterialWarnings(kCmd, out.warnings);
         has = true;
         printRow(name, out);
         std::fflush(stdout);

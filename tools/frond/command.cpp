@@ -30,6 +30,10 @@ void printModelWarnings(const std::string& command, const std::string& file, con
         std::fprintf(stderr, "frond %s: %s: warning: %s\n", command.c_str(), file.c_str(), w.c_str());
 }
 
+void printMaterialWarnings(const std::string& command, const std::vector<std::string>& warnings) {
+    for (const std::string& w : warnings) std::fprintf(stderr, "frond %s: warning: %s\n", command.c_str(), w.c_str());
+}
+
 int finishWithValidation(const std::string& command, const gpu::Context& ctx, int code) {
     const int messages = gpu::validationMessages(ctx);
     if (messages > 0)

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -31,6 +32,9 @@ gpu::Skinning skinningOf(const app::SceneFlags& flags);
 
 // The model loader's warnings (ignored primitives, unreadable textures), one stderr line each.
 void printModelWarnings(const std::string& command, const std::string& file, const Stage& stage);
+
+// The renderer's material warnings (a texture that draws white, and why), one stderr line each.
+void printMaterialWarnings(const std::string& command, const std::vector<std::string>& warnings);
 
 // Exit code for the end of a command that used Vulkan: kExitValidation if the layer spoke.
 int finishWithValidation(const std::string& command, const gpu::Context& ctx, int code);

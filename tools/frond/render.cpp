@@ -67,6 +67,7 @@ int run(const RenderArgs& a) {
     gpu::RendererOptions options;
     options.size = {uint32_t(scene->render.width), uint32_t(scene->render.height)};
     gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
+    printMaterialWarnings(kCmd, renderer.materials.warnings);
     ThreadPool pool;
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player->stage, *scene));
     const int frames = scene->render.frames;

@@ -104,6 +104,8 @@ void createViewRenderer(ViewerState& st) {
     options.readback = false;
     options.cpuPath = true;  // the panel switches paths without re-creating the renderer
     st.renderer = app::createPlayerRenderer(*st.ctx, st.player, options);
+    if (!st.renderer.materials.warnings.empty()) st.message = st.renderer.materials.warnings.front();
+    printMaterialWarnings("view", st.renderer.materials.warnings);
 }
 
 void applyChanges(ViewerState& st) {
