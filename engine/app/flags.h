@@ -28,13 +28,14 @@ enum Flag : unsigned {
     kSkinningFlag = 1u << 9,  // --skinning gpu|cpu|static
     kWindFlags = 1u << 10,    // --wind, --random-wind, --cut-at, --wind-seed
     kDeviceFlags = 1u << 11,  // --device, --validate
+    kSamplesFlag = 1u << 12,  // --samples 1|2|4|8
 };
 
 // What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
 struct SceneFlags {
     std::string scene, model, size, pose, wind;
     std::string skinning = "gpu";
-    int frames = 0, segments = 0, plants = 0;
+    int frames = 0, segments = 0, plants = 0, samples = 0;
     float fps = 0.0f;
     int64_t seed = -1, windSeed = -1;
     double cutAt = -1.0;
@@ -67,5 +68,7 @@ CLI::Validator finiteNumber();
 std::string parseVec3(const std::string& flag, const std::string& text, float out[3]);
 // "WxH" with 1 <= W, H <= maxSide. Empty string on success, else the error.
 std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
+// "N,N,..." of plant counts in [1, kMaxPlants] (frond bench --plants). Empty `error` on success.
+std::vector<int> parsePlantCounts(const std::string& text, std::string& error);
 
 }  // namespace frond::app

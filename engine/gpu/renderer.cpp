@@ -43,6 +43,23 @@ VkSampleCountFlagBits pickSamples(const Context& ctx, uint32_t wanted) {
     return VK_SAMPLE_COUNT_1_BIT;
 }
 
+// lavapipe evaluates coverage per sample in its rasteriser's inner loop, so 4x MSAA costs it
+// about 4x: `frond bench --plants 1,10 --frames 10 --warmup 3 --size 1280x720 --paths gpu
+// --repeats 3 --samples S`, median fps (min..max) on the project's shared 2-core machine:
+//   S = 1: 41.7 (41.7..49.4) one plant, 8.7 (8.6..9.0) ten plants
+//   S = 4:  8.9 (6.8..9.3) one plant,  2.3 (2.0..2.4) ten plants
+// (lavapipe offers 1 and 4 samples only; 2 runs as 1). One sample keeps a CPU device near
+// interactive rates; edges alias, and --samples 4 brings the smooth edges back.
+constexpr uint32_t kSoftwareSamples = 1;
+
+}  // namespace
+
+uint32_t defaultSamples(const Context& ctx) {
+    return ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? kSoftwareSamples : 4;
+}
+
+namespace {
+
 // Set 0: the frame's segments; set 1: the material (engine/gpu/material.h).
 void createLayouts(const Context& ctx, Renderer& r) {
     VkDescriptorSetLayoutBinding binding = {};
@@ -323,7 +340,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     Renderer r;
     r.options = options;
     r.geometry = std::move(geometry);
-    r.samples = pickSamples(ctx, options.samples);
+    r.samples = pickSamples(ctx, options.samples == 0 ? defaultSamples(ctx) : options.samples);
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;

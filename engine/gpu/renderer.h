@@ -67,7 +67,8 @@ struct Geometry {
 struct RendererOptions {
     VkExtent2D size{1280, 720};
     uint32_t framesInFlight = 2;
-    uint32_t samples = 4;  // clamped to what the device supports for colour and depth
+    uint32_t samples = 0;  // 1, 2, 4, 8, clamped to what the device supports for colour and
+                           // depth; 0: defaultSamples(ctx)
     VkFormat colorFormat = VK_FORMAT_R8G8B8A8_UNORM;  // the shader writes gamma-encoded values
     bool offscreen = true; // render into an image per slot (false: the caller brings targets)
     bool readback = true;  // offscreen: copy each frame to a host buffer (readbackPixels)
@@ -116,6 +117,10 @@ struct Renderer {
     VkQueryPool timestamps = VK_NULL_HANDLE;  // two per slot; null if the queue has none
     std::vector<FrameSlot> slots;
 };
+
+// MSAA samples per pixel when nothing asks for a count: 4 on a GPU; 1 on a CPU device
+// (lavapipe), which rasterises coverage per sample on the CPU (see kSoftwareSamples).
+uint32_t defaultSamples(const Context& ctx);
 
 Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geometry geometry);
 void destroyRenderer(const Context& ctx, Renderer& renderer);

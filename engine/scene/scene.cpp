@@ -135,11 +135,18 @@ bool readCamera(Reader& r, const json& j, Scene& scene) {
 bool readRender(Reader& r, const json& j, Scene& scene) {
     const std::string p = "render";
     RenderDef& d = scene.render;
-    return r.object(j, p, {"width", "height", "frames", "fps"}) &&
-           r.integer(j, "width", p, d.width, 1, kMaxImageSide) &&
-           r.integer(j, "height", p, d.height, 1, kMaxImageSide) &&
-           r.integer(j, "frames", p, d.frames, 1, kMaxFrames) &&
-           r.number(j, "fps", p, d.fps, 0.1, 1000.0);
+    if (!(r.object(j, p, {"width", "height", "frames", "fps", "samples"}) &&
+          r.integer(j, "width", p, d.width, 1, kMaxImageSide) &&
+          r.integer(j, "height", p, d.height, 1, kMaxImageSide) &&
+          r.integer(j, "frames", p, d.frames, 1, kMaxFrames) &&
+          r.number(j, "fps", p, d.fps, 0.1, 1000.0)))
+        return false;
+    if (!j.contains("samples")) return true;
+    const json& s = j["samples"];
+    if (!s.is_number_integer() || !(s == 1 || s == 2 || s == 4 || s == 8))
+        return r.fail(p + ".samples", "expected 1, 2, 4 or 8, got " + s.dump());
+    d.samples = s.get<int>();
+    return true;
 }
 
 bool readPose(Reader& r, const json& j, Scene& scene) {

@@ -29,6 +29,7 @@ struct RenderDef {
     int width = 1280, height = 720;
     int frames = 48;
     float fps = 24.0f;
+    int samples = 0;  // MSAA samples per pixel, 1, 2, 4 or 8; 0: automatic (gpu::defaultSamples)
 };
 
 // A field of plants (the paper's future work: "several hundred models"): a jittered grid with

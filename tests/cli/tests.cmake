@@ -25,6 +25,10 @@ frond_bad_input(segments_zero 2 "--segments" render --segments 0)
 frond_bad_input(fps_nan 2 "--fps" render --fps nan)
 frond_bad_input(unknown_flag 2 "--bogus" render --bogus)
 frond_bad_input(unknown_skinning 2 "--skinning" render --skinning gpux)
+frond_bad_input(samples_three 2 "--samples" render --samples 3)
+frond_bad_input(samples_zero 2 "--samples" render --samples 0)
+frond_bad_input(samples_garbled 2 "--samples" render --samples four)
+frond_bad_input(scene_samples_16 2 "render.samples" render --scene ${CLI_DIR}/data/samples_16.json)
 
 
 # frond trace (the motion model without rendering) and the paper's figure scenes.
@@ -90,7 +94,10 @@ frond_export_bad_input(unwritable_path 1 "no-such-dir" --out @OUT@/no-such-dir/p
 foreach(case "bench_unknown_path|--paths gpu,cpux|bench|--paths|gpu,cpux"
              "view_static_skinning|--skinning|view|--skinning|static"
              "view_wind_garbled|--wind 1,x|view|--wind|1,x"
-             "view_cut_negative|--cut-at|view|--cut-at|-1")
+             "view_cut_negative|--cut-at|view|--cut-at|-1"
+             "view_samples_three|--samples|view|--samples|3"
+             "bench_samples_three|--samples|bench|--samples|3"
+             "bench_scene_samples_16|render.samples|bench|--scene|${CLI_DIR}/data/samples_16.json")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)
   list(GET parts 1 text)

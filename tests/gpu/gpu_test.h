@@ -26,10 +26,12 @@ protected:
         EXPECT_EQ(messages, 0) << "the validation layer reported messages (printed above)";
     }
 
-    // Renders the stage's current matrices once at scene.render's size.
-    ImageRgba render(const Stage& stage, const Scene& scene, gpu::Skinning skinning) {
+    // Renders the stage's current matrices once at scene.render's size with `samples` per
+    // pixel (4, what the golden images were made with, unless a test asks otherwise).
+    ImageRgba render(const Stage& stage, const Scene& scene, gpu::Skinning skinning, uint32_t samples = 4) {
         gpu::RendererOptions options;
         options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
+        options.samples = samples;
         options.framesInFlight = 1;
         gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(stage));
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -101,6 +102,59 @@ TEST_F(GpuTest, PlantFillsTheFrameWithoutTouchingItsEdges) {
     EXPECT_LT(bottom, image.height - 1);
     EXPECT_GT(left, 0u);
     EXPECT_LT(right, image.width - 1);
+}
+
+// Multisampling changes only pixels a triangle's edge crosses. Tolerances fixed before the
+// first run: a pixel "differs" past kChannelTolerance; it is "at an edge" when one of its eight
+// neighbours in the one-sample image differs from it by more than kEdgeContrast; at most
+// kMsaaDifferingTolerance of all pixels may differ, and at most kMsaaInteriorTolerance may
+// differ away from any edge (none should; the margin is for rounding in the resolve).
+constexpr int kEdgeContrast = 16;
+constexpr double kMsaaDifferingTolerance = 0.05;
+constexpr double kMsaaInteriorTolerance = 0.001;
+
+int channelDifference(const ImageRgba& a, size_t i, const ImageRgba& b, size_t j) {
+    int most = 0;
+    for (int c = 0; c < 3; ++c) most = std::max(most, std::abs(a.pixels[i * 4 + c] - b.pixels[j * 4 + c]));
+    return most;
+}
+
+bool atEdge(const ImageRgba& image, uint32_t x, uint32_t y) {
+    const size_t here = size_t(y) * image.width + x;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = int(x) + dx, ny = int(y) + dy;
+            if (nx < 0 || ny < 0 || nx >= int(image.width) || ny >= int(image.height)) continue;
+            if (channelDifference(image, here, image, size_t(ny) * image.width + size_t(nx)) > kEdgeContrast)
+                return true;
+        }
+    return false;
+}
+
+TEST_F(GpuTest, OneSampleAndFourSamplesDifferOnlyAtEdges) {
+    const Scene scene = smallScene();
+    Stage stage = createStage(scene);
+    bend(stage, 3.0f);
+    const ImageRgba one = render(stage, scene, gpu::Skinning::Gpu, 1);
+    const ImageRgba four = render(stage, scene, gpu::Skinning::Gpu, 4);
+    ASSERT_EQ(one.pixels.size(), four.pixels.size());
+    size_t differing = 0, interior = 0;
+    for (uint32_t y = 0; y < one.height; ++y)
+        for (uint32_t x = 0; x < one.width; ++x) {
+            const size_t i = size_t(y) * one.width + x;
+            if (channelDifference(one, i, four, i) <= kChannelTolerance) continue;
+            ++differing;
+            if (!atEdge(one, x, y)) ++interior;
+        }
+    const double pixels = double(one.width) * one.height;
+    EXPECT_GT(differing, 0u) << "4 samples drew exactly what 1 did: the sample count had no effect";
+    EXPECT_LE(double(differing) / pixels, kMsaaDifferingTolerance) << differing << " pixels differ";
+    EXPECT_LE(double(interior) / pixels, kMsaaInteriorTolerance) << interior << " pixels differ away from edges";
+    if (::testing::Test::HasFailure()) {
+        (void)writePng(outputPath("msaa_1_sample.png"), one);
+        (void)writePng(outputPath("msaa_4_samples.png"), four);
+        (void)writePng(outputPath("msaa_diff.png"), diffImage(one, four));
+    }
 }
 
 TEST_F(GpuTest, DefaultPlantMatchesGoldenImage) {

@@ -162,7 +162,7 @@ Command addViewCommand(CLI::App& root) {
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
                            app::kPlantsFlag | app::kSeedFlag | app::kSkinningFlag | app::kWindFlags |
-                           app::kDeviceFlags,
+                           app::kDeviceFlags | app::kSamplesFlag,
                        {"gpu", "cpu"});
     CLI::Option* frames =
         app->add_option("--frames", args->frames, "Draw N frames, then exit (for tests and scripts)")

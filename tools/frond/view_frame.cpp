@@ -100,6 +100,7 @@ void createViewRenderer(ViewerState& st) {
     gpu::RendererOptions options;
     options.size = st.swapchain.extent;
     options.colorFormat = st.swapchain.format;
+    options.samples = uint32_t(st.scene.render.samples);
     options.offscreen = false;
     options.readback = false;
     options.cpuPath = true;  // the panel switches paths without re-creating the renderer
