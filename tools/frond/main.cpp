@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "command.h"
+#include "engine/app/allocator.h"
 
 namespace {
 
@@ -17,6 +18,7 @@ constexpr const char* kDescription =
 }  // namespace
 
 int main(int argc, char** argv) {
+    (void)frond::app::tuneAllocator();  // before any thread starts; engine/app/allocator.cpp says why
     CLI::App app{kDescription, "frond"};
     app.set_version_flag("--version", std::string("frond ") + FROND_VERSION + " (" + FROND_COMMIT + ")");
     app.require_subcommand(1);
