@@ -9,6 +9,7 @@
 #include "command.h"
 #include "engine/app/player.h"
 #include "engine/image/image.h"
+#include "engine/image/png_writer.h"
 
 namespace frond::cli {
 
@@ -27,23 +28,23 @@ std::string framePath(const std::string& dir, int frame) {
     return (std::filesystem::path(dir) / name).string();
 }
 
-// What the frames leave behind: PNG files, up to 12 of them kept for the contact sheet.
+// What the frames leave behind: PNG files, encoded and written on the PngWriter's thread (in
+// frame order) while this one records and submits the next frames; up to 12 frames kept for
+// the contact sheet.
 struct FrameFiles {
     std::string dir;
     bool sheet = false;
-    int frames = 0, written = 0;
+    int frames = 0;
     bool progress = false;  // a line on stderr for a person watching a long render
     std::vector<ImageRgba> sheetFrames;
-    std::string error;
+    PngWriter writer;
 
     void add(int frame, const gpu::FrameSlot& slot) {
         const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);
-        ImageRgba image{slot.resolve.extent.width, slot.resolve.extent.height, {pixels.begin(), pixels.end()}};
+        const VkExtent2D size = slot.resolve.extent;
         if (sheet && frame % std::max(1, frames / 12) == 0 && sheetFrames.size() < 12)
-            sheetFrames.push_back(image);
-        Result<bool> ok = writePng(framePath(dir, frame), image);
-        if (!ok && error.empty()) error = ok.error();
-        if (ok) ++written;
+            sheetFrames.push_back({size.width, size.height, {pixels.begin(), pixels.end()}});
+        (void)writer.push(framePath(dir, frame), size.width, size.height, pixels);  // finish() reports
         if (progress && frame % std::max(1, frames / 20) == 0)
             std::fprintf(stderr, "\rfrond render: frame %d of %d", frame + 1, frames);
     }
@@ -66,21 +67,23 @@ int run(const RenderArgs& a) {
 
     gpu::RendererOptions options;
     options.size = {uint32_t(scene->render.width), uint32_t(scene->render.height)};
+    options.samples = uint32_t(scene->render.samples);
     gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
     ThreadPool pool;
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player->stage, *scene));
     const int frames = scene->render.frames;
-    FrameFiles files{a.out, !a.sheet.empty(), frames};
+    FrameFiles files{a.out, !a.sheet.empty(), frames, false, {}, PngWriter(3)};
     files.progress = isatty(fileno(stderr)) != 0 && frames >= 20;
     const auto start = std::chrono::steady_clock::now();
     app::playOffscreen(ctx, *player, renderer, constants, frames, 1.0 / double(scene->render.fps), &pool,
                        {}, [&](int f, gpu::FrameSlot& slot) { files.add(f, slot); });
-    const double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (files.progress) std::fprintf(stderr, "\r\033[K");
     const std::string deviceName = ctx.properties.deviceName;
     gpu::destroyRenderer(ctx, renderer);
 
-    int code = files.error.empty() ? kExitOk : fail(kCmd, files.error, kExitFailure);
+    const Result<int> written = files.writer.finish();
+    const double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    int code = written ? kExitOk : fail(kCmd, written.error(), kExitFailure);
     if (code == kExitOk && files.sheet) {
         Result<bool> ok = writePng(a.sheet, contactSheet(files.sheetFrames, 4, 2));
         if (!ok) code = fail(kCmd, ok.error(), kExitFailure);
@@ -88,7 +91,7 @@ int run(const RenderArgs& a) {
     if (code == kExitOk)
         std::printf("frond render: %d frames %dx%d on %s, %s skinning, %.2f ms/frame mean "
                     "(PNG encoding included) -> %s%s%s\n",
-                    files.written, scene->render.width, scene->render.height, deviceName.c_str(),
+                    *written, scene->render.width, scene->render.height, deviceName.c_str(),
                     gpu::skinningName(player->skinning), totalMs / frames, framePath(a.out, 0).c_str(),
                     files.sheet ? ", sheet " : "", a.sheet.c_str());
     code = finishWithValidation(kCmd, ctx, code);
@@ -104,7 +107,8 @@ Command addRenderCommand(CLI::App& root) {
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kFramesFlag | app::kFpsFlag |
                            app::kSizeFlag | app::kSegmentsFlag | app::kPlantsFlag | app::kSeedFlag |
-                           app::kPoseFlag | app::kSkinningFlag | app::kWindFlags | app::kDeviceFlags);
+                           app::kPoseFlag | app::kSkinningFlag | app::kWindFlags | app::kDeviceFlags |
+                           app::kSamplesFlag);
     app->add_option("--out", args->out, "Directory for frame_00000.png and up")
         ->capture_default_str()->option_text("DIR");
     app->add_option("--sheet", args->sheet, "Also write up to 12 frames as one contact sheet PNG")
