@@ -24,6 +24,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     (void)startMotion(player.stage, scene);  // validated by the caller
     gpu::RendererOptions options;
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
+    options.samples = uint32_t(scene.render.samples);
     options.readback = false;
     gpu::Renderer renderer = createPlayerRenderer(ctx, player, options);
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player.stage, scene));
@@ -33,15 +34,17 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     std::vector<FrameRecord> records(static_cast<size_t>(total));
     playOffscreen(ctx, player, renderer, constants, total, 1.0 / 60.0, &pool, records, {});
     const bool timestamps = renderer.timestamps != VK_NULL_HANDLE;
+    const VkSampleCountFlagBits samples = renderer.samples;
     gpu::destroyRenderer(ctx, renderer);
 
     // Drop the warm-up. A frame's interval is from its start to the next frame's start.
-    std::vector<double> frameMs, simMs, skinMs, gpuMs;
+    std::vector<double> frameMs, simMs, skinMs, cpuMs, gpuMs;
     for (int f = warmup; f < total; ++f) {
         const FrameRecord& r = records[size_t(f)];
         if (f + 1 < total) frameMs.push_back(records[size_t(f) + 1].startMs - r.startMs);
         simMs.push_back(r.work.simMs);
         skinMs.push_back(r.work.skinMs);
+        cpuMs.push_back(r.cpuMs);
         gpuMs.push_back(r.gpuMs);
     }
     PathFigures p;
@@ -49,8 +52,39 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.fps = p.frameMs > 0 ? 1000.0 / p.frameMs : 0.0;
     p.simMs = median(simMs);
     p.skinMs = median(skinMs);
+    p.appCpuMs = median(cpuMs);
     p.gpuMs = timestamps ? median(gpuMs) : -1.0;
+    p.samples = uint32_t(samples);
     return p;
+}
+
+Spread spreadOf(std::vector<double> values) {
+    if (values.empty()) return {};
+    std::sort(values.begin(), values.end());
+    return {values.front(), values[values.size() / 2], values.back()};
+}
+
+PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
+                               int frames, int warmup, int repeats, ThreadPool& pool,
+                               const std::shared_ptr<const ModelMesh>& model) {
+    std::vector<PathFigures> runs;
+    for (int i = 0; i < repeats; ++i) runs.push_back(measurePath(ctx, scene, skinning, frames, warmup, pool, model));
+    auto spread = [&](double PathFigures::*figure) {
+        std::vector<double> values;
+        for (const PathFigures& r : runs)
+            if (r.*figure >= 0) values.push_back(r.*figure);
+        return values.empty() ? Spread{-1, -1, -1} : spreadOf(values);
+    };
+    PathSpread s;
+    s.fps = spread(&PathFigures::fps);
+    s.frameMs = spread(&PathFigures::frameMs);
+    s.simMs = spread(&PathFigures::simMs);
+    s.skinMs = spread(&PathFigures::skinMs);
+    s.appCpuMs = spread(&PathFigures::appCpuMs);
+    s.gpuMs = spread(&PathFigures::gpuMs);
+    s.samples = runs.empty() ? 0 : runs.front().samples;
+    s.repeats = repeats;
+    return s;
 }
 
 }  // namespace frond::app

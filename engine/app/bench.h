@@ -1,17 +1,36 @@
 // frond bench's measurement: one path (GPU skinning, CPU skinning, static) over one field,
 // rendered offscreen without readback after a warm-up, through the same frame player that
-// render and view drive, reduced to medians per frame.
+// render and view drive, reduced to medians per frame; repeated, and the repeats reduced to
+// their minimum, median and maximum.
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "engine/app/player.h"
 #include "engine/model/model.h"
 
 namespace frond::app {
 
+// Medians per frame of one measurement. appCpuMs is the CPU's own work on a frame on the
+// thread that drives it (simulation, skinning or upload, recording, submission), apart from
+// the device's time (gpuMs, timestamps; < 0: the device has none).
 struct PathFigures {
-    double fps = 0, frameMs = 0, simMs = 0, skinMs = 0, gpuMs = -1;  // medians; gpuMs < 0: none
+    double fps = 0, frameMs = 0, simMs = 0, skinMs = 0, appCpuMs = 0, gpuMs = -1;
+    uint32_t samples = 0;  // MSAA samples per pixel the renderer used
+};
+
+// One figure over the repeats.
+struct Spread {
+    double min = 0, median = 0, max = 0;
+};
+
+// Each figure of PathFigures over the repeats; gpuMs's spread is negative when no repeat had
+// timestamps.
+struct PathSpread {
+    Spread fps, frameMs, simMs, skinMs, appCpuMs, gpuMs;
+    uint32_t samples = 0;
+    int repeats = 0;
 };
 
 // `frames` timed frames after `warmup` untimed ones, each 1/60 s of animation apart. `model`
@@ -20,5 +39,13 @@ struct PathFigures {
 PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
                         int frames, int warmup, ThreadPool& pool,
                         const std::shared_ptr<const ModelMesh>& model);
+
+// measurePath `repeats` times (each with its own renderer and warm-up), reduced to spreads.
+PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
+                               int frames, int warmup, int repeats, ThreadPool& pool,
+                               const std::shared_ptr<const ModelMesh>& model);
+
+// Minimum, median (of an even count, the upper middle one) and maximum; zeros when empty.
+Spread spreadOf(std::vector<double> values);
 
 }  // namespace frond::app

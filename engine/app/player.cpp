@@ -87,6 +87,7 @@ void playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& rende
         if (!records.empty()) {
             records[size_t(f)].startMs = msBetween(start, t0);
             records[size_t(f)].work = work;
+            records[size_t(f)].cpuMs = msBetween(t0, Clock::now());
         }
     }
     for (int f = std::max(0, frames - inFlight); f < frames; ++f)

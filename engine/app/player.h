@@ -50,6 +50,7 @@ FrameWork advanceFrame(Player& player, gpu::Renderer& renderer, gpu::FrameSlot& 
 struct FrameRecord {
     double startMs = 0.0;  // since the first frame's start
     FrameWork work;
+    double cpuMs = 0.0;    // this thread's work on the frame: advanceFrame, recording, submission
     double gpuMs = -1.0;   // device time (timestamps); negative when the device has none
 };
 

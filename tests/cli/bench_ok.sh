@@ -5,25 +5,44 @@ set -eu
 frond=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-FROND_VALIDATION=1 "$frond" bench --plants 1,3 --frames 3 --warmup 1 --size 96x64 \
-  --json "$work/bench.json" >"$work/stdout"
+FROND_VALIDATION=1 "$frond" bench --plants 1,3 --frames 3 --warmup 1 --size 96x64 --repeats 2 \
+  --samples 4 --json "$work/bench.json" >"$work/stdout"
 cat "$work/stdout"
 python3 - "$work/bench.json" <<'PY'
 import json, sys
 doc = json.load(open(sys.argv[1]))
-for key in ("device", "size", "commit", "runs"):
+for key in ("device", "size", "commit", "runs", "repeats"):
     assert key in doc, f"missing top-level key {key}"
 assert doc["size"] == [96, 64], doc["size"]
+assert doc["repeats"] == 2, doc["repeats"]
+figures = ("fps", "frame_ms", "sim_ms", "skin_ms", "app_cpu_ms", "gpu_ms")
 assert [r["plants"] for r in doc["runs"]] == [1, 3], doc["runs"]
 for run in doc["runs"]:
     for key in ("plants", "vertices", "segments", "gpu", "cpu", "static", "gpu_over_cpu"):
         assert key in run, f"run lacks {key}"
     assert run["vertices"] > 0 and run["segments"] > 0
     for path in ("gpu", "cpu", "static"):
-        for key in ("fps", "sim_ms", "skin_ms", "gpu_ms"):
-            assert key in run[path], f"{path} lacks {key}"
-        assert run[path]["fps"] > 0, f"{path} fps {run[path]['fps']}"
+        p = run[path]
+        for key in figures + ("samples", "repeats", "spread"):
+            assert key in p, f"{path} lacks {key}"
+        assert p["fps"] > 0, f"{path} fps {p['fps']}"
+        assert p["repeats"] == 2, p["repeats"]
+        # --samples 4 asked; the device may clamp it, never raise it.
+        assert p["samples"] in (1, 2, 4), p["samples"]
+        assert p["app_cpu_ms"] >= 0, p["app_cpu_ms"]
+        for key in figures:
+            assert key in p["spread"], f"{path} spread lacks {key}"
+            s = p["spread"][key]
+            if s is None:
+                assert p[key] is None, f"{path} {key}: a figure without a spread"
+                continue
+            assert len(s) == 3 and s[0] <= s[1] <= s[2], f"{path} {key} spread {s}"
+            assert s[1] == p[key], f"{path} {key}: {p[key]} is not the spread's median {s[1]}"
     assert run["gpu_over_cpu"] > 0
 assert doc["runs"][1]["vertices"] > doc["runs"][0]["vertices"], "three plants have more vertices than one"
 print("ok: every documented key present")
 PY
+# --samples passes through to the renderer: one sample asked, one sample used.
+FROND_VALIDATION=1 "$frond" bench --plants 1 --frames 2 --warmup 0 --size 32x32 --repeats 1 --paths gpu \
+  --samples 1 --json "$work/one.json" >/dev/null
+python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["runs"][0]["gpu"]["samples"]; assert s == 1, s; print("ok: --samples 1 used 1 sample")' "$work/one.json"

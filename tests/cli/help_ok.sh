@@ -12,9 +12,9 @@ scene = ["--scene", "--model", "--segments", "--seed"]
 wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed"]
 device = ["--device", "--validate"]
 expected = {
-    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet"] + wind + device,
-    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at"] + wind + device,
-    "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json"] + wind + device,
+    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples"] + wind + device,
+    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples"] + wind + device,
+    "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples"] + wind + device,
     "trace": scene + ["--seconds", "--dt", "--csv", "--svg"] + wind,
     "export": scene + ["--fps", "--out", "--bake"] + wind,
     "info": ["--scene", "--segments", "--json"],

@@ -15,52 +15,48 @@ namespace frond::cli {
 namespace {
 
 const std::string kCmd = "bench";
+const char* const kFigures =
+    "fps: min, median and max over the repeats of each repeat's median frame; the other columns "
+    "are medians of the repeats' medians per frame: sim = motion model + segment matrices, skin "
+    "= CPU skinning or matrix upload, app cpu = this thread's CPU work on a frame (sim, skin, "
+    "recording, submission), gpu = device time (timestamps)";
 
 struct BenchArgs {
     app::SceneFlags flags;
     std::string plants = "1,10,100,1000", json, paths = "gpu,cpu,static";
-    int frames = 120, warmup = 20, threads = 0;
+    int frames = 120, warmup = 20, threads = 0, repeats = 3;
 };
 
 struct RunResult {
     int plants = 0;
     size_t vertices = 0, segments = 0;
-    app::PathFigures gpu, cpu, stat;
+    app::PathSpread gpu, cpu, stat;
     bool hasGpu = false, hasCpu = false, hasStatic = false;
 };
 
-std::vector<int> parsePlantCounts(const std::string& text, std::string& error) {
-    std::vector<int> counts;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-        try {
-            size_t end = 0;
-            const long n = std::stol(item, &end);
-            if (end != item.size() || n < 1 || n > kMaxPlants) throw std::out_of_range(item);
-            counts.push_back(int(n));
-        } catch (const std::exception&) {
-            error = "--plants " + text + ": expected a comma-separated list of counts in [1, " +
-                    std::to_string(kMaxPlants) + "], got '" + item + "'";
-            return {};
-        }
-    }
-    if (counts.empty()) error = "--plants: expected at least one plant count";
-    return counts;
+nlohmann::json spreadJson(const app::Spread& s) {
+    return s.median >= 0 ? nlohmann::json::array({s.min, s.median, s.max}) : nlohmann::json(nullptr);
 }
 
-nlohmann::json pathJson(const app::PathFigures& p) {
-    nlohmann::json j = {{"fps", p.fps}, {"frame_ms", p.frameMs}, {"sim_ms", p.simMs},
-                        {"skin_ms", p.skinMs}};
-    j["gpu_ms"] = p.gpuMs >= 0 ? nlohmann::json(p.gpuMs) : nlohmann::json(nullptr);
+// Medians of the repeats under the figures' own names; "spread" holds [min, median, max].
+nlohmann::json pathJson(const app::PathSpread& p) {
+    const std::pair<const char*, const app::Spread*> figures[] = {
+        {"fps", &p.fps}, {"frame_ms", &p.frameMs}, {"sim_ms", &p.simMs}, {"skin_ms", &p.skinMs},
+        {"app_cpu_ms", &p.appCpuMs}, {"gpu_ms", &p.gpuMs}};
+    nlohmann::json j = {{"samples", p.samples}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
+    for (const auto& [name, spread] : figures) {
+        j[name] = spread->median >= 0 ? nlohmann::json(spread->median) : nlohmann::json(nullptr);
+        j["spread"][name] = spreadJson(*spread);
+    }
     return j;
 }
 
-void printRow(const char* path, const app::PathFigures& p) {
+void printRow(const char* path, const app::PathSpread& p) {
     char gpuMs[16] = "n/a";
-    if (p.gpuMs >= 0) std::snprintf(gpuMs, sizeof(gpuMs), "%.2f", p.gpuMs);
-    std::printf("  %-7s %9.1f %10.2f %9.3f %9.3f %9s\n", path, p.fps, p.frameMs, p.simMs, p.skinMs,
-                gpuMs);
+    if (p.gpuMs.median >= 0) std::snprintf(gpuMs, sizeof(gpuMs), "%.2f", p.gpuMs.median);
+    std::printf("  %-7s %7u %8.1f %8.1f %8.1f %9.2f %8.3f %8.3f %8.2f %8s\n", path, p.samples, p.fps.min,
+                p.fps.median, p.fps.max, p.frameMs.median, p.simMs.median, p.skinMs.median,
+                p.appCpuMs.median, gpuMs);
 }
 
 nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const BenchArgs& a,
@@ -71,6 +67,7 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
                           {"commit", FROND_COMMIT},
                           {"frames", a.frames},
                           {"warmup", a.warmup},
+                          {"repeats", a.repeats},
                           {"cpu_threads", threads},
                           {"runs", nlohmann::json::array()}};
     for (const RunResult& r : runs) {
@@ -78,8 +75,8 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
         if (r.hasGpu) j["gpu"] = pathJson(r.gpu);
         if (r.hasCpu) j["cpu"] = pathJson(r.cpu);
         if (r.hasStatic) j["static"] = pathJson(r.stat);
-        j["gpu_over_cpu"] = r.hasGpu && r.hasCpu && r.cpu.fps > 0
-                                ? nlohmann::json(r.gpu.fps / r.cpu.fps) : nlohmann::json(nullptr);
+        j["gpu_over_cpu"] = r.hasGpu && r.hasCpu && r.cpu.fps.median > 0
+                                ? nlohmann::json(r.gpu.fps.median / r.cpu.fps.median) : nlohmann::json(nullptr);
         doc["runs"].push_back(j);
     }
     return doc;
@@ -96,11 +93,12 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
         run.segments = stage.matrices.size();
     }
     std::printf("plants %d: %zu vertices, %zu segments\n", plants, run.vertices, run.segments);
-    std::printf("  %-7s %9s %10s %9s %9s %9s\n", "path", "fps", "frame ms", "sim ms", "skin ms", "gpu ms");
+    std::printf("  %-7s %7s %8s %8s %8s %9s %8s %8s %8s %8s\n", "path", "samples", "fps min", "median",
+                "max", "frame ms", "sim ms", "skin ms", "app cpu", "gpu ms");
     std::fflush(stdout);
-    auto measure = [&](const char* name, gpu::Skinning skinning, app::PathFigures& out, bool& has) {
+    auto measure = [&](const char* name, gpu::Skinning skinning, app::PathSpread& out, bool& has) {
         if (a.paths.find(name) == std::string::npos) return;
-        out = app::measurePath(ctx, scene, skinning, a.frames, a.warmup, pool, model);
+        out = app::measurePathRepeated(ctx, scene, skinning, a.frames, a.warmup, a.repeats, pool, model);
         has = true;
         printRow(name, out);
         std::fflush(stdout);
@@ -108,7 +106,8 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
     measure("gpu", gpu::Skinning::Gpu, run.gpu, run.hasGpu);
     measure("cpu", gpu::Skinning::Cpu, run.cpu, run.hasCpu);
     measure("static", gpu::Skinning::Static, run.stat, run.hasStatic);
-    if (run.hasGpu && run.hasCpu && run.cpu.fps > 0) std::printf("  gpu/cpu fps: %.2f\n", run.gpu.fps / run.cpu.fps);
+    if (run.hasGpu && run.hasCpu && run.cpu.fps.median > 0)
+        std::printf("  gpu/cpu fps (medians): %.2f\n", run.gpu.fps.median / run.cpu.fps.median);
     return run;
 }
 
@@ -116,7 +115,7 @@ int runBench(const BenchArgs& a) {
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     std::string error;
-    const std::vector<int> counts = parsePlantCounts(a.plants, error);
+    const std::vector<int> counts = app::parsePlantCounts(a.plants, error);
     if (!error.empty()) return fail(kCmd, error, kExitUsage);
     std::stringstream paths(a.paths);
     for (std::string path; std::getline(paths, path, ',');)
@@ -137,11 +136,10 @@ int runBench(const BenchArgs& a) {
     if (!created) return fail(kCmd, created.error(), kExitFailure);
     gpu::Context& ctx = *created;
     ThreadPool pool(a.threads > 0 ? unsigned(a.threads) : 0u);
-    std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, simulation and CPU skinning on %u threads, "
-                "commit %s\n", ctx.properties.deviceName, scene->render.width, scene->render.height,
-                a.frames, a.warmup, pool.size(), FROND_COMMIT);
-    std::printf("  medians per frame; sim = motion model + segment matrices, skin = CPU skinning or "
-                "matrix upload, gpu = timestamps\n");
+    std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, %d repeats, simulation and CPU "
+                "skinning on %u threads, commit %s\n", ctx.properties.deviceName, scene->render.width,
+                scene->render.height, a.frames, a.warmup, a.repeats, pool.size(), FROND_COMMIT);
+    std::printf("  %s\n", kFigures);
     std::vector<RunResult> runs;
     for (int n : counts) runs.push_back(measureRun(ctx, *scene, n, a, pool, model));
 
@@ -169,12 +167,19 @@ Command addBenchCommand(CLI::App& root) {
         ->capture_default_str()->check(CLI::Range(0, kMaxFrames))->option_text("N");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
-                           app::kSeedFlag | app::kWindFlags | app::kDeviceFlags);
+                           app::kSeedFlag | app::kWindFlags | app::kDeviceFlags | app::kSamplesFlag);
     app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: all three)")
         ->option_text("P,P,...");
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
-    app->add_option("--json", args->json, "Also write the figures as JSON")->option_text("FILE");
+    app->add_option("--repeats", args->repeats, "Measurements of each path and plant count, each with its own "
+                    "warm-up, reduced to min, median and max")
+        ->capture_default_str()->check(CLI::Range(1, 100))->option_text("N");
+    app->add_option("--json", args->json,
+                    "Also write the figures as JSON: per run and path the medians over the repeats "
+                    "(fps, frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms), samples, repeats, and "
+                    "spread: each figure's [min, median, max]")
+        ->option_text("FILE");
     return {app, [args] { return runBench(*args); }};
 }
 
