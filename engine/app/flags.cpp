@@ -114,7 +114,13 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
                        "scene's render.samples, else 4 on a GPU and 1 on a CPU device such as lavapipe, "
                        "where 4 samples cost about 4 times the frame: 1280x720, median fps at 1 and 4 "
                        "samples, 42 and 9 for one plant, 8.7 and 2.3 for ten, measured with frond bench)")
-            ->check(CLI::IsMember({1, 2, 4, 8}))->option_text("N");
+            ->check(CLI::Validator(
+                [](std::string& text) -> std::string {
+                    if (text == "1" || text == "2" || text == "4" || text == "8") return {};
+                    return "expected 1, 2, 4 or 8, got " + text;
+                },
+                "1|2|4|8"))
+            ->option_text("N");
     if (groups & kPoseFlag)
         app.add_option("--pose", f.pose,
                        "sim: the motion model (default); rest, bend, sway: deterministic test poses "
