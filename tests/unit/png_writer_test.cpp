@@ -65,5 +65,20 @@ TEST(PngWriter, AFailedWriteIsReportedAndLeavesNoFile) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(PngWriter, AWriteThatCannotBeRenamedIntoPlaceLeavesNoTemporaryFile) {
+    // The file is encoded (to frame.png.tmp) but cannot replace what holds its name: a
+    // directory that is not empty.
+    const std::filesystem::path dir = freshDirectory("frond_png_writer_rename");
+    std::filesystem::create_directories(dir / "frame.png" / "occupied");
+    PngWriter writer(2);
+    ASSERT_TRUE(writer.push((dir / "frame.png").string(), 4, 2, frameOf(1)));
+    Result<int> written = writer.finish();
+    ASSERT_FALSE(written);
+    EXPECT_NE(written.error().find("frame.png"), std::string::npos) << written.error();
+    EXPECT_FALSE(std::filesystem::exists(dir / "frame.png.tmp")) << "the temporary file was left behind";
+    EXPECT_TRUE(std::filesystem::is_directory(dir / "frame.png" / "occupied"));
+    std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace frond
