@@ -551,14 +551,19 @@ void writeTimestamp(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slo
     }
 }
 
-void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skinning,
-                 const PushConstants& constants) {
+VkCommandBuffer beginFrameCommands(const Renderer& r, FrameSlot& slot) {
     VkCommandBuffer cmd = slot.cmd;
     VK_CHECK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
     writeTimestamp(cmd, r, slot, false);
+    return cmd;
+}
+
+void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skinning,
+                 const PushConstants& constants) {
+    VkCommandBuffer cmd = beginFrameCommands(r, slot);
 
     const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
     // The previous frame of this slot last read the image by a copy (readback) or, without

@@ -167,6 +167,9 @@ void beginSlotRendering(VkCommandBuffer cmd, const Renderer& renderer, const Fra
 // GPU milliseconds of the slot's last finished frame (timestamp queries); negative when the
 // device has no timestamps or the slot was never submitted.
 double gpuMilliseconds(const Context& ctx, const Renderer& renderer, uint32_t index);
+// Resets and begins the slot's command buffer (one-time submit) and writes the frame's first
+// timestamp; returns the command buffer. The frame ends with writeTimestamp(..., true).
+VkCommandBuffer beginFrameCommands(const Renderer& renderer, FrameSlot& slot);
 void writeTimestamp(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot, bool end);
 
 // The one sun and the sky/ground ambient of every frond image.

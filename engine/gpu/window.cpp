@@ -86,12 +86,7 @@ namespace {
 void recordSwapchainFrame(Renderer& r, FrameSlot& slot, const Swapchain& swapchain, uint32_t image,
                           Skinning skinning, const PushConstants& constants, const Overlay* overlay,
                           const Buffer* copy) {
-    VkCommandBuffer cmd = slot.cmd;
-    VK_CHECK(vkResetCommandBuffer(cmd, 0));
-    VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    writeTimestamp(cmd, r, slot, false);
+    VkCommandBuffer cmd = beginFrameCommands(r, slot);
 
     // The acquire semaphore is waited at colour output; this barrier chains to that wait.
     const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;

@@ -48,6 +48,20 @@ void expectImagesMatch(const ImageRgba& actual, const ImageRgba& expected, const
     }
 }
 
+// `image` against tests/golden/`file`; FROND_UPDATE_GOLDEN=1 rewrites the golden image instead
+// (check it by eye before committing). The caller's last statement.
+void expectMatchesGolden(const ImageRgba& image, const std::string& file, const std::string& name) {
+    const std::string golden = std::string(FROND_GOLDEN_DIR) + "/" + file;
+    if (std::getenv("FROND_UPDATE_GOLDEN")) {
+        ASSERT_TRUE(writePng(golden, image));
+        GTEST_SKIP() << "golden image rewritten: " << golden;
+    }
+    Result<ImageRgba> expected = readPng(golden);
+    ASSERT_TRUE(expected) << expected.error()
+                          << " (create it with FROND_UPDATE_GOLDEN=1 and check it by eye)";
+    expectImagesMatch(image, *expected, name);
+}
+
 TEST_F(GpuTest, GpuSkinningMatchesCpuSkinningForTheSamePose) {
     const Scene scene = smallScene();
     Stage stage = createStage(scene);
@@ -162,15 +176,7 @@ TEST_F(GpuTest, DefaultPlantMatchesGoldenImage) {
     Stage stage = createStage(scene);
     bend(stage, 3.0f);
     const ImageRgba image = render(stage, scene, gpu::Skinning::Gpu);
-    const std::string golden = std::string(FROND_GOLDEN_DIR) + "/default_plant_bend3_320x240.png";
-    if (std::getenv("FROND_UPDATE_GOLDEN")) {
-        ASSERT_TRUE(writePng(golden, image));
-        GTEST_SKIP() << "golden image rewritten: " << golden;
-    }
-    Result<ImageRgba> expected = readPng(golden);
-    ASSERT_TRUE(expected) << expected.error()
-                          << " (create it with FROND_UPDATE_GOLDEN=1 and check it by eye)";
-    expectImagesMatch(image, *expected, "golden_default_plant");
+    expectMatchesGolden(image, "default_plant_bend3_320x240.png", "golden_default_plant");
 }
 
 // The motion model's pose, not a test pose: the default plant after 180 fixed steps (1.5 s at
@@ -185,15 +191,7 @@ TEST_F(GpuTest, SimulatedPlantInWindMatchesGoldenImage) {
     updateMatrices(stage);
     const ImageRgba image = render(stage, scene, gpu::Skinning::Gpu);
     EXPECT_GT(compareImages(rest, image, kChannelTolerance).differingFraction, 0.01) << "the wind moved nothing";
-    const std::string golden = std::string(FROND_GOLDEN_DIR) + "/default_plant_sim_wind_1.5s_320x240.png";
-    if (std::getenv("FROND_UPDATE_GOLDEN")) {
-        ASSERT_TRUE(writePng(golden, image));
-        GTEST_SKIP() << "golden image rewritten: " << golden;
-    }
-    Result<ImageRgba> expected = readPng(golden);
-    ASSERT_TRUE(expected) << expected.error()
-                          << " (create it with FROND_UPDATE_GOLDEN=1 and check it by eye)";
-    expectImagesMatch(image, *expected, "golden_simulated_plant");
+    expectMatchesGolden(image, "default_plant_sim_wind_1.5s_320x240.png", "golden_simulated_plant");
 }
 
 }  // namespace
