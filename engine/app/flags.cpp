@@ -121,6 +121,13 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
                 },
                 "1|2|4|8"))
             ->option_text("N");
+    if (groups & kSimFlag)
+        app.add_option("--sim", f.sim,
+                       "Which implementation steps the motion model: cpu (default: plants of one "
+                       "variant stepped together in SIMD lanes), gpu (a compute shader on the "
+                       "device, feeding the skinning shader in the same submission), scalar (the "
+                       "reference stepSim, one segment at a time). Default: the scene's motion.sim")
+            ->check(CLI::IsMember({"cpu", "gpu", "scalar"}))->option_text("cpu|gpu|scalar");
     if (groups & kPoseFlag)
         app.add_option("--pose", f.pose,
                        "sim: the motion model (default); rest, bend, sway: deterministic test poses "
@@ -229,6 +236,7 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
     }
     if (std::string e = applyWind(f, scene.wind); !e.empty()) return Error{e};
     scene.pose.kind = poseKind(f.pose, scene.pose.kind);
+    if (!f.sim.empty() && !parseSimPath(f.sim, scene.sim)) return Error{"--sim: expected cpu, gpu or scalar, got " + f.sim};
     return scene;
 }
 

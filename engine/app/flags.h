@@ -29,11 +29,12 @@ enum Flag : unsigned {
     kWindFlags = 1u << 10,    // --wind, --random-wind, --cut-at, --wind-seed
     kDeviceFlags = 1u << 11,  // --device, --validate
     kSamplesFlag = 1u << 12,  // --samples 1|2|4|8
+    kSimFlag = 1u << 13,      // --sim cpu|gpu|scalar
 };
 
 // What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
 struct SceneFlags {
-    std::string scene, model, size, pose, wind;
+    std::string scene, model, size, pose, wind, sim;
     std::string skinning = "gpu";
     int frames = 0, segments = 0, plants = 0, samples = 0;
     float fps = 0.0f;

@@ -24,6 +24,8 @@ Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning) {
     player.stage = std::move(*stage);
     player.pose = scene.pose;
     player.skinning = skinning;
+    if (scene.pose.kind == PoseKind::Sim && scene.sim == SimPath::Compute)
+        return Error{"--sim gpu: the compute-shader simulation is not in this build yet; use --sim cpu"};
     if (scene.pose.kind == PoseKind::Sim) {
         if (Result<bool> started = startMotion(player.stage, scene); !started) return Error{started.error()};
     } else {

@@ -224,8 +224,14 @@ bool readRigidity(Reader& r, const json& j, const std::string& p, RigidityDef& d
 bool readMotion(Reader& r, const json& j, Scene& scene) {
     const std::string p = "motion";
     SimDef& d = scene.motion;
-    return r.object(j, p, {"stem", "leaf", "gravity", "dt", "response_time", "oscillation_cycles"}) &&
-           (!j.contains("stem") || readRigidity(r, j["stem"], p + ".stem", d.stem)) &&
+    if (!r.object(j, p, {"stem", "leaf", "gravity", "dt", "response_time", "oscillation_cycles", "sim"}))
+        return false;
+    if (j.contains("sim")) {
+        const json& k = j["sim"];
+        if (!k.is_string() || !parseSimPath(k.get<std::string>(), scene.sim))
+            return r.fail(p + ".sim", "expected \"cpu\", \"gpu\" or \"scalar\", got " + k.dump());
+    }
+    return (!j.contains("stem") || readRigidity(r, j["stem"], p + ".stem", d.stem)) &&
            (!j.contains("leaf") || readRigidity(r, j["leaf"], p + ".leaf", d.leaf)) &&
            r.number(j, "gravity", p, d.gravity, 0.0, 1000.0) &&
            r.number(j, "dt", p, d.dt, 1e-5, double(kMaxDt)) &&

@@ -69,6 +69,7 @@ struct Scene {
     PoseDef pose;
     FieldDef field;
     SimDef motion = defaultSimDef();
+    SimPath sim = SimPath::Batched;  // motion.sim: "cpu" (batched, the default), "gpu", "scalar"
     WindDef wind = defaultWindDef();
     GustDef gust;
 };

@@ -299,6 +299,25 @@ bool detectWindDrop(SimState& st, float windMagnitude, float alpha) {
 
 SimDef defaultSimDef() { return SimDef{}; }
 
+const char* simPathName(SimPath path) {
+    switch (path) {
+    case SimPath::Scalar: return "scalar";
+    case SimPath::Batched: return "cpu";
+    case SimPath::Compute: return "gpu";
+    }
+    return "?";
+}
+
+bool parseSimPath(const std::string& name, SimPath& out) {
+    for (SimPath path : {SimPath::Scalar, SimPath::Batched, SimPath::Compute}) {
+        if (name == simPathName(path)) {
+            out = path;
+            return true;
+        }
+    }
+    return false;
+}
+
 std::optional<Error> validateSimDef(const SimDef& def) {
     if (auto e = validateRigidity(def.stem, "sim.stem")) return e;
     if (auto e = validateRigidity(def.leaf, "sim.leaf")) return e;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -55,6 +56,15 @@ std::optional<Error> validateSimDef(const SimDef& def);
 float settleTime(const SimDef& def);
 
 enum class AxisMode : uint8_t { None, Restoration, Oscillation };
+
+// Which implementation steps the motion model (--sim, scene key motion.sim). All three compute
+// the same motion (tests/unit/sim_paths_test.cpp and tests/gpu/sim_compute_test.cpp pin how
+// closely): Scalar is stepSim, the reference, one plant and one segment at a time; Batched steps
+// plants of one variant together in SIMD lanes (engine/sim/batch.h); Compute runs the step in a
+// compute shader on the device (engine/gpu/sim_pass.h).
+enum class SimPath : uint8_t { Scalar, Batched, Compute };
+const char* simPathName(SimPath path);  // "scalar", "cpu", "gpu": the names --sim takes
+bool parseSimPath(const std::string& name, SimPath& out);
 
 // Restoration and oscillation timing of one kind of part, per axis (x, y, z = roll).
 struct AxisTiming {

@@ -257,6 +257,7 @@ Result<bool> startMotion(Stage& s, const Scene& scene) {
     StageMotion& m = s.motion;
     m = StageMotion();
     m.def = scene.motion;
+    m.path = scene.sim;
     m.gust = scene.gust;
     if (Result<bool> ok = createSims(s); !ok) return ok;
     m.active = true;
@@ -277,6 +278,15 @@ void setStageWind(Stage& s, const WindDef& def) {
     m.reference = createWindAt(def, m.time);
 }
 
+glm::vec3 plantWind(Stage& s, size_t i, int64_t step) {
+    StageMotion& m = s.motion;
+    const double local = std::max(0.0, stepStartTime(step, m.def.dt) - double(m.delay[i]));
+    glm::vec3 wind = sampleWind(m.winds[i], local);
+    if (s.plants.size() > 1 && m.gust.strength > 0.0f)
+        wind *= 1.0f + m.gust.strength * float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
+    return m.toModel[i] * wind;
+}
+
 namespace {
 
 // Steps plants [first, last) by `steps` fixed steps, the first being step `firstStep` of the
@@ -284,16 +294,10 @@ namespace {
 // A refused step stops that plant's stepping and is recorded in m.refusedAt[i] (its wind's time).
 void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstStep) {
     StageMotion& m = s.motion;
-    const bool gusts = s.plants.size() > 1 && m.gust.strength > 0.0f;
     for (size_t i = first; i < last; ++i) {
         for (int k = 0; k < steps; ++k) {
-            const double local = std::max(0.0, stepStartTime(firstStep + k, m.def.dt) - double(m.delay[i]));
-            glm::vec3 wind = sampleWind(m.winds[i], local);
-            if (gusts)
-                wind *= 1.0f + m.gust.strength *
-                                   float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
-            if (!stepSim(m.sims[i], m.toModel[i] * wind, m.def.dt)) {
-                m.refusedAt[i] = local;
+            if (!stepSim(m.sims[i], plantWind(s, i, firstStep + k), m.def.dt)) {
+                m.refusedAt[i] = std::max(0.0, stepStartTime(firstStep + k, m.def.dt) - double(m.delay[i]));
                 break;
             }
             m.sims[i].time = stepStartTime(firstStep + k + 1, m.def.dt);
@@ -307,9 +311,7 @@ Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool) {
     auto work = [&](size_t first, size_t last) { stepPlants(s, first, last, steps, firstStep); };
     if (pool) pool->parallelFor(s.plants.size(), work);
     else work(0, s.plants.size());
-    m.steps = firstStep + steps;
-    m.time = stepStartTime(m.steps, m.def.dt);
-    m.wind = sampleWind(m.reference, m.time);
+    advanceClock(s, steps);
     for (size_t i = 0; i < m.refusedAt.size(); ++i) {
         if (m.refusedAt[i] < 0.0) continue;
         char buffer[200];
@@ -328,14 +330,26 @@ Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool) {
 
 Result<bool> stepStage(Stage& s) { return stepAll(s, 1, nullptr); }
 
-Result<int> advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool) {
+int takeFixedSteps(Stage& s, double frameSeconds, int maxSteps) {
     StageMotion& m = s.motion;
-    if (!m.active) return 0;
     m.accumulator += frameSeconds;
     const double dt = double(m.def.dt);
-    int steps = int(std::min(double(maxSteps), std::floor(m.accumulator / dt)));
+    const int steps = int(std::min(double(maxSteps), std::floor(m.accumulator / dt)));
     m.accumulator -= dt * steps;
     if (steps == maxSteps) m.accumulator = 0.0;  // a stall must not spiral
+    return steps;
+}
+
+void advanceClock(Stage& s, int steps) {
+    StageMotion& m = s.motion;
+    m.steps += steps;
+    m.time = stepStartTime(m.steps, m.def.dt);
+    m.wind = sampleWind(m.reference, m.time);
+}
+
+Result<int> advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool) {
+    if (!s.motion.active) return 0;
+    const int steps = takeFixedSteps(s, frameSeconds, maxSteps);
     Result<bool> ok = steps > 0 ? stepAll(s, steps, pool) : Result<bool>(true);
     updateMatrices(s, pool);
     if (!ok) return Error{ok.error()};

@@ -42,6 +42,8 @@ struct PlantInstance {
 // field has more than one plant.
 struct StageMotion {
     bool active = false;
+    SimPath path = SimPath::Batched;  // how the CPU steps (Compute: engine/gpu steps, the stage
+                                      // keeps the clock and the winds)
     SimDef def;
     WindDef windDef;
     GustDef gust;
@@ -109,6 +111,17 @@ Result<bool> startMotion(Stage& stage, const Scene& scene);
 // A step that stepSim refuses (a wind that overflowed to infinity) stops the motion: the
 // Error, also kept in motion.error, names the plant, the time and the wind.
 Result<int> advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, ThreadPool* pool = nullptr);
+
+// advanceStage in two halves, for a path that steps elsewhere (SimPath::Compute): how many
+// fixed steps frameSeconds of real time allows (consuming the accumulator as advanceStage
+// does), and moving the clock (steps, time, wind) past `steps` steps once they are taken.
+int takeFixedSteps(Stage& stage, double frameSeconds, int maxSteps = 16);
+void advanceClock(Stage& stage, int steps);
+
+// The wind plant `plant` blows with in step `step` of the one clock, in its model frame: its
+// own wind sampled at its gust delay, scaled by the gust front. Calls for one plant must come
+// with non-decreasing steps (the random walk only moves forward). No allocation.
+glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step);
 
 // One fixed step of every plant, without updating matrices; an Error as advanceStage.
 Result<bool> stepStage(Stage& stage);

@@ -9,7 +9,7 @@ python3 - "$frond" <<'PY'
 import re, subprocess, sys
 frond = sys.argv[1]
 scene = ["--scene", "--model", "--segments", "--seed"]
-wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed"]
+wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed", "--sim"]
 device = ["--device", "--validate"]
 expected = {
     "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples"] + wind + device,

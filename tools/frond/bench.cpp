@@ -169,7 +169,7 @@ Command addBenchCommand(CLI::App& root) {
         ->capture_default_str()->check(CLI::Range(0, kMaxFrames))->option_text("N");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
-                           app::kSeedFlag | app::kWindFlags | app::kDeviceFlags | app::kSamplesFlag);
+                           app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags | app::kSamplesFlag);
     app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: all three)")
         ->option_text("P,P,...");
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
