@@ -15,7 +15,10 @@ target_link_libraries(frond_base INTERFACE frond::threads)
 file(GLOB PLANT CONFIGURE_DEPENDS plant/*.cpp)
 frond_room(plant SOURCES ${PLANT} PUBLIC frond_base frond::glm)
 file(GLOB SIM CONFIGURE_DEPENDS sim/*.cpp)
-frond_room(sim SOURCES ${SIM} PUBLIC frond_plant)
+frond_room(sim SOURCES ${SIM} PUBLIC frond_plant PRIVATE frond::hwy)
+# The batched step mirrors stepSim operation for operation; fused multiply-adds (which GCC
+# would form from Highway's separate Mul and Add on AVX2 and AVX-512) would round differently.
+set_source_files_properties(sim/batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 file(GLOB SKIN CONFIGURE_DEPENDS skin/*.cpp)
 frond_room(skin SOURCES ${SKIN} PUBLIC frond_plant)
 file(GLOB MODEL CONFIGURE_DEPENDS model/*.cpp)

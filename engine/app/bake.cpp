@@ -21,6 +21,7 @@ Result<BakedClip> bakeMotion(Stage& stage, double seconds, double fps) {
     BakedClip clip;
     clip.fps = float(fps);
     clip.frames = bakedFrameCount(seconds, fps);
+    syncPlantStates(stage);
     const SimState& sim = stage.motion.sims[0];
     clip.segments = sim.local.size();
     clip.local.reserve(clip.frames * clip.segments);
@@ -29,6 +30,7 @@ Result<BakedClip> bakeMotion(Stage& stage, double seconds, double fps) {
         const double t = double(k) / fps;
         while (stage.motion.time + 0.5 * dt <= t)
             if (Result<bool> ok = stepStage(stage); !ok) return Error{ok.error()};
+        syncPlantStates(stage);
         clip.local.insert(clip.local.end(), sim.local.begin(), sim.local.end());
     }
     return clip;

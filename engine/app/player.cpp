@@ -55,19 +55,25 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
     if (p.skinning == gpu::Skinning::Static) return work;  // drawn as placed at load
     const Clock::time_point t0 = Clock::now();
     p.time += seconds;
+    const bool gpuSkinning = p.skinning == gpu::Skinning::Gpu;
+    bool written = false;  // the matrices already in the slot's buffer
     if (p.stage.motion.active) {
-        // A refused step stops the motion; its error stays in stage.motion.error for the caller.
-        if (seconds > 0.0) {
-            const Result<int> steps = advanceStage(p.stage, seconds, p.maxSteps, pool);
-            work.steps = steps ? *steps : 0;
-        }
+        // One pass: the stage steps each batch and writes its matrices straight into the slot's
+        // mapped buffer on the GPU path (into Stage::matrices for CPU skinning), every frame,
+        // since each slot has its own buffer. A refused step stops the motion; its error stays
+        // in stage.motion.error for the caller.
+        std::span<SegmentMatrix> target = gpuSkinning ? gpu::segmentTarget(renderer, slot) : std::span<SegmentMatrix>();
+        if (target.size() != p.stage.matrices.size()) target = {};  // writeSegments says why
+        const Result<int> steps = advanceStage(p.stage, seconds, p.maxSteps, pool, target);
+        work.steps = steps ? *steps : 0;
+        written = gpuSkinning && steps;
     } else if (seconds > 0.0) {
         poseStage(p.stage, p.pose, p.time);
     }
     const Clock::time_point t1 = Clock::now();
     if (p.skinning == gpu::Skinning::Cpu)
         skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), p.stage.matrices, pool);
-    else
+    else if (!written)
         gpu::writeSegments(renderer, slot, p.stage.matrices);
     work.simMs = msBetween(t0, t1);
     work.skinMs = msBetween(t1, Clock::now());

@@ -38,7 +38,7 @@ Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::str
         if (!segment) return Error{segment.error()};
         out.probe = *segment;
     }
-    Result<std::vector<TraceRow>> rows = traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds, out.probe);
+    Result<std::vector<TraceRow>> rows = traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds, out.probe, scene.sim);
     if (!rows) return Error{rows.error()};
     out.rows = std::move(*rows);
     return out;

@@ -1,8 +1,14 @@
-// A fixed set of worker threads that split index ranges: parallelFor(n, fn) runs fn(begin, end)
-// on disjoint chunks of [0, n) on every worker and the calling thread, and returns when all are
-// done. Nothing is allocated per call, so frame loops may use it. One caller at a time.
+// A fixed set of worker threads that share out index ranges. parallelFor(n, fn) runs
+// fn(begin, end) over chunks of [0, n) that the workers and the calling thread take from a
+// shared counter until none are left, so a thread that finishes early takes more (a field's
+// batches are not all alike: a partly filled batch, a variant with more segments). The split
+// never changes a result, only who computes it. onEveryThread(fn) runs fn(i) exactly once on
+// each thread i (0: the caller). Nothing is allocated per call, so frame loops may use it.
+// One caller at a time.
 #pragma once
 
+#include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <cstddef>
 #include <mutex>
@@ -31,45 +37,74 @@ public:
 
     unsigned size() const { return unsigned(workers_.size()) + 1; }
 
-    // fn(begin, end) for chunks of [0, count); chunk i of size() goes to thread i (0: caller).
+    // fn(begin, end) for chunks of `grain` items of [0, count) (the last may be shorter);
+    // grain 0: about four chunks a thread.
     template <class Fn>
-    void parallelFor(size_t count, Fn& fn) {
+    void parallelFor(size_t count, Fn& fn, size_t grain = 0) {
         if (workers_.empty() || count < 2) {
-            fn(size_t(0), count);
+            if (count > 0) fn(size_t(0), count);
             return;
         }
+        if (grain == 0) grain = std::max<size_t>(1, count / (size_t(size()) * 4));
+        start(&fn, [](void* f, size_t b, size_t e) { (*static_cast<Fn*>(f))(b, e); }, count, grain, false);
+        takeChunks();
+        finish();
+    }
+
+    // fn(i) once on each thread i of size(), the caller being 0.
+    template <class Fn>
+    void onEveryThread(Fn& fn) {
+        if (workers_.empty()) {
+            fn(size_t(0));
+            return;
+        }
+        start(&fn, [](void* f, size_t b, size_t) { (*static_cast<Fn*>(f))(b); }, size(), 1, true);
+        fn(size_t(0));
+        finish();
+    }
+
+private:
+    void start(void* job, void (*run)(void*, size_t, size_t), size_t count, size_t grain, bool perThread) {
         {
             std::lock_guard lock(mutex_);
-            job_ = &fn;
-            run_ = [](void* f, size_t b, size_t e) { (*static_cast<Fn*>(f))(b, e); };
+            job_ = job;
+            run_ = run;
             count_ = count;
+            grain_ = grain;
+            perThread_ = perThread;
+            next_.store(0, std::memory_order_relaxed);
             pending_ = workers_.size();
             ++generation_;
         }
         wake_.notify_all();
-        fn(size_t(0), count / size());
+    }
+
+    void takeChunks() {
+        for (;;) {
+            const size_t begin = next_.fetch_add(grain_, std::memory_order_relaxed);
+            if (begin >= count_) return;
+            run_(job_, begin, std::min(count_, begin + grain_));
+        }
+    }
+
+    void finish() {
         std::unique_lock lock(mutex_);
         done_.wait(lock, [this] { return pending_ == 0; });
     }
 
-private:
     void work(unsigned index) {
         size_t seen = 0;
         for (;;) {
-            void* job;
-            void (*run)(void*, size_t, size_t);
-            size_t count;
+            bool perThread;
             {
                 std::unique_lock lock(mutex_);
                 wake_.wait(lock, [&] { return quit_ || generation_ != seen; });
                 if (quit_) return;
                 seen = generation_;
-                job = job_;
-                run = run_;
-                count = count_;
+                perThread = perThread_;
             }
-            const size_t n = size();
-            run(job, count * index / n, count * (index + 1) / n);
+            if (perThread) run_(job_, index, index + 1);
+            else takeChunks();
             std::lock_guard lock(mutex_);
             if (--pending_ == 0) done_.notify_one();
         }
@@ -78,9 +113,12 @@ private:
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
+    // Written under mutex_ before a generation starts and read only after it is seen.
     void* job_ = nullptr;
     void (*run_)(void*, size_t, size_t) = nullptr;
-    size_t count_ = 0, pending_ = 0, generation_ = 0;
+    size_t count_ = 0, grain_ = 1, pending_ = 0, generation_ = 0;
+    bool perThread_ = false;
+    std::atomic<size_t> next_{0};
     bool quit_ = false;
 };
 

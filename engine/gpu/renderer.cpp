@@ -428,6 +428,10 @@ void writeSegments(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> 
     std::memcpy(slot.segments.mapped, matrices.data(), matrices.size() * sizeof(SegmentMatrix));
 }
 
+std::span<SegmentMatrix> segmentTarget(Renderer& r, FrameSlot& slot) {
+    return {static_cast<SegmentMatrix*>(slot.segments.mapped), r.geometry.segmentCount};
+}
+
 CpuSkinTarget cpuSkinTarget(Renderer& r, FrameSlot& slot) {
     if (!r.options.cpuPath) {
         std::fprintf(stderr, "frond: cpuSkinTarget: the renderer was created without the CPU path's buffers\n");

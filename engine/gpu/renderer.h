@@ -136,6 +136,9 @@ FrameSlot& acquireSlot(const Context& ctx, Renderer& renderer, uint32_t index);
 // count must be the renderer's (Geometry::segmentCount); anything else is a programming error
 // that stops the program with both counts.
 void writeSegments(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices);
+// The slot's mapped buffer itself (Geometry::segmentCount matrices; host-coherent), for a
+// caller that computes the matrices straight into it (advanceStage's target).
+std::span<SegmentMatrix> segmentTarget(Renderer& renderer, FrameSlot& slot);
 
 // The CPU path's side of a frame: where the caller writes every instance's skinned vertices
 // (world space; instance i's vertices start at Renderer::instanceVertex[i], in the order of

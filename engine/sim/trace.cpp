@@ -65,7 +65,8 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe) {
 
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
                                        const SimDef& def, const WindDef& windDef, double seconds,
-                                       int probe) {
+                                       int probe, SimPath path) {
+    if (path == SimPath::Compute) return Error{"traceSim: the compute path traces through engine/gpu"};
     if (!(std::isfinite(seconds) && seconds >= 0.0 && seconds <= 1e6)) {
         char buffer[96];
         std::snprintf(buffer, sizeof buffer, "trace.seconds: must be in 0..1e6, got %g", seconds);
@@ -78,6 +79,7 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     Result<SimState> created = createSim(skeleton, parts, def);
     if (!created) return Error{created.error()};
     SimState& state = *created;
+    PlantStepper stepper(state, skeleton, path);
     Wind wind = createWind(windDef);
 
     // dt is a float: --dt 0.01 is 0.00999999978, and 2 s over that is 200.0000045, which must be
@@ -91,7 +93,7 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
         // Step k blows with the wind at its start (the one clock, sim.h): a cut at a multiple
         // of dt then takes effect at the same instant for every dt.
         glm::vec3 w = sampleWind(wind, stepStartTime(k, def.dt));
-        stepSim(state, w, def.dt);  // cannot fail: the wind and dt were validated
+        stepper.step(w, def.dt);  // cannot fail: the wind and dt were validated
         state.time = stepStartTime(k + 1, def.dt);
         rows.push_back(traceRow(state, w, probe));
     }

@@ -56,9 +56,10 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe = -1);
 // (sim.h), as the stage does. `probe` is a segment index from resolveProbe, or -1. An invalid
 // definition, a probe out of range, or a negative or non-finite `seconds` is an error naming
 // the field.
+// `path` is the CPU implementation that steps it (SimPath::Compute is engine/gpu's: refused).
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
                                        const SimDef& def, const WindDef& wind, double seconds,
-                                       int probe = -1);
+                                       int probe = -1, SimPath path = SimPath::Scalar);
 
 // The probe's CSV columns after the others, for `frond trace --probe`: the header text
 // ",probe_x,probe_y,probe_z,probe_mode_x,probe_mode_y,probe_mode_z" (no newline), and a row's

@@ -182,13 +182,9 @@ void poseStage(Stage& s, const PoseDef& pose, double t) {
     updateMatrices(s);
 }
 
-void updateMatrices(Stage& s, ThreadPool* pool) {
-    auto work = [&s](size_t first, size_t last) { updatePlantMatrices(s, first, last); };
-    if (pool) pool->parallelFor(s.plants.size(), work);
-    else work(0, s.plants.size());
-}
+namespace {
 
-void updatePlantMatrices(Stage& s, size_t first, size_t last) {
+void updatePlantMatrices(Stage& s, size_t first, size_t last, std::span<SegmentMatrix> out) {
     for (size_t i = first; i < last; ++i) {
         const PlantInstance& p = s.plants[i];
         const Skeleton& skeleton = s.variants[p.variant].skeleton;
@@ -196,11 +192,36 @@ void updatePlantMatrices(Stage& s, size_t first, size_t last) {
         const std::span<const glm::quat> local =
             s.motion.active ? std::span<const glm::quat>(s.motion.sims[i].local)
                             : std::span<const glm::quat>(s.local).subspan(p.segmentBase, n);
-        computeSegmentMatrices(skeleton, local, p.placement,
-                               std::span(s.matrices).subspan(p.segmentBase, n),
+        computeSegmentMatrices(skeleton, local, p.placement, out.subspan(p.segmentBase, n),
                                std::span(s.worldRotation).subspan(p.segmentBase, n),
                                std::span(s.posedOrigin).subspan(p.segmentBase, n));
     }
+}
+
+bool batched(const Stage& s) { return s.motion.active && s.motion.path == SimPath::Batched; }
+
+// Batch b's matrices straight from the frames its last step left.
+void writeBatchMatrices(Stage& s, PlantBatch& b, std::span<SegmentMatrix> out) {
+    float* lanes[kBatchLanes];
+    for (uint32_t l = 0; l < b.sim.lanes; ++l) lanes[l] = &out[s.plants[b.plants[l]].segmentBase].rows[0].x;
+    batchMatrices(b.sim, std::span<float* const>(lanes, b.sim.lanes));
+}
+
+}  // namespace
+
+void updateMatrices(Stage& s, ThreadPool* pool, std::span<SegmentMatrix> target) {
+    const std::span<SegmentMatrix> out = target.empty() ? std::span<SegmentMatrix>(s.matrices) : target;
+    if (batched(s)) {
+        auto work = [&](size_t first, size_t last) {
+            for (size_t b = first; b < last; ++b) writeBatchMatrices(s, s.motion.batches[b], out);
+        };
+        if (pool) pool->parallelFor(s.motion.batches.size(), work, 1);
+        else work(0, s.motion.batches.size());
+        return;
+    }
+    auto work = [&](size_t first, size_t last) { updatePlantMatrices(s, first, last, out); };
+    if (pool) pool->parallelFor(s.plants.size(), work);
+    else work(0, s.plants.size());
 }
 
 namespace {
@@ -238,6 +259,8 @@ Result<bool> createSims(Stage& s) {
     }
     m.sims.clear();
     m.toModel.clear();
+    m.batches.clear();
+    m.simsBehind = false;
     m.refusedAt.assign(s.plants.size(), -1.0);
     for (const PlantInstance& p : s.plants) {
         m.sims.push_back(perVariant[p.variant]);
@@ -245,6 +268,23 @@ Result<bool> createSims(Stage& s) {
         // model frame through R^T = transpose(s R) / s.
         const glm::mat3 linear(p.placement);
         m.toModel.push_back(glm::transpose(linear) / glm::length(linear[0]));
+    }
+    if (m.path != SimPath::Batched) return true;
+    // The plants of each variant in order, kBatchLanes to a batch; the last partly filled.
+    for (size_t v = 0; v < s.variants.size(); ++v) {
+        const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(perVariant[v], s.variants[v].skeleton));
+        PlantBatch* open = nullptr;
+        for (size_t i = 0; i < s.plants.size(); ++i) {
+            if (s.plants[i].variant != v) continue;
+            if (!open || open->sim.lanes == kBatchLanes) {
+                m.batches.push_back(PlantBatch{createBatch(variant, perVariant[v], 1), {}});
+                open = &m.batches.back();
+                open->sim.lanes = 0;
+            }
+            const uint32_t lane = open->sim.lanes++;
+            open->plants[lane] = uint32_t(i);
+            setLanePlacement(open->sim, lane, s.plants[i].placement);
+        }
     }
     return true;
 }
@@ -305,12 +345,40 @@ void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstSte
     }
 }
 
-Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool) {
+// Batch b by `steps` steps from `firstStep`, then (when `out` is not empty) its matrices, in
+// one pass while its state is in cache. A refused step stops the batch, recorded as stepPlants.
+void stepBatchPlants(Stage& s, PlantBatch& b, int steps, int64_t firstStep, std::span<SegmentMatrix> out) {
+    StageMotion& m = s.motion;
+    glm::vec3 winds[kBatchLanes];
+    for (int k = 0; k < steps; ++k) {
+        for (uint32_t l = 0; l < b.sim.lanes; ++l) winds[l] = plantWind(s, b.plants[l], firstStep + k);
+        const int refused = stepBatch(b.sim, std::span<const glm::vec3>(winds, b.sim.lanes), m.def.dt);
+        if (refused >= 0) {
+            const uint32_t i = b.plants[refused];
+            m.refusedAt[i] = std::max(0.0, stepStartTime(firstStep + k, m.def.dt) - double(m.delay[i]));
+            break;
+        }
+    }
+    if (!out.empty()) writeBatchMatrices(s, b, out);
+}
+
+// Every plant by `steps` steps; on the Batched path each batch's matrices into `out` as well
+// (none when empty).
+Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool, std::span<SegmentMatrix> out) {
     StageMotion& m = s.motion;
     const int64_t firstStep = m.steps;
-    auto work = [&](size_t first, size_t last) { stepPlants(s, first, last, steps, firstStep); };
-    if (pool) pool->parallelFor(s.plants.size(), work);
-    else work(0, s.plants.size());
+    if (m.path == SimPath::Batched) {
+        auto work = [&](size_t first, size_t last) {
+            for (size_t b = first; b < last; ++b) stepBatchPlants(s, m.batches[b], steps, firstStep, out);
+        };
+        if (pool) pool->parallelFor(m.batches.size(), work, 1);
+        else work(0, m.batches.size());
+        m.simsBehind = m.simsBehind || steps > 0;
+    } else {
+        auto work = [&](size_t first, size_t last) { stepPlants(s, first, last, steps, firstStep); };
+        if (pool) pool->parallelFor(s.plants.size(), work);
+        else work(0, s.plants.size());
+    }
     advanceClock(s, steps);
     for (size_t i = 0; i < m.refusedAt.size(); ++i) {
         if (m.refusedAt[i] < 0.0) continue;
@@ -328,7 +396,7 @@ Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool) {
 
 }  // namespace
 
-Result<bool> stepStage(Stage& s) { return stepAll(s, 1, nullptr); }
+Result<bool> stepStage(Stage& s) { return stepAll(s, 1, nullptr, {}); }
 
 int takeFixedSteps(Stage& s, double frameSeconds, int maxSteps) {
     StageMotion& m = s.motion;
@@ -347,17 +415,54 @@ void advanceClock(Stage& s, int steps) {
     m.wind = sampleWind(m.reference, m.time);
 }
 
-Result<int> advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool) {
+Result<int> advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool* pool,
+                         std::span<SegmentMatrix> target) {
     if (!s.motion.active) return 0;
     const int steps = takeFixedSteps(s, frameSeconds, maxSteps);
-    Result<bool> ok = steps > 0 ? stepAll(s, steps, pool) : Result<bool>(true);
-    updateMatrices(s, pool);
+    const std::span<SegmentMatrix> out = target.empty() ? std::span<SegmentMatrix>(s.matrices) : target;
+    Result<bool> ok(true);
+    if (batched(s)) {
+        ok = stepAll(s, steps, pool, out);  // the matrices too, even after no step: `out` may be
+                                           // a frame slot's buffer that was not written yet
+        if (!ok) updateMatrices(s, pool, out);
+    } else {
+        if (steps > 0) ok = stepAll(s, steps, pool, {});
+        updateMatrices(s, pool, out);
+    }
     if (!ok) return Error{ok.error()};
     return steps;
 }
 
+void syncPlantStates(Stage& s) {
+    StageMotion& m = s.motion;
+    if (!m.simsBehind) return;
+    for (const PlantBatch& b : m.batches) {
+        for (uint32_t l = 0; l < b.sim.lanes; ++l) {
+            SimState& sim = m.sims[b.plants[l]];
+            storeLane(b.sim, l, sim);
+            sim.time = m.time;
+        }
+    }
+    m.simsBehind = false;
+}
+
+void stopMotion(Stage& s) {
+    s.motion.active = false;
+    s.motion.sims.clear();
+    s.motion.batches.clear();
+    s.motion.simsBehind = false;
+}
+
 ModeCounts stageModes(const Stage& s) {
     ModeCounts total;
+    if (s.motion.path == SimPath::Batched && !s.motion.batches.empty()) {
+        for (const PlantBatch& b : s.motion.batches) {
+            const ModeCounts c = countBatchModes(b.sim);
+            total.restoring += c.restoring;
+            total.oscillating += c.oscillating;
+        }
+        return total;
+    }
     for (const SimState& sim : s.motion.sims) {
         const ModeCounts c = countModes(sim);
         total.restoring += c.restoring;

@@ -13,6 +13,7 @@
 #include "engine/base/thread_pool.h"
 #include "engine/plant/plant.h"
 #include "engine/scene/scene.h"
+#include "engine/sim/batch.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
 #include "engine/camera/camera.h"
@@ -36,6 +37,12 @@ struct PlantInstance {
     glm::mat4 placement{1.0f};     // model to world: position, turn about +Y, uniform scale
 };
 
+// Up to kBatchLanes plants of one variant stepped together (SimPath::Batched).
+struct PlantBatch {
+    SimBatch sim;
+    uint32_t plants[kBatchLanes] = {};  // the stage's plant in each lane in use
+};
+
 // The motion model running over every plant of the field (engine/sim), at a fixed timestep
 // against frame time. Each plant has its own state; the wind reaches each plant in its own
 // model frame (its placement's turn undone), shaped by the gust front (GustDef) when the
@@ -47,7 +54,10 @@ struct StageMotion {
     SimDef def;
     WindDef windDef;
     GustDef gust;
-    std::vector<SimState> sims;       // per plant
+    std::vector<SimState> sims;       // per plant; on the Batched path only after syncPlantStates
+    std::vector<PlantBatch> batches;  // Batched: where every plant's state lives, the plants of
+                                      // each variant in order, kBatchLanes to a batch
+    bool simsBehind = false;          // Batched: `sims` lag the batches
     std::vector<Wind> winds;          // per plant: one wind, each sampled at its own delay
     Wind reference;                   // the same wind, undelayed: what the user set
     std::vector<float> delay;         // per plant, s: when the gust front reaches it
@@ -64,7 +74,9 @@ struct Stage {
     std::vector<PlantVariant> variants;
     std::vector<PlantInstance> plants;
     std::vector<glm::quat> local;          // per segment of every plant: the pose
-    std::vector<SegmentMatrix> matrices;   // per segment of every plant
+    std::vector<SegmentMatrix> matrices;   // per segment of every plant: the last computed here
+                                           // (a frame loop that has advanceStage write into a
+                                           // device buffer leaves these as they were)
     std::vector<glm::quat> worldRotation;  // per segment: D_s of skin.h, from the last matrices
     std::vector<glm::vec3> posedOrigin;    // per segment: p_s of skin.h, likewise
     Bounds bounds;                         // world-space bounds of the field at rest
@@ -93,10 +105,10 @@ Result<bool> resegmentStage(Stage& stage, int segments);
 
 // A deterministic test pose at time t seconds (see PoseDef), then the matrices from it.
 void poseStage(Stage& stage, const PoseDef& pose, double t);
-// Matrices of every plant from the motion model's rotations when it runs, else Stage::local;
-// plants split across the pool's threads when one is given.
-void updateMatrices(Stage& stage, ThreadPool* pool = nullptr);
-void updatePlantMatrices(Stage& stage, size_t firstPlant, size_t lastPlant);
+// Matrices of every plant from the motion model's frames when it runs, else Stage::local, into
+// `target` (one per segment of every plant, as Stage::matrices) or, when it is empty, into
+// Stage::matrices; plants (or batches) split across the pool's threads when one is given.
+void updateMatrices(Stage& stage, ThreadPool* pool = nullptr, std::span<SegmentMatrix> target = {});
 
 // Starts the motion model on every plant with the scene's motion, wind and gust definitions:
 // computes each plant's drooped rest shape and poses the stage in it. An invalid definition is
@@ -105,12 +117,23 @@ Result<bool> startMotion(Stage& stage, const Scene& scene);
 
 // Adds frameSeconds of real time and takes as many fixed steps as fit, at most maxSteps (after
 // a stall of more than that the rest of the accumulator is dropped, so that it cannot spiral),
-// then updates the matrices. Returns the steps taken. No allocation. Step k blows with the wind
+// then writes the matrices into `target` (see updateMatrices): on the Batched path each batch
+// is stepped and its matrices written in one task, while its state is in cache. Returns the
+// steps taken. No allocation. Step k blows with the wind
 // at stepStartTime(k, dt), as traceSim does, so a single plant moves exactly as `frond trace`.
 // Plants are stepped in parallel on `pool` when given; the result is the same either way.
 // A step that stepSim refuses (a wind that overflowed to infinity) stops the motion: the
 // Error, also kept in motion.error, names the plant, the time and the wind.
-Result<int> advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, ThreadPool* pool = nullptr);
+Result<int> advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, ThreadPool* pool = nullptr,
+                         std::span<SegmentMatrix> target = {});
+
+// Brings StageMotion::sims up to the batches on the Batched path (a no-op on the others), for
+// readers of one plant's state: traces, bakes, tests. Allocation-free, but a copy of the whole
+// field's state: not for every frame.
+void syncPlantStates(Stage& stage);
+
+// Stops the motion model and drops its states (the viewer before re-cutting the skeletons).
+void stopMotion(Stage& stage);
 
 // advanceStage in two halves, for a path that steps elsewhere (SimPath::Compute): how many
 // fixed steps frameSeconds of real time allows (consuming the accumulator as advanceStage

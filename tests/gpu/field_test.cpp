@@ -70,6 +70,7 @@ TEST(Field, PlantsOfOneVariantDoNotShareOnePose) {
     Stage stage = createStage(scene);
     ASSERT_TRUE(startMotion(stage, scene));
     advanceStage(stage, 2.0, 1 << 20);
+    syncPlantStates(stage);
     // Find two plants of the same mesh variant; the gust front and their own turns must give
     // them different local rotations somewhere along their chains.
     for (size_t i = 0; i < stage.plants.size(); ++i) {
@@ -130,9 +131,9 @@ TEST_P(FrameWorkAllocations, NoHeapAllocationOnAnyFrondThread) {
     options.size = {64, 48};
     options.readback = false;
     gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
-    // Every worker of the pool counts from now on: chunk i of size() runs on thread i.
-    auto markWorkers = [](size_t first, size_t) { if (first > 0) countAllocations = true; };
-    pool.parallelFor(pool.size(), markWorkers);
+    // Every worker of the pool counts from now on.
+    auto markWorkers = [](size_t thread) { if (thread > 0) countAllocations = true; };
+    pool.onEveryThread(markWorkers);
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player->stage, scene));
     int steps = 0;
     auto frame = [&](uint32_t f) {
@@ -146,8 +147,8 @@ TEST_P(FrameWorkAllocations, NoHeapAllocationOnAnyFrondThread) {
     allocations = 0;
     steps = 0;
     for (uint32_t f = 4; f < 24; ++f) frame(f);
-    auto unmark = [](size_t, size_t) { countAllocations = false; };
-    pool.parallelFor(pool.size(), unmark);
+    auto unmark = [](size_t) { countAllocations = false; };
+    pool.onEveryThread(unmark);
     EXPECT_GT(steps, 0) << "the motion model did not run, so nothing was measured";
     EXPECT_EQ(allocations.load(), 0) << "frond's frame work allocated on the heap";
     gpu::destroyRenderer(ctx, renderer);

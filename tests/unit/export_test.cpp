@@ -148,6 +148,7 @@ TEST(ExportGltf, BakedClipReplayedFromTheFileMatchesTheSimulation) {
     for (int k : {0, 1, 9, 15, 16, 24, 30}) {
         const float t = float(k) / fps;
         stepTo(reference, double(k) / double(fps));
+        syncPlantStates(reference);
         computeSegmentMatrices(plant.skeleton, reference.motion.sims[0].local, glm::mat4(1.0f), matrices,
                                worldRotation, posedOrigin);
         const std::vector<glm::mat4> joints = evaluateJoints(*file, t);

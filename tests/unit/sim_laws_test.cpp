@@ -335,6 +335,7 @@ TEST(SimLaws, APlantDownwindStartsToMoveLaterByDistanceOverGustSpeed) {
     constexpr float kMoved = 1e-3f;  // m
     while (stage.motion.time < expectedDelay + 1.0 && (started[0] < 0.0 || started[1] < 0.0)) {
         ASSERT_TRUE(stepStage(stage));
+        syncPlantStates(stage);
         for (size_t i = 0; i < 2; ++i) {
             const SimState& sim = stage.motion.sims[i];
             if (started[i] < 0.0 && glm::length(segmentTipPosition(sim, sim.stemTip) - rest[i]) > kMoved)

@@ -34,6 +34,7 @@ TEST(Stage, ResegmentingARunningFieldRestartsItsMotionOnTheNewSkeletons) {
     const double before = stage.motion.time;
     ASSERT_TRUE(resegmentStage(stage, 40));
     ASSERT_TRUE(stage.motion.active);
+    syncPlantStates(stage);
     for (size_t i = 0; i < stage.plants.size(); ++i)
         EXPECT_EQ(stage.motion.sims[i].local.size(),
                   stage.variants[stage.plants[i].variant].skeleton.segments.size());
@@ -44,7 +45,8 @@ TEST(Stage, ResegmentingARunningFieldRestartsItsMotionOnTheNewSkeletons) {
 }
 
 // A plant's stem tip in world space.
-glm::vec3 worldStemTip(const Stage& stage, size_t plant) {
+glm::vec3 worldStemTip(Stage& stage, size_t plant) {
+    syncPlantStates(stage);
     const SimState& sim = stage.motion.sims[plant];
     return glm::vec3(stage.plants[plant].placement * glm::vec4(segmentTipPosition(sim, sim.stemTip), 1.0f));
 }
@@ -81,11 +83,12 @@ TEST(Stage, StageAndTraceGiveTheSameTipsForTheSameScene) {
     Stage stage = createStage(scene);
     ASSERT_TRUE(startMotion(stage, scene));
     const PlantVariant& v = stage.variants[0];
-    Result<std::vector<TraceRow>> rows = traceSim(v.skeleton, v.mesh.parts, scene.motion, scene.wind, seconds);
+    Result<std::vector<TraceRow>> rows = traceSim(v.skeleton, v.mesh.parts, scene.motion, scene.wind, seconds, -1, scene.sim);
     ASSERT_TRUE(rows);
     int frames = 0;
     while (stage.motion.steps + 4 < int64_t(rows->size())) {
         ASSERT_TRUE(advanceStage(stage, frames % 2 ? 1.0 / 47.0 : 1.0 / 60.0, 1 << 20));
+        syncPlantStates(stage);
         const SimState& sim = stage.motion.sims[0];
         const TraceRow& row = (*rows)[size_t(stage.motion.steps)];
         const glm::vec3 stem = segmentTipPosition(sim, sim.stemTip), leaf = segmentTipPosition(sim, sim.leafTip);
@@ -103,6 +106,7 @@ TEST(Stage, TheAnchorAndPotStayPutWhileThePlantMoves) {
     ASSERT_TRUE(startMotion(stage, scene));
     const std::vector<SegmentMatrix> rest = stage.matrices;
     ASSERT_TRUE(advanceStage(stage, 1.0, 1 << 20));
+    syncPlantStates(stage);
     for (const PlantInstance& p : stage.plants) {
         const SegmentMatrix& anchor = stage.matrices[p.segmentBase];  // the pot is tagged to it
         for (int r = 0; r < 3; ++r) EXPECT_EQ(anchor.rows[r], rest[p.segmentBase].rows[r]);

@@ -59,8 +59,7 @@ double frameSeconds(ViewerState& st, double sinceLastMs) {
 void stopViewSim(ViewerState& st) {
     // resegmentStage and updateMatrices read the motion's per-plant rotations while it is
     // active; they must not see states sized for the old skeleton.
-    st.player.stage.motion.active = false;
-    st.player.stage.motion.sims.clear();
+    stopMotion(st.player.stage);
 }
 
 void createViewSim(ViewerState& st) {

@@ -1,0 +1,100 @@
+// The motion model stepped for many plants at once (SimPath::Batched): plants of one variant
+// share a skeleton, so up to kBatchLanes of them are stepped together, one SIMD lane a plant.
+// The variant's constants (relative frames, rigidities, rest shape, timings) are stored once in
+// a BatchVariant; a SimBatch holds only what differs per plant, structure-of-arrays, so that
+// one vector instruction advances the same segment-axis of every plant. The three axes' modes
+// (following, restoration, oscillation) are chosen per lane with masks and selects, and the
+// oscillation's sin and cos are vectorised. Highway picks the widest instruction set the CPU
+// has at run time (AVX-512, AVX2, SSE4, ...); no -march is needed.
+//
+// The scalar stepSim (sim.h) is the reference: the batched step performs the same operations
+// in the same order (FMA contraction is off for this code), so lanes match it to float
+// rounding; only sin and cos come from Highway's polynomials instead of the C library. The
+// tests pin the difference (tests/unit/sim_paths_test.cpp). docs/motion-model.md has the layout.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "engine/plant/plant.h"
+#include "engine/sim/sim.h"
+
+namespace frond {
+
+inline constexpr uint32_t kBatchLanes = 16;
+
+// What every plant of one variant shares, once: createSim's constants and the skeleton's rest
+// frames and origins (for the segment matrices), in flat per-segment arrays.
+struct BatchVariant {
+    size_t segments = 0;
+    std::vector<int32_t> parent;
+    std::vector<uint8_t> isLeaf;
+    std::vector<float> constants;  // kVariantFloats per segment (batch.cpp names them)
+    float timing[2][4][3] = {};    // [stem, leaf][growth, restoreTime, speed, totalTime][axis]
+    float segmentFraction = 1.0f, gravity = 0.0f, windResponseTime = 0.1f;
+    float restorationThreshold = 0.0f, restorationStart = 0.0f, restorationWindDrop = 0.1f;
+};
+
+// `prototype` is createSim's state for `skeleton` (its constants are copied, its state is not).
+BatchVariant createBatchVariant(const SimState& prototype, const Skeleton& skeleton);
+
+// Up to kBatchLanes plants of one variant. State per segment is [field][lane]: deflection,
+// shown, timer, force and mode per axis, and the segment's frame W_s (sim.h), for every lane.
+struct SimBatch {
+    std::shared_ptr<const BatchVariant> variant;  // shared by the variant's batches
+    uint32_t lanes = 0;              // lanes in use, 1 .. kBatchLanes; the rest step at rest
+    std::vector<float> state;        // [segment][kStateFloats][kBatchLanes]
+    std::vector<float> scratch;      // [segment][7][kBatchLanes]: previous frames, posed origins
+    std::vector<float> placement;    // [12][kBatchLanes]: rows 0-2 of each lane's placement
+    float heldWind[kBatchLanes] = {};
+};
+
+// A batch of `lanes` plants of `variant`, each in `prototype`'s state (createSim's: at rest)
+// and placed by the identity until setLanePlacement.
+SimBatch createBatch(std::shared_ptr<const BatchVariant> variant, const SimState& prototype, uint32_t lanes);
+void setLanePlacement(SimBatch& batch, uint32_t lane, const glm::mat4& placement);
+
+// Copies a plant's state into a lane, or a lane's state out into a SimState made by createSim
+// for the same variant (its local rotations recomputed from the shown deflections, chainRotation
+// from those). Neither allocates.
+void loadLane(SimBatch& batch, uint32_t lane, const SimState& state);
+void storeLane(const SimBatch& batch, uint32_t lane, SimState& state);
+
+// One step of every lane in use, lane l blowing with winds[l] (its model frame); what stepSim
+// does to each plant. Returns -1, or the first lane whose wind is not finite (or, for any
+// lane, dt outside (0, kMaxDt]), in which case nothing was stepped. No allocation.
+int stepBatch(SimBatch& batch, std::span<const glm::vec3> winds, float dt);
+
+// The segment matrices of every lane in use from the frames the step left (no second walk of
+// the rotations): lane l's segment s goes to out[l] + 12 s, the three rows of the affine map
+// from rest model space to world space, as SegmentMatrix (engine/skin/skin.h) lays them out.
+void batchMatrices(SimBatch& batch, std::span<float* const> out);
+
+// Segment-axes in restoration and in oscillation over the lanes in use.
+ModeCounts countBatchModes(const SimBatch& batch);
+
+// One plant stepped on a CPU path: Scalar steps `state` with stepSim; Batched steps it as lane 0
+// of a one-plant batch and copies the lane back into `state` after every step, so that readers
+// of a SimState (traces, the behaviour tests run on every path) see the batched step's result.
+// Allocates only when constructed; `state` must outlive the stepper.
+class PlantStepper {
+public:
+    PlantStepper(SimState& state, const Skeleton& skeleton, SimPath path);
+    bool step(glm::vec3 wind, float dt);  // as stepSim
+    SimState& state() { return *state_; }
+
+private:
+    SimState* state_;
+    SimPath path_;
+    SimBatch batch_;
+};
+
+// The name of the instruction set Highway dispatches to on this CPU ("AVX3", "AVX2", ...).
+const char* batchTargetName();
+
+}  // namespace frond
