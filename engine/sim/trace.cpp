@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/sim/batch.h"
+
 namespace frond {
 
 namespace {
