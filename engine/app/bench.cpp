@@ -40,7 +40,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     gpu::destroyRenderer(ctx, renderer);
 
     // Drop the warm-up. A frame's interval is from its start to the next frame's start.
-    std::vector<double> frameMs, simMs, skinMs, cpuMs, gpuMs;
+    const double segments = double(player.stage.matrices.size());
+    std::vector<double> frameMs, simMs, skinMs, cpuMs, gpuMs, nsPerSegmentStep, steps;
     for (int f = warmup; f < total; ++f) {
         const FrameRecord& r = records[size_t(f)];
         if (f + 1 < total) frameMs.push_back(records[size_t(f) + 1].startMs - r.startMs);
@@ -48,6 +49,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
         skinMs.push_back(r.work.skinMs);
         cpuMs.push_back(r.cpuMs);
         gpuMs.push_back(r.gpuMs);
+        steps.push_back(double(r.work.steps));
+        if (r.work.steps > 0) nsPerSegmentStep.push_back(r.work.simMs * 1e6 / (segments * double(r.work.steps)));
     }
     PathFigures p;
     p.frameMs = median(frameMs.empty() ? std::vector<double>{records.back().startMs} : frameMs);
@@ -56,6 +59,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.skinMs = median(skinMs);
     p.appCpuMs = median(cpuMs);
     p.gpuMs = timestamps ? median(gpuMs) : -1.0;
+    p.simNsPerSegmentStep = nsPerSegmentStep.empty() ? -1.0 : median(nsPerSegmentStep);
+    p.stepsPerFrame = median(steps);
     p.error = error;
     p.warnings = warnings;
     p.samples = uint32_t(samples);
@@ -86,6 +91,8 @@ PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu:
     s.skinMs = spread(&PathFigures::skinMs);
     s.appCpuMs = spread(&PathFigures::appCpuMs);
     s.gpuMs = spread(&PathFigures::gpuMs);
+    s.simNsPerSegmentStep = spread(&PathFigures::simNsPerSegmentStep);
+    s.stepsPerFrame = spread(&PathFigures::stepsPerFrame);
     s.samples = runs.empty() ? 0 : runs.front().samples;
     s.repeats = repeats;
     for (const PathFigures& r : runs)

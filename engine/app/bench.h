@@ -16,8 +16,11 @@ namespace frond::app {
 // Medians per frame of one measurement. appCpuMs is the CPU's own work on a frame on the
 // thread that drives it (simulation, skinning or upload, recording, submission), apart from
 // the device's time (gpuMs, timestamps; < 0: the device has none).
+// simNsPerSegmentStep is simMs over the segments times the steps the frame took (frames
+// without a step left out; < 0 when no frame stepped), stepsPerFrame the steps' median.
 struct PathFigures {
     double fps = 0, frameMs = 0, simMs = 0, skinMs = 0, appCpuMs = 0, gpuMs = -1;
+    double simNsPerSegmentStep = -1, stepsPerFrame = 0;
     uint32_t samples = 0;  // MSAA samples per pixel the renderer used
     std::string error;  // why the motion model stopped during the run; empty if it did not
     std::vector<std::string> warnings;  // the renderer's material warnings (textures drawn white)
@@ -31,7 +34,7 @@ struct Spread {
 // Each figure of PathFigures over the repeats; gpuMs's spread is negative when no repeat had
 // timestamps.
 struct PathSpread {
-    Spread fps, frameMs, simMs, skinMs, appCpuMs, gpuMs;
+    Spread fps, frameMs, simMs, skinMs, appCpuMs, gpuMs, simNsPerSegmentStep, stepsPerFrame;
     uint32_t samples = 0;
     int repeats = 0;
     std::string error;                  // the last repeat's stopped motion, if any

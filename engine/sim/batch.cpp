@@ -8,6 +8,7 @@
 #include <cassert>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #ifndef FROND_SIM_BATCH_LAYOUT
 #define FROND_SIM_BATCH_LAYOUT
@@ -430,25 +431,37 @@ void putQuat(float* c, const glm::quat& q) {
 
 }  // namespace
 
-BatchVariant createBatchVariant(const SimState& proto, const Skeleton& skeleton) {
+BatchVariant createBatchVariant(const SimState& proto, const Skeleton* skeleton) {
     BatchVariant v;
     v.segments = proto.parent.size();
-    assert(skeleton.segments.size() == v.segments);
+    assert(!skeleton || skeleton->segments.size() == v.segments);
     v.parent = proto.parent;
     v.parent[0] = 0;
     v.isLeaf = proto.isLeaf;
     v.constants.assign(v.segments * kVariantFloats, 0.0f);
+    // The rest frames F_s and origins o_s; the anchor's are the identity and zero, as createSim
+    // takes them. Without the skeleton: F_s = F_parent C_s, o_s = o_parent + F_parent offset_s.
+    std::vector<glm::quat> frame(v.segments, glm::quat(1, 0, 0, 0));
+    std::vector<glm::vec3> origin(v.segments, glm::vec3(0.0f));
+    for (size_t s = 1; s < v.segments; ++s) {
+        const size_t p = size_t(proto.parent[s]);
+        if (skeleton) {
+            frame[s] = skeleton->segments[s].frame;
+            origin[s] = skeleton->segments[s].origin;
+        } else {
+            frame[s] = glm::normalize(frame[p] * proto.relativeFrame[s]);
+            origin[s] = origin[p] + frame[p] * proto.relativeOffset[s];
+        }
+    }
     for (size_t s = 0; s < v.segments; ++s) {
         float* c = v.constants.data() + s * kVariantFloats;
         putQuat(c + kRelativeFrame, proto.relativeFrame[s]);
-        // The anchor's frame is the identity and its origin zero, as createSim takes them.
-        const Segment& seg = skeleton.segments[s];
-        putQuat(c + kFrameConjugate, s == 0 ? glm::quat(1, 0, 0, 0) : glm::conjugate(seg.frame));
+        putQuat(c + kFrameConjugate, glm::conjugate(frame[s]));
         for (int i = 0; i < 3; ++i) {
             c[kInverseRigidity + size_t(i)] = proto.inverseRigidity[s][i];
             c[kRest + size_t(i)] = proto.restDeflection[s][i];
             c[kRelativeOffset + size_t(i)] = proto.relativeOffset[s][i];
-            c[kOrigin + size_t(i)] = s == 0 ? 0.0f : seg.origin[i];
+            c[kOrigin + size_t(i)] = origin[s][i];
         }
     }
     for (int kind = 0; kind < 2; ++kind) {
@@ -586,15 +599,13 @@ ModeCounts countBatchModes(const SimBatch& b) {
     return counts;
 }
 
-PlantStepper::PlantStepper(SimState& state, const Skeleton& skeleton, SimPath path)
-    : state_(&state), path_(path) {
+PlantStepper::PlantStepper(SimState& state, SimPath path) : state_(&state), path_(path) {
     if (path_ != SimPath::Batched) return;
-    batch_ = createBatch(std::make_shared<const BatchVariant>(createBatchVariant(state, skeleton)), state, 1);
+    batch_ = createBatch(std::make_shared<const BatchVariant>(createBatchVariant(state)), state, 1);
 }
 
 bool PlantStepper::step(glm::vec3 wind, float dt) {
     if (path_ != SimPath::Batched) return stepSim(*state_, wind, dt);
-    loadLane(batch_, 0, *state_);  // the state may have been changed in between
     if (stepBatch(batch_, std::span<const glm::vec3>(&wind, 1), dt) >= 0) return false;
     storeLane(batch_, 0, *state_);
     state_->time += double(dt);

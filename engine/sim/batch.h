@@ -41,7 +41,9 @@ struct BatchVariant {
 };
 
 // `prototype` is createSim's state for `skeleton` (its constants are copied, its state is not).
-BatchVariant createBatchVariant(const SimState& prototype, const Skeleton& skeleton);
+// Without the skeleton the rest frames and origins are rebuilt from the prototype's relative
+// ones (equal to float rounding).
+BatchVariant createBatchVariant(const SimState& prototype, const Skeleton* skeleton = nullptr);
 
 // Up to kBatchLanes plants of one variant. State per segment is [field][lane]: deflection,
 // shown, timer, force and mode per axis, and the segment's frame W_s (sim.h), for every lane.
@@ -79,12 +81,13 @@ void batchMatrices(SimBatch& batch, std::span<float* const> out);
 ModeCounts countBatchModes(const SimBatch& batch);
 
 // One plant stepped on a CPU path: Scalar steps `state` with stepSim; Batched steps it as lane 0
-// of a one-plant batch and copies the lane back into `state` after every step, so that readers
-// of a SimState (traces, the behaviour tests run on every path) see the batched step's result.
-// Allocates only when constructed; `state` must outlive the stepper.
+// of a one-plant batch, loaded from `state` when the stepper is made, and copies the lane back
+// into `state` after every step, so that readers of a SimState (traces, the behaviour tests run
+// on every path) see the batched step's result; changes made to `state` in between are not
+// seen. Allocates only when constructed; `state` must outlive the stepper.
 class PlantStepper {
 public:
-    PlantStepper(SimState& state, const Skeleton& skeleton, SimPath path);
+    PlantStepper(SimState& state, SimPath path);
     bool step(glm::vec3 wind, float dt);  // as stepSim
     SimState& state() { return *state_; }
 

@@ -81,7 +81,7 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     Result<SimState> created = createSim(skeleton, parts, def);
     if (!created) return Error{created.error()};
     SimState& state = *created;
-    PlantStepper stepper(state, skeleton, path);
+    PlantStepper stepper(state, path);
     Wind wind = createWind(windDef);
 
     // dt is a float: --dt 0.01 is 0.00999999978, and 2 s over that is 200.0000045, which must be

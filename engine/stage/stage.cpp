@@ -272,7 +272,7 @@ Result<bool> createSims(Stage& s) {
     if (m.path != SimPath::Batched) return true;
     // The plants of each variant in order, kBatchLanes to a batch; the last partly filled.
     for (size_t v = 0; v < s.variants.size(); ++v) {
-        const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(perVariant[v], s.variants[v].skeleton));
+        const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(perVariant[v], &s.variants[v].skeleton));
         PlantBatch* open = nullptr;
         for (size_t i = 0; i < s.plants.size(); ++i) {
             if (s.plants[i].variant != v) continue;

@@ -39,7 +39,7 @@ Comparison compareBatchToScalar(const Skeleton& skeleton, const std::vector<Part
                                 int steps, double cutAt) {
     const SimDef def = defaultSimDef();
     const SimState prototype = *createSim(skeleton, parts, def);
-    const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(prototype, skeleton));
+    const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(prototype, &skeleton));
     SimBatch batch = createBatch(variant, prototype, lanes);
     std::vector<SimState> scalar(lanes, prototype);
     std::vector<Wind> winds;
@@ -120,7 +120,7 @@ TEST(SimBatch, MatricesMatchComputeSegmentMatricesOfTheSamePose) {
     const auto& plant = test::defaultPlant();
     const SimDef def = defaultSimDef();
     SimState state = *createSim(plant.skeleton, plant.mesh.parts, def);
-    const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(state, plant.skeleton));
+    const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(state, &plant.skeleton));
     SimBatch batch = createBatch(variant, state, 2);
     const glm::mat4 placement = glm::scale(glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.3f, 0.0f, -0.2f)),
                                                        1.1f, glm::vec3(0, 1, 0)),
@@ -152,7 +152,7 @@ TEST(SimBatch, MatricesMatchComputeSegmentMatricesOfTheSamePose) {
 TEST(SimBatch, RefusesANonFiniteWindAndLeavesEveryLaneUntouched) {
     const auto& plant = test::defaultPlant();
     const SimState state = *createSim(plant.skeleton, plant.mesh.parts, defaultSimDef());
-    const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(state, plant.skeleton));
+    const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(state, &plant.skeleton));
     SimBatch batch = createBatch(variant, state, 3);
     const std::vector<float> before = batch.state;
     std::vector<glm::vec3> winds(3, glm::vec3(1.0f, 0.0f, 0.0f));

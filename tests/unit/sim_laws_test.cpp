@@ -52,11 +52,13 @@ double angleBetween(glm::dvec3 a, glm::dvec3 b) {
 
 glm::vec3 segmentAxis(const SimState& st, int s) { return st.worldFrame[size_t(s)] * glm::vec3(0, 0, 1); }
 
+class SimLaws : public test::OnEveryCpuPath {};
+
 // Algorithm 2: the target axis T = (0, 0, L/2) and the rotated target T + (L/2) f e, with e the
 // effective wind (wind / rigidity per axis, times kFirstShare for a part's first segment) and
 // f = 1 / segments per part (frond's scaling, docs/motion-model.md; f = 1 for one segment); the
 // bend is acos(T . T' / |T||T'|).
-TEST(SimLaws, Algorithm2SingleSegmentBendsByTheTargetAxisAngle) {
+TEST_P(SimLaws, Algorithm2SingleSegmentBendsByTheTargetAxisAngle) {
     const glm::vec3 rigidity(1.5f, 0.5f, 4.0f);
     const SimDef def = singleSegmentDef(PartKind::Stem, rigidity);
     test::Chain chain = singleSegment(PartKind::Stem);
@@ -91,7 +93,7 @@ double rollOf(const SimState& st, int s) {
     return 2.0 * std::atan2(double(q.z), double(q.w));
 }
 
-TEST(SimLaws, Algorithm3RollsTowardTheWindBySignOfY) {
+TEST_P(SimLaws, Algorithm3RollsTowardTheWindBySignOfY) {
     const glm::vec3 rigidity(0.8f, 0.3f, 4.0f);
     const SimDef def = singleSegmentDef(PartKind::Leaf, rigidity);
     test::Chain chain = singleSegment(PartKind::Leaf);
@@ -106,7 +108,7 @@ TEST(SimLaws, Algorithm3RollsTowardTheWindBySignOfY) {
     EXPECT_LT(rollOf(up, 1) * rollOf(down, 1), 0.0);
 }
 
-TEST(SimLaws, Algorithm3DropsTheWindsZ) {
+TEST_P(SimLaws, Algorithm3DropsTheWindsZ) {
     const glm::vec3 rigidity(0.8f, 0.3f, 4.0f);
     const SimDef def = singleSegmentDef(PartKind::Leaf, rigidity);
     test::Chain chain = singleSegment(PartKind::Leaf);
@@ -124,7 +126,7 @@ TEST(SimLaws, Algorithm3DropsTheWindsZ) {
 // segment) bends by rho1 = angle of (0, 0, 1) + f kFirstShare e, and the child, in the parent's frame, feels
 // (a cos rho1, 0, a sin rho1) / rigidity, so it bends by atan2(f a cos rho1 / kx,
 // 1 + f a sin rho1 / kz) relative to its parent, not by the parent's rho1.
-TEST(SimLaws, TrackerTurnsTheWindIntoTheRotatedParentsFrame) {
+TEST_P(SimLaws, TrackerTurnsTheWindIntoTheRotatedParentsFrame) {
     const glm::vec3 rigidity(1.0f, 1.0f, 0.5f);
     const SimDef def = singleSegmentDef(PartKind::Stem, rigidity);
     test::Chain chain = singleSegment(PartKind::Stem, 2);
@@ -155,7 +157,7 @@ CutRun cutRun() {
     wind.vector = glm::vec3(0.5f, 0.5f, 0.0f);
     wind.cutAt = 2.0;
     test::Chain chain = singleSegment(PartKind::Stem);
-    run.rows = *traceSim(chain.skeleton, chain.parts, run.def, wind, 6.0, 1);
+    run.rows = *traceSim(chain.skeleton, chain.parts, run.def, wind, 6.0, 1, test::currentPath());
     for (const TraceRow& r : run.rows)  // the row of a step holds the wind it blew with
         if (r.t > 0.0 && glm::length(r.wind) == 0.0f) {
             run.cutStep = r.t - double(run.def.dt);
@@ -187,7 +189,7 @@ AxisLaw axisLaw(const CutRun& run, int axis) {
     return law;
 }
 
-TEST(SimLaws, RestorationFollowsTheSpeedLawAndReachesRestInItsTime) {
+TEST_P(SimLaws, RestorationFollowsTheSpeedLawAndReachesRestInItsTime) {
     const CutRun run = cutRun();
     ASSERT_GT(run.cutStep, 0.0);
     for (int axis = 0; axis < 2; ++axis) {
@@ -214,7 +216,7 @@ TEST(SimLaws, RestorationFollowsTheSpeedLawAndReachesRestInItsTime) {
 
 // Oscillation (4.2): the velocity is oF = (rF - t rF / T) cos(t / speed): its period is
 // 2 pi speed, its peaks fall linearly to zero at T, and it is zero at the end.
-TEST(SimLaws, OscillationIsTheDampedCosine) {
+TEST_P(SimLaws, OscillationIsTheDampedCosine) {
     const CutRun run = cutRun();
     const double dt = double(run.def.dt);
     for (int axis = 0; axis < 2; ++axis) {
@@ -270,16 +272,17 @@ int restoringAfterDrop(float drop) {
     const SimDef def = defaultSimDef();
     SimState st = *createSim(plant.skeleton, plant.mesh.parts, def);
     int most = 0;
+    PlantStepper step = test::stepper(st);
     for (int i = 0; i < 480; ++i) {
         const float strength = i < 240 ? 1.0f : 1.0f - drop;
-        EXPECT_TRUE(stepSim(st, glm::vec3(strength, 0, 0), def.dt));
+        EXPECT_TRUE(step.step(glm::vec3(strength, 0, 0), def.dt));
         const ModeCounts c = countModes(st);
         most = std::max(most, c.restoring + c.oscillating);
     }
     return most;
 }
 
-TEST(SimLaws, ADropBelowTheThresholdIsFollowedAndAboveItRestores) {
+TEST_P(SimLaws, ADropBelowTheThresholdIsFollowedAndAboveItRestores) {
     const float threshold = defaultSimDef().restorationWindDrop;
     EXPECT_EQ(restoringAfterDrop(0.5f * threshold), 0);
     EXPECT_GT(restoringAfterDrop(2.0f * threshold), 0);
@@ -298,12 +301,12 @@ TipMoves tipMoves(int segments) {
     const Skeleton skeleton = segmentPlant(mesh, segments);
     WindDef wind = defaultWindDef();
     wind.vector = glm::vec3(1.0f, 0.0f, 0.0f);
-    const std::vector<TraceRow> rows = *traceSim(skeleton, mesh.parts, defaultSimDef(), wind, 3.0);
+    const std::vector<TraceRow> rows = *traceSim(skeleton, mesh.parts, defaultSimDef(), wind, 3.0, -1, test::currentPath());
     return {glm::length(rows.back().stemTip - rows.front().stemTip),
             glm::length(rows.back().leafTip - rows.front().leafTip)};
 }
 
-TEST(SimLaws, SegmentCountKeepsTheTipDisplacement) {
+TEST_P(SimLaws, SegmentCountKeepsTheTipDisplacement) {
     const TipMoves reference = tipMoves(20);
     ASSERT_GT(reference.stem, 0.01f);
     ASSERT_GT(reference.leaf, 0.01f);
@@ -316,7 +319,7 @@ TEST(SimLaws, SegmentCountKeepsTheTipDisplacement) {
 
 // The gust front: a plant d metres downwind feels the wind d / gust.speed later. Two plants
 // on a row along the wind (no jitter), the wind rising at once from almost nothing.
-TEST(SimLaws, APlantDownwindStartsToMoveLaterByDistanceOverGustSpeed) {
+TEST_P(SimLaws, APlantDownwindStartsToMoveLaterByDistanceOverGustSpeed) {
     Scene scene = defaultScene();
     scene.field.plants = 2;
     scene.field.jitter = 0.0f;
@@ -324,6 +327,7 @@ TEST(SimLaws, APlantDownwindStartsToMoveLaterByDistanceOverGustSpeed) {
     scene.wind.vector = glm::vec3(1e-3f, 0.0f, 0.0f);
     scene.wind.rampTo = glm::vec3(1.2f, 0.0f, 0.0f);
     scene.wind.rampSeconds = double(scene.motion.dt);
+    scene.sim = test::currentPath();
     Stage stage = createStage(scene);
     ASSERT_TRUE(startMotion(stage, scene));
     const double d = double(stage.plants[1].placement[3].x - stage.plants[0].placement[3].x);
@@ -346,6 +350,8 @@ TEST(SimLaws, APlantDownwindStartsToMoveLaterByDistanceOverGustSpeed) {
     ASSERT_GE(started[1], 0.0);
     EXPECT_NEAR(started[1] - started[0], expectedDelay, 2.0 * double(scene.motion.dt));
 }
+
+FROND_ON_EVERY_CPU_PATH(SimLaws);
 
 }  // namespace
 }  // namespace frond

@@ -30,7 +30,7 @@ std::vector<TraceRow> cutTrace(float dt, double seconds) {
     WindDef wind = defaultWindDef();
     wind.vector = glm::vec3(1.0f, 0.0f, 0.0f);
     wind.cutAt = kCutAt;
-    return *traceSim(plant.skeleton, plant.mesh.parts, def, wind, seconds);
+    return *traceSim(plant.skeleton, plant.mesh.parts, def, wind, seconds, -1, test::currentPath());
 }
 
 // Displacement of the stem tip along x from its rest, after the cut.
@@ -53,7 +53,11 @@ std::vector<float> peaks(const std::vector<float>& d) {
     return result;
 }
 
-TEST(MotionRestoration, CutStartsRestorationThenOscillation) {
+class MotionRestoration : public test::OnEveryCpuPath {};
+class MotionRandomWind : public test::OnEveryCpuPath {};
+class MotionDeterminism : public test::OnEveryCpuPath {};
+
+TEST_P(MotionRestoration, CutStartsRestorationThenOscillation) {
     std::vector<TraceRow> rows = cutTrace(defaultSimDef().dt, kCutAt + 1.0);
     int restoringBefore = 0, restoringAfter = 0, oscillatingAfter = 0;
     for (const TraceRow& row : rows) {
@@ -68,7 +72,7 @@ TEST(MotionRestoration, CutStartsRestorationThenOscillation) {
     EXPECT_GT(oscillatingAfter, 0);
 }
 
-TEST(MotionRestoration, TipReturnsPastRestAndPeaksShrink) {
+TEST_P(MotionRestoration, TipReturnsPastRestAndPeaksShrink) {
     std::vector<float> d = displacementAfterCut(cutTrace(defaultSimDef().dt, kCutAt + 4.0));
     ASSERT_GT(d.front(), 0.0f);  // bent toward +x by the wind
     std::vector<float> p = peaks(d);
@@ -99,7 +103,7 @@ double settleBound(const SimDef& def) {
     return worst + 10.0 * def.windResponseTime;
 }
 
-TEST(MotionRestoration, BackAtRestWithNoModesWithinTheLawsSettleBound) {
+TEST_P(MotionRestoration, BackAtRestWithNoModesWithinTheLawsSettleBound) {
     SimDef def = defaultSimDef();
     std::vector<TraceRow> rows = cutTrace(def.dt, kCutAt + settleBound(def));
     const TraceRow& rest = rows.front();
@@ -113,7 +117,7 @@ TEST(MotionRestoration, BackAtRestWithNoModesWithinTheLawsSettleBound) {
     EXPECT_GT(early.back().restoring + early.back().oscillating, 0);
 }
 
-TEST(MotionRandomWind, HundredThousandStepsStayFiniteUnitAndBounded) {
+TEST_P(MotionRandomWind, HundredThousandStepsStayFiniteUnitAndBounded) {
     const auto& plant = defaultPlant();
     SimDef def = defaultSimDef();
     SimState state = *createSim(plant.skeleton, plant.mesh.parts, def);
@@ -126,8 +130,9 @@ TEST(MotionRandomWind, HundredThousandStepsStayFiniteUnitAndBounded) {
     float stemLength = glm::length(stem.axisEnd - stem.axisStart);
     float lowestTip = 1e9f;
     bool finite = true, unit = true;
+    PlantStepper step = test::stepper(state);
     for (int i = 1; i <= 100000; ++i) {
-        ASSERT_TRUE(stepSim(state, sampleWind(wind, i * static_cast<double>(def.dt)), def.dt));
+        ASSERT_TRUE(step.step(sampleWind(wind, i * static_cast<double>(def.dt)), def.dt));
         if (i % 100 != 0) continue;
         for (const glm::quat& q : state.local) {
             finite = finite && std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
@@ -140,7 +145,7 @@ TEST(MotionRandomWind, HundredThousandStepsStayFiniteUnitAndBounded) {
     EXPECT_GT(lowestTip, kMinTipHeightFraction * stemLength);
 }
 
-TEST(MotionDeterminism, DifferentDtGivesTheSameMotion) {
+TEST_P(MotionDeterminism, DifferentDtGivesTheSameMotion) {
     // Reference at the smallest documented dt; every other documented dt is compared with it
     // at the times the coarsest one samples.
     const double seconds = kCutAt + 3.0;
@@ -162,6 +167,10 @@ TEST(MotionDeterminism, DifferentDtGivesTheSameMotion) {
         EXPECT_NEAR(worst, 0.0f, kDtRelativeTolerance * largest) << "dt 1/" << std::lround(1.0f / dt);
     }
 }
+
+FROND_ON_EVERY_CPU_PATH(MotionRestoration);
+FROND_ON_EVERY_CPU_PATH(MotionRandomWind);
+FROND_ON_EVERY_CPU_PATH(MotionDeterminism);
 
 }  // namespace
 }  // namespace frond

@@ -37,7 +37,8 @@ SceneRun traceScene(const Scene& scene) {
     SceneRun run;
     run.mesh = generatePlant(scene.plant);
     run.skeleton = segmentPlant(run.mesh, scene.segments);
-    Result<std::vector<TraceRow>> rows = traceSim(run.skeleton, run.mesh.parts, scene.motion, scene.wind, sceneSeconds(scene));
+    Result<std::vector<TraceRow>> rows = traceSim(run.skeleton, run.mesh.parts, scene.motion, scene.wind,
+                                                  sceneSeconds(scene), -1, test::currentPath());
     EXPECT_TRUE(rows) << rows.error();
     if (rows) run.rows = std::move(*rows);
     return run;
@@ -50,7 +51,9 @@ const TraceRow& rowAt(const std::vector<TraceRow>& rows, double t) {
     return rows[i];
 }
 
-TEST(FigureScenes, Figure11TipGoesFurtherAlongXAsTheRampRises) {
+class FigureScenes : public test::OnEveryCpuPath {};
+
+TEST_P(FigureScenes, Figure11TipGoesFurtherAlongXAsTheRampRises) {
     const Scene scene = figureScene("figure11_x_wind.json");
     ASSERT_GT(scene.wind.rampSeconds, 1.0);
     const SceneRun run = traceScene(scene);
@@ -65,13 +68,14 @@ TEST(FigureScenes, Figure11TipGoesFurtherAlongXAsTheRampRises) {
     EXPECT_GT(previous, 0.01f);  // m: a visible bend, not rounding
 }
 
-TEST(FigureScenes, Figure12LeafTipsRiseAsYGrows) {
+TEST_P(FigureScenes, Figure12LeafTipsRiseAsYGrows) {
     const Scene scene = figureScene("figure12_y_wind.json");
     ASSERT_GT(scene.wind.rampTo.y, scene.wind.vector.y);
     ASSERT_EQ(scene.wind.rampTo.x, scene.wind.vector.x);
     const SceneRun run = traceScene(scene);
     // Every leaf: step the same scene and average the leaf tips' heights.
     SimState st = *createSim(run.skeleton, run.mesh.parts, scene.motion);
+    PlantStepper stepper = test::stepper(st);
     Wind wind = createWind(scene.wind);
     std::vector<int> tips;
     for (size_t p = 0; p < run.mesh.parts.size(); ++p)
@@ -88,7 +92,7 @@ TEST(FigureScenes, Figure12LeafTipsRiseAsYGrows) {
     int64_t step = 0;
     for (double t = 0.5; t <= scene.wind.rampSeconds + 1e-9; t += 0.5) {
         for (; stepStartTime(step, scene.motion.dt) < t - 1e-9; ++step)
-            ASSERT_TRUE(stepSim(st, sampleWind(wind, stepStartTime(step, scene.motion.dt)), scene.motion.dt));
+            ASSERT_TRUE(stepper.step(sampleWind(wind, stepStartTime(step, scene.motion.dt)), scene.motion.dt));
         const double mean = meanHeight();
         EXPECT_GT(mean, previousMean) << "t " << t;
         previousMean = mean;
@@ -98,7 +102,7 @@ TEST(FigureScenes, Figure12LeafTipsRiseAsYGrows) {
     }
 }
 
-TEST(FigureScenes, Figure13CrossesRestAfterTheCut) {
+TEST_P(FigureScenes, Figure13CrossesRestAfterTheCut) {
     const Scene scene = figureScene("figure13_restoration.json");
     ASSERT_GT(scene.wind.cutAt, 0.0);
     const SceneRun run = traceScene(scene);
@@ -120,7 +124,7 @@ uint64_t figure14Hash(uint64_t seed) {
 
 // Run twice: here, and by itself in a fresh process (its own address layout, heap and
 // statics) of this test binary, which only prints its hash (FROND_FIGURE14_CHILD set).
-TEST(FigureScenes, Figure14RepeatsForASeedAcrossProcessesAndDiffersByIt) {
+TEST_P(FigureScenes, Figure14RepeatsForASeedAcrossProcessesAndDiffersByIt) {
     const Scene scene = figureScene("figure14_random_wind.json");
     ASSERT_TRUE(scene.wind.randomised);
     const uint64_t here = figure14Hash(scene.wind.seed);
@@ -128,8 +132,9 @@ TEST(FigureScenes, Figure14RepeatsForASeedAcrossProcessesAndDiffersByIt) {
         std::printf("figure14-hash %llu\n", static_cast<unsigned long long>(here));
         return;
     }
+    const ::testing::TestInfo* self = ::testing::UnitTest::GetInstance()->current_test_info();
     const std::string command = "FROND_FIGURE14_CHILD=1 " + std::filesystem::canonical("/proc/self/exe").string() +
-                                " --gtest_filter=FigureScenes.Figure14RepeatsForASeedAcrossProcessesAndDiffersByIt 2>&1";
+                                " --gtest_filter=" + self->test_suite_name() + "." + self->name() + " 2>&1";
     FILE* child = popen(command.c_str(), "r");
     ASSERT_NE(child, nullptr);
     char line[512];
@@ -142,6 +147,8 @@ TEST(FigureScenes, Figure14RepeatsForASeedAcrossProcessesAndDiffersByIt) {
     EXPECT_EQ(here, uint64_t(there));
     EXPECT_NE(here, figure14Hash(scene.wind.seed + 1));
 }
+
+FROND_ON_EVERY_CPU_PATH(FigureScenes);
 
 }  // namespace
 }  // namespace frond

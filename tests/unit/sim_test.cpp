@@ -26,7 +26,13 @@ constexpr int kSettleSteps = 600;          // 5 s at the default dt: 50 response
 const glm::vec3 kUp{0.0f, 1.0f, 0.0f};
 const glm::vec3 kOut{1.0f, 0.0f, 0.0f};
 
-TEST(SimRest, NoWindRestShapeIsStillFor10000Steps) {
+class SimRest : public test::OnEveryCpuPath {};
+class SimDroop : public test::OnEveryCpuPath {};
+class SimWind : public test::OnEveryCpuPath {};
+class SimRigidity : public test::OnEveryCpuPath {};
+class SimRoll : public test::OnEveryCpuPath {};
+
+TEST_P(SimRest, NoWindRestShapeIsStillFor10000Steps) {
     const auto& plant = defaultPlant();
     SimDef def = defaultSimDef();
     SimState state = *createSim(plant.skeleton, plant.mesh.parts, def);
@@ -34,8 +40,9 @@ TEST(SimRest, NoWindRestShapeIsStillFor10000Steps) {
     glm::vec3 stemTip = segmentTipPosition(state, state.stemTip);
     glm::vec3 leafTip = segmentTipPosition(state, state.leafTip);
     float worst = 0.0f;
+    PlantStepper step = test::stepper(state);
     for (int i = 0; i < 10000; ++i) {
-        ASSERT_TRUE(stepSim(state, glm::vec3(0.0f), def.dt));
+        ASSERT_TRUE(step.step(glm::vec3(0.0f), def.dt));
         for (size_t s = 0; s < rest.size(); ++s) {
             for (int c = 0; c < 4; ++c) worst = std::max(worst, std::fabs(state.local[s][c] - rest[s][c]));
         }
@@ -46,7 +53,7 @@ TEST(SimRest, NoWindRestShapeIsStillFor10000Steps) {
     EXPECT_EQ(countModes(state).restoring + countModes(state).oscillating, 0);
 }
 
-TEST(SimDroop, LeafTipFallsFurtherAsRigidityFalls) {
+TEST_P(SimDroop, LeafTipFallsFurtherAsRigidityFalls) {
     // A horizontal leaf, face up: gravity pulls along -normal, so it droops by pitch alone.
     test::Chain leaf = makeChain(PartKind::Leaf, kOut, kUp);
     float previousTipY = 0.0f;  // the unbent tip is at height 0
@@ -60,7 +67,7 @@ TEST(SimDroop, LeafTipFallsFurtherAsRigidityFalls) {
     }
 }
 
-TEST(SimDroop, DefaultPlantLeavesHangBelowTheirUnbentTips) {
+TEST_P(SimDroop, DefaultPlantLeavesHangBelowTheirUnbentTips) {
     const auto& plant = defaultPlant();
     SimState state = *createSim(plant.skeleton, plant.mesh.parts, defaultSimDef());
     int leaves = 0;
@@ -74,7 +81,7 @@ TEST(SimDroop, DefaultPlantLeavesHangBelowTheirUnbentTips) {
     EXPECT_EQ(leaves, defaultPlantDef().leafCount);
 }
 
-TEST(SimWind, PositiveXWindMovesStemTipTowardPositiveX) {
+TEST_P(SimWind, PositiveXWindMovesStemTipTowardPositiveX) {
     const auto& plant = defaultPlant();
     SimDef def = defaultSimDef();
     SimState rest = *createSim(plant.skeleton, plant.mesh.parts, def);
@@ -85,7 +92,7 @@ TEST(SimWind, PositiveXWindMovesStemTipTowardPositiveX) {
     EXPECT_LT(segmentTipPosition(back, back.stemTip).x, restX);
 }
 
-TEST(SimWind, NegativeXWindMirrorsPositiveX) {
+TEST_P(SimWind, NegativeXWindMirrorsPositiveX) {
     // A bare vertical stem is symmetric under x -> -x, so the bends must mirror exactly.
     test::Chain stem = makeChain(PartKind::Stem, kUp, kOut);
     SimDef def = defaultSimDef();
@@ -98,7 +105,7 @@ TEST(SimWind, NegativeXWindMirrorsPositiveX) {
     EXPECT_NEAR(a.z, b.z, kMirrorTolerance);
 }
 
-TEST(SimWind, StrongerWindBendsFurther) {
+TEST_P(SimWind, StrongerWindBendsFurther) {
     const auto& plant = defaultPlant();
     SimDef def = defaultSimDef();
     SimState rest = *createSim(plant.skeleton, plant.mesh.parts, def);
@@ -111,7 +118,7 @@ TEST(SimWind, StrongerWindBendsFurther) {
     }
 }
 
-TEST(SimRigidity, StifferInXBendsLessUnderXWindThanUnderYWind) {
+TEST_P(SimRigidity, StifferInXBendsLessUnderXWindThanUnderYWind) {
     // A stem along +z with its local axes on the world axes; no gravity, so only the wind bends it.
     test::Chain stem = makeChain(PartKind::Stem, glm::vec3(0, 0, 1), kUp);
     SimDef def = defaultSimDef();
@@ -129,7 +136,7 @@ TEST(SimRigidity, StifferInXBendsLessUnderXWindThanUnderYWind) {
 // round and its axes are the model's), within 10% over +x, -x, +z, -z.
 constexpr float kAcrossTolerance = 0.10f;
 
-TEST(SimRigidity, DefaultStemBendsAlikeFromEverySideAcrossIt) {
+TEST_P(SimRigidity, DefaultStemBendsAlikeFromEverySideAcrossIt) {
     const auto& plant = defaultPlant();
     SimDef def = defaultSimDef();
     SimState rest = *createSim(plant.skeleton, plant.mesh.parts, def);
@@ -147,7 +154,7 @@ TEST(SimRigidity, DefaultStemBendsAlikeFromEverySideAcrossIt) {
     EXPECT_LE(largest - smallest, kAcrossTolerance * largest);
 }
 
-TEST(SimRigidity, StemRigidityIsGivenInTheModelAxes) {
+TEST_P(SimRigidity, StemRigidityIsGivenInTheModelAxes) {
     // x resists wind along model X, y wind along model Z: a stem stiff in x bends less under X.
     const auto& plant = defaultPlant();
     SimDef def = defaultSimDef();
@@ -161,7 +168,7 @@ TEST(SimRigidity, StemRigidityIsGivenInTheModelAxes) {
     EXPECT_LT(moveX, 0.5f * moveZ);
 }
 
-TEST(SimRigidity, DefaultPlantLeavesRespondMoreToYWind) {
+TEST_P(SimRigidity, DefaultPlantLeavesRespondMoreToYWind) {
     // Figure 12: the low y rigidity makes the y component the effective one. Leaf 0's tip moves
     // further under an upward wind than under the same wind along x.
     const auto& plant = defaultPlant();
@@ -193,7 +200,7 @@ float normalAlignment(const SimState& state) {
     return std::fabs(glm::dot(segmentNormal(state, tip), glm::normalize(across)));
 }
 
-TEST(SimRoll, SingleSegmentLeafTurnsItsFaceFurtherInStrongerWind) {
+TEST_P(SimRoll, SingleSegmentLeafTurnsItsFaceFurtherInStrongerWind) {
     // Algorithm 3 alone: one segment, its tracker the rest frame.
     float previous = normalAlignment(rollUnder(PartKind::Leaf, 1, 0.0f));
     EXPECT_NEAR(previous, 0.0f, kStillTolerance);
@@ -204,7 +211,7 @@ TEST(SimRoll, SingleSegmentLeafTurnsItsFaceFurtherInStrongerWind) {
     }
 }
 
-TEST(SimRoll, LeafNormalTurnsTowardTheWind) {
+TEST_P(SimRoll, LeafNormalTurnsTowardTheWind) {
     // A 20-segment leaf: once rolled, part of the wind acts along its soft normal axis and pitches
     // it, which tilts the tip's cross-section, so the tip's alignment need not grow with every
     // gust; the face turns toward the wind at every strength, and the leaf rolls further.
@@ -219,12 +226,12 @@ TEST(SimRoll, LeafNormalTurnsTowardTheWind) {
     }
 }
 
-TEST(SimRoll, StemsDoNotRoll) {
+TEST_P(SimRoll, StemsDoNotRoll) {
     // The same chain as a stem bends sideways (yaw, about its normal) but its normal stays put.
     EXPECT_NEAR(normalAlignment(rollUnder(PartKind::Stem, 20, 1.0f)), 0.0f, kStillTolerance);
 }
 
-TEST(SimRoll, QuaternionsStayUnitUnderStrongWind) {
+TEST_P(SimRoll, QuaternionsStayUnitUnderStrongWind) {
     const auto& plant = defaultPlant();
     SimState state = settleUnder(plant.skeleton, plant.mesh.parts, defaultSimDef(), glm::vec3(3, -2, 1), 240);
     for (const glm::quat& q : state.local) EXPECT_NEAR(glm::length(q), 1.0f, 1e-5f);
@@ -294,6 +301,12 @@ TEST(SimValidation, CreateAndTraceReportTheBadField) {
     ASSERT_FALSE(traced);
     EXPECT_NE(traced.error().find("wind.vector.x"), std::string::npos) << traced.error();
 }
+
+FROND_ON_EVERY_CPU_PATH(SimRest);
+FROND_ON_EVERY_CPU_PATH(SimDroop);
+FROND_ON_EVERY_CPU_PATH(SimWind);
+FROND_ON_EVERY_CPU_PATH(SimRigidity);
+FROND_ON_EVERY_CPU_PATH(SimRoll);
 
 }  // namespace
 }  // namespace frond

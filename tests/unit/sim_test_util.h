@@ -3,16 +3,44 @@
 
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "engine/plant/plant.h"
+#include "engine/sim/batch.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/trace.h"
 
 namespace frond::test {
+
+// The CPU paths every behaviour test of the motion model runs on: a suite derived from
+// OnEveryCpuPath and instantiated with FROND_ON_EVERY_CPU_PATH runs each of its tests once per
+// path, and the helpers below (settleUnder, stepper, path) step on the test's path. The compute
+// path is held to these by tests/gpu/sim_compute_test.cpp.
+inline SimPath& currentPath() {
+    static SimPath path = SimPath::Scalar;
+    return path;
+}
+
+class OnEveryCpuPath : public ::testing::TestWithParam<SimPath> {
+protected:
+    void SetUp() override { currentPath() = GetParam(); }
+    void TearDown() override { currentPath() = SimPath::Scalar; }
+};
+
+inline std::string pathName(const ::testing::TestParamInfo<SimPath>& info) {
+    return info.param == SimPath::Scalar ? "Scalar" : "Batched";
+}
+
+#define FROND_ON_EVERY_CPU_PATH(Suite) \
+    INSTANTIATE_TEST_SUITE_P(Paths, Suite, ::testing::Values(SimPath::Scalar, SimPath::Batched), test::pathName)
+
+// Steps `state` on the current test's path.
+inline PlantStepper stepper(SimState& state) { return PlantStepper(state, currentPath()); }
 
 // One part of `count` segments of `length` metres from the origin along `direction`, with
 // surface normal `normal` (perpendicular to direction), hanging from the anchor.
@@ -69,7 +97,8 @@ inline const DefaultPlant& defaultPlant() {
 inline SimState settleUnder(const Skeleton& skeleton, const std::vector<Part>& parts, const SimDef& def,
                             glm::vec3 wind, int steps) {
     SimState state = *createSim(skeleton, parts, def);
-    for (int i = 0; i < steps; ++i) stepSim(state, wind, def.dt);
+    PlantStepper step(state, currentPath());
+    for (int i = 0; i < steps; ++i) step.step(wind, def.dt);
     return state;
 }
 

@@ -17,8 +17,8 @@ namespace {
 const std::string kCmd = "bench";
 const char* const kFigures =
     "fps: min, median and max over the repeats of each repeat's median frame; the other columns "
-    "are medians of the repeats' medians per frame: sim = motion model + segment matrices, skin "
-    "= CPU skinning or matrix upload, app cpu = this thread's CPU work on a frame (sim, skin, "
+    "are medians of the repeats' medians per frame: sim = motion model + segment matrices, "
+    "ns/seg-st = sim over segments x steps taken, skin = CPU skinning or matrix upload, app cpu = this thread's CPU work on a frame (sim, skin, "
     "recording, submission), gpu = device time (timestamps)";
 
 struct BenchArgs {
@@ -42,7 +42,8 @@ nlohmann::json spreadJson(const app::Spread& s) {
 nlohmann::json pathJson(const app::PathSpread& p) {
     const std::pair<const char*, const app::Spread*> figures[] = {
         {"fps", &p.fps}, {"frame_ms", &p.frameMs}, {"sim_ms", &p.simMs}, {"skin_ms", &p.skinMs},
-        {"app_cpu_ms", &p.appCpuMs}, {"gpu_ms", &p.gpuMs}};
+        {"app_cpu_ms", &p.appCpuMs}, {"gpu_ms", &p.gpuMs}, {"sim_ns_per_segment_step", &p.simNsPerSegmentStep},
+        {"steps_per_frame", &p.stepsPerFrame}};
     nlohmann::json j = {{"samples", p.samples}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
     for (const auto& [name, spread] : figures) {
         j[name] = spread->median >= 0 ? nlohmann::json(spread->median) : nlohmann::json(nullptr);
@@ -54,9 +55,9 @@ nlohmann::json pathJson(const app::PathSpread& p) {
 void printRow(const char* path, const app::PathSpread& p) {
     char gpuMs[16] = "n/a";
     if (p.gpuMs.median >= 0) std::snprintf(gpuMs, sizeof(gpuMs), "%.2f", p.gpuMs.median);
-    std::printf("  %-7s %7u %8.1f %8.1f %8.1f %9.2f %8.3f %8.3f %8.2f %8s\n", path, p.samples, p.fps.min,
-                p.fps.median, p.fps.max, p.frameMs.median, p.simMs.median, p.skinMs.median,
-                p.appCpuMs.median, gpuMs);
+    std::printf("  %-7s %7u %8.1f %8.1f %8.1f %9.2f %8.3f %9.2f %8.3f %8.2f %8s\n", path, p.samples, p.fps.min,
+                p.fps.median, p.fps.max, p.frameMs.median, p.simMs.median, p.simNsPerSegmentStep.median,
+                p.skinMs.median, p.appCpuMs.median, gpuMs);
 }
 
 nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const BenchArgs& a,
@@ -69,6 +70,8 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
                           {"warmup", a.warmup},
                           {"repeats", a.repeats},
                           {"cpu_threads", threads},
+                          {"sim", simPathName(scene.sim)},
+                          {"simd_target", batchTargetName()},
                           {"runs", nlohmann::json::array()}};
     for (const RunResult& r : runs) {
         nlohmann::json j = {{"plants", r.plants}, {"vertices", r.vertices}, {"segments", r.segments}};
@@ -93,8 +96,8 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
         run.segments = stage.matrices.size();
     }
     std::printf("plants %d: %zu vertices, %zu segments\n", plants, run.vertices, run.segments);
-    std::printf("  %-7s %7s %8s %8s %8s %9s %8s %8s %8s %8s\n", "path", "samples", "fps min", "median",
-                "max", "frame ms", "sim ms", "skin ms", "app cpu", "gpu ms");
+    std::printf("  %-7s %7s %8s %8s %8s %9s %8s %9s %8s %8s %8s\n", "path", "samples", "fps min", "median",
+                "max", "frame ms", "sim ms", "ns/seg-st", "skin ms", "app cpu", "gpu ms");
     std::fflush(stdout);
     auto measure = [&](const char* name, gpu::Skinning skinning, app::PathSpread& out, bool& has) {
         if (a.paths.find(name) == std::string::npos) return;
@@ -138,9 +141,10 @@ int runBench(const BenchArgs& a) {
     if (!created) return fail(kCmd, created.error(), kExitFailure);
     gpu::Context& ctx = *created;
     ThreadPool pool(a.threads > 0 ? unsigned(a.threads) : 0u);
-    std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, %d repeats, simulation and CPU "
-                "skinning on %u threads, commit %s\n", ctx.properties.deviceName, scene->render.width,
-                scene->render.height, a.frames, a.warmup, a.repeats, pool.size(), FROND_COMMIT);
+    std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, %d repeats, --sim %s (%s), simulation "
+                "and CPU skinning on %u threads, commit %s\n", ctx.properties.deviceName, scene->render.width,
+                scene->render.height, a.frames, a.warmup, a.repeats, simPathName(scene->sim), batchTargetName(),
+                pool.size(), FROND_COMMIT);
     std::printf("  %s\n", kFigures);
     std::vector<RunResult> runs;
     for (int n : counts) runs.push_back(measureRun(ctx, *scene, n, a, pool, model));
