@@ -88,16 +88,20 @@ TEST(Field, PlantsOfOneVariantDoNotShareOnePose) {
 }
 
 TEST(Field, ThreadedStepIsIdenticalToSingleThreaded) {
-    const Scene scene = fieldScene(20);
-    Stage one = createStage(scene), many = createStage(scene);
-    ASSERT_TRUE(startMotion(one, scene));
-    ASSERT_TRUE(startMotion(many, scene));
-    ThreadPool pool(2);
-    advanceStage(one, 1.0, 1 << 20);
-    advanceStage(many, 1.0, 1 << 20, &pool);
-    ASSERT_EQ(one.matrices.size(), many.matrices.size());
-    EXPECT_EQ(std::memcmp(one.matrices.data(), many.matrices.data(),
-                          one.matrices.size() * sizeof(SegmentMatrix)), 0);
+    for (SimPath path : {SimPath::Scalar, SimPath::Batched}) {
+        Scene scene = fieldScene(37);  // batches of 16, some partly filled, over 8 variants
+        scene.sim = path;
+        Stage one = createStage(scene), many = createStage(scene);
+        ASSERT_TRUE(startMotion(one, scene));
+        ASSERT_TRUE(startMotion(many, scene));
+        ThreadPool pool(2);
+        advanceStage(one, 1.0, 1 << 20);
+        advanceStage(many, 1.0, 1 << 20, &pool);
+        ASSERT_EQ(one.matrices.size(), many.matrices.size());
+        EXPECT_EQ(std::memcmp(one.matrices.data(), many.matrices.data(),
+                              one.matrices.size() * sizeof(SegmentMatrix)), 0)
+            << simPathName(path);
+    }
 }
 
 #ifdef FROND_COUNT_ALLOCATIONS
@@ -112,6 +116,7 @@ struct AllocationCase {
     gpu::Skinning skinning;
     const char* model;  // under tests/data/external; null: a field of generated plants
     int segments;       // per part
+    SimPath sim = SimPath::Batched;
 };
 
 class FrameWorkAllocations : public GpuTest, public ::testing::WithParamInterface<AllocationCase> {};
@@ -120,6 +125,7 @@ TEST_P(FrameWorkAllocations, NoHeapAllocationOnAnyFrondThread) {
     const AllocationCase c = GetParam();
     Scene scene = fieldScene(c.model ? 2 : 10);
     scene.segments = c.segments;
+    scene.sim = c.sim;
     if (c.model) scene.model.file = std::string(FROND_EXTERNAL_MODELS_DIR) + "/" + c.model;
     Result<app::Player> player = app::createPlayer(scene, c.skinning);
     ASSERT_TRUE(player) << player.error();
@@ -161,7 +167,9 @@ INSTANTIATE_TEST_SUITE_P(
                       AllocationCase{"GpuPathModelOver2048Segments", gpu::Skinning::Gpu,
                                      "kenney_grass/grass.glb", 256},
                       AllocationCase{"CpuPathModelOver2048Segments", gpu::Skinning::Cpu,
-                                     "kenney_grass/grass.glb", 256}),
+                                     "kenney_grass/grass.glb", 256},
+                      AllocationCase{"ScalarSimGpuPathField", gpu::Skinning::Gpu, nullptr, 20, SimPath::Scalar},
+                      AllocationCase{"ScalarSimCpuPathField", gpu::Skinning::Cpu, nullptr, 20, SimPath::Scalar}),
     [](const ::testing::TestParamInfo<AllocationCase>& p) { return std::string(p.param.name); });
 #endif
 

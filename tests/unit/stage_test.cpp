@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -143,6 +145,43 @@ TEST(Stage, ResegmentingReportsWhyTheMotionCannotRestart) {
     EXPECT_NE(ok.error().find("sim.dt"), std::string::npos) << ok.error();
     EXPECT_FALSE(stage.motion.active);
     EXPECT_TRUE(allFinite(stage));
+}
+
+// The field on the batched path against the scalar one: mixed variants, partly filled
+// batches, the gust front and a cut; every segment's matrix over 6 s of frames.
+TEST(Stage, BatchedFieldMatchesTheScalarFieldAndWritesTheSameMatricesStraightToATarget) {
+    Scene scene = defaultScene();
+    scene.field.plants = 23;  // 8 variants: batches of 2 to 4 plants
+    scene.wind.vector = glm::vec3(0.9f, 0.1f, 0.3f);
+    scene.wind.randomised = true;
+    scene.wind.cutAt = 4.0;
+    Stage scalar = createStage(scene), batched = createStage(scene);
+    scene.sim = SimPath::Scalar;
+    ASSERT_TRUE(startMotion(scalar, scene));
+    scene.sim = SimPath::Batched;
+    ASSERT_TRUE(startMotion(batched, scene));
+    // One batch a variant here (each has fewer than kBatchLanes plants), some lanes empty.
+    std::vector<int> perVariant(batched.variants.size(), 0);
+    for (const PlantInstance& p : batched.plants) ++perVariant[p.variant];
+    ASSERT_EQ(batched.motion.batches.size(), size_t(std::count_if(perVariant.begin(), perVariant.end(),
+                                                                  [](int n) { return n > 0; })));
+    for (const PlantBatch& b : batched.motion.batches)
+        EXPECT_EQ(int(b.sim.lanes), perVariant[batched.plants[b.plants[0]].variant]);
+    std::vector<SegmentMatrix> target(batched.matrices.size());
+    float worst = 0.0f;
+    for (int frame = 0; frame < 360; ++frame) {
+        ASSERT_TRUE(advanceStage(scalar, 1.0 / 60.0));
+        ASSERT_TRUE(advanceStage(batched, 1.0 / 60.0, 16, nullptr, target));
+        for (size_t i = 0; i < target.size(); ++i)
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 4; ++c)
+                    worst = std::max(worst, std::fabs(target[i].rows[r][c] - scalar.matrices[i].rows[r][c]));
+    }
+    EXPECT_LT(worst, 1e-5f);  // m (translations; rotations unitless)
+    EXPECT_EQ(stageModes(batched).restoring + stageModes(batched).oscillating,
+              stageModes(scalar).restoring + stageModes(scalar).oscillating);
+    // The target got the matrices; Stage::matrices kept what startMotion left.
+    EXPECT_NE(std::memcmp(target.data(), batched.matrices.data(), target.size() * sizeof(SegmentMatrix)), 0);
 }
 
 }  // namespace
