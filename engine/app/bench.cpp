@@ -1,6 +1,7 @@
 #include "engine/app/bench.h"
 
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 namespace frond::app {
@@ -73,11 +74,34 @@ Spread spreadOf(std::vector<double> values) {
     return {values.front(), values[values.size() / 2], values.back()};
 }
 
-PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
-                               int frames, int warmup, int repeats, ThreadPool& pool,
-                               const std::shared_ptr<const ModelMesh>& model) {
-    std::vector<PathFigures> runs;
-    for (int i = 0; i < repeats; ++i) runs.push_back(measurePath(ctx, scene, skinning, frames, warmup, pool, model));
+namespace {
+
+PathFigures measureSim(const Scene& scene, int frames, int warmup, ThreadPool& pool,
+                       const std::shared_ptr<const ModelMesh>& model) {
+    Stage stage = model ? createModelStage(scene, model) : createStage(scene);
+    (void)startMotion(stage, scene);  // validated by the caller
+    const double segments = double(stage.matrices.size());
+    std::vector<double> simMs, nsPerSegmentStep, steps;
+    for (int f = 0; f < warmup + frames; ++f) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Result<int> taken = advanceStage(stage, 1.0 / 60.0, 16, &pool);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        if (f < warmup || !taken) continue;
+        simMs.push_back(ms);
+        steps.push_back(double(*taken));
+        if (*taken > 0) nsPerSegmentStep.push_back(ms * 1e6 / (segments * double(*taken)));
+    }
+    PathFigures p;
+    p.simMs = p.frameMs = median(simMs);
+    p.fps = p.frameMs > 0 ? 1000.0 / p.frameMs : 0.0;
+    p.skinMs = p.appCpuMs = p.gpuMs = -1.0;
+    p.simNsPerSegmentStep = nsPerSegmentStep.empty() ? -1.0 : median(nsPerSegmentStep);
+    p.stepsPerFrame = median(steps);
+    p.error = stage.motion.error;
+    return p;
+}
+
+PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
     auto spread = [&](double PathFigures::*figure) {
         std::vector<double> values;
         for (const PathFigures& r : runs)
@@ -99,6 +123,23 @@ PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu:
         if (!r.error.empty()) s.error = r.error;
     if (!runs.empty()) s.warnings = runs.front().warnings;
     return s;
+}
+
+}  // namespace
+
+PathSpread measureSimRepeated(const Scene& scene, int frames, int warmup, int repeats, ThreadPool& pool,
+                              const std::shared_ptr<const ModelMesh>& model) {
+    std::vector<PathFigures> runs;
+    for (int i = 0; i < repeats; ++i) runs.push_back(measureSim(scene, frames, warmup, pool, model));
+    return spreadOfRuns(runs, repeats);
+}
+
+PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
+                               int frames, int warmup, int repeats, ThreadPool& pool,
+                               const std::shared_ptr<const ModelMesh>& model) {
+    std::vector<PathFigures> runs;
+    for (int i = 0; i < repeats; ++i) runs.push_back(measurePath(ctx, scene, skinning, frames, warmup, pool, model));
+    return spreadOfRuns(runs, repeats);
 }
 
 }  // namespace frond::app

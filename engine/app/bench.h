@@ -53,6 +53,13 @@ PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu:
                                int frames, int warmup, int repeats, ThreadPool& pool,
                                const std::shared_ptr<const ModelMesh>& model);
 
+// The motion model alone, as the GPU path's frame loop runs it (fixed steps, then the matrices
+// of every plant), without a device: `frames` frames of 1/60 s after `warmup`, repeated. fps and
+// frameMs are of that work alone; skinMs, appCpuMs and gpuMs are not measured (-1). Compute
+// (--sim gpu) needs the device: measure it with the GPU path.
+PathSpread measureSimRepeated(const Scene& scene, int frames, int warmup, int repeats, ThreadPool& pool,
+                              const std::shared_ptr<const ModelMesh>& model);
+
 // Minimum, median (of an even count, the upper middle one) and maximum; zeros when empty.
 Spread spreadOf(std::vector<double> values);
 

@@ -30,8 +30,8 @@ struct BenchArgs {
 struct RunResult {
     int plants = 0;
     size_t vertices = 0, segments = 0;
-    app::PathSpread gpu, cpu, stat;
-    bool hasGpu = false, hasCpu = false, hasStatic = false;
+    app::PathSpread gpu, cpu, stat, motion;
+    bool hasGpu = false, hasCpu = false, hasStatic = false, hasMotion = false;
 };
 
 nlohmann::json spreadJson(const app::Spread& s) {
@@ -78,6 +78,7 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
         if (r.hasGpu) j["gpu"] = pathJson(r.gpu);
         if (r.hasCpu) j["cpu"] = pathJson(r.cpu);
         if (r.hasStatic) j["static"] = pathJson(r.stat);
+        if (r.hasMotion) j["motion"] = pathJson(r.motion);
         j["gpu_over_cpu"] = r.hasGpu && r.hasCpu && r.cpu.fps.median > 0
                                 ? nlohmann::json(r.gpu.fps.median / r.cpu.fps.median) : nlohmann::json(nullptr);
         doc["runs"].push_back(j);
@@ -111,6 +112,11 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
     measure("gpu", gpu::Skinning::Gpu, run.gpu, run.hasGpu);
     measure("cpu", gpu::Skinning::Cpu, run.cpu, run.hasCpu);
     measure("static", gpu::Skinning::Static, run.stat, run.hasStatic);
+    if (a.paths.find("motion") != std::string::npos) {
+        run.motion = app::measureSimRepeated(scene, a.frames, a.warmup, a.repeats, pool, model);
+        run.hasMotion = true;
+        printRow("motion", run.motion);
+    }
     if (run.hasGpu && run.hasCpu && run.cpu.fps.median > 0)
         std::printf("  gpu/cpu fps (medians): %.2f\n", run.gpu.fps.median / run.cpu.fps.median);
     return run;
@@ -124,8 +130,8 @@ int runBench(const BenchArgs& a) {
     if (!error.empty()) return fail(kCmd, error, kExitUsage);
     std::stringstream paths(a.paths);
     for (std::string path; std::getline(paths, path, ',');)
-        if (path != "gpu" && path != "cpu" && path != "static")
-            return fail(kCmd, "--paths " + a.paths + ": '" + path + "' is not one of gpu, cpu, static", kExitUsage);
+        if (path != "gpu" && path != "cpu" && path != "static" && path != "motion")
+            return fail(kCmd, "--paths " + a.paths + ": '" + path + "' is not one of gpu, cpu, static, motion", kExitUsage);
     std::shared_ptr<const ModelMesh> model;
     if (!scene->model.file.empty()) {
         Result<std::shared_ptr<const ModelMesh>> loaded = loadStageModel(*scene);
@@ -174,7 +180,8 @@ Command addBenchCommand(CLI::App& root) {
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
                            app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags | app::kSamplesFlag);
-    app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: all three)")
+    app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: these three) and motion "
+                                           "(the motion model alone, no device: its ns per segment-step)")
         ->option_text("P,P,...");
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
