@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -261,10 +262,12 @@ HWY_INLINE Quat rotationFromDeflection(D d, V cx, V cy, V cz) {
     const V four = hn::Set(d, 4.0f), two = hn::Set(d, 2.0f);
     V swing2 = Add(Mul(cx, cx), Mul(cy, cy));
     const M wide = hn::Gt(swing2, four);
-    const V clampScale = hn::Div(two, hn::Sqrt(swing2));
-    cx = hn::IfThenElse(wide, Mul(cx, clampScale), cx);
-    cy = hn::IfThenElse(wide, Mul(cy, clampScale), cy);
-    swing2 = hn::IfThenElse(wide, four, swing2);
+    if (!hn::AllFalse(d, wide)) {  // beyond a half turn: rare, so its sqrt and division only then
+        const V clampScale = hn::Div(two, hn::Sqrt(swing2));
+        cx = hn::IfThenElse(wide, Mul(cx, clampScale), cx);
+        cy = hn::IfThenElse(wide, Mul(cy, clampScale), cy);
+        swing2 = hn::IfThenElse(wide, four, swing2);
+    }
     const V roll = hn::Min(hn::Max(cz, hn::Neg(two)), two);
     const V w1 = hn::Sqrt(hn::Max(zero, Sub(one, Mul(quarter, swing2))));
     const V x1 = Mul(hn::Set(d, -0.5f), cy), y1 = Mul(half, cx);
@@ -381,18 +384,19 @@ void MatrixLanes(const MatrixArgs& a) {
                                  Mul(r.m[2][i], hn::Set(d, c[kOrigin + 2])));
                 t[i] = s == 0 ? hn::Zero(d) : Sub(p[i], ro);
             }
+            // Row i of lane l is rows[i][l][0..3] (StoreInterleaved4), so each lane's three rows
+            // leave as three 16-byte copies.
             for (size_t i = 0; i < 3; ++i) {
                 const V a0 = place[i * 4], a1 = place[i * 4 + 1], a2 = place[i * 4 + 2], a3 = place[i * 4 + 3];
-                for (size_t j = 0; j < 3; ++j)
-                    hn::Store(Add(Add(Mul(a0, r.m[j][0]), Mul(a1, r.m[j][1])), Mul(a2, r.m[j][2])), d,
-                              rows + (i * 4 + j) * kBatchLanes);
-                hn::Store(Add(Add(Add(Mul(a0, t[0]), Mul(a1, t[1])), Mul(a2, t[2])), a3), d,
-                          rows + (i * 4 + 3) * kBatchLanes);
+                V row[4];
+                for (size_t j = 0; j < 3; ++j) row[j] = Add(Add(Mul(a0, r.m[j][0]), Mul(a1, r.m[j][1])), Mul(a2, r.m[j][2]));
+                row[3] = Add(Add(Add(Mul(a0, t[0]), Mul(a1, t[1])), Mul(a2, t[2])), a3);
+                hn::StoreInterleaved4(row[0], row[1], row[2], row[3], d, rows + i * 4 * kBatchLanes);
             }
             const size_t end = std::min<size_t>(n, a.lanes - lane);
             for (size_t l = 0; l < end; ++l) {
                 float* out = a.out[lane + l] + 12 * s;
-                for (size_t i = 0; i < 12; ++i) out[i] = rows[i * kBatchLanes + l];
+                for (size_t i = 0; i < 3; ++i) std::memcpy(out + 4 * i, rows + (i * kBatchLanes + l) * 4, 16);
             }
         }
     }
