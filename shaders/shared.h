@@ -18,6 +18,15 @@
 
 #define FROND_VERTEX_BINDING_UV 4
 
+// The compute pass (shaders/sim.comp, engine/gpu/sim_pass.h): one set, per frame in flight.
+#define FROND_SIM_BINDING_SEGMENTS 0  // SegmentMatrix[]: the frame's matrices, what skin.vert reads
+#define FROND_SIM_BINDING_WINDS 1     // vec4[]: the frame's winds, plant p's step k at p * steps + k
+#define FROND_SIM_BINDING_STATE 2     // SimSegmentState[]: every plant's segments, read and written
+#define FROND_SIM_BINDING_PLANTS 3    // SimPlant[]: per plant, heldWind read and written
+#define FROND_SIM_BINDING_CONSTANTS 4 // SimSegmentConstants[]: every variant's segments
+#define FROND_SIM_BINDING_VARIANTS 5  // SimVariant[]
+#define FROND_SIM_GROUP_SIZE 64       // plants per workgroup
+
 // PushConstants::material.y flags.
 #define FROND_MATERIAL_UNLIT 1.0
 
@@ -45,6 +54,47 @@ struct SegmentMatrix {
     vec4 rows[3];         // the first three rows of an affine 4x4, row-major
 };
 
+// The compute pass's structs; C++ mirrors in engine/gpu/sim_pass.cpp. Quaternions are vec4
+// (x, y, z, w); modes are AxisMode's values (0 following, 1 restoration, 2 oscillation).
+struct SimSegmentConstants {
+    ivec4 info;             // x parent (-1 for the anchor), y 1 for a leaf segment
+    vec4 relativeFrame;     // SimState::relativeFrame, C_s
+    vec4 relativeOffset;    // xyz SimState::relativeOffset, w length
+    vec4 inverseRigidity;   // xyz
+    vec4 restDeflection;    // xyz
+    vec4 frame;             // Segment::frame, F_s (skin.h)
+    vec4 origin;            // xyz Segment::origin, o_s
+};
+
+struct SimVariant {
+    vec4 scalars0;          // segmentFraction, gravity, restorationThreshold, restorationStart
+    vec4 scalars1;          // x restorationWindDrop
+    vec4 growth[2];         // AxisTiming per kind: [0] stems, [1] leaves
+    vec4 restoreTime[2];
+    vec4 speed[2];
+    vec4 totalTime[2];
+};
+
+struct SimPlant {
+    uvec4 info;             // x first segment in the state and matrices, y segment count,
+                            // z first of its variant's constants, w its variant
+    mat4 placement;         // PlantInstance::placement
+    vec4 held;              // x SimState::heldWind
+};
+
+struct SimSegmentState {
+    vec4 deflection;
+    vec4 shown;
+    vec4 timer;
+    vec4 force;
+    uvec4 mode;
+    vec4 local;             // q_s
+    vec4 worldFrame;        // W_s
+    vec4 rotation;          // D_s of skin.h: scratch of the matrices' forward pass
+    vec4 posedOrigin;       // p_s, likewise
+};
+
+#ifndef FROND_SIM_COMPUTE  // sim.comp has push constants of its own
 layout(push_constant) uniform PushConstants {
     mat4 viewProj;
     vec4 sunDir;
@@ -52,6 +102,7 @@ layout(push_constant) uniform PushConstants {
     vec4 ambient;
     vec4 material;        // MaterialConstants: x alpha cutoff, y unlit flag
 } pc;
+#endif
 #endif
 
 #endif

@@ -1,6 +1,10 @@
 #include "engine/app/player.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "engine/gpu/stage_geometry.h"
@@ -15,6 +19,55 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+bool usesComputePass(const Player& p) {
+    return p.stage.motion.active && p.stage.motion.path == SimPath::Compute && p.skinning == gpu::Skinning::Gpu;
+}
+
+// As the stage's own step refuses a wind (engine/stage/stage.cpp): the same message.
+void stopMotion(Stage& stage, size_t plant, int k) {
+    StageMotion& m = stage.motion;
+    const double at = std::max(0.0, stepStartTime(m.steps + k, m.def.dt) - double(m.delay[plant]));
+    char buffer[200];
+    std::snprintf(buffer, sizeof buffer,
+                  "motion stopped: plant %zu's wind at t = %.4g s is not finite in its model "
+                  "frame (wind.vector and gust.strength too large?)",
+                  plant, at);
+    m.error = buffer;
+    m.active = false;
+}
+
+// The winds of one frame's steps take 16 bytes per plant per step in each slot: at most
+// kDefaultSimMaxSteps steps, fewer for large fields so that a slot's winds stay within 16 MiB.
+uint32_t computeMaxSteps(const Stage& stage) {
+    const size_t perStep = std::max<size_t>(stage.plants.size(), 1) * sizeof(glm::vec4);
+    return uint32_t(std::clamp<size_t>((size_t(16) << 20) / perStep, 16, gpu::kDefaultSimMaxSteps));
+}
+
+// The compute path's side of a frame: the fixed steps that `seconds` allows (at most what the
+// slot's winds hold; past that the rest is dropped, as a stall past maxSteps is), each plant's
+// model-frame wind per step into the slot, then the clock. A wind that is not finite stops
+// the motion as a refused stepSim does, before any of the frame's steps.
+int prepareComputeFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot, double seconds) {
+    Stage& stage = p.stage;
+    const uint32_t slotIndex = uint32_t(&slot - renderer.slots.data());
+    const int cap = std::min(p.maxSteps, int(renderer.sim.maxSteps));
+    const int steps = seconds > 0.0 ? takeFixedSteps(stage, seconds, cap) : 0;
+    const std::span<glm::vec4> winds = gpu::prepareSimFrame(renderer.sim, slotIndex, uint32_t(steps));
+    for (size_t i = 0; i < stage.plants.size(); ++i) {
+        for (int k = 0; k < steps; ++k) {
+            const glm::vec3 w = plantWind(stage, i, stage.motion.steps + k);
+            if (!(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z))) {
+                stopMotion(stage, i, k);
+                gpu::prepareSimFrame(renderer.sim, slotIndex, 0);
+                return 0;
+            }
+            winds[i * size_t(steps) + size_t(k)] = glm::vec4(w, 0.0f);
+        }
+    }
+    advanceClock(stage, steps);
+    return steps;
+}
+
 }  // namespace
 
 Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning) {
@@ -24,8 +77,9 @@ Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning) {
     player.stage = std::move(*stage);
     player.pose = scene.pose;
     player.skinning = skinning;
-    if (scene.pose.kind == PoseKind::Sim && scene.sim == SimPath::Compute)
-        return Error{"--sim gpu: the compute-shader simulation is not in this build yet; use --sim cpu"};
+    if (scene.pose.kind == PoseKind::Sim && scene.sim == SimPath::Compute && skinning != gpu::Skinning::Gpu)
+        return Error{std::string("--sim gpu: the compute pass writes the matrices that GPU skinning reads; "
+                                 "use --skinning gpu (got ") + gpu::skinningName(skinning) + "), or --sim cpu"};
     if (scene.pose.kind == PoseKind::Sim) {
         if (Result<bool> started = startMotion(player.stage, scene); !started) return Error{started.error()};
     } else {
@@ -46,6 +100,13 @@ gpu::Renderer createPlayerRenderer(const gpu::Context& ctx, const Player& player
                   player.stage.matrices, nullptr);
         gpu::placeStatic(ctx, renderer, world);
     }
+    if (usesComputePass(player)) {
+        // A device whose queue cannot run the pass steps on the CPU instead, and says so.
+        if (std::string why = gpu::simPassUnsupported(ctx); !why.empty())
+            std::fprintf(stderr, "frond: --sim gpu: %s; stepping on the CPU (--sim cpu) instead\n", why.c_str());
+        else
+            gpu::attachSimPass(ctx, renderer, player.stage, computeMaxSteps(player.stage));
+    }
     return renderer;
 }
 
@@ -55,6 +116,14 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
     if (p.skinning == gpu::Skinning::Static) return work;  // drawn as placed at load
     const Clock::time_point t0 = Clock::now();
     p.time += seconds;
+    if (p.stage.motion.active && renderer.sim.pipeline && p.stage.motion.path == SimPath::Compute) {
+        // The compute pass steps and writes the slot's matrices in the frame's submission.
+        work.steps = prepareComputeFrame(p, renderer, slot, seconds);
+        if (p.stage.motion.active) {
+            work.simMs = msBetween(t0, Clock::now());
+            return work;
+        }
+    }
     if (p.stage.motion.active) {
         // A refused step stops the motion; its error stays in stage.motion.error for the caller.
         if (seconds > 0.0) {

@@ -382,6 +382,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
 
 void destroyRenderer(const Context& ctx, Renderer& r) {
     finishFrames(ctx, r);
+    destroySimPass(ctx, r.sim);
     for (FrameSlot& slot : r.slots) destroySlot(ctx, slot);
     if (r.timestamps) vkDestroyQueryPool(ctx.device, r.timestamps, nullptr);
     for (Buffer* b : {&r.restPositions, &r.restNormals, &r.attributes, &r.indices,
@@ -551,14 +552,22 @@ void writeTimestamp(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slo
     }
 }
 
-VkCommandBuffer beginFrameCommands(const Renderer& r, FrameSlot& slot) {
+VkCommandBuffer beginFrameCommands(Renderer& r, FrameSlot& slot) {
     VkCommandBuffer cmd = slot.cmd;
     VK_CHECK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
     writeTimestamp(cmd, r, slot, false);
+    recordSimPass(cmd, r.sim, uint32_t(&slot - r.slots.data()));
     return cmd;
+}
+
+void attachSimPass(const Context& ctx, Renderer& r, const Stage& stage, uint32_t maxSteps) {
+    destroySimPass(ctx, r.sim);
+    std::vector<Buffer> outputs;
+    for (const FrameSlot& slot : r.slots) outputs.push_back(slot.segments);
+    r.sim = createSimPass(ctx, stage, outputs, maxSteps);
 }
 
 void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skinning,

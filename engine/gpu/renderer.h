@@ -19,6 +19,7 @@
 #include "engine/gpu/context.h"
 #include "engine/gpu/material.h"
 #include "engine/gpu/resources.h"
+#include "engine/gpu/sim_pass.h"
 #include "engine/skin/skin.h"
 #include "shaders/shared.h"
 
@@ -116,6 +117,7 @@ struct Renderer {
     Buffer placedVertices;  // static path: world positions then normals, built on first use
     VkQueryPool timestamps = VK_NULL_HANDLE;  // two per slot; null if the queue has none
     std::vector<FrameSlot> slots;
+    SimPass sim;  // the compute pass (--sim gpu), when attachSimPass made one; else empty
 };
 
 // MSAA samples per pixel when nothing asks for a count: 4 on a GPU; 1 on a CPU device
@@ -167,9 +169,16 @@ void beginSlotRendering(VkCommandBuffer cmd, const Renderer& renderer, const Fra
 // GPU milliseconds of the slot's last finished frame (timestamp queries); negative when the
 // device has no timestamps or the slot was never submitted.
 double gpuMilliseconds(const Context& ctx, const Renderer& renderer, uint32_t index);
-// Resets and begins the slot's command buffer (one-time submit) and writes the frame's first
-// timestamp; returns the command buffer. The frame ends with writeTimestamp(..., true).
-VkCommandBuffer beginFrameCommands(const Renderer& renderer, FrameSlot& slot);
+// Resets and begins the slot's command buffer (one-time submit), writes the frame's first
+// timestamp and records the compute pass's dispatch when one was prepared for the slot (its
+// matrices then reach the draws through recordSimPass's barrier); returns the command buffer.
+// The frame ends with writeTimestamp(..., true).
+VkCommandBuffer beginFrameCommands(Renderer& renderer, FrameSlot& slot);
+
+// Creates the compute pass for the stage's running motion model, writing into the slots'
+// segment buffers (engine/gpu/sim_pass.h); destroyRenderer destroys it.
+void attachSimPass(const Context& ctx, Renderer& renderer, const Stage& stage,
+                   uint32_t maxSteps = kDefaultSimMaxSteps);
 void writeTimestamp(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot, bool end);
 
 // The one sun and the sky/ground ambient of every frond image.

@@ -111,6 +111,7 @@ struct AllocationCase {
     gpu::Skinning skinning;
     const char* model;  // under tests/data/external; null: a field of generated plants
     int segments;       // per part
+    SimPath sim = SimPath::Batched;  // Compute: the compute pass steps, the CPU writes winds
 };
 
 class FrameWorkAllocations : public GpuTest, public ::testing::WithParamInterface<AllocationCase> {};
@@ -119,6 +120,7 @@ TEST_P(FrameWorkAllocations, NoHeapAllocationOnAnyFrondThread) {
     const AllocationCase c = GetParam();
     Scene scene = fieldScene(c.model ? 2 : 10);
     scene.segments = c.segments;
+    scene.sim = c.sim;
     if (c.model) scene.model.file = std::string(FROND_EXTERNAL_MODELS_DIR) + "/" + c.model;
     Result<app::Player> player = app::createPlayer(scene, c.skinning);
     ASSERT_TRUE(player) << player.error();
@@ -156,6 +158,7 @@ TEST_P(FrameWorkAllocations, NoHeapAllocationOnAnyFrondThread) {
 INSTANTIATE_TEST_SUITE_P(
     Paths, FrameWorkAllocations,
     ::testing::Values(AllocationCase{"GpuPathField", gpu::Skinning::Gpu, nullptr, 20},
+                      AllocationCase{"ComputeSimField", gpu::Skinning::Gpu, nullptr, 20, SimPath::Compute},
                       AllocationCase{"CpuPathField", gpu::Skinning::Cpu, nullptr, 20},
                       AllocationCase{"GpuPathModelOver2048Segments", gpu::Skinning::Gpu,
                                      "kenney_grass/grass.glb", 256},

@@ -1,11 +1,12 @@
 // frond trace: the motion model without rendering, one CSV row per fixed step, and optionally a
 // plot of the tips' motion over time like the paper's Figure 9 (engine/app/trace_files.h).
-// No Vulkan.
+// No Vulkan, except with --sim gpu: the compute pass steps (engine/app/trace_device.h).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "command.h"
+#include "engine/app/trace_device.h"
 #include "engine/app/trace_files.h"
 #include "engine/base/file.h"
 
@@ -41,13 +42,32 @@ std::string traceName(const app::SceneFlags& f) {
     return "default scene";
 }
 
+const std::string kNoDevice = "--sim gpu: ";
+
+// --sim gpu: the steps on the device. No device is an Error starting with kNoDevice (exit 1,
+// as render's); `messages` receives the validation layer's count.
+Result<app::SceneTrace> traceOnDevice(const TraceArgs& a, const Scene& scene, double seconds, int& messages) {
+    Result<gpu::Context> created = gpu::createContext(contextOptions(a.flags));
+    if (!created) return Error{kNoDevice + created.error()};
+    if (std::string why = gpu::simPassUnsupported(*created); !why.empty()) {
+        gpu::destroyContext(*created);
+        return Error{"--sim gpu: " + why + "; use --sim cpu"};  // exit 2
+    }
+    Result<app::SceneTrace> trace = app::traceSceneOnDevice(*created, scene, seconds, a.probe);
+    messages = gpu::validationMessages(*created);
+    gpu::destroyContext(*created);
+    return trace;
+}
+
 int run(const TraceArgs& a) {
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     double seconds = 0.0;
     if (std::string error = resolveTrace(a, *scene, seconds); !error.empty()) return fail(kCmd, error, kExitUsage);
-    Result<app::SceneTrace> trace = app::traceScene(*scene, seconds, a.probe);
-    if (!trace) return fail(kCmd, trace.error(), kExitUsage);
+    int messages = 0;
+    Result<app::SceneTrace> trace = scene->sim == SimPath::Compute ? traceOnDevice(a, *scene, seconds, messages)
+                                                                   : app::traceScene(*scene, seconds, a.probe);
+    if (!trace) return fail(kCmd, trace.error(), trace.error().rfind(kNoDevice, 0) == 0 ? kExitFailure : kExitUsage);
     const std::vector<TraceRow>& rows = trace->rows;
 
     std::string svg;
@@ -62,6 +82,7 @@ int run(const TraceArgs& a) {
     }
     std::printf("frond trace: %zu rows, %g s at dt %g s -> %s%s%s\n", rows.size(), seconds,
                 double(scene->motion.dt), a.csv.c_str(), a.svg.empty() ? "" : ", ", a.svg.c_str());
+    if (messages > 0) return fail(kCmd, "the Vulkan validation layer reported messages (printed above)", kExitValidation);
     return kExitOk;
 }
 
@@ -86,7 +107,7 @@ Command addTraceCommand(CLI::App& root) {
         "\nN is --segments, the segments per part.");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSegmentsFlag | app::kSeedFlag |
-                           app::kWindFlags | app::kSimFlag);
+                           app::kWindFlags | app::kSimFlag | app::kDeviceFlags);
     app->add_option("--seconds", args->seconds,
                     "Simulated time (default: the scene's frames / fps, 2 s for the default scene; "
                     "at most 3600, and at most 1000000 steps)")

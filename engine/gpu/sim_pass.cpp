@@ -1,0 +1,371 @@
+#include "engine/gpu/sim_pass.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+
+#include "shaders/shared.h"
+#include "shaders/sim.comp.h"
+
+namespace frond::gpu {
+
+namespace {
+
+// C++ mirrors of shaders/shared.h's compute structs.
+struct SimSegmentConstants {
+    int32_t info[4];
+    glm::vec4 relativeFrame, relativeOffset, inverseRigidity, restDeflection, frame, origin;
+};
+struct SimVariant {
+    glm::vec4 scalars0, scalars1;
+    glm::vec4 growth[2], restoreTime[2], speed[2], totalTime[2];
+};
+struct SimPlant {
+    uint32_t info[4];
+    glm::mat4 placement;
+    glm::vec4 held;
+};
+struct SimSegmentState {
+    glm::vec4 deflection, shown, timer, force;
+    uint32_t mode[4];
+    glm::vec4 local, worldFrame, rotation, posedOrigin;
+};
+struct SimConstants {
+    uint32_t steps, step, plants, matrices;
+    float dt, alpha;
+};
+static_assert(sizeof(SimSegmentConstants) == 112 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
+                  offsetof(SimSegmentConstants, origin) == 96,
+              "SimSegmentConstants must match shaders/shared.h");
+static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 &&
+                  offsetof(SimVariant, totalTime) == 128,
+              "SimVariant must match shaders/shared.h");
+static_assert(sizeof(SimPlant) == 96 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, held) == 80,
+              "SimPlant must match shaders/shared.h");
+static_assert(sizeof(SimSegmentState) == 144 && offsetof(SimSegmentState, mode) == 64 &&
+                  offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, posedOrigin) == 128,
+              "SimSegmentState must match shaders/shared.h");
+static_assert(sizeof(SimConstants) == 24);
+
+glm::vec4 toVec4(const glm::quat& q) { return {q.x, q.y, q.z, q.w}; }
+glm::quat toQuat(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); }
+
+constexpr uint32_t kBindings = 6;
+constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+constexpr VkBufferUsageFlags kTransfer = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+
+void createPipeline(const Context& ctx, SimPass& pass) {
+    VkDescriptorSetLayoutBinding bindings[kBindings] = {};
+    for (uint32_t b = 0; b < kBindings; ++b)
+        bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+    VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    setInfo.bindingCount = kBindings;
+    setInfo.pBindings = bindings;
+    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &pass.setLayout));
+    const VkPushConstantRange range = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(SimConstants)};
+    VkPipelineLayoutCreateInfo layoutInfo = {VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    layoutInfo.setLayoutCount = 1;
+    layoutInfo.pSetLayouts = &pass.setLayout;
+    layoutInfo.pushConstantRangeCount = 1;
+    layoutInfo.pPushConstantRanges = &range;
+    VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &pass.layout));
+
+    VkShaderModuleCreateInfo moduleInfo = {VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    moduleInfo.codeSize = sizeof(sim_comp);
+    moduleInfo.pCode = sim_comp;
+    VkShaderModule module;
+    VK_CHECK(vkCreateShaderModule(ctx.device, &moduleInfo, nullptr, &module));
+    VkComputePipelineCreateInfo info = {VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    info.stage.module = module;
+    info.stage.pName = "main";
+    info.layout = pass.layout;
+    VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &pass.pipeline));
+    vkDestroyShaderModule(ctx.device, module, nullptr);
+}
+
+// Every variant's segment constants and timing, from the state createSim made for its first
+// plant (the plants of a variant share them).
+void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std::vector<uint32_t>& constantBase) {
+    std::vector<SimSegmentConstants> constants;
+    std::vector<SimVariant> variants(stage.variants.size());
+    constantBase.assign(stage.variants.size(), UINT32_MAX);
+    for (size_t i = 0; i < stage.plants.size(); ++i) {
+        const uint32_t v = stage.plants[i].variant;
+        if (constantBase[v] != UINT32_MAX) continue;
+        constantBase[v] = uint32_t(constants.size());
+        const SimState& st = stage.motion.sims[i];
+        const Skeleton& skeleton = stage.variants[v].skeleton;
+        for (size_t s = 0; s < st.parent.size(); ++s) {
+            const Segment& seg = skeleton.segments[s];
+            SimSegmentConstants c = {};
+            c.info[0] = st.parent[s];
+            c.info[1] = st.isLeaf[s];
+            c.relativeFrame = toVec4(st.relativeFrame[s]);
+            c.relativeOffset = glm::vec4(st.relativeOffset[s], st.length[s]);
+            c.inverseRigidity = glm::vec4(st.inverseRigidity[s], 0.0f);
+            c.restDeflection = glm::vec4(st.restDeflection[s], 0.0f);
+            c.frame = toVec4(seg.frame);
+            c.origin = glm::vec4(seg.origin, 0.0f);
+            constants.push_back(c);
+        }
+        SimVariant& out = variants[v];
+        out.scalars0 = {st.segmentFraction, st.gravity, st.restorationThreshold, st.restorationStart};
+        out.scalars1 = {st.restorationWindDrop, 0.0f, 0.0f, 0.0f};
+        for (int k = 0; k < 2; ++k) {
+            out.growth[k] = glm::vec4(st.timing[k].growth, 0.0f);
+            out.restoreTime[k] = glm::vec4(st.timing[k].restoreTime, 0.0f);
+            out.speed[k] = glm::vec4(st.timing[k].speed, 0.0f);
+            out.totalTime[k] = glm::vec4(st.timing[k].totalTime, 0.0f);
+        }
+    }
+    constants.resize(std::max<size_t>(constants.size(), 1));
+    pass.constants = createBuffer(ctx, constants.size() * sizeof(SimSegmentConstants), kStorage | kTransfer,
+                                  MemoryUse::Device);
+    uploadBuffer(ctx, pass.commandPool, pass.constants, constants.data(), pass.constants.size);
+    pass.variants = createBuffer(ctx, variants.size() * sizeof(SimVariant), kStorage | kTransfer, MemoryUse::Device);
+    uploadBuffer(ctx, pass.commandPool, pass.variants, variants.data(), pass.variants.size);
+}
+
+// Where each plant's segments and its variant's constants are, and its placement.
+std::vector<SimPlant> plantRecords(const Stage& stage, const std::vector<uint32_t>& constantBase) {
+    std::vector<SimPlant> plants(std::max<size_t>(stage.plants.size(), 1), SimPlant{});
+    for (size_t i = 0; i < stage.plants.size(); ++i) {
+        const PlantInstance& p = stage.plants[i];
+        plants[i].info[0] = p.segmentBase;
+        plants[i].info[1] = uint32_t(stage.variants[p.variant].skeleton.segments.size());
+        plants[i].info[2] = constantBase[p.variant];
+        plants[i].info[3] = p.variant;
+        plants[i].placement = p.placement;
+    }
+    return plants;
+}
+
+void writeSlotDescriptors(const Context& ctx, SimPass& pass, SimSlot& slot, const Buffer& output) {
+    VkDescriptorSetAllocateInfo alloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    alloc.descriptorPool = pass.descriptorPool;
+    alloc.descriptorSetCount = 1;
+    alloc.pSetLayouts = &pass.setLayout;
+    VK_CHECK(vkAllocateDescriptorSets(ctx.device, &alloc, &slot.descriptors));
+    static_assert(FROND_SIM_BINDING_SEGMENTS == 0 && FROND_SIM_BINDING_WINDS == 1 && FROND_SIM_BINDING_STATE == 2 &&
+                  FROND_SIM_BINDING_PLANTS == 3 && FROND_SIM_BINDING_CONSTANTS == 4 &&
+                  FROND_SIM_BINDING_VARIANTS == 5);
+    const VkBuffer buffers[kBindings] = {output.buffer, slot.winds.buffer, pass.state.buffer,
+                                         pass.plants.buffer, pass.constants.buffer, pass.variants.buffer};
+    VkDescriptorBufferInfo infos[kBindings];
+    VkWriteDescriptorSet writes[kBindings];
+    for (uint32_t b = 0; b < kBindings; ++b) {
+        infos[b] = {buffers[b], 0, VK_WHOLE_SIZE};
+        writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[b].dstSet = slot.descriptors;
+        writes[b].dstBinding = b;
+        writes[b].descriptorCount = 1;
+        writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes[b].pBufferInfo = &infos[b];
+    }
+    vkUpdateDescriptorSets(ctx.device, kBindings, writes, 0, nullptr);
+}
+
+}  // namespace
+
+std::string simPassUnsupported(const Context& ctx) {
+    uint32_t count = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &count, nullptr);
+    std::vector<VkQueueFamilyProperties> families(count);
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &count, families.data());
+    if (ctx.queueFamily >= count || !(families[ctx.queueFamily].queueFlags & VK_QUEUE_COMPUTE_BIT))
+        return std::string(ctx.properties.deviceName) + "'s graphics queue cannot run compute shaders";
+    return {};
+}
+
+SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Buffer> outputs, uint32_t maxSteps) {
+    SimPass pass;
+    pass.plantCount = uint32_t(stage.plants.size());
+    pass.segmentCount = uint32_t(stage.matrices.size());
+    pass.maxSteps = std::max(maxSteps, 1u);
+    pass.dt = stage.motion.def.dt;
+    // As stepSim computes it, on the CPU, so that both paths follow with the same alpha.
+    pass.alpha = 1.0f - std::exp(-pass.dt / stage.motion.def.windResponseTime);
+
+    VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+    poolInfo.queueFamilyIndex = ctx.queueFamily;
+    VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pass.commandPool));
+    createPipeline(ctx, pass);
+
+    uploadConstants(ctx, pass, stage, pass.constantBase);
+    const VkDeviceSize stateBytes = VkDeviceSize(std::max(pass.segmentCount, 1u)) * sizeof(SimSegmentState);
+    const VkDeviceSize plantBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * sizeof(SimPlant);
+    pass.state = createBuffer(ctx, stateBytes, kStorage | kTransfer, MemoryUse::Device);
+    pass.plants = createBuffer(ctx, plantBytes, kStorage | kTransfer, MemoryUse::Device);
+    pass.readback = createBuffer(ctx, stateBytes + plantBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+    const uint32_t slots = uint32_t(outputs.size());
+    VkDescriptorPoolSize poolSize = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * slots};
+    VkDescriptorPoolCreateInfo dpInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dpInfo.maxSets = slots;
+    dpInfo.poolSizeCount = 1;
+    dpInfo.pPoolSizes = &poolSize;
+    VK_CHECK(vkCreateDescriptorPool(ctx.device, &dpInfo, nullptr, &pass.descriptorPool));
+    pass.slots.resize(slots);
+    const VkDeviceSize windBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps * sizeof(glm::vec4);
+    for (uint32_t i = 0; i < slots; ++i) {
+        pass.slots[i].winds = createBuffer(ctx, windBytes, kStorage, MemoryUse::Upload);
+        writeSlotDescriptors(ctx, pass, pass.slots[i], outputs[i]);
+    }
+    uploadSimState(ctx, pass, stage);
+    return pass;
+}
+
+void destroySimPass(const Context& ctx, SimPass& pass) {
+    if (!pass.pipeline) return;
+    VK_CHECK(vkDeviceWaitIdle(ctx.device));
+    for (SimSlot& slot : pass.slots) destroyBuffer(ctx, slot.winds);
+    for (Buffer* b : {&pass.state, &pass.plants, &pass.constants, &pass.variants, &pass.readback})
+        destroyBuffer(ctx, *b);
+    vkDestroyDescriptorPool(ctx.device, pass.descriptorPool, nullptr);
+    vkDestroyPipeline(ctx.device, pass.pipeline, nullptr);
+    vkDestroyPipelineLayout(ctx.device, pass.layout, nullptr);
+    vkDestroyDescriptorSetLayout(ctx.device, pass.setLayout, nullptr);
+    vkDestroyCommandPool(ctx.device, pass.commandPool, nullptr);
+    pass = SimPass{};
+}
+
+void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
+    VK_CHECK(vkDeviceWaitIdle(ctx.device));
+    std::vector<SimSegmentState> state(std::max(pass.segmentCount, 1u), SimSegmentState{});
+    for (size_t i = 0; i < stage.plants.size(); ++i) {
+        const SimState& st = stage.motion.sims[i];
+        SimSegmentState* out = state.data() + stage.plants[i].segmentBase;
+        for (size_t s = 0; s < st.parent.size(); ++s) {
+            out[s].deflection = glm::vec4(st.deflection[s], 0.0f);
+            out[s].shown = glm::vec4(st.shown[s], 0.0f);
+            out[s].timer = glm::vec4(st.timer[s], 0.0f);
+            out[s].force = glm::vec4(st.force[s], 0.0f);
+            for (int a = 0; a < 3; ++a) out[s].mode[a] = uint32_t(st.mode[s][size_t(a)]);
+            out[s].local = toVec4(st.local[s]);
+            out[s].worldFrame = toVec4(st.worldFrame[s]);
+        }
+    }
+    uploadBuffer(ctx, pass.commandPool, pass.state, state.data(), pass.state.size);
+    std::vector<SimPlant> plants = plantRecords(stage, pass.constantBase);
+    for (size_t i = 0; i < stage.plants.size(); ++i) plants[i].held.x = stage.motion.sims[i].heldWind;
+    uploadBuffer(ctx, pass.commandPool, pass.plants, plants.data(), pass.plants.size);
+}
+
+std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slotIndex, uint32_t steps) {
+    SimSlot& slot = pass.slots[slotIndex % pass.slots.size()];
+    slot.steps = std::min(steps, pass.maxSteps);
+    slot.prepared = true;
+    return {static_cast<glm::vec4*>(slot.winds.mapped), size_t(pass.plantCount) * slot.steps};
+}
+
+bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slotIndex) {
+    if (!pass.pipeline) return false;
+    SimSlot& slot = pass.slots[slotIndex % pass.slots.size()];
+    if (!slot.prepared) return false;
+    slot.prepared = false;
+    // Before: the previous dispatch's writes of the state (and of this slot's matrices, two
+    // frames ago) and the copies of the state must be done and visible; the vertex shader's
+    // reads of this slot's matrices by its previous frame must be done (write after read).
+    VkMemoryBarrier2 before = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    before.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+                          VK_PIPELINE_STAGE_2_COPY_BIT;
+    before.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    before.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    before.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    VkDependencyInfo dep = {VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &before;
+    vkCmdPipelineBarrier2(cmd, &dep);
+
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pass.pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pass.layout, 0, 1, &slot.descriptors, 0, nullptr);
+    const uint32_t groups = (pass.plantCount + FROND_SIM_GROUP_SIZE - 1) / FROND_SIM_GROUP_SIZE;
+    // One dispatch per step (shaders/sim.comp says why), each reading what the one before wrote.
+    VkMemoryBarrier2 between = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    between.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    between.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    between.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    between.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    for (uint32_t k = 0; k <= slot.steps; ++k) {
+        if (k > 0) {
+            dep.pMemoryBarriers = &between;
+            vkCmdPipelineBarrier2(cmd, &dep);
+        }
+        const SimConstants constants = {slot.steps, k, pass.plantCount, k == slot.steps ? 1u : 0u, pass.dt, pass.alpha};
+        vkCmdPushConstants(cmd, pass.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
+        vkCmdDispatch(cmd, groups, 1, 1);
+    }
+
+    // After: skin.vert reads the matrices in this submission; a readback copies the state.
+    VkMemoryBarrier2 after = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    after.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+    after.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    after.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT;
+    after.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_TRANSFER_READ_BIT;
+    dep.pMemoryBarriers = &after;
+    vkCmdPipelineBarrier2(cmd, &dep);
+    slot.steps = 0;
+    return true;
+}
+
+void runSimPass(const Context& ctx, SimPass& pass, uint32_t slot) {
+    submitOnce(ctx, pass.commandPool, [&](VkCommandBuffer cmd) { recordSimPass(cmd, pass, slot); });
+}
+
+namespace {
+
+void copyStateToHost(const Context& ctx, SimPass& pass) {
+    VK_CHECK(vkDeviceWaitIdle(ctx.device));
+    submitOnce(ctx, pass.commandPool, [&](VkCommandBuffer cmd) {
+        // The frames' dispatches wrote the state; the fence waits do not order them with this
+        // copy for the device.
+        VkMemoryBarrier2 barrier = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+        barrier.srcStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT;
+        barrier.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT;
+        barrier.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+        barrier.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
+        VkDependencyInfo dep = {VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.memoryBarrierCount = 1;
+        dep.pMemoryBarriers = &barrier;
+        vkCmdPipelineBarrier2(cmd, &dep);
+        const VkBufferCopy state = {0, 0, pass.state.size};
+        vkCmdCopyBuffer(cmd, pass.state.buffer, pass.readback.buffer, 1, &state);
+        const VkBufferCopy plants = {0, pass.state.size, pass.plants.size};
+        vkCmdCopyBuffer(cmd, pass.plants.buffer, pass.readback.buffer, 1, &plants);
+        barrier.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+        barrier.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+        barrier.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+        barrier.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+        vkCmdPipelineBarrier2(cmd, &dep);
+    });
+}
+
+}  // namespace
+
+void readSimState(const Context& ctx, SimPass& pass, Stage& stage) {
+    copyStateToHost(ctx, pass);
+    const auto* state = static_cast<const SimSegmentState*>(pass.readback.mapped);
+    const auto* plants = reinterpret_cast<const SimPlant*>(static_cast<const char*>(pass.readback.mapped) +
+                                                           pass.state.size);
+    for (size_t i = 0; i < stage.plants.size(); ++i) {
+        SimState& st = stage.motion.sims[i];
+        const SimSegmentState* in = state + stage.plants[i].segmentBase;
+        for (size_t s = 0; s < st.parent.size(); ++s) {
+            st.deflection[s] = glm::vec3(in[s].deflection);
+            st.shown[s] = glm::vec3(in[s].shown);
+            st.timer[s] = glm::vec3(in[s].timer);
+            st.force[s] = glm::vec3(in[s].force);
+            for (int a = 0; a < 3; ++a) st.mode[s][size_t(a)] = AxisMode(in[s].mode[a]);
+            st.local[s] = toQuat(in[s].local);
+            st.chainRotation[s] = st.relativeFrame[s] * st.local[s];
+            st.worldFrame[s] = toQuat(in[s].worldFrame);
+        }
+        st.heldWind = plants[i].held.x;
+        st.time = stage.motion.time;
+    }
+}
+
+}  // namespace frond::gpu

@@ -1,0 +1,81 @@
+// The motion model stepped on the device (SimPath::Compute, `--sim gpu`): shaders/sim.comp runs
+// stepSim's algorithm with one invocation per plant and writes the segment matrices that
+// skin.vert reads in the same submission. The state of every plant's segments lives in a
+// device-local buffer; per frame the CPU writes only each plant's model-frame wind per step
+// (from plantWind) into the frame slot's mapped buffer. docs/architecture.md, "The compute pass".
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "engine/gpu/resources.h"
+#include "engine/stage/stage.h"
+
+namespace frond::gpu {
+
+struct SimSlot {
+    Buffer winds;                  // mapped: vec4 per plant per step, plant p's step k at p * steps + k
+    VkDescriptorSet descriptors = VK_NULL_HANDLE;
+    uint32_t steps = 0;            // what the next record dispatches
+    bool prepared = false;         // prepareSimFrame ran since the last record
+};
+
+struct SimPass {
+    VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
+    VkCommandPool commandPool = VK_NULL_HANDLE;  // uploads and readbacks
+    Buffer state, plants, constants, variants;   // device-local
+    Buffer readback;                             // host copy of state then plants
+    std::vector<SimSlot> slots;                  // one per frame in flight
+    std::vector<uint32_t> constantBase;          // per variant: its first segment constants
+    uint32_t plantCount = 0, segmentCount = 0;
+    uint32_t maxSteps = 0;                       // steps one frame can take (the winds' capacity)
+    float dt = 0.0f, alpha = 0.0f;
+};
+
+// Steps per frame the pass is sized for when the caller has no better figure: 2 s at the
+// default dt. The winds of `plants` plants for that many steps take plants * 4 KiB per slot.
+inline constexpr uint32_t kDefaultSimMaxSteps = 240;
+
+// An empty string when the context's queue can run the pass, else why not (one line).
+std::string simPassUnsupported(const Context& ctx);
+
+// Creates the pipeline and buffers for the stage's running motion model (stage.motion.active,
+// startMotion done) and uploads its state. `outputs` are the buffers of segment matrices the
+// pass writes, one per frame in flight (Renderer's FrameSlot::segments; each must hold every
+// plant's segments and have STORAGE_BUFFER usage). The pass keeps no pointer to the stage.
+SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Buffer> outputs,
+                      uint32_t maxSteps = kDefaultSimMaxSteps);
+void destroySimPass(const Context& ctx, SimPass& pass);
+
+// Replaces the device state by the stage's (stage.motion.sims, heldWind included), for a
+// stage whose motion restarted or that was stepped on the CPU. Waits for the device.
+void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage);
+
+// The winds of slot `slot`'s next dispatch: `steps` (at most pass.maxSteps) per plant, to be
+// written by the caller (plant p's step k at p * steps + k, w unused) before the slot is
+// recorded. The slot must be acquired (its fence waited). No allocation.
+std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slot, uint32_t steps);
+
+// Records the slot's dispatch when prepareSimFrame ran for it (else nothing) and the barrier
+// that makes its matrices visible to skin.vert and its state to a later copy; outside any
+// rendering, before the draws. Returns whether it recorded.
+bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slot);
+
+// Records the slot's prepared dispatch in a command buffer of its own, submits it and waits:
+// stepping without rendering (frond trace --sim gpu). Not for the frame loop.
+void runSimPass(const Context& ctx, SimPass& pass, uint32_t slot);
+
+// Copies the device state back into stage.motion.sims (deflection, shown, modes, timers,
+// forces, local, chainRotation, worldFrame, heldWind; time from the stage's clock), for
+// trace, export, a switch to the CPU path, and tests. Waits for the device: not for the
+// frame loop.
+void readSimState(const Context& ctx, SimPass& pass, Stage& stage);
+
+}  // namespace frond::gpu

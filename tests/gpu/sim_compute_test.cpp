@@ -1,0 +1,186 @@
+// The compute pass (--sim gpu, shaders/sim.comp) against the scalar reference stepSim: the
+// same scene stepped frame by frame through the frame player on both paths, the device state
+// read back, the stem's and leaf's tips compared. The fixture fails on any validation message,
+// synchronization validation included (engine/gpu/context.cpp turns it on).
+#include <cstring>
+
+#include "engine/app/trace_device.h"
+#include "gpu_test.h"
+
+namespace frond::test {
+namespace {
+
+constexpr float kTipTolerance = 1e-4f;  // m: docs/motion-model.md, "The compute path"
+
+Scene computeScene(int plants) {
+    Scene scene = defaultScene();
+    scene.field.plants = plants;
+    scene.wind.vector = glm::vec3(0.9f, 0.0f, 0.35f);
+    scene.wind.randomised = true;
+    scene.wind.seed = 7;
+    scene.wind.randomRange = 0.5f;
+    scene.wind.cutAt = 6.0;  // restoration and oscillation after the cut
+    scene.pose.kind = PoseKind::Sim;
+    return scene;
+}
+
+// Both paths of one scene: the reference stepped by advanceStage with stepSim, and the compute
+// path through app::advanceFrame and the renderer's frames.
+class SimCompute : public GpuTest {
+protected:
+    void start(const Scene& base) {
+        Scene scene = base;
+        scene.sim = SimPath::Scalar;
+        reference = createStage(scene);
+        ASSERT_TRUE(startMotion(reference, scene));
+        scene.sim = SimPath::Compute;
+        Result<app::Player> created = app::createPlayer(scene, gpu::Skinning::Gpu);
+        ASSERT_TRUE(created) << created.error();
+        player = std::move(*created);
+        gpu::RendererOptions options;
+        options.size = {32, 24};
+        options.readback = false;
+        renderer = app::createPlayerRenderer(ctx, player, options);
+        ASSERT_NE(renderer.sim.pipeline, VK_NULL_HANDLE);
+        constants = gpu::makePushConstants(stageViewProjection(player.stage, scene));
+    }
+    void TearDown() override {
+        gpu::destroyRenderer(ctx, renderer);
+        GpuTest::TearDown();
+    }
+    // One frame of `seconds` on both paths.
+    void frame(double seconds, int maxSteps) {
+        player.maxSteps = maxSteps;
+        gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, uint32_t(frames));
+        app::advanceFrame(player, renderer, slot, seconds, nullptr);
+        gpu::submitFrame(ctx, renderer, slot, gpu::Skinning::Gpu, constants);
+        ASSERT_TRUE(advanceStage(reference, seconds, maxSteps));
+        ++frames;
+    }
+    // Largest tip distance between the paths over every plant, after reading the device back.
+    float tipDifference() {
+        gpu::readSimState(ctx, renderer.sim, player.stage);
+        float worst = 0.0f;
+        for (size_t i = 0; i < reference.motion.sims.size(); ++i) {
+            const SimState& a = reference.motion.sims[i];
+            const SimState& b = player.stage.motion.sims[i];
+            for (int tip : {a.stemTip, a.leafTip})
+                if (tip > 0) worst = std::max(worst, glm::length(segmentTipPosition(a, tip) - segmentTipPosition(b, tip)));
+        }
+        return worst;
+    }
+
+    Stage reference;
+    app::Player player;
+    gpu::Renderer renderer;
+    gpu::PushConstants constants{};
+    int frames = 0;
+};
+
+TEST_F(SimCompute, DefaultPlantTipsMatchCpuThroughRandomisedWindAndCut) {
+    start(computeScene(1));
+    const SimState& sim = player.stage.motion.sims[0];
+    ASSERT_GT(sim.stemTip, 0);
+    const glm::vec3 rest = segmentTipPosition(sim, sim.stemTip);
+    float worst = 0.0f, swing = 0.0f;
+    for (int f = 0; f < 300; ++f) {  // 10 s at 30 frames per second
+        frame(1.0 / 30.0, 1 << 20);
+        if (f % 15 == 0) {
+            worst = std::max(worst, tipDifference());
+            swing = std::max(swing, glm::length(segmentTipPosition(sim, sim.stemTip) - rest));
+        }
+    }
+    worst = std::max(worst, tipDifference());
+    EXPECT_LE(worst, kTipTolerance);
+    EXPECT_EQ(player.stage.motion.steps, reference.motion.steps);
+    EXPECT_EQ(player.stage.motion.error, "");
+    EXPECT_GT(swing, 0.01f) << "the wind did not move the stem's tip, so nothing was compared";
+}
+
+TEST_F(SimCompute, FieldWithGustsTipsMatchCpu) {
+    Scene scene = computeScene(6);
+    scene.field.variants = 3;
+    start(scene);
+    float worst = 0.0f;
+    for (int f = 0; f < 300; ++f) {
+        frame(1.0 / 30.0, 1 << 20);
+        if (f % 30 == 0) worst = std::max(worst, tipDifference());
+    }
+    worst = std::max(worst, tipDifference());
+    EXPECT_LE(worst, kTipTolerance);
+}
+
+TEST_F(SimCompute, NoDriftOverSixHundredSeconds) {
+    Scene scene = computeScene(1);
+    scene.wind.cutAt = 400.0;
+    scene.segments = 6;  // a shorter chain keeps 72,000 steps on both paths quick
+    start(scene);
+    float worst = 0.0f;
+    // Frames of 2 s, 240 steps at the default dt (239 when the accumulator falls short): a frame
+    // of many steps is as many dispatches (shaders/sim.comp), compared every 50 s.
+    for (int f = 0; player.stage.motion.time < 600.0; ++f) {
+        frame(2.0, 240);
+        if (f % 25 == 0) worst = std::max(worst, tipDifference());
+    }
+    worst = std::max(worst, tipDifference());
+    EXPECT_EQ(player.stage.motion.steps, reference.motion.steps);
+    EXPECT_LE(worst, kTipTolerance);
+}
+
+TEST_F(SimCompute, SameSeedGivesTheSameBytes) {
+    const Scene scene = computeScene(4);
+    start(scene);
+    for (int f = 0; f < 60; ++f) frame(1.0 / 30.0, 1 << 20);
+    gpu::readSimState(ctx, renderer.sim, player.stage);
+    const std::vector<SimState> first = player.stage.motion.sims;
+    gpu::destroyRenderer(ctx, renderer);
+    frames = 0;
+    start(scene);
+    for (int f = 0; f < 60; ++f) frame(1.0 / 30.0, 1 << 20);
+    gpu::readSimState(ctx, renderer.sim, player.stage);
+    for (size_t i = 0; i < first.size(); ++i) {
+        const SimState& a = first[i];
+        const SimState& b = player.stage.motion.sims[i];
+        ASSERT_EQ(a.worldFrame.size(), b.worldFrame.size());
+        EXPECT_EQ(std::memcmp(a.worldFrame.data(), b.worldFrame.data(), a.worldFrame.size() * sizeof(glm::quat)), 0);
+        EXPECT_EQ(std::memcmp(a.deflection.data(), b.deflection.data(), a.deflection.size() * sizeof(glm::vec3)), 0);
+        EXPECT_EQ(a.heldWind, b.heldWind);
+    }
+}
+
+// The matrices skin.vert reads are the compute pass's: the frame drawn on the compute path
+// looks as the same pose drawn from the CPU's matrices.
+TEST_F(SimCompute, ComputedMatricesMatchCpuMatrices) {
+    start(computeScene(3));
+    for (int f = 0; f < 45; ++f) frame(1.0 / 30.0, 1 << 20);
+    gpu::finishFrames(ctx, renderer);
+    const uint32_t last = uint32_t(frames - 1) % uint32_t(renderer.slots.size());
+    const auto* gpuMatrices = static_cast<const SegmentMatrix*>(renderer.slots[last].segments.mapped);
+    float worst = 0.0f;
+    for (size_t s = 0; s < reference.matrices.size(); ++s)
+        for (int r = 0; r < 3; ++r) worst = std::max(worst, glm::length(gpuMatrices[s].rows[r] - reference.matrices[s].rows[r]));
+    EXPECT_LE(worst, kTipTolerance);
+}
+
+// frond trace --sim gpu: the same rows as the CPU trace, tips within the tolerance.
+TEST_F(GpuTest, TraceOnDeviceMatchesCpuTrace) {
+    Scene scene = computeScene(1);
+    scene.wind.cutAt = 1.5;
+    Result<app::SceneTrace> cpu = app::traceScene(scene, 3.0, "stem-mid");
+    ASSERT_TRUE(cpu) << cpu.error();
+    Result<app::SceneTrace> device = app::traceSceneOnDevice(ctx, scene, 3.0, "stem-mid");
+    ASSERT_TRUE(device) << device.error();
+    ASSERT_EQ(device->rows.size(), cpu->rows.size());
+    EXPECT_EQ(device->probe, cpu->probe);
+    float worst = 0.0f;
+    for (size_t r = 0; r < cpu->rows.size(); ++r) {
+        EXPECT_EQ(device->rows[r].t, cpu->rows[r].t);
+        EXPECT_EQ(device->rows[r].wind, cpu->rows[r].wind);
+        worst = std::max({worst, glm::length(device->rows[r].stemTip - cpu->rows[r].stemTip),
+                          glm::length(device->rows[r].leafTip - cpu->rows[r].leafTip)});
+    }
+    EXPECT_LE(worst, kTipTolerance);
+}
+
+}  // namespace
+}  // namespace frond::test
