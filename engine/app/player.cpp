@@ -100,14 +100,37 @@ gpu::Renderer createPlayerRenderer(const gpu::Context& ctx, const Player& player
                   player.stage.matrices, nullptr);
         gpu::placeStatic(ctx, renderer, world);
     }
-    if (usesComputePass(player)) {
-        // A device whose queue cannot run the pass steps on the CPU instead, and says so.
-        if (std::string why = gpu::simPassUnsupported(ctx); !why.empty())
-            std::fprintf(stderr, "frond: --sim gpu: %s; stepping on the CPU (--sim cpu) instead\n", why.c_str());
-        else
-            gpu::attachSimPass(ctx, renderer, player.stage, computeMaxSteps(player.stage));
-    }
+    syncSimPass(ctx, player, renderer);
     return renderer;
+}
+
+void syncSimPass(const gpu::Context& ctx, const Player& p, gpu::Renderer& renderer) {
+    if (!usesComputePass(p) || renderer.slots.empty()) return;
+    // A device whose queue cannot run the pass steps on the CPU instead (advanceFrame without a
+    // pass), and says so.
+    if (std::string why = gpu::simPassUnsupported(ctx); !why.empty()) {
+        std::fprintf(stderr, "frond: --sim gpu: %s; stepping on the CPU (--sim cpu) instead\n", why.c_str());
+        return;
+    }
+    const gpu::SimPass& pass = renderer.sim;
+    if (pass.pipeline && pass.plantCount == p.stage.plants.size() && pass.segmentCount == p.stage.matrices.size())
+        gpu::uploadSimState(ctx, renderer.sim, p.stage);
+    else
+        gpu::attachSimPass(ctx, renderer, p.stage, computeMaxSteps(p.stage));
+}
+
+void setPlayerPaths(const gpu::Context& ctx, Player& p, gpu::Renderer& renderer, SimPath sim,
+                    gpu::Skinning skinning) {
+    if (sim == SimPath::Compute && skinning != gpu::Skinning::Gpu) sim = SimPath::Batched;
+    const bool wasCompute = usesComputePass(p) && renderer.sim.pipeline;
+    if (wasCompute && sim != SimPath::Compute) {
+        gpu::finishFrames(ctx, renderer);
+        gpu::readSimState(ctx, renderer.sim, p.stage);
+        updateMatrices(p.stage);
+    }
+    p.skinning = skinning;
+    p.stage.motion.path = sim;
+    if (sim == SimPath::Compute && !wasCompute) syncSimPass(ctx, p, renderer);
 }
 
 FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot, double seconds,

@@ -30,9 +30,22 @@ struct Player {
 Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning);
 
 // A renderer for the player's stage and path: with the CPU path's buffers when it skins on the
-// CPU (or `options.cpuPath` asks for them), the static path's world vertices placed at rest.
+// CPU (or `options.cpuPath` asks for them), the static path's world vertices placed at rest,
+// and the compute pass (engine/gpu/sim_pass.h) when the motion model runs on SimPath::Compute
+// with GPU skinning.
 gpu::Renderer createPlayerRenderer(const gpu::Context& ctx, const Player& player,
                                    gpu::RendererOptions options);
+
+// The viewer's live switches of the motion model's path and the skinning path. Leaving
+// SimPath::Compute reads the device state back into stage.motion.sims and recomputes the
+// matrices; entering it sends the stage's state to the device (attaching the compute pass on
+// first use). Compute needs GPU skinning: CPU or static skinning with it moves the motion
+// model to SimPath::Batched. Waits for the device; between frames, not in the frame loop.
+void setPlayerPaths(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer, SimPath sim,
+                    gpu::Skinning skinning);
+// After the player's motion model (re)started (startMotion) on SimPath::Compute: its new
+// state to the device. Nothing on another path or before the renderer has slots.
+void syncSimPass(const gpu::Context& ctx, const Player& player, gpu::Renderer& renderer);
 
 // CPU time of one frame's work on the CPU, ms.
 struct FrameWork {

@@ -87,13 +87,18 @@ void frameLoop(ViewerState& st, ViewPlan& plan) {
 }
 
 // With --frames: one line of what was drawn, for scripts and tests.
-void printSummary(const ViewerState& st) {
+void printSummary(ViewerState& st) {
+    if (st.player.stage.motion.path == SimPath::Compute && st.renderer.sim.pipeline) {
+        gpu::readSimState(*st.ctx, st.renderer.sim, st.player.stage);  // the modes, from the device
+        st.sim.modes = stageModes(st.player.stage);
+    }
     const glm::vec3 w = st.wind.vector;
-    std::printf("frond view: %llu frames %ux%u on %s, %s skinning, %zu plants, %zu segments, "
+    std::printf("frond view: %llu frames %ux%u on %s, %s skinning, %s sim, %zu plants, %zu segments, "
                 "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, %.2f ms/frame\n",
                 static_cast<unsigned long long>(st.frame), st.swapchain.extent.width,
                 st.swapchain.extent.height, st.ctx->properties.deviceName,
-                gpu::skinningName(st.player.skinning), st.player.stage.plants.size(),
+                gpu::skinningName(st.player.skinning), simPathName(st.player.stage.motion.path),
+                st.player.stage.plants.size(),
                 st.player.stage.matrices.size(),
                 double(w.x), double(w.y), double(w.z), st.wind.randomised ? " randomised" : "",
                 st.sim.modes.restoring, st.sim.modes.oscillating, st.timings.frameMs);

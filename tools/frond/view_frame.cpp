@@ -76,7 +76,9 @@ void createViewSim(ViewerState& st) {
     if (!started) {
         stopViewSim(st);
         st.sim.error = started.error();
+        return;
     }
+    app::syncSimPass(*st.ctx, st.player, st.renderer);  // --sim gpu: the new state to the device
 }
 
 float aspectRatio(const ViewerState& st) {
@@ -162,7 +164,8 @@ bool drawFrame(ViewerState& st) {
         if (sinceLastMs > 0.0) smooth(st.timings.frameMs, sinceLastMs);
         smooth(st.timings.simMs, f.work.simMs);
         smooth(st.timings.skinMs, f.work.skinMs);
-        st.sim.modes = stageModes(st.player.stage);
+        // The compute path's modes stay on the device (reading them back would stall a frame).
+        st.sim.modes = st.player.stage.motion.path == SimPath::Compute ? ModeCounts{-1, -1} : stageModes(st.player.stage);
         if (!st.player.stage.motion.error.empty()) st.sim.error = st.player.stage.motion.error;
         st.sim.currentWind = st.player.stage.motion.wind;
         ++st.frame;

@@ -145,12 +145,25 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
     case GLFW_KEY_F1: st.showHelp = !st.showHelp; break;
     case GLFW_KEY_TAB: st.showPanel = !st.showPanel; break;
     case GLFW_KEY_G:
-        st.player.skinning = st.player.skinning == gpu::Skinning::Gpu ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
+        setViewPaths(st, st.player.stage.motion.path,
+                     st.player.skinning == gpu::Skinning::Gpu ? gpu::Skinning::Cpu : gpu::Skinning::Gpu);
+        break;
+    case GLFW_KEY_M:
+        setViewPaths(st, st.player.stage.motion.path == SimPath::Compute ? SimPath::Batched : SimPath::Compute,
+                     st.player.skinning);
         break;
     case GLFW_KEY_ESCAPE:
     case GLFW_KEY_Q: glfwSetWindowShouldClose(st.window, GLFW_TRUE); break;
     default: break;
     }
+}
+
+void setViewPaths(ViewerState& st, SimPath sim, gpu::Skinning skinning) {
+    // --sim gpu needs GPU skinning: asking for it skins on the GPU, and CPU skinning steps on
+    // the CPU.
+    if (sim == SimPath::Compute && st.player.stage.motion.path != SimPath::Compute) skinning = gpu::Skinning::Gpu;
+    app::setPlayerPaths(*st.ctx, st.player, st.renderer, sim, skinning);
+    st.scene.sim = st.player.stage.motion.path;  // a restart of the motion keeps it
 }
 
 void applyWind(ViewerState& st) {

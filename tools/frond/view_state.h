@@ -143,6 +143,10 @@ int parseKey(const std::string& name, int& mods);
 void createViewSim(ViewerState& state);
 // Stops the motion model (before the stage is re-segmented or replaced).
 void stopViewSim(ViewerState& state);
+// view_input.cpp: the paths
+// Switches the motion model's path (M, the panel) and the skinning (G, the panel) live;
+// --sim gpu goes with GPU skinning (app::setPlayerPaths).
+void setViewPaths(ViewerState& state, SimPath sim, gpu::Skinning skinning);
 // view_input.cpp: the wind
 // The scene's wind definition with the user's vector and randomised mode.
 WindDef viewWindDef(const ViewerState& state);

@@ -33,8 +33,10 @@ void panelWind(ViewerState& st) {
     if (ImGui::Button("cut (C)")) cutWind(st);
     const glm::vec3 w = st.sim.currentWind;
     ImGui::Text("wind now  %.3f %.3f %.3f", double(w.x), double(w.y), double(w.z));
-    ImGui::Text("segment-axes restoring %d, oscillating %d", st.sim.modes.restoring,
-                st.sim.modes.oscillating);
+    if (st.sim.modes.restoring >= 0)
+        ImGui::Text("segment-axes restoring %d, oscillating %d", st.sim.modes.restoring, st.sim.modes.oscillating);
+    else
+        ImGui::TextUnformatted("segment-axes' modes: on the device (--sim gpu)");
     ImGui::Checkbox("paused (Space)", &st.paused);
     ImGui::SameLine();
     if (ImGui::Button("step (N)")) st.stepOnce = st.paused;
@@ -56,10 +58,18 @@ void panelModel(ViewerState& st) {
     int path = st.player.skinning == gpu::Skinning::Cpu ? 1 : 0;
     ImGui::TextUnformatted("skinning (G)");
     ImGui::SameLine();
-    ImGui::RadioButton("GPU", &path, 0);
+    ImGui::RadioButton("GPU##skin", &path, 0);
     ImGui::SameLine();
-    ImGui::RadioButton("CPU", &path, 1);
-    st.player.skinning = path == 1 ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
+    ImGui::RadioButton("CPU##skin", &path, 1);
+    int sim = st.player.stage.motion.path == SimPath::Compute ? 0 : 1;
+    ImGui::TextUnformatted("simulation (M)");
+    ImGui::SameLine();
+    ImGui::RadioButton("GPU##sim", &sim, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("CPU##sim", &sim, 1);
+    const gpu::Skinning skinning = path == 1 ? gpu::Skinning::Cpu : gpu::Skinning::Gpu;
+    const SimPath simPath = sim == 0 ? SimPath::Compute : SimPath::Batched;
+    if (skinning != st.player.skinning || simPath != st.player.stage.motion.path) setViewPaths(st, simPath, skinning);
     if (!st.message.empty()) ImGui::TextWrapped("%s", st.message.c_str());
     ImGui::TextDisabled("F1 or H: keys");
 }
@@ -77,6 +87,7 @@ void keyMap(ViewerState& st) {
         {"Z / Shift+Z", "wind z up / down"}, {"R", "randomised wind on / off"},
         {"C", "cut the wind to zero"},    {"Space", "pause"},
         {"N", "step one frame (paused)"}, {"G", "GPU / CPU skinning"},
+        {"M", "simulation in a compute shader / on the CPU"},
         {"[ / ]", "segments per part / 2, x 2"}, {"- / =", "plants / 2, x 2"},
         {"P or F12", "screenshot PNG"},   {"Tab", "panel on / off"},
         {"F1 or H", "this key map"},      {"Esc or Q", "quit"},
