@@ -43,7 +43,7 @@ endif()
 # trace files), so the unit tests link it under the sanitizers too; frond_player is the frame
 # player over engine/gpu.
 set(APP_PLAYER ${CMAKE_CURRENT_SOURCE_DIR}/app/player.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/cpu_skinning.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/app/trace_device.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/app/trace_device.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/bake_device.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/app/bench.cpp)
 file(GLOB APP CONFIGURE_DEPENDS app/*.cpp)
 list(REMOVE_ITEM APP ${APP_PLAYER})

@@ -15,8 +15,8 @@ expected = {
     "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples"] + wind + device,
     "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples"] + wind + device,
     "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples"] + wind + device,
-    "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind,
-    "export": scene + ["--fps", "--out", "--bake"] + wind,
+    "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind + device,  # device: --sim gpu
+    "export": scene + ["--fps", "--out", "--bake"] + wind + device,
     "info": ["--scene", "--segments", "--json"],
 }
 # Flags whose meaning is the command's own, named here so that no other may differ unnoticed.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # render_sim_gpu.sh FROND: `render --sim gpu` steps the motion model in the compute pass and
 # draws every frame from its matrices (validation layer on, synchronization included): the
-# frames are written and the plant moves between them; `trace --sim gpu` writes its rows.
+# frames are written and the plant moves between them; `trace --sim gpu` writes its rows and
+# `export --sim gpu --bake` its clip.
 set -eu
 frond=$1
 work=$(mktemp -d)
@@ -16,3 +17,7 @@ fi
 FROND_VALIDATION=1 "$frond" trace --sim gpu --seconds 0.5 --csv "$work/trace.csv" >"$work/trace.out"
 cat "$work/trace.out"
 [ "$(wc -l <"$work/trace.csv")" -eq 62 ] || { echo "FAIL: expected a header and 61 rows"; exit 1; }
+FROND_VALIDATION=1 "$frond" export --sim gpu --bake 0.5 --fps 24 --out "$work/plant.glb" >"$work/export.out"
+cat "$work/export.out"
+grep -q ', 13 frames at 24 fps -> ' "$work/export.out" || { echo "FAIL: export summary"; exit 1; }
+[ -s "$work/plant.glb" ] || { echo "FAIL: no plant.glb"; exit 1; }

@@ -4,6 +4,7 @@
 // synchronization validation included (engine/gpu/context.cpp turns it on).
 #include <cstring>
 
+#include "engine/app/bake_device.h"
 #include "engine/app/trace_device.h"
 #include "gpu_test.h"
 
@@ -180,6 +181,30 @@ TEST_F(GpuTest, TraceOnDeviceMatchesCpuTrace) {
                           glm::length(device->rows[r].leafTip - cpu->rows[r].leafTip)});
     }
     EXPECT_LE(worst, kTipTolerance);
+}
+
+// frond export --bake --sim gpu: the same frames as the CPU's bake, every joint's rotation
+// within the tolerance (a quaternion's components, so about radians / 2).
+TEST_F(GpuTest, BakeOnDeviceMatchesCpuBake) {
+    constexpr float kRotationTolerance = 1e-4f;
+    Scene scene = computeScene(1);
+    scene.wind.cutAt = 1.0;
+    Stage cpuStage = createStage(scene), deviceStage = createStage(scene);
+    ASSERT_TRUE(startMotion(cpuStage, scene));
+    ASSERT_TRUE(startMotion(deviceStage, scene));
+    Result<BakedClip> cpu = app::bakeMotion(cpuStage, 2.0, 24.0);
+    ASSERT_TRUE(cpu) << cpu.error();
+    Result<BakedClip> device = app::bakeMotionOnDevice(ctx, deviceStage, 2.0, 24.0);
+    ASSERT_TRUE(device) << device.error();
+    ASSERT_EQ(device->frames, cpu->frames);
+    ASSERT_EQ(device->local.size(), cpu->local.size());
+    EXPECT_EQ(deviceStage.motion.steps, cpuStage.motion.steps);
+    float worst = 0.0f;
+    for (size_t i = 0; i < cpu->local.size(); ++i) {
+        const glm::quat d = device->local[i], c = cpu->local[i];
+        worst = std::max(worst, glm::length(glm::vec4(d.x - c.x, d.y - c.y, d.z - c.z, d.w - c.w)));
+    }
+    EXPECT_LE(worst, kRotationTolerance);
 }
 
 }  // namespace

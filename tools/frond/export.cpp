@@ -1,10 +1,12 @@
 // frond export: the plant as a skinned glTF 2.0 file (engine/model/export.h), optionally with
-// one animation clip baked from the motion model (engine/app/bake.h). No Vulkan.
+// one animation clip baked from the motion model (engine/app/bake.h). No Vulkan, except for
+// --bake with --sim gpu: the compute pass steps (engine/app/bake_device.h).
 #include <cstdio>
 #include <memory>
 
 #include "command.h"
 #include "engine/app/bake.h"
+#include "engine/app/bake_device.h"
 #include "engine/model/export.h"
 
 namespace frond::cli {
@@ -33,6 +35,23 @@ std::string resolveExport(const ExportArgs& a, Scene& scene) {
     return {};
 }
 
+// --sim gpu: the clip baked on the device; exit code in `code` (1 no device or a refused
+// step, 2 a device that cannot run the pass, 3 a validation message).
+Result<BakedClip> bakeOnDevice(const ExportArgs& a, Stage& stage, double fps, int& code) {
+    Result<gpu::Context> created = gpu::createContext(contextOptions(a.flags));
+    code = kExitFailure;
+    if (!created) return Error{"--sim gpu: " + created.error()};
+    Result<BakedClip> baked = Error{"--sim gpu: " + gpu::simPassUnsupported(*created) + "; use --sim cpu"};
+    if (gpu::simPassUnsupported(*created).empty()) baked = app::bakeMotionOnDevice(*created, stage, a.bake, fps);
+    else code = kExitUsage;
+    if (baked && gpu::validationMessages(*created) > 0) {
+        code = kExitValidation;
+        baked = Error{"the Vulkan validation layer reported messages (printed above)"};
+    }
+    gpu::destroyContext(*created);
+    return baked;
+}
+
 int run(const ExportArgs& a) {
     if (std::optional<Error> e = checkExportPath(a.out)) return fail(kCmd, "--out " + e->message, kExitUsage);
     Result<Scene> scene = app::sceneFromFlags(a.flags);
@@ -50,8 +69,10 @@ int run(const ExportArgs& a) {
             return fail(kCmd, error, kExitUsage);
         Result<bool> started = startMotion(stage, *scene);
         if (!started) return fail(kCmd, started.error(), kExitUsage);
-        Result<BakedClip> baked = app::bakeMotion(stage, a.bake, fps);
-        if (!baked) return fail(kCmd, baked.error(), kExitFailure);
+        int code = kExitFailure;
+        Result<BakedClip> baked = scene->sim == SimPath::Compute ? bakeOnDevice(a, stage, fps, code)
+                                                                 : app::bakeMotion(stage, a.bake, fps);
+        if (!baked) return fail(kCmd, baked.error(), code);
         clip = std::move(*baked);
     }
     ExportOptions options;
@@ -82,7 +103,7 @@ Command addExportCommand(CLI::App& root) {
         "written, 2 bad input.");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kFpsFlag | app::kSegmentsFlag |
-                           app::kSeedFlag | app::kWindFlags | app::kSimFlag);
+                           app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags);
     app->add_option("--out", args->out, "Write here; the extension (.gltf or .glb) picks the format (required)")
         ->required()->option_text("FILE");
     app->add_option("--bake", args->bake,
