@@ -2,6 +2,7 @@
 // same scene stepped frame by frame through the frame player on both paths, the device state
 // read back, the stem's and leaf's tips compared. The fixture fails on any validation message,
 // synchronization validation included (engine/gpu/context.cpp turns it on).
+#include <algorithm>
 #include <cstring>
 
 #include "engine/app/bake_device.h"
