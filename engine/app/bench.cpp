@@ -19,10 +19,14 @@ double median(std::vector<double> v) {
 PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
                         int frames, int warmup, ThreadPool& pool,
                         const std::shared_ptr<const ModelMesh>& model) {
+    // The compute pass writes what GPU skinning reads; the CPU path under --sim gpu steps on
+    // the CPU's default (batched) path, as the viewer's G key does.
+    Scene own = scene;
+    if (own.sim == SimPath::Compute && skinning != gpu::Skinning::Gpu) own.sim = SimPath::Batched;
     Player player;
-    player.stage = model ? createModelStage(scene, model) : createStage(scene);
+    player.stage = model ? createModelStage(own, model) : createStage(own);
     player.skinning = skinning;
-    (void)startMotion(player.stage, scene);  // validated by the caller
+    (void)startMotion(player.stage, own);  // validated by the caller
     gpu::RendererOptions options;
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
     options.samples = uint32_t(scene.render.samples);
@@ -38,6 +42,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     const bool timestamps = renderer.timestamps != VK_NULL_HANDLE;
     const std::string error = player.stage.motion.error;
     const VkSampleCountFlagBits samples = renderer.samples;
+    const bool computePass = renderer.sim.pipeline != VK_NULL_HANDLE;
     gpu::destroyRenderer(ctx, renderer);
 
     // Drop the warm-up. A frame's interval is from its start to the next frame's start.
@@ -60,7 +65,10 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.skinMs = median(skinMs);
     p.appCpuMs = median(cpuMs);
     p.gpuMs = timestamps ? median(gpuMs) : -1.0;
-    p.simNsPerSegmentStep = nsPerSegmentStep.empty() ? -1.0 : median(nsPerSegmentStep);
+    // On the compute path the step runs on the device (inside gpu_ms); sim_ms is only the
+    // CPU's share (the winds), so no per-segment-step figure is made of it.
+    const bool onDevice = player.stage.motion.path == SimPath::Compute && computePass;
+    p.simNsPerSegmentStep = nsPerSegmentStep.empty() || onDevice ? -1.0 : median(nsPerSegmentStep);
     p.stepsPerFrame = median(steps);
     p.error = error;
     p.warnings = warnings;

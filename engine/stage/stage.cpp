@@ -247,6 +247,31 @@ void computeDelays(Stage& s) {
 
 namespace {
 
+// The batches of the Batched path from the plants' states as they are: the plants of each
+// variant in order, kBatchLanes to a batch, the last partly filled.
+void buildBatches(Stage& s) {
+    StageMotion& m = s.motion;
+    m.batches.clear();
+    m.simsBehind = false;
+    for (size_t v = 0; v < s.variants.size(); ++v) {
+        std::shared_ptr<const BatchVariant> variant;
+        PlantBatch* open = nullptr;
+        for (size_t i = 0; i < s.plants.size(); ++i) {
+            if (s.plants[i].variant != v) continue;
+            if (!variant) variant = std::make_shared<const BatchVariant>(createBatchVariant(m.sims[i], &s.variants[v].skeleton));
+            if (!open || open->sim.lanes == kBatchLanes) {
+                m.batches.push_back(PlantBatch{createBatch(variant, m.sims[i], 1), {}});
+                open = &m.batches.back();
+                open->sim.lanes = 0;
+            }
+            const uint32_t lane = open->sim.lanes++;
+            open->plants[lane] = uint32_t(i);
+            loadLane(open->sim, lane, m.sims[i]);
+            setLanePlacement(open->sim, lane, s.plants[i].placement);
+        }
+    }
+}
+
 // One state per plant from the skeletons as they are now: each plant's drooped rest shape,
 // posed at rest. m.def must be valid.
 Result<bool> createSims(Stage& s) {
@@ -269,23 +294,7 @@ Result<bool> createSims(Stage& s) {
         const glm::mat3 linear(p.placement);
         m.toModel.push_back(glm::transpose(linear) / glm::length(linear[0]));
     }
-    if (m.path != SimPath::Batched) return true;
-    // The plants of each variant in order, kBatchLanes to a batch; the last partly filled.
-    for (size_t v = 0; v < s.variants.size(); ++v) {
-        const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(perVariant[v], &s.variants[v].skeleton));
-        PlantBatch* open = nullptr;
-        for (size_t i = 0; i < s.plants.size(); ++i) {
-            if (s.plants[i].variant != v) continue;
-            if (!open || open->sim.lanes == kBatchLanes) {
-                m.batches.push_back(PlantBatch{createBatch(variant, perVariant[v], 1), {}});
-                open = &m.batches.back();
-                open->sim.lanes = 0;
-            }
-            const uint32_t lane = open->sim.lanes++;
-            open->plants[lane] = uint32_t(i);
-            setLanePlacement(open->sim, lane, s.plants[i].placement);
-        }
-    }
+    if (m.path == SimPath::Batched) buildBatches(s);
     return true;
 }
 
@@ -444,6 +453,15 @@ void syncPlantStates(Stage& s) {
         }
     }
     m.simsBehind = false;
+}
+
+void setStagePath(Stage& s, SimPath path) {
+    StageMotion& m = s.motion;
+    if (m.path == path) return;
+    syncPlantStates(s);
+    m.batches.clear();
+    m.path = path;
+    if (m.active && path == SimPath::Batched) buildBatches(s);
 }
 
 void stopMotion(Stage& s) {

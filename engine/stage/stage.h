@@ -132,6 +132,10 @@ Result<int> advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, T
 // field's state: not for every frame.
 void syncPlantStates(Stage& stage);
 
+// Moves a running motion to another path mid-run: the plants' states carry over (from and into
+// the batches as the paths need), so the motion goes on where it was. Allocates.
+void setStagePath(Stage& stage, SimPath path);
+
 // Stops the motion model and drops its states (the viewer before re-cutting the skeletons).
 void stopMotion(Stage& stage);
 

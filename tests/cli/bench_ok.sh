@@ -46,3 +46,32 @@ PY
 FROND_VALIDATION=1 "$frond" bench --plants 1 --frames 2 --warmup 0 --size 32x32 --repeats 1 --paths gpu \
   --samples 1 --json "$work/one.json" >/dev/null
 python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["runs"][0]["gpu"]["samples"]; assert s == 1, s; print("ok: --samples 1 used 1 sample")' "$work/one.json"
+# --paths motion: the simulation alone, per sim path; every key and a per-segment-step figure.
+# --sim gpu on the gpu path: the step is on the device, so no CPU per-segment-step figure.
+for sim in cpu scalar; do
+  "$frond" bench --plants 1,20 --frames 3 --warmup 1 --repeats 2 --paths motion --sim "$sim" \
+    --json "$work/motion-$sim.json" >/dev/null
+done
+FROND_VALIDATION=1 "$frond" bench --plants 2 --frames 3 --warmup 1 --repeats 1 --size 32x32 --samples 1 \
+  --paths gpu,cpu --sim gpu --json "$work/compute.json" >/dev/null
+python3 - "$work" <<'PY'
+import json, os, sys
+work = sys.argv[1]
+for sim in ("cpu", "scalar"):
+    doc = json.load(open(os.path.join(work, f"motion-{sim}.json")))
+    assert doc["sim"] == {"cpu": "cpu", "scalar": "scalar"}[sim], doc["sim"]
+    assert doc["simd_target"], doc
+    for run in doc["runs"]:
+        m = run["motion"]
+        assert m["sim_ns_per_segment_step"] > 0, m
+        assert m["steps_per_frame"] >= 1, m
+        lo, med, hi = m["spread"]["sim_ns_per_segment_step"]
+        assert lo <= med <= hi, m["spread"]
+doc = json.load(open(os.path.join(work, "compute.json")))
+assert doc["sim"] == "gpu", doc["sim"]
+run = doc["runs"][0]
+assert run["gpu"]["fps"] > 0 and run["gpu"]["steps_per_frame"] >= 1, run["gpu"]
+assert run["gpu"]["sim_ns_per_segment_step"] is None, run["gpu"]  # stepped on the device
+assert run["cpu"]["sim_ns_per_segment_step"] > 0, run["cpu"]      # stepped on the CPU
+print("ok: --paths motion and --sim gpu figures")
+PY

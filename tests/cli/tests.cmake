@@ -3,6 +3,7 @@ set(FROND_BIN $<TARGET_FILE:frond>)
 set(CLI_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_test(NAME cli.render_writes_frames COMMAND ${CLI_DIR}/render_ok.sh ${FROND_BIN})
+add_test(NAME cli.render_sim_gpu COMMAND ${CLI_DIR}/render_sim_gpu.sh ${FROND_BIN})
 add_test(NAME cli.help_describes_every_flag COMMAND ${CLI_DIR}/help_ok.sh ${FROND_BIN})
 add_test(NAME cli.bench_writes_every_documented_key COMMAND ${CLI_DIR}/bench_ok.sh ${FROND_BIN})
 
@@ -25,6 +26,8 @@ frond_bad_input(segments_zero 2 "--segments" render --segments 0)
 frond_bad_input(fps_nan 2 "--fps" render --fps nan)
 frond_bad_input(unknown_flag 2 "--bogus" render --bogus)
 frond_bad_input(unknown_skinning 2 "--skinning" render --skinning gpux)
+frond_bad_input(unknown_sim 2 "--sim" render --sim bogus)
+frond_bad_input(sim_gpu_cpu_skinning 2 "--skinning gpu" render --sim gpu --skinning cpu)
 frond_bad_input(samples_three 2 "--samples" render --samples 3)
 frond_bad_input(samples_zero 2 "--samples" render --samples 0)
 frond_bad_input(samples_garbled 2 "--samples" render --samples four)
@@ -45,6 +48,7 @@ function(frond_trace_bad_input name code text)
                    --csv @OUT@/trace.csv --svg @OUT@/trace.svg)
 endfunction()
 frond_trace_bad_input(dt_zero 2 "--dt" --dt 0)
+frond_trace_bad_input(sim_gpu_without_device 1 "--sim gpu: no usable Vulkan device" --sim gpu --device no-such-device)
 frond_trace_bad_input(dt_negative 2 "--dt" --dt -1)
 frond_trace_bad_input(dt_nan 2 "--dt" --dt nan)
 frond_trace_bad_input(dt_too_large 2 "--dt" --dt 0.1)
@@ -100,6 +104,7 @@ foreach(case "bench_unknown_path|--paths gpu,cpux|bench|--paths|gpu,cpux"
              "view_cut_negative|--cut-at|view|--cut-at|-1"
              "view_samples_three|--samples|view|--samples|3"
              "bench_samples_three|--samples|bench|--samples|3"
+             "bench_motion_sim_gpu|--paths motion|bench|--sim|gpu|--paths|motion"
              "bench_scene_samples_16|render.samples|bench|--scene|${CLI_DIR}/data/samples_16.json")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)

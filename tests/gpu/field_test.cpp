@@ -116,7 +116,7 @@ struct AllocationCase {
     gpu::Skinning skinning;
     const char* model;  // under tests/data/external; null: a field of generated plants
     int segments;       // per part
-    SimPath sim = SimPath::Batched;
+    SimPath sim = SimPath::Batched;  // Compute: the compute pass steps, the CPU writes winds
 };
 
 class FrameWorkAllocations : public GpuTest, public ::testing::WithParamInterface<AllocationCase> {};
@@ -163,6 +163,7 @@ TEST_P(FrameWorkAllocations, NoHeapAllocationOnAnyFrondThread) {
 INSTANTIATE_TEST_SUITE_P(
     Paths, FrameWorkAllocations,
     ::testing::Values(AllocationCase{"GpuPathField", gpu::Skinning::Gpu, nullptr, 20},
+                      AllocationCase{"ComputeSimField", gpu::Skinning::Gpu, nullptr, 20, SimPath::Compute},
                       AllocationCase{"CpuPathField", gpu::Skinning::Cpu, nullptr, 20},
                       AllocationCase{"GpuPathModelOver2048Segments", gpu::Skinning::Gpu,
                                      "kenney_grass/grass.glb", 256},

@@ -184,5 +184,39 @@ TEST(Stage, BatchedFieldMatchesTheScalarFieldAndWritesTheSameMatricesStraightToA
     EXPECT_NE(std::memcmp(target.data(), batched.matrices.data(), target.size() * sizeof(SegmentMatrix)), 0);
 }
 
+// A path switch mid-run (the viewer's M key) carries every plant's state over: a field switched
+// from the batched path to the scalar one and back moves as one that stayed batched.
+TEST(Stage, SwitchingTheSimPathMidRunCarriesTheMotionOver) {
+    Scene scene = defaultScene();
+    scene.field.plants = 19;  // 8 variants, one batch each
+    scene.wind.vector = glm::vec3(0.7f, 0.0f, -0.4f);
+    scene.wind.randomised = true;
+    scene.wind.cutAt = 2.5;
+    Stage stayed = createStage(scene), switched = createStage(scene);
+    ASSERT_TRUE(startMotion(stayed, scene));
+    ASSERT_TRUE(startMotion(switched, scene));
+    float worst = 0.0f;
+    for (int frame = 0; frame < 300; ++frame) {
+        if (frame == 70) {
+            setStagePath(switched, SimPath::Scalar);
+            EXPECT_TRUE(switched.motion.batches.empty());
+        }
+        if (frame == 190) {
+            setStagePath(switched, SimPath::Batched);
+            EXPECT_EQ(switched.motion.batches.size(), stayed.motion.batches.size());
+        }
+        ASSERT_TRUE(advanceStage(stayed, 1.0 / 60.0));
+        ASSERT_TRUE(advanceStage(switched, 1.0 / 60.0));
+        for (size_t i = 0; i < stayed.matrices.size(); ++i)
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 4; ++c)
+                    worst = std::max(worst, std::fabs(stayed.matrices[i].rows[r][c] - switched.matrices[i].rows[r][c]));
+    }
+    EXPECT_LT(worst, 1e-5f);
+    // And the switch did move the motion on: it is not at rest when compared.
+    syncPlantStates(stayed);
+    EXPECT_GT(stageModes(stayed).restoring + stageModes(stayed).oscillating, 0);
+}
+
 }  // namespace
 }  // namespace frond

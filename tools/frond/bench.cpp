@@ -16,10 +16,10 @@ namespace {
 
 const std::string kCmd = "bench";
 const char* const kFigures =
-    "fps: min, median and max over the repeats of each repeat's median frame; the other columns "
-    "are medians of the repeats' medians per frame: sim = motion model + segment matrices, "
-    "ns/seg-st = sim over segments x steps taken, skin = CPU skinning or matrix upload, app cpu = this thread's CPU work on a frame (sim, skin, "
-    "recording, submission), gpu = device time (timestamps)";
+    "fps: min, median and max over the repeats of each repeat's median frame; the other columns are medians of the "
+    "repeats' medians per frame: sim = motion model + segment matrices (--sim gpu: the winds; the step is in gpu), "
+    "ns/seg-st = sim over segments x steps taken, skin = CPU skinning or matrix upload, app cpu = this thread's CPU "
+    "work on a frame (sim, skin, recording, submission), gpu = device time (timestamps)";
 
 struct BenchArgs {
     app::SceneFlags flags;
@@ -132,6 +132,8 @@ int runBench(const BenchArgs& a) {
     for (std::string path; std::getline(paths, path, ',');)
         if (path != "gpu" && path != "cpu" && path != "static" && path != "motion")
             return fail(kCmd, "--paths " + a.paths + ": '" + path + "' is not one of gpu, cpu, static, motion", kExitUsage);
+        else if (path == "motion" && scene->sim == SimPath::Compute)
+            return fail(kCmd, "--paths motion times the CPU's step; --sim gpu's is in the gpu path's gpu ms (use --sim cpu or scalar)", kExitUsage);
     std::shared_ptr<const ModelMesh> model;
     if (!scene->model.file.empty()) {
         Result<std::shared_ptr<const ModelMesh>> loaded = loadStageModel(*scene);
@@ -188,10 +190,9 @@ Command addBenchCommand(CLI::App& root) {
     app->add_option("--repeats", args->repeats, "Measurements of each path and plant count, each with its own "
                     "warm-up, reduced to min, median and max")
         ->capture_default_str()->check(CLI::Range(1, 100))->option_text("N");
-    app->add_option("--json", args->json,
-                    "Also write the figures as JSON: per run and path the medians over the repeats "
-                    "(fps, frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms), samples, repeats, and "
-                    "spread: each figure's [min, median, max]")
+    app->add_option("--json", args->json, "Also write the figures as JSON: per run and path the medians over the repeats (fps, "
+                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame), samples, "
+                    "repeats, and spread: each figure's [min, median, max]")
         ->option_text("FILE");
     return {app, [args] { return runBench(*args); }};
 }
