@@ -4,6 +4,8 @@
 #include <chrono>
 #include <vector>
 
+#include "engine/gpu/sim_pass.h"
+
 namespace frond::app {
 
 namespace {
@@ -84,10 +86,50 @@ Spread spreadOf(std::vector<double> values) {
 
 namespace {
 
-PathFigures measureSim(const Scene& scene, int frames, int warmup, ThreadPool& pool,
+// The compute pass alone (measureSimRepeated on SimPath::Compute): each frame the winds of its
+// fixed steps, then one submission of the pass, waited for.
+PathFigures measureSimOnDevice(const gpu::Context& ctx, Stage& stage, int frames, int warmup) {
+    const double segments = double(stage.matrices.size());
+    gpu::Buffer matrices = gpu::createBuffer(ctx, std::max<size_t>(stage.matrices.size(), 1) * sizeof(SegmentMatrix),
+                                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, gpu::MemoryUse::Device);
+    gpu::SimPass pass = gpu::createSimPass(ctx, stage, {&matrices, 1}, 16);
+    std::vector<double> simMs, windMs, nsPerSegmentStep, steps;
+    for (int f = 0; f < warmup + frames && stage.motion.active; ++f) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const int taken = takeFixedSteps(stage, 1.0 / 60.0, 16);
+        const std::span<glm::vec4> winds = gpu::prepareSimFrame(pass, 0, uint32_t(taken));
+        for (size_t i = 0; i < stage.plants.size(); ++i)
+            for (int k = 0; k < taken; ++k)
+                winds[i * size_t(taken) + size_t(k)] = glm::vec4(plantWind(stage, i, stage.motion.steps + k), 0.0f);
+        advanceClock(stage, taken);
+        const auto t1 = std::chrono::steady_clock::now();
+        gpu::runSimPass(ctx, pass, 0);
+        const auto t2 = std::chrono::steady_clock::now();
+        if (f < warmup) continue;
+        const double ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+        simMs.push_back(ms);
+        windMs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        steps.push_back(double(taken));
+        if (taken > 0) nsPerSegmentStep.push_back(ms * 1e6 / (segments * double(taken)));
+    }
+    gpu::destroySimPass(ctx, pass);
+    gpu::destroyBuffer(ctx, matrices);
+    PathFigures p;
+    p.simMs = median(simMs);
+    p.appCpuMs = median(windMs);
+    p.frameMs = p.simMs + p.appCpuMs;
+    p.fps = p.frameMs > 0 ? 1000.0 / p.frameMs : 0.0;
+    p.skinMs = p.gpuMs = -1.0;
+    p.simNsPerSegmentStep = nsPerSegmentStep.empty() ? -1.0 : median(nsPerSegmentStep);
+    p.stepsPerFrame = median(steps);
+    return p;
+}
+
+PathFigures measureSim(const gpu::Context& ctx, const Scene& scene, int frames, int warmup, ThreadPool& pool,
                        const std::shared_ptr<const ModelMesh>& model) {
     Stage stage = model ? createModelStage(scene, model) : createStage(scene);
     (void)startMotion(stage, scene);  // validated by the caller
+    if (scene.sim == SimPath::Compute) return measureSimOnDevice(ctx, stage, frames, warmup);
     const double segments = double(stage.matrices.size());
     std::vector<double> simMs, nsPerSegmentStep, steps;
     for (int f = 0; f < warmup + frames; ++f) {
@@ -135,10 +177,10 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
 
 }  // namespace
 
-PathSpread measureSimRepeated(const Scene& scene, int frames, int warmup, int repeats, ThreadPool& pool,
-                              const std::shared_ptr<const ModelMesh>& model) {
+PathSpread measureSimRepeated(const gpu::Context& ctx, const Scene& scene, int frames, int warmup, int repeats,
+                              ThreadPool& pool, const std::shared_ptr<const ModelMesh>& model) {
     std::vector<PathFigures> runs;
-    for (int i = 0; i < repeats; ++i) runs.push_back(measureSim(scene, frames, warmup, pool, model));
+    for (int i = 0; i < repeats; ++i) runs.push_back(measureSim(ctx, scene, frames, warmup, pool, model));
     return spreadOfRuns(runs, repeats);
 }
 

@@ -54,11 +54,13 @@ PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu:
                                const std::shared_ptr<const ModelMesh>& model);
 
 // The motion model alone, as the GPU path's frame loop runs it (fixed steps, then the matrices
-// of every plant), without a device: `frames` frames of 1/60 s after `warmup`, repeated. fps and
-// frameMs are of that work alone; skinMs, appCpuMs and gpuMs are not measured (-1). Compute
-// (--sim gpu) needs the device: measure it with the GPU path.
-PathSpread measureSimRepeated(const Scene& scene, int frames, int warmup, int repeats, ThreadPool& pool,
-                              const std::shared_ptr<const ModelMesh>& model);
+// of every plant), without drawing: `frames` frames of 1/60 s after `warmup`, repeated. fps and
+// frameMs are of that work alone. On the CPU paths skinMs, appCpuMs and gpuMs are not measured
+// (-1). On SimPath::Compute (--sim gpu) the compute pass runs alone on `ctx`'s device, one
+// submission a frame, waited for: simMs is that submission's wall time (the device's steps and
+// matrices, with the submit and the wait), appCpuMs the CPU's share (the winds), gpuMs -1.
+PathSpread measureSimRepeated(const gpu::Context& ctx, const Scene& scene, int frames, int warmup, int repeats,
+                              ThreadPool& pool, const std::shared_ptr<const ModelMesh>& model);
 
 // Minimum, median (of an even count, the upper middle one) and maximum; zeros when empty.
 Spread spreadOf(std::vector<double> values);

@@ -109,7 +109,7 @@ void syncSimPass(const gpu::Context& ctx, const Player& p, gpu::Renderer& render
     // A device whose queue cannot run the pass steps on the CPU instead (advanceFrame without a
     // pass), and says so.
     if (std::string why = gpu::simPassUnsupported(ctx); !why.empty()) {
-        std::fprintf(stderr, "frond: --sim gpu: %s; stepping on the CPU (--sim cpu) instead\n", why.c_str());
+        std::fprintf(stderr, "frond: --sim gpu: %s; stepping on the CPU (plant by plant, as --sim scalar) instead\n", why.c_str());
         return;
     }
     const gpu::SimPass& pass = renderer.sim;

@@ -46,8 +46,11 @@ PY
 FROND_VALIDATION=1 "$frond" bench --plants 1 --frames 2 --warmup 0 --size 32x32 --repeats 1 --paths gpu \
   --samples 1 --json "$work/one.json" >/dev/null
 python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["runs"][0]["gpu"]["samples"]; assert s == 1, s; print("ok: --samples 1 used 1 sample")' "$work/one.json"
-# --paths motion: the simulation alone, per sim path; every key and a per-segment-step figure.
-# --sim gpu on the gpu path: the step is on the device, so no CPU per-segment-step figure.
+# --paths motion: the simulation alone, per sim path (gpu: the compute pass alone, under
+# validation); every key and a per-segment-step figure. --sim gpu on the gpu path: the step is
+# inside the frame's device time, so no per-segment-step figure of the CPU's share.
+FROND_VALIDATION=1 "$frond" bench --plants 1,20 --frames 3 --warmup 1 --repeats 2 --paths motion --sim gpu \
+  --json "$work/motion-gpu.json" >/dev/null
 for sim in cpu scalar; do
   "$frond" bench --plants 1,20 --frames 3 --warmup 1 --repeats 2 --paths motion --sim "$sim" \
     --json "$work/motion-$sim.json" >/dev/null
@@ -57,9 +60,9 @@ FROND_VALIDATION=1 "$frond" bench --plants 2 --frames 3 --warmup 1 --repeats 1 -
 python3 - "$work" <<'PY'
 import json, os, sys
 work = sys.argv[1]
-for sim in ("cpu", "scalar"):
+for sim in ("cpu", "scalar", "gpu"):
     doc = json.load(open(os.path.join(work, f"motion-{sim}.json")))
-    assert doc["sim"] == {"cpu": "cpu", "scalar": "scalar"}[sim], doc["sim"]
+    assert doc["sim"] == sim, doc["sim"]
     assert doc["simd_target"], doc
     for run in doc["runs"]:
         m = run["motion"]

@@ -104,7 +104,6 @@ foreach(case "bench_unknown_path|--paths gpu,cpux|bench|--paths|gpu,cpux"
              "view_cut_negative|--cut-at|view|--cut-at|-1"
              "view_samples_three|--samples|view|--samples|3"
              "bench_samples_three|--samples|bench|--samples|3"
-             "bench_motion_sim_gpu|--paths motion|bench|--sim|gpu|--paths|motion"
              "bench_scene_samples_16|render.samples|bench|--scene|${CLI_DIR}/data/samples_16.json")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)

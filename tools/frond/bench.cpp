@@ -17,9 +17,9 @@ namespace {
 const std::string kCmd = "bench";
 const char* const kFigures =
     "fps: min, median and max over the repeats of each repeat's median frame; the other columns are medians of the "
-    "repeats' medians per frame: sim = motion model + segment matrices (--sim gpu: the winds; the step is in gpu), "
-    "ns/seg-st = sim over segments x steps taken, skin = CPU skinning or matrix upload, app cpu = this thread's CPU "
-    "work on a frame (sim, skin, recording, submission), gpu = device time (timestamps)";
+    "repeats' medians per frame: sim = motion model + segment matrices (gpu path with --sim gpu: the winds, the step is "
+    "in gpu), ns/seg-st = sim over segments x steps taken, skin = CPU skinning or matrix upload, app cpu = this "
+    "thread's CPU work on a frame (sim, skin, recording, submission), gpu = device time (timestamps)";
 
 struct BenchArgs {
     app::SceneFlags flags;
@@ -113,7 +113,7 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
     measure("cpu", gpu::Skinning::Cpu, run.cpu, run.hasCpu);
     measure("static", gpu::Skinning::Static, run.stat, run.hasStatic);
     if (a.paths.find("motion") != std::string::npos) {
-        run.motion = app::measureSimRepeated(scene, a.frames, a.warmup, a.repeats, pool, model);
+        run.motion = app::measureSimRepeated(ctx, scene, a.frames, a.warmup, a.repeats, pool, model);
         run.hasMotion = true;
         printRow("motion", run.motion);
     }
@@ -132,8 +132,6 @@ int runBench(const BenchArgs& a) {
     for (std::string path; std::getline(paths, path, ',');)
         if (path != "gpu" && path != "cpu" && path != "static" && path != "motion")
             return fail(kCmd, "--paths " + a.paths + ": '" + path + "' is not one of gpu, cpu, static, motion", kExitUsage);
-        else if (path == "motion" && scene->sim == SimPath::Compute)
-            return fail(kCmd, "--paths motion times the CPU's step; --sim gpu's is in the gpu path's gpu ms (use --sim cpu or scalar)", kExitUsage);
     std::shared_ptr<const ModelMesh> model;
     if (!scene->model.file.empty()) {
         Result<std::shared_ptr<const ModelMesh>> loaded = loadStageModel(*scene);
@@ -183,7 +181,7 @@ Command addBenchCommand(CLI::App& root) {
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
                            app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags | app::kSamplesFlag);
     app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: these three) and motion "
-                                           "(the motion model alone, no device: its ns per segment-step)")
+                                           "(the motion model alone, no drawing: its ns per segment-step)")
         ->option_text("P,P,...");
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
