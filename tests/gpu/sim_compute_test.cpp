@@ -4,6 +4,8 @@
 // synchronization validation included (engine/gpu/context.cpp turns it on).
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <string>
 
 #include "engine/app/bake_device.h"
 #include "engine/app/trace_device.h"
@@ -183,6 +185,56 @@ TEST_F(GpuTest, TraceOnDeviceMatchesCpuTrace) {
     }
     EXPECT_LE(worst, kTipTolerance);
 }
+
+// The paper's figure scenes, each traced on the device and on the scalar path for its whole
+// length: the tips agree within the tolerance at every step, and the modes the figure shows
+// (restoration after a cut, oscillation) happen on the device when they happen on the CPU. With
+// the equivalence above, the behaviour suites' laws (run on the CPU paths in frond_unit_tests)
+// hold on the compute path.
+class FigureScenesOnDevice : public GpuTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(FigureScenesOnDevice, TraceMatchesTheScalarTrace) {
+    const std::filesystem::path file = std::filesystem::path(__FILE__).parent_path() / "../../scenes" / GetParam();
+    Result<Scene> loaded = loadScene(file.string());
+    ASSERT_TRUE(loaded) << loaded.error();
+    Scene scene = *loaded;
+    scene.sim = SimPath::Scalar;
+    const double seconds = double(scene.render.frames) / double(scene.render.fps);
+    Result<app::SceneTrace> cpu = app::traceScene(scene, seconds);
+    ASSERT_TRUE(cpu) << cpu.error();
+    Result<app::SceneTrace> device = app::traceSceneOnDevice(ctx, scene, seconds, "");
+    ASSERT_TRUE(device) << device.error();
+    ASSERT_EQ(device->rows.size(), cpu->rows.size());
+    float worst = 0.0f, moved = 0.0f;  // m
+    bool restoredCpu = false, restoredDevice = false, oscillatedCpu = false, oscillatedDevice = false;
+    for (size_t r = 0; r < cpu->rows.size(); ++r) {
+        worst = std::max({worst, glm::length(device->rows[r].stemTip - cpu->rows[r].stemTip),
+                          glm::length(device->rows[r].leafTip - cpu->rows[r].leafTip)});
+        restoredCpu = restoredCpu || cpu->rows[r].restoring > 0;
+        restoredDevice = restoredDevice || device->rows[r].restoring > 0;
+        oscillatedCpu = oscillatedCpu || cpu->rows[r].oscillating > 0;
+        oscillatedDevice = oscillatedDevice || device->rows[r].oscillating > 0;
+        moved = std::max({moved, glm::length(cpu->rows[r].stemTip - cpu->rows[0].stemTip),
+                          glm::length(cpu->rows[r].leafTip - cpu->rows[0].leafTip)});
+    }
+    EXPECT_LE(worst, kTipTolerance) << GetParam();
+    EXPECT_EQ(restoredDevice, restoredCpu);
+    EXPECT_EQ(oscillatedDevice, oscillatedCpu);
+    // In wind the plant moved (a trace that stayed at rest would match trivially); in still air
+    // (Figure 2) it holds its drooped rest shape on both, which `worst` checks.
+    if (glm::length(scene.wind.vector) > 0.0f || scene.wind.randomised) EXPECT_GT(moved, 1e-3f);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, FigureScenesOnDevice,
+                         ::testing::Values("default.json", "figure02_droop.json", "figure11_x_wind.json",
+                                           "figure12_y_wind.json", "figure13_restoration.json",
+                                           "figure14_random_wind.json"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                             std::string name = p.param;
+                             name = name.substr(0, name.find('.'));
+                             name.erase(std::remove(name.begin(), name.end(), '_'), name.end());
+                             return name;
+                         });
 
 // frond export --bake --sim gpu: the same frames as the CPU's bake, every joint's rotation
 // within the tolerance (a quaternion's components, so about radians / 2).

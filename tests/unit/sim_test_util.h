@@ -20,7 +20,9 @@ namespace frond::test {
 // The CPU paths every behaviour test of the motion model runs on: a suite derived from
 // OnEveryCpuPath and instantiated with FROND_ON_EVERY_CPU_PATH runs each of its tests once per
 // path, and the helpers below (settleUnder, stepper, path) step on the test's path. The compute
-// path is held to these by tests/gpu/sim_compute_test.cpp.
+// path is held to these by tests/gpu/sim_compute_test.cpp: its tips match the scalar path's
+// within 1e-4 m over randomised wind, cuts, gusts, 600 s and every figure scene, rather than
+// each suite being run again on the device (a submission and a readback a step).
 inline SimPath& currentPath() {
     static SimPath path = SimPath::Scalar;
     return path;
