@@ -17,20 +17,9 @@ bool stepOnDevice(const gpu::Context& ctx, gpu::SimPass& pass, Stage& stage, int
     while (steps > 0) {
         const uint32_t n = uint32_t(std::min<int64_t>(steps, pass.maxSteps));
         const std::span<glm::vec4> winds = gpu::prepareSimFrame(pass, 0, n);
-        for (size_t i = 0; i < stage.plants.size(); ++i) {
-            for (uint32_t k = 0; k < n; ++k) {
-                const glm::vec3 w = plantWind(stage, i, stage.motion.steps + k);
-                if (!(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z))) {
-                    char buffer[160];
-                    std::snprintf(buffer, sizeof buffer, "motion stopped: plant %zu's wind at t = %.4g s is not finite",
-                                  i, stepStartTime(stage.motion.steps + k, stage.motion.def.dt));
-                    stage.motion.error = buffer;
-                    stage.motion.active = false;
-                    gpu::prepareSimFrame(pass, 0, 0);
-                    return false;
-                }
-                winds[i * n + k] = glm::vec4(w, 0.0f);
-            }
+        if (!writePlantWinds(stage, int(n), winds)) {
+            gpu::prepareSimFrame(pass, 0, 0);
+            return false;
         }
         gpu::runSimPass(ctx, pass, 0);
         advanceClock(stage, int(n));

@@ -98,9 +98,7 @@ PathFigures measureSimOnDevice(const gpu::Context& ctx, Stage& stage, int frames
         const auto t0 = std::chrono::steady_clock::now();
         const int taken = takeFixedSteps(stage, 1.0 / 60.0, 16);
         const std::span<glm::vec4> winds = gpu::prepareSimFrame(pass, 0, uint32_t(taken));
-        for (size_t i = 0; i < stage.plants.size(); ++i)
-            for (int k = 0; k < taken; ++k)
-                winds[i * size_t(taken) + size_t(k)] = glm::vec4(plantWind(stage, i, stage.motion.steps + k), 0.0f);
+        if (!writePlantWinds(stage, taken, winds)) break;  // motion.error says why
         advanceClock(stage, taken);
         const auto t1 = std::chrono::steady_clock::now();
         gpu::runSimPass(ctx, pass, 0);
@@ -122,6 +120,7 @@ PathFigures measureSimOnDevice(const gpu::Context& ctx, Stage& stage, int frames
     p.skinMs = p.gpuMs = -1.0;
     p.simNsPerSegmentStep = nsPerSegmentStep.empty() ? -1.0 : median(nsPerSegmentStep);
     p.stepsPerFrame = median(steps);
+    p.error = stage.motion.error;
     return p;
 }
 

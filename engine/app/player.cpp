@@ -23,19 +23,6 @@ bool usesComputePass(const Player& p) {
     return p.stage.motion.active && p.stage.motion.path == SimPath::Compute && p.skinning == gpu::Skinning::Gpu;
 }
 
-// As the stage's own step refuses a wind (engine/stage/stage.cpp): the same message.
-void refuseWind(Stage& stage, size_t plant, int k) {
-    StageMotion& m = stage.motion;
-    const double at = std::max(0.0, stepStartTime(m.steps + k, m.def.dt) - double(m.delay[plant]));
-    char buffer[200];
-    std::snprintf(buffer, sizeof buffer,
-                  "motion stopped: plant %zu's wind at t = %.4g s is not finite in its model "
-                  "frame (wind.vector and gust.strength too large?)",
-                  plant, at);
-    m.error = buffer;
-    m.active = false;
-}
-
 // The winds of one frame's steps take 16 bytes per plant per step in each slot: at most
 // kDefaultSimMaxSteps steps, fewer for large fields so that a slot's winds stay within 16 MiB.
 uint32_t computeMaxSteps(const Stage& stage) {
@@ -53,16 +40,9 @@ int prepareComputeFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot
     const int cap = std::min(p.maxSteps, int(renderer.sim.maxSteps));
     const int steps = seconds > 0.0 ? takeFixedSteps(stage, seconds, cap) : 0;
     const std::span<glm::vec4> winds = gpu::prepareSimFrame(renderer.sim, slotIndex, uint32_t(steps));
-    for (size_t i = 0; i < stage.plants.size(); ++i) {
-        for (int k = 0; k < steps; ++k) {
-            const glm::vec3 w = plantWind(stage, i, stage.motion.steps + k);
-            if (!(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z))) {
-                refuseWind(stage, i, k);
-                gpu::prepareSimFrame(renderer.sim, slotIndex, 0);
-                return 0;
-            }
-            winds[i * size_t(steps) + size_t(k)] = glm::vec4(w, 0.0f);
-        }
+    if (!writePlantWinds(stage, steps, winds)) {
+        gpu::prepareSimFrame(renderer.sim, slotIndex, 0);
+        return 0;
     }
     advanceClock(stage, steps);
     return steps;

@@ -391,13 +391,7 @@ Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool, std::span<SegmentMat
     advanceClock(s, steps);
     for (size_t i = 0; i < m.refusedAt.size(); ++i) {
         if (m.refusedAt[i] < 0.0) continue;
-        char buffer[200];
-        std::snprintf(buffer, sizeof buffer,
-                      "motion stopped: plant %zu's wind at t = %.4g s is not finite in its model "
-                      "frame (wind.vector and gust.strength too large?)",
-                      i, m.refusedAt[i]);
-        m.error = buffer;
-        m.active = false;
+        refuseWind(s, i, m.refusedAt[i]);
         return Error{m.error};
     }
     return true;
@@ -453,6 +447,31 @@ void syncPlantStates(Stage& s) {
         }
     }
     m.simsBehind = false;
+}
+
+bool writePlantWinds(Stage& s, int steps, std::span<glm::vec4> out) {
+    StageMotion& m = s.motion;
+    for (size_t i = 0; i < s.plants.size(); ++i) {
+        for (int k = 0; k < steps; ++k) {
+            const glm::vec3 w = plantWind(s, i, m.steps + k);
+            if (!(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z))) {
+                refuseWind(s, i, std::max(0.0, stepStartTime(m.steps + k, m.def.dt) - double(m.delay[i])));
+                return false;
+            }
+            out[i * size_t(steps) + size_t(k)] = glm::vec4(w, 0.0f);
+        }
+    }
+    return true;
+}
+
+void refuseWind(Stage& s, size_t plant, double at) {
+    char buffer[200];
+    std::snprintf(buffer, sizeof buffer,
+                  "motion stopped: plant %zu's wind at t = %.4g s is not finite in its model "
+                  "frame (wind.vector and gust.strength too large?)",
+                  plant, at);
+    s.motion.error = buffer;
+    s.motion.active = false;
 }
 
 void setStagePath(Stage& s, SimPath path) {

@@ -132,6 +132,10 @@ Result<int> advanceStage(Stage& stage, double frameSeconds, int maxSteps = 16, T
 // field's state: not for every frame.
 void syncPlantStates(Stage& stage);
 
+// Stops the motion because plant `plant`'s wind at its own time `at` (s) is not finite: the one
+// message of a refused step, in motion.error, on every path.
+void refuseWind(Stage& stage, size_t plant, double at);
+
 // Moves a running motion to another path mid-run: the plants' states carry over (from and into
 // the batches as the paths need), so the motion goes on where it was. Allocates.
 void setStagePath(Stage& stage, SimPath path);
@@ -149,6 +153,12 @@ void advanceClock(Stage& stage, int steps);
 // own wind sampled at its gust delay, scaled by the gust front. Calls for one plant must come
 // with non-decreasing steps (the random walk only moves forward). No allocation.
 glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step);
+
+// The winds of the next `steps` steps of every plant (plantWind from step motion.steps on), plant
+// p's step k into out[p * steps + k] (w zero), for a path that steps elsewhere (the compute
+// pass). A wind that is not finite stops the motion (refuseWind) and returns false. No
+// allocation; the clock does not move (advanceClock once the steps are taken).
+bool writePlantWinds(Stage& stage, int steps, std::span<glm::vec4> out);
 
 // One fixed step of every plant, without updating matrices; an Error as advanceStage.
 Result<bool> stepStage(Stage& stage);

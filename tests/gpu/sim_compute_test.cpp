@@ -222,7 +222,9 @@ TEST_P(FigureScenesOnDevice, TraceMatchesTheScalarTrace) {
     EXPECT_EQ(oscillatedDevice, oscillatedCpu);
     // In wind the plant moved (a trace that stayed at rest would match trivially); in still air
     // (Figure 2) it holds its drooped rest shape on both, which `worst` checks.
-    if (glm::length(scene.wind.vector) > 0.0f || scene.wind.randomised) EXPECT_GT(moved, 1e-3f);
+    if (glm::length(scene.wind.vector) > 0.0f || scene.wind.randomised) {
+        EXPECT_GT(moved, 1e-3f);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, FigureScenesOnDevice,
