@@ -65,7 +65,7 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
     nlohmann::json doc = {{"device", ctx.properties.deviceName},
                           {"device_type", gpu::deviceTypeName(ctx.properties.deviceType)},
                           {"size", {scene.render.width, scene.render.height}},
-                          {"commit", FROND_COMMIT},
+                          {"commit", kCommit},
                           {"frames", a.frames},
                           {"warmup", a.warmup},
                           {"repeats", a.repeats},
@@ -150,7 +150,7 @@ int runBench(const BenchArgs& a) {
     std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, %d repeats, --sim %s (%s), simulation "
                 "and CPU skinning on %u threads, commit %s\n", ctx.properties.deviceName, scene->render.width,
                 scene->render.height, a.frames, a.warmup, a.repeats, simPathName(scene->sim), batchTargetName(),
-                pool.size(), FROND_COMMIT);
+                pool.size(), kCommit);
     std::printf("  %s\n", kFigures);
     std::vector<RunResult> runs;
     for (int n : counts) runs.push_back(measureRun(ctx, *scene, n, a, pool, model));

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "commit.h"
 #include "engine/app/flags.h"
 #include "engine/gpu/context.h"
 #include "engine/gpu/renderer.h"

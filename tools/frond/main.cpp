@@ -20,7 +20,7 @@ constexpr const char* kDescription =
 int main(int argc, char** argv) {
     (void)frond::app::tuneAllocator();  // before any thread starts; engine/app/allocator.cpp says why
     CLI::App app{kDescription, "frond"};
-    app.set_version_flag("--version", std::string("frond ") + FROND_VERSION + " (" + FROND_COMMIT + ")");
+    app.set_version_flag("--version", std::string("frond ") + FROND_VERSION + " (" + frond::cli::kCommit + ")");
     app.require_subcommand(1);
     app.failure_message(CLI::FailureMessage::simple);
 
