@@ -13,7 +13,7 @@ target_include_directories(frond_base INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(frond_base INTERFACE frond::threads)
 
 file(GLOB PLANT CONFIGURE_DEPENDS plant/*.cpp)
-frond_room(plant SOURCES ${PLANT} PUBLIC frond_base frond::glm)
+frond_room(plant SOURCES ${PLANT} PUBLIC frond_base frond::glm PRIVATE frond::meshoptimizer)
 file(GLOB SIM CONFIGURE_DEPENDS sim/*.cpp)
 frond_room(sim SOURCES ${SIM} PUBLIC frond_plant PRIVATE frond::hwy)
 # The batched step mirrors stepSim operation for operation; fused multiply-adds (which GCC

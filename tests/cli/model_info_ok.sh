@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # model_info_ok.sh FROND MODELS_DIR: `frond info` on each external model prints its summary
 # (parts by kind), one table row per part with where it hangs from and why it got its kind,
-# the materials and the warnings; --json says the same; --segments changes the segment count.
+# the materials, the levels of detail and the warnings; --json says the same; --segments
+# changes the segment count.
 set -eu
 frond=$1 models=$2
 work=$(mktemp -d)
@@ -22,6 +23,15 @@ check() {  # file summary-text part-rows [grep pattern for a row]...
   "$frond" info --json "$file" >"$work/json"
   python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['parts'])==$rows, len(d['parts'])" \
     "$work/json" || fail "$file: --json"
+  # Four levels of detail, level 0 the model's own triangles, none with more than the one before
+  # (a flat-shaded model, every triangle with its own vertices, is all border and keeps them all:
+  # the tree; engine/plant/lod.h).
+  grep -qE '^levels of detail .* 0: [0-9]+ .* 3: [0-9]+ ' "$work/out" || fail "$file: no levels-of-detail line"
+  python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1])); t = [l['triangles'] for l in d['lod']]
+assert len(t) == 4 and t[0] == d['triangles'] and t == sorted(t, reverse=True), t
+assert all(l['error_m'] >= 0 for l in d['lod']), d['lod']" "$work/json" || fail "$file: --json lod"
   cat "$work/out"
 }
 check google_poly_flower/Flower.glb "4 parts (1 stem, 3 leaf, 0 static)" 4 \

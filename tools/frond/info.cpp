@@ -9,6 +9,7 @@
 
 #include "command.h"
 #include "engine/model/model.h"
+#include "engine/plant/lod.h"
 #include "engine/scene/scene.h"
 #include "engine/sim/trace.h"
 #include "engine/stage/stage.h"
@@ -60,7 +61,7 @@ std::string textureText(const ModelMesh& m, const ModelMaterial& mat) {
            std::to_string(image.height) + ")";
 }
 
-void printTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton) {
+void printTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton, const std::vector<MeshLod>& lods) {
     const std::vector<Part>& parts = m.plant.parts;
     int counts[3] = {0, 0, 0};
     for (const Part& p : parts) ++counts[int(p.kind)];
@@ -72,6 +73,10 @@ void printTable(const std::string& file, const ModelMesh& m, const Skeleton& ske
     std::printf("bounds: (%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m; size %.4g x %.4g x %.4g m\n",
                 double(lo.x), double(lo.y), double(lo.z), double(hi.x), double(hi.y), double(hi.z),
                 double(hi.x - lo.x), double(hi.y - lo.y), double(hi.z - lo.z));
+    std::printf("levels of detail (each part simplified alone, borders locked), triangles and largest deviation:");
+    for (size_t l = 0; l < lods.size(); ++l)
+        std::printf("%s %zu: %zu (%.3g mm)", l ? "," : "", l, lods[l].indices.size() / 3, double(lods[l].error) * 1e3);
+    std::printf("\n");
     int nameWidth = 4;
     for (const Part& p : parts) nameWidth = std::max(nameWidth, int(std::min<size_t>(p.name.size(), 40)));
     std::printf("\n%4s  %-6s  %-*s  %8s  %9s  %8s  %-18s  %9s  %-8s  %s\n", "part", "kind", nameWidth,
@@ -108,7 +113,8 @@ void printTable(const std::string& file, const ModelMesh& m, const Skeleton& ske
 
 nlohmann::json vec3Json(glm::vec3 v) { return {v.x, v.y, v.z}; }
 
-nlohmann::json infoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton) {
+nlohmann::json infoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
+                        const std::vector<MeshLod>& lods) {
     nlohmann::json doc = {{"file", file},
                           {"vertices", m.plant.positions.size()},
                           {"triangles", m.plant.indices.size() / 3},
@@ -116,7 +122,10 @@ nlohmann::json infoJson(const std::string& file, const ModelMesh& m, const Skele
                           {"bounds", {{"min", vec3Json(m.boundsMin)}, {"max", vec3Json(m.boundsMax)}}},
                           {"parts", nlohmann::json::array()},
                           {"materials", nlohmann::json::array()},
-                          {"warnings", m.warnings}};
+                          {"warnings", m.warnings},
+                          {"lod", nlohmann::json::array()}};
+    for (const MeshLod& lod : lods)
+        doc["lod"].push_back({{"triangles", lod.indices.size() / 3}, {"error_m", lod.error}});
     for (size_t i = 0; i < m.plant.parts.size(); ++i) {
         const Part& p = m.plant.parts[i];
         const Attachment at = attachmentOf(skeleton, i);
@@ -154,8 +163,9 @@ int run(const InfoArgs& a) {
     if (!model) return fail(cmd, model.error(), kExitUsage);
     const ModelMesh& m = **model;
     const Skeleton skeleton = segmentPlant(m.plant, scene.segments);
-    if (a.json) std::printf("%s\n", infoJson(scene.model.file, m, skeleton).dump(2).c_str());
-    else printTable(scene.model.file, m, skeleton);
+    const std::vector<MeshLod> lods = buildLods(m.plant);
+    if (a.json) std::printf("%s\n", infoJson(scene.model.file, m, skeleton, lods).dump(2).c_str());
+    else printTable(scene.model.file, m, skeleton, lods);
     return kExitOk;
 }
 

@@ -1,0 +1,58 @@
+#include "engine/plant/lod.h"
+
+#include <algorithm>
+
+#include <meshoptimizer.h>
+
+namespace frond {
+
+namespace {
+
+// One part's triangles at `share` of their count, as indices into the whole mesh. The part's
+// vertices are handed over alone (indices rebased), so the simplifier sees only this part.
+std::vector<uint32_t> simplifyPart(const PlantMesh& mesh, const Part& part, int level, float& error) {
+    const auto first = mesh.indices.begin() + part.firstIndex;
+    std::vector<uint32_t> local(first, first + part.indexCount);
+    for (uint32_t& i : local) i -= part.firstVertex;
+    const size_t target = std::max<size_t>(3, size_t(float(local.size() / 3) * kLodTriangleShare[level]) * 3);
+    std::vector<uint32_t> out(local.size());
+    float partError = 0.0f;
+    out.resize(meshopt_simplify(out.data(), local.data(), local.size(), &mesh.positions[part.firstVertex].x,
+                                part.vertexCount, sizeof(glm::vec3), target, kLodRelativeError[level],
+                                meshopt_SimplifyLockBorder, &partError));
+    // Relative error into metres: meshoptimizer scales by the part's extent.
+    error = std::max(error, partError * meshopt_simplifyScale(&mesh.positions[part.firstVertex].x, part.vertexCount,
+                                                              sizeof(glm::vec3)));
+    for (uint32_t& i : out) i += part.firstVertex;
+    return out;
+}
+
+// Whether every index of the part lies in its own vertex range (what simplifyPart needs).
+bool ownsItsVertices(const PlantMesh& mesh, const Part& part) {
+    for (uint32_t k = part.firstIndex; k < part.firstIndex + part.indexCount; ++k)
+        if (mesh.indices[k] < part.firstVertex || mesh.indices[k] >= part.firstVertex + part.vertexCount) return false;
+    return true;
+}
+
+}  // namespace
+
+std::vector<MeshLod> buildLods(const PlantMesh& mesh) {
+    std::vector<MeshLod> levels(kLodLevels);
+    for (int level = 0; level < kLodLevels; ++level) {
+        MeshLod& lod = levels[size_t(level)];
+        for (const Part& part : mesh.parts) {
+            lod.partFirstIndex.push_back(uint32_t(lod.indices.size()));
+            const auto first = mesh.indices.begin() + part.firstIndex;
+            if (level == 0 || part.indexCount < 6 || !ownsItsVertices(mesh, part)) {
+                lod.indices.insert(lod.indices.end(), first, first + part.indexCount);
+            } else {
+                const std::vector<uint32_t> simplified = simplifyPart(mesh, part, level, lod.error);
+                lod.indices.insert(lod.indices.end(), simplified.begin(), simplified.end());
+            }
+            lod.partIndexCount.push_back(uint32_t(lod.indices.size()) - lod.partFirstIndex.back());
+        }
+    }
+    return levels;
+}
+
+}  // namespace frond
