@@ -1,10 +1,11 @@
 // Levels of detail of a plant's mesh (issue 11): simplified triangle lists over the same
 // vertices, so every vertex keeps its segment tag and the skinning is unchanged. Each part is
 // simplified on its own with its borders locked (meshoptimizer), so a part keeps its outline,
-// stays in its own vertex range and never joins another; static parts (pot, soil) too. Not yet
-// done: welding vertices that share a position first, so a flat-shaded model (each triangle with
-// its own vertices, every edge a border) keeps all its triangles at every level; and choosing a
-// level per plant when drawing (issue 11): these levels are built and reported by frond info.
+// stays in its own vertex range and never joins another; static parts (pot, soil) too. A
+// flat-shaded model (each triangle with its own vertices, so every edge a border) keeps all its
+// triangles at every level: the kenney tree does. Welding equal positions first was tried and
+// simplified less within the error budget, not more. Not yet done: choosing a level per plant
+// when drawing (issue 11); these levels are built and reported by frond info.
 #pragma once
 
 #include <cstdint>
