@@ -119,7 +119,7 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
     if (p.skinning == gpu::Skinning::Static) return work;  // drawn as placed at load
     const Clock::time_point t0 = Clock::now();
     p.time += seconds;
-    if (p.stage.motion.active && renderer.sim.pipeline && p.stage.motion.path == SimPath::Compute) {
+    if (usesComputePass(p) && renderer.sim.pipeline) {
         // The compute pass steps and writes the slot's matrices in the frame's submission.
         work.steps = prepareComputeFrame(p, renderer, slot, seconds);
         if (p.stage.motion.active) {

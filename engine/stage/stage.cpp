@@ -327,9 +327,18 @@ void setStageWind(Stage& s, const WindDef& def) {
     m.reference = createWindAt(def, m.time);
 }
 
+namespace {
+
+// Plant i's own time at the start of step `step`: the one clock less its gust delay.
+double plantTime(const Stage& s, size_t i, int64_t step) {
+    return std::max(0.0, stepStartTime(step, s.motion.def.dt) - double(s.motion.delay[i]));
+}
+
+}  // namespace
+
 glm::vec3 plantWind(Stage& s, size_t i, int64_t step) {
     StageMotion& m = s.motion;
-    const double local = std::max(0.0, stepStartTime(step, m.def.dt) - double(m.delay[i]));
+    const double local = plantTime(s, i, step);
     glm::vec3 wind = sampleWind(m.winds[i], local);
     if (s.plants.size() > 1 && m.gust.strength > 0.0f)
         wind *= 1.0f + m.gust.strength * float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
@@ -346,7 +355,7 @@ void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstSte
     for (size_t i = first; i < last; ++i) {
         for (int k = 0; k < steps; ++k) {
             if (!stepSim(m.sims[i], plantWind(s, i, firstStep + k), m.def.dt)) {
-                m.refusedAt[i] = std::max(0.0, stepStartTime(firstStep + k, m.def.dt) - double(m.delay[i]));
+                m.refusedAt[i] = plantTime(s, i, firstStep + k);
                 break;
             }
             m.sims[i].time = stepStartTime(firstStep + k + 1, m.def.dt);
@@ -364,7 +373,7 @@ void stepBatchPlants(Stage& s, PlantBatch& b, int steps, int64_t firstStep, std:
         const int refused = stepBatch(b.sim, std::span<const glm::vec3>(winds, b.sim.lanes), m.def.dt);
         if (refused >= 0) {
             const uint32_t i = b.plants[refused];
-            m.refusedAt[i] = std::max(0.0, stepStartTime(firstStep + k, m.def.dt) - double(m.delay[i]));
+            m.refusedAt[i] = plantTime(s, i, firstStep + k);
             break;
         }
     }
@@ -455,7 +464,7 @@ bool writePlantWinds(Stage& s, int steps, std::span<glm::vec4> out) {
         for (int k = 0; k < steps; ++k) {
             const glm::vec3 w = plantWind(s, i, m.steps + k);
             if (!(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z))) {
-                refuseWind(s, i, std::max(0.0, stepStartTime(m.steps + k, m.def.dt) - double(m.delay[i])));
+                refuseWind(s, i, plantTime(s, i, m.steps + k));
                 return false;
             }
             out[i * size_t(steps) + size_t(k)] = glm::vec4(w, 0.0f);
