@@ -27,6 +27,20 @@
 #define FROND_SIM_BINDING_VARIANTS 5  // SimVariant[]
 #define FROND_SIM_GROUP_SIZE 64       // plants per workgroup
 
+// The culling pass (shaders/cull.comp, engine/gpu/draw_list.h): one set, per frame in flight.
+#define FROND_CULL_BINDING_PLANTS 0    // CullPlant[]: every instance, written once at load
+#define FROND_CULL_BINDING_MESHES 1    // CullMesh[]: every mesh's levels, written once at load
+#define FROND_CULL_BINDING_COMMANDS 2  // uint[]: the frame's VkDrawIndexedIndirectCommands, 5 each
+#define FROND_CULL_BINDING_INSTANCES 3 // uint[]: the frame's instance lists (segment bases)
+#define FROND_CULL_BINDING_LEVELS 4    // uint[]: per instance, the level it was drawn at last
+#define FROND_CULL_GROUP_SIZE 64       // instances per workgroup
+#define FROND_LOD_LEVELS 4u            // engine/plant/lod.h kLodLevels
+#define FROND_LOD_NONE 0xffffffffu     // a level state before the first frame
+// A plant moves to a coarser level only once that level's error is below this share of the
+// threshold, and back to a finer one once its own error exceeds the threshold: between the two
+// it keeps its level, so a camera drifting across a threshold does not flip it frame by frame.
+#define FROND_LOD_HYSTERESIS 0.7
+
 // PushConstants::material.y flags.
 #define FROND_MATERIAL_UNLIT 1.0
 
@@ -94,7 +108,19 @@ struct SimSegmentState {
     vec4 posedOrigin;       // p_s, likewise
 };
 
-#ifndef FROND_SIM_COMPUTE  // sim.comp has push constants of its own
+struct CullPlant {
+    vec4 sphere;            // xyz world centre, w radius: holds every pose (poseReach)
+    uvec4 info;             // x mesh, y segment base, z floatBitsToUint(placement scale)
+};
+
+struct CullMesh {
+    vec4 error;             // per level: its largest deviation, model metres
+    uvec4 firstCommand;     // per level: its first draw command (one per section)
+    uvec4 commandCount;     // per level: its sections
+    uvec4 firstInstance;    // per level: where its instance list starts
+};
+
+#if !defined(FROND_SIM_COMPUTE) && !defined(FROND_CULL_COMPUTE)  // compute passes push their own
 layout(push_constant) uniform PushConstants {
     mat4 viewProj;
     vec4 sunDir;

@@ -32,6 +32,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     gpu::RendererOptions options;
     options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
     options.samples = uint32_t(scene.render.samples);
+    options.draw = drawOptions(scene.render);
     options.readback = false;
     gpu::Renderer renderer = createPlayerRenderer(ctx, player, options);
     const std::vector<std::string> warnings = renderer.materials.warnings;
@@ -45,6 +46,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     const std::string error = player.stage.motion.error;
     const VkSampleCountFlagBits samples = renderer.samples;
     const bool computePass = renderer.sim.pipeline != VK_NULL_HANDLE;
+    gpu::finishFrames(ctx, renderer);
+    const gpu::DrawStats drawn = gpu::drawStats(renderer, renderer.slots[size_t(total - 1) % renderer.slots.size()]);
     gpu::destroyRenderer(ctx, renderer);
 
     // Drop the warm-up. A frame's interval is from its start to the next frame's start.
@@ -75,6 +78,10 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.error = error;
     p.warnings = warnings;
     p.samples = uint32_t(samples);
+    p.lod = scene.render.lod;
+    p.cull = scene.render.cull;
+    p.plantsDrawn = drawn.plants;
+    p.trianglesDrawn = drawn.triangles;
     return p;
 }
 
@@ -166,7 +173,13 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
     s.gpuMs = spread(&PathFigures::gpuMs);
     s.simNsPerSegmentStep = spread(&PathFigures::simNsPerSegmentStep);
     s.stepsPerFrame = spread(&PathFigures::stepsPerFrame);
-    s.samples = runs.empty() ? 0 : runs.front().samples;
+    if (!runs.empty()) {
+        s.samples = runs.front().samples;
+        s.lod = runs.front().lod;
+        s.cull = runs.front().cull;
+        s.plantsDrawn = runs.front().plantsDrawn;
+        s.trianglesDrawn = runs.front().trianglesDrawn;
+    }
     s.repeats = repeats;
     for (const PathFigures& r : runs)
         if (!r.error.empty()) s.error = r.error;

@@ -22,6 +22,10 @@ struct PathFigures {
     double fps = 0, frameMs = 0, simMs = 0, skinMs = 0, appCpuMs = 0, gpuMs = -1;
     double simNsPerSegmentStep = -1, stepsPerFrame = 0;
     uint32_t samples = 0;  // MSAA samples per pixel the renderer used
+    int lod = -1;          // render.lod (-1 auto)
+    bool cull = true;
+    uint32_t plantsDrawn = 0;     // in the last frame (the camera does not move)
+    uint64_t trianglesDrawn = 0;  // likewise, every plant's level of detail counted
     std::string error;  // why the motion model stopped during the run; empty if it did not
     std::vector<std::string> warnings;  // the renderer's material warnings (textures drawn white)
 };
@@ -36,6 +40,10 @@ struct Spread {
 struct PathSpread {
     Spread fps, frameMs, simMs, skinMs, appCpuMs, gpuMs, simNsPerSegmentStep, stepsPerFrame;
     uint32_t samples = 0;
+    int lod = -1;
+    bool cull = true;
+    uint32_t plantsDrawn = 0;     // the first repeat's
+    uint64_t trianglesDrawn = 0;
     int repeats = 0;
     std::string error;                  // the last repeat's stopped motion, if any
     std::vector<std::string> warnings;  // the first repeat's material warnings

@@ -121,6 +121,31 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
                 },
                 "1|2|4|8"))
             ->option_text("N");
+    if (groups & kDrawFlags) {
+        app.add_option("--lod", f.lod,
+                       "Level of detail: auto (default: each plant at the coarsest of its four levels "
+                       "whose largest deviation from the mesh projects to at most --lod-pixels pixels, "
+                       "chosen per frame with hysteresis), off or 0 (the meshes as made), 1, 2 or 3 "
+                       "(every plant at that level; frond info lists each level's triangles). Default: "
+                       "the scene's render.lod")
+            ->check(CLI::Validator(
+                [](std::string& text) -> std::string {
+                    int lod = 0;
+                    return parseLod(text, lod) ? std::string() : "expected auto, off, 0, 1, 2 or 3, got " + text;
+                },
+                "auto|off|0..3"))
+            ->option_text("auto|off|0..3");
+        app.add_option("--lod-pixels", f.lodPixels,
+                       "The screen-space error --lod auto allows: how many pixels a level's largest "
+                       "deviation may cover at the plant's distance (default: the scene's "
+                       "render.lod_pixels, 1)")
+            ->check(finiteNumber() & CLI::Range(0.01f, 1000.0f))->option_text("PX");
+        app.add_option("--cull", f.cull,
+                       "on (default): plants whose sphere holding every pose lies wholly outside the "
+                       "view are not drawn (on the GPU path a compute pass culls and writes indirect "
+                       "draws); off: every plant is drawn. Default: the scene's render.cull")
+            ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");
+    }
     if (groups & kSimFlag)
         app.add_option("--sim", f.sim,
                        "Which implementation steps the motion model: cpu (default: plants of one "
@@ -229,6 +254,10 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
     if (f.segments != 0) scene.segments = f.segments;
     if (f.plants != 0) scene.field.plants = f.plants;
     if (f.samples != 0) scene.render.samples = f.samples;
+    if (!f.lod.empty() && !parseLod(f.lod, scene.render.lod))
+        return Error{"--lod: expected auto, off, 0, 1, 2 or 3, got " + f.lod};
+    if (f.lodPixels != 0.0f) scene.render.lodPixels = f.lodPixels;
+    if (!f.cull.empty()) scene.render.cull = f.cull == "on";
     if (f.seed >= 0) scene.plant.seed = uint32_t(f.seed);
     if (!f.size.empty()) {
         if (std::string e = parseSize(f.size, kMaxImageSide, scene.render.width, scene.render.height); !e.empty())

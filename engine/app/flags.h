@@ -30,11 +30,13 @@ enum Flag : unsigned {
     kDeviceFlags = 1u << 11,  // --device, --validate
     kSamplesFlag = 1u << 12,  // --samples 1|2|4|8
     kSimFlag = 1u << 13,      // --sim cpu|gpu|scalar
+    kDrawFlags = 1u << 14,    // --lod auto|off|0..3, --lod-pixels PX, --cull on|off
 };
 
 // What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
 struct SceneFlags {
-    std::string scene, model, size, pose, wind, sim;
+    std::string scene, model, size, pose, wind, sim, lod, cull;
+    float lodPixels = 0.0f;
     std::string skinning = "gpu";
     int frames = 0, segments = 0, plants = 0, samples = 0;
     float fps = 0.0f;

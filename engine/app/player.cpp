@@ -68,6 +68,14 @@ Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning) {
     return player;
 }
 
+gpu::DrawOptions drawOptions(const RenderDef& render) {
+    gpu::DrawOptions d;
+    d.lod = render.lod;
+    d.lodPixels = render.lodPixels;
+    d.cull = render.cull;
+    return d;
+}
+
 gpu::Renderer createPlayerRenderer(const gpu::Context& ctx, const Player& player,
                                    gpu::RendererOptions options) {
     options.cpuPath = options.cpuPath || player.skinning == gpu::Skinning::Cpu;
@@ -186,6 +194,7 @@ SwapchainFrame playSwapchainFrame(const gpu::Context& ctx, Player& player, gpu::
     const uint32_t slotIndex = uint32_t(frame % renderer.slots.size());
     gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, slotIndex);
     out.gpuMs = gpu::gpuMilliseconds(ctx, renderer, slotIndex);
+    out.drawStats = gpu::drawStats(renderer, slot);
     uint32_t image = 0;
     const gpu::SwapchainStatus acquired = gpu::acquireSwapchainImage(ctx, swapchain, slotIndex, image);
     if (acquired == gpu::SwapchainStatus::OutOfDate) {

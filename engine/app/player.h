@@ -33,6 +33,9 @@ Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning);
 // CPU (or `options.cpuPath` asks for them), the static path's world vertices placed at rest,
 // and the compute pass (engine/gpu/sim_pass.h) when the motion model runs on SimPath::Compute
 // with GPU skinning.
+// Culling and level of detail as scene.render says (render.lod, lod_pixels, cull).
+gpu::DrawOptions drawOptions(const RenderDef& render);
+
 gpu::Renderer createPlayerRenderer(const gpu::Context& ctx, const Player& player,
                                    gpu::RendererOptions options);
 
@@ -83,6 +86,7 @@ struct SwapchainFrame {
     bool swapchainStale = false;   // re-create the swapchain before the next frame
     FrameWork work;
     double gpuMs = -1.0;           // the slot's previous frame, when it had timestamps
+    gpu::DrawStats drawStats;      // what the slot's previous frame drew
 };
 // Frame `frame` (slot frame % slots): waits for its slot, acquires an image, advances by
 // `seconds`, submits with the overlay (when set) and a copy of the image into `copy` (when set),

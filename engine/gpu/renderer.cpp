@@ -194,19 +194,19 @@ Buffer createStaticBuffer(const Context& ctx, VkCommandPool pool, const void* da
     return b;
 }
 
-// The mesh's sections with absolute first indices, clamped to its index range; a mesh without
-// sections is one section of material 0.
-void addSections(Renderer& r, const MeshData& mesh, MeshRange& range) {
-    range.firstSection = uint32_t(r.sections.size());
+// A run of `count` indices starting at `firstIndex` in the index buffer, drawn in `sections`
+// (relative to the run, clamped to it) or, without sections, as one of material 0.
+void addSections(Renderer& r, const std::vector<MeshSection>& sections, uint32_t firstIndex, uint32_t count,
+                 uint32_t& firstSection, uint32_t& sectionCount) {
+    firstSection = uint32_t(r.sections.size());
     const uint32_t materials = uint32_t(r.materials.materials.size());
-    const uint32_t count = uint32_t(mesh.indices.size());
-    if (mesh.sections.empty()) r.sections.push_back({range.firstIndex, count, 0});
-    for (const MeshSection& s : mesh.sections) {
+    if (sections.empty()) r.sections.push_back({firstIndex, count, 0});
+    for (const MeshSection& s : sections) {
         const uint32_t first = std::min(s.firstIndex, count);
         const uint32_t n = std::min(s.indexCount, count - first);
-        if (n > 0) r.sections.push_back({range.firstIndex + first, n, s.material < materials ? s.material : 0});
+        if (n > 0) r.sections.push_back({firstIndex + first, n, s.material < materials ? s.material : 0});
     }
-    range.sectionCount = uint32_t(r.sections.size()) - range.firstSection;
+    sectionCount = uint32_t(r.sections.size()) - firstSection;
 }
 
 // Concatenates every mesh into one set of rest buffers; records each mesh's ranges and each
@@ -234,7 +234,20 @@ void uploadGeometry(const Context& ctx, Renderer& r) {
         uvs.insert(uvs.end(), mesh.uvs.begin(), mesh.uvs.begin() + std::min(mesh.uvs.size(), mesh.positions.size()));
         uvs.resize(positions.size(), glm::vec2(0.0f));
         indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
-        addSections(r, mesh, range);
+        addSections(r, mesh.sections, range.firstIndex, range.indexCount, range.firstSection, range.sectionCount);
+        range.levels[0] = {range.firstSection, range.sectionCount, range.indexCount / 3};
+        for (size_t l = 1; l < size_t(kViewLevels); ++l) {
+            LevelRange& level = range.levels[l];
+            if (l > mesh.levels.size()) {
+                level = range.levels[l - 1];
+                continue;
+            }
+            const MeshLevel& source = mesh.levels[l - 1];
+            const uint32_t first = uint32_t(indices.size()), count = uint32_t(source.indices.size());
+            indices.insert(indices.end(), source.indices.begin(), source.indices.end());
+            addSections(r, source.sections, first, count, level.firstSection, level.sectionCount);
+            level.triangles = count / 3;
+        }
     }
     r.instanceVertex.clear();
     uint32_t world = 0;
@@ -340,6 +353,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     Renderer r;
     r.options = options;
     r.geometry = std::move(geometry);
+    r.draw = options.draw;
     r.samples = pickSamples(ctx, options.samples == 0 ? defaultSamples(ctx) : options.samples);
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -377,12 +391,14 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
         createSlot(ctx, r, slot);
         createSlotImages(ctx, r, slot);
     }
+    createDrawLists(ctx, r);
     return r;
 }
 
 void destroyRenderer(const Context& ctx, Renderer& r) {
     finishFrames(ctx, r);
     destroySimPass(ctx, r.sim);
+    destroyDrawLists(ctx, r);
     for (FrameSlot& slot : r.slots) destroySlot(ctx, slot);
     if (r.timestamps) vkDestroyQueryPool(ctx.device, r.timestamps, nullptr);
     for (Buffer* b : {&r.restPositions, &r.restNormals, &r.attributes, &r.indices,
@@ -460,22 +476,41 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
                        sizeof(PushConstants), &constants);
     vkCmdBindIndexBuffer(cmd, r.indices.buffer, 0, VK_INDEX_TYPE_UINT32);
     uint32_t bound = UINT32_MAX;  // the material bound last: rebound only where it changes
-    auto drawSections = [&](const MeshRange& m, uint32_t instances, int32_t vertexOffset,
-                            uint32_t firstInstance) {
-        for (uint32_t i = m.firstSection; i < m.firstSection + m.sectionCount; ++i) {
-            const MeshSection& s = r.sections[i];
-            if (s.material != bound) bindMaterial(cmd, r.pipelineLayout, r.materials, bound = s.material);
-            vkCmdDrawIndexed(cmd, s.indexCount, instances, s.firstIndex, vertexOffset, firstInstance);
-        }
+    auto bind = [&](uint32_t material) {
+        if (material != bound) bindMaterial(cmd, r.pipelineLayout, r.materials, bound = material);
     };
+    const DrawLists& lists = r.lists;
     if (gpu) {
-        const VkBuffer buffers[5] = {r.restPositions.buffer, r.restNormals.buffer,
-                                     r.attributes.buffer, r.instanceBases.buffer, r.uvs.buffer};
-        const VkDeviceSize offsets[5] = {0, 0, 0, 0, 0};
+        // Binding 3, the per-instance segment bases, is bound at each mesh level's list.
+        const VkBuffer buffers[4] = {r.restPositions.buffer, r.restNormals.buffer, r.attributes.buffer,
+                                     r.uvs.buffer};
+        const VkDeviceSize offsets[4] = {0, 0, 0, 0};
         static_assert(FROND_VERTEX_BINDING_UV == 4);
-        vkCmdBindVertexBuffers(cmd, 0, 5, buffers, offsets);
-        for (const MeshRange& m : r.ranges)
-            if (m.instanceCount) drawSections(m, m.instanceCount, m.vertexOffset, m.firstInstance);
+        vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
+        vkCmdBindVertexBuffers(cmd, FROND_VERTEX_BINDING_UV, 1, &buffers[3], &offsets[3]);
+        const Buffer& list = slot.lists.listedOnGpu ? slot.lists.instances : slot.lists.cpuInstances;
+        for (size_t m = 0; m < r.ranges.size(); ++m) {
+            const MeshRange& range = r.ranges[m];
+            for (size_t l = 0; l < size_t(kViewLevels); ++l) {
+                const size_t key = m * kViewLevels + l;
+                const uint32_t count = slot.lists.listedOnGpu ? 1 : lists.cpuCount[key];
+                if (range.instanceCount == 0 || count == 0) continue;
+                const VkDeviceSize at = VkDeviceSize(lists.firstInstance[key]) * sizeof(uint32_t);
+                vkCmdBindVertexBuffers(cmd, 3, 1, &list.buffer, &at);
+                const LevelRange& level = range.levels[l];
+                for (uint32_t k = 0; k < level.sectionCount; ++k) {
+                    const MeshSection& s = r.sections[level.firstSection + k];
+                    bind(s.material);
+                    if (slot.lists.listedOnGpu)
+                        vkCmdDrawIndexedIndirect(cmd, slot.lists.commands.buffer,
+                                                 VkDeviceSize(lists.firstCommand[key] + k) *
+                                                     sizeof(VkDrawIndexedIndirectCommand),
+                                                 1, sizeof(VkDrawIndexedIndirectCommand));
+                    else
+                        vkCmdDrawIndexed(cmd, s.indexCount, count, s.firstIndex, range.vertexOffset, 0);
+                }
+            }
+        }
         return;
     }
     // World-space vertices: each instance has its own run, so its positions and normals are
@@ -483,6 +518,7 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
     const Buffer& world = skinning == Skinning::Cpu ? slot.skinned : r.placedVertices;
     const VkDeviceSize normalsAt = VkDeviceSize(r.worldVertexCount) * sizeof(glm::vec3);
     for (size_t i = 0; i < r.geometry.instances.size(); ++i) {
+        if (lists.cpuDrawn[i] == kNoLevel) continue;
         const MeshRange& m = r.ranges[r.geometry.instances[i].mesh];
         const VkDeviceSize at = VkDeviceSize(r.instanceVertex[i]) * sizeof(glm::vec3);
         const VkBuffer buffers[3] = {world.buffer, world.buffer, r.attributes.buffer};
@@ -491,7 +527,12 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
         vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
         const VkDeviceSize uvOffset = VkDeviceSize(m.vertexOffset) * sizeof(glm::vec2);
         vkCmdBindVertexBuffers(cmd, FROND_VERTEX_BINDING_UV, 1, &r.uvs.buffer, &uvOffset);
-        drawSections(m, 1, 0, 0);
+        const LevelRange& level = m.levels[lists.cpuDrawn[i]];
+        for (uint32_t k = 0; k < level.sectionCount; ++k) {
+            const MeshSection& s = r.sections[level.firstSection + k];
+            bind(s.material);
+            vkCmdDrawIndexed(cmd, s.indexCount, 1, s.firstIndex, 0, 0);
+        }
     }
 }
 
@@ -585,6 +626,7 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skin
                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT | colorStage,
                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, colorStage, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     const VkExtent2D size = r.options.size;
+    prepareDraws(cmd, r, slot, skinning, constants, size.height);
     beginSlotRendering(cmd, r, slot, slot.resolve.view, size);
     recordDraws(cmd, r, slot, skinning, constants);
     vkCmdEndRendering(cmd);

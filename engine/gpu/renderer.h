@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include "engine/gpu/context.h"
+#include "engine/gpu/draw_list.h"
 #include "engine/gpu/material.h"
 #include "engine/gpu/resources.h"
 #include "engine/gpu/sim_pass.h"
@@ -39,6 +40,13 @@ struct MeshSection {
     uint32_t material = 0;                    // into Geometry::materials
 };
 
+// A simplified level of a mesh (engine/plant/lod.h): other indices over the same vertices.
+struct MeshLevel {
+    std::vector<uint32_t> indices;
+    std::vector<MeshSection> sections;  // into `indices`, as MeshData::sections
+    float error = 0.0f;                 // its largest deviation from the mesh, model metres
+};
+
 // One mesh in rest pose. tags[v] indexes the segments of one plant; colours are packed RGBA8
 // (linear, alpha included). Spans must stay valid for the renderer's lifetime (the CPU path
 // reads them).
@@ -50,11 +58,14 @@ struct MeshData {
     std::span<const uint32_t> indices;
     std::span<const glm::vec2> uvs;     // per vertex, or empty: all (0, 0)
     std::vector<MeshSection> sections;  // in index order; empty: all indices, material 0
+    std::vector<MeshLevel> levels;      // levels 1 to 3 of detail; empty: level 0 at every level
 };
 
 struct Instance {
     uint32_t mesh = 0;         // index into Geometry::meshes
     uint32_t segmentBase = 0;  // first of this plant's matrices in the frame's segment array
+    glm::vec4 sphere{0.0f, 0.0f, 0.0f, 1e30f};  // world centre and radius holding every pose
+    float scale = 1.0f;        // its placement's scale (model metres to world)
 };
 
 struct Geometry {
@@ -75,6 +86,7 @@ struct RendererOptions {
     bool readback = true;  // offscreen: copy each frame to a host buffer (readbackPixels)
     bool cpuPath = true;   // allocate the per-slot buffers the CPU path skins into
     glm::vec3 clearColor{0.62f, 0.74f, 0.86f};
+    DrawOptions draw;      // the renderer's first Renderer::draw
 };
 
 struct FrameSlot {
@@ -88,14 +100,22 @@ struct FrameSlot {
     Image color, depth;         // multisampled (or, at one sample, color is unused)
     Image resolve;              // offscreen: the single-sampled image read back
     Buffer readback;            // offscreen: RGBA8 rows, tightly packed
+    DrawListSlot lists;         // what the frame draws (engine/gpu/draw_list.h)
+};
+
+// A level of detail of a mesh as uploaded: its sections in Renderer::sections.
+struct LevelRange {
+    uint32_t firstSection = 0, sectionCount = 0;
+    uint32_t triangles = 0;
 };
 
 struct MeshRange {
-    uint32_t firstIndex = 0, indexCount = 0;
+    uint32_t firstIndex = 0, indexCount = 0;  // level 0
     int32_t vertexOffset = 0;  // into the rest buffers
     uint32_t vertexCount = 0;
     uint32_t firstInstance = 0, instanceCount = 0;
-    uint32_t firstSection = 0, sectionCount = 0;  // into Renderer::sections
+    uint32_t firstSection = 0, sectionCount = 0;  // into Renderer::sections: level 0
+    LevelRange levels[kViewLevels];               // [0] is level 0's sections again
 };
 
 struct Renderer {
@@ -118,6 +138,8 @@ struct Renderer {
     VkQueryPool timestamps = VK_NULL_HANDLE;  // two per slot; null if the queue has none
     std::vector<FrameSlot> slots;
     SimPass sim;  // the compute pass (--sim gpu), when attachSimPass made one; else empty
+    DrawOptions draw;  // culling and level of detail; may change between frames
+    DrawLists lists;
 };
 
 // MSAA samples per pixel when nothing asks for a count: 4 on a GPU; 1 on a CPU device
@@ -154,8 +176,8 @@ CpuSkinTarget cpuSkinTarget(Renderer& renderer, FrameSlot& slot);
 // uploaded once at load.
 void placeStatic(const Context& ctx, Renderer& renderer, std::span<const glm::vec3> world);
 
-// Records the draws of the whole field with the given path, inside a rendering the caller
-// began, with viewport and scissor set.
+// Records the draws of the field with the given path as prepareDraws (engine/gpu/draw_list.h)
+// chose them for this frame, inside a rendering the caller began, with viewport and scissor set.
 void recordDraws(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot,
                  Skinning skinning, const PushConstants& constants);
 

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "engine/model/model.h"
+#include "engine/plant/lod.h"
 
 namespace frond::gpu {
 
@@ -22,13 +23,14 @@ MaterialData gpuMaterial(const ModelMaterial& m, int textureBase) {
 }
 
 // The model's parts in index order, merged where neighbours share a material; indices that no
-// part covers draw with the model's first material.
-std::vector<MeshSection> modelSections(const ModelMesh& model, uint32_t materialBase) {
-    const std::vector<Part>& parts = model.plant.parts;
-    std::vector<size_t> order(parts.size());
+// part covers draw with the model's first material. Part i covers partFirst[i], partCount[i] of
+// an index list `indexCount` long (the mesh's own, or a level of detail's).
+std::vector<MeshSection> modelSections(const ModelMesh& model, uint32_t materialBase,
+                                       const std::vector<uint32_t>& partFirst,
+                                       const std::vector<uint32_t>& partCount, uint32_t indexCount) {
+    std::vector<size_t> order(partFirst.size());
     std::iota(order.begin(), order.end(), size_t(0));
-    std::sort(order.begin(), order.end(),
-              [&](size_t a, size_t b) { return parts[a].firstIndex < parts[b].firstIndex; });
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return partFirst[a] < partFirst[b]; });
     std::vector<MeshSection> sections;
     auto add = [&](uint32_t first, uint32_t end, uint32_t material) {
         if (end <= first) return;
@@ -40,15 +42,21 @@ std::vector<MeshSection> modelSections(const ModelMesh& model, uint32_t material
     };
     uint32_t cursor = 0;
     for (size_t i : order) {
-        const uint32_t first = std::max(parts[i].firstIndex, cursor);
-        const uint32_t end = parts[i].firstIndex + parts[i].indexCount;
+        const uint32_t first = std::max(partFirst[i], cursor);
+        const uint32_t end = partFirst[i] + partCount[i];
         add(cursor, first, materialBase);
         const int material = i < model.partInfo.size() ? model.partInfo[i].material : 0;
         add(first, end, materialBase + uint32_t(std::max(material, 0)));
         cursor = std::max(cursor, end);
     }
-    add(cursor, uint32_t(model.plant.indices.size()), materialBase);
+    add(cursor, indexCount, materialBase);
     return sections;
+}
+
+// The sphere about the plant's anchor that holds every pose (poseReach), in world space.
+void placeSphere(Instance& instance, const PlantInstance& plant, float reach) {
+    instance.scale = glm::length(glm::vec3(plant.placement[0]));
+    instance.sphere = glm::vec4(glm::vec3(plant.placement[3]), reach * instance.scale);
 }
 
 }  // namespace
@@ -67,20 +75,39 @@ Geometry stageGeometry(const Stage& stage) {
                 g.materials.push_back(gpuMaterial(m, textureBase));
             if (v.model->materials.empty()) g.materials.push_back({});
             mesh.uvs = v.model->uvs;
-            mesh.sections = modelSections(*v.model, materialBase);
+            std::vector<uint32_t> first, count;
+            for (const Part& part : v.model->plant.parts) {
+                first.push_back(part.firstIndex);
+                count.push_back(part.indexCount);
+            }
+            mesh.sections = modelSections(*v.model, materialBase, first, count, uint32_t(v.mesh.indices.size()));
+            const std::vector<MeshLod> lods = buildLods(v.mesh);
+            for (size_t l = 1; l < lods.size(); ++l)
+                mesh.levels.push_back({lods[l].indices,
+                                       modelSections(*v.model, materialBase, lods[l].partFirstIndex,
+                                                     lods[l].partIndexCount, uint32_t(lods[l].indices.size())),
+                                       lods[l].error});
         } else {
             if (generatedMaterial < 0) {
                 generatedMaterial = int(g.materials.size());
                 g.materials.push_back({});
             }
             mesh.sections.push_back({0, uint32_t(v.mesh.indices.size()), uint32_t(generatedMaterial)});
+            const std::vector<MeshLod> lods = buildLods(v.mesh);
+            for (size_t l = 1; l < lods.size(); ++l) {
+                const uint32_t count = uint32_t(lods[l].indices.size());
+                mesh.levels.push_back({lods[l].indices, {{0, count, uint32_t(generatedMaterial)}}, lods[l].error});
+            }
         }
         g.meshes.push_back(std::move(mesh));
     }
     // Instances of one mesh must be contiguous for its instanced draw.
     for (uint32_t m = 0; m < stage.variants.size(); ++m)
         for (const PlantInstance& p : stage.plants)
-            if (p.variant == m) g.instances.push_back({m, p.segmentBase});
+            if (p.variant == m) {
+                g.instances.push_back({m, p.segmentBase});
+                placeSphere(g.instances.back(), p, stage.variants[m].reach);
+            }
     g.segmentCount = uint32_t(stage.matrices.size());
     return g;
 }

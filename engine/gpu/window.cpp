@@ -87,6 +87,7 @@ void recordSwapchainFrame(Renderer& r, FrameSlot& slot, const Swapchain& swapcha
                           Skinning skinning, const PushConstants& constants, const Overlay* overlay,
                           const Buffer* copy) {
     VkCommandBuffer cmd = beginFrameCommands(r, slot);
+    prepareDraws(cmd, r, slot, skinning, constants, swapchain.extent.height);
 
     // The acquire semaphore is waited at colour output; this barrier chains to that wait.
     const VkPipelineStageFlags2 colorStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;

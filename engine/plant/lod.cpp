@@ -8,6 +8,8 @@ namespace frond {
 
 namespace {
 
+bool lockBorder(const Part& part, int level) { return part.kind != PartKind::Leaf || level < kLodFreeSheetLevel; }
+
 // One part's triangles at `share` of their count, as indices into the whole mesh. The part's
 // vertices are handed over alone (indices rebased), so the simplifier sees only this part.
 std::vector<uint32_t> simplifyPart(const PlantMesh& mesh, const Part& part, int level, float& error) {
@@ -15,14 +17,22 @@ std::vector<uint32_t> simplifyPart(const PlantMesh& mesh, const Part& part, int 
     std::vector<uint32_t> local(first, first + part.indexCount);
     for (uint32_t& i : local) i -= part.firstVertex;
     const size_t target = std::max<size_t>(3, size_t(float(local.size() / 3) * kLodTriangleShare[level]) * 3);
+    // The simplifier sees each vertex moved along its normal by kLodNormalWeight of the part's
+    // extent: an offset surface, on which a flat run stays flat (free to collapse) while a bend
+    // of the normals (a pot's lip, a curved wall) becomes a bend of the surface, so collapses
+    // that would smear the shading cost error as a crease would.
+    const float scale = meshopt_simplifyScale(&mesh.positions[part.firstVertex].x, part.vertexCount, sizeof(glm::vec3));
+    std::vector<glm::vec3> seen(mesh.positions.begin() + part.firstVertex,
+                                mesh.positions.begin() + part.firstVertex + part.vertexCount);
+    if (mesh.normals.size() == mesh.positions.size())
+        for (size_t v = 0; v < seen.size(); ++v) seen[v] += kLodNormalWeight * scale * mesh.normals[part.firstVertex + v];
     std::vector<uint32_t> out(local.size());
     float partError = 0.0f;
-    out.resize(meshopt_simplify(out.data(), local.data(), local.size(), &mesh.positions[part.firstVertex].x,
-                                part.vertexCount, sizeof(glm::vec3), target, kLodRelativeError[level],
-                                meshopt_SimplifyLockBorder, &partError));
-    // Relative error into metres: meshoptimizer scales by the part's extent.
-    error = std::max(error, partError * meshopt_simplifyScale(&mesh.positions[part.firstVertex].x, part.vertexCount,
-                                                              sizeof(glm::vec3)));
+    out.resize(meshopt_simplify(out.data(), local.data(), local.size(), &seen[0].x, seen.size(), sizeof(glm::vec3),
+                                target, kLodRelativeError[level],
+                                lockBorder(part, level) ? meshopt_SimplifyLockBorder : 0, &partError));
+    // Relative error into metres: meshoptimizer scales by the extent of what it saw.
+    error = std::max(error, partError * meshopt_simplifyScale(&seen[0].x, seen.size(), sizeof(glm::vec3)));
     for (uint32_t& i : out) i += part.firstVertex;
     return out;
 }

@@ -20,8 +20,10 @@ inline constexpr int kLodLevels = 4;  // 0: the mesh as made; 1 to 3 simplified
 // What each level aims at per part: a share of its triangles, and the largest deviation the
 // simplifier may make, as a fraction of the part's extent. A level stops at whichever comes
 // first, so a part whose locked border or error budget leaves nothing to collapse keeps more.
-inline constexpr float kLodTriangleShare[kLodLevels] = {1.0f, 0.5f, 0.25f, 0.1f};
+inline constexpr float kLodTriangleShare[kLodLevels] = {1.0f, 0.5f, 0.15f, 0.04f};
 inline constexpr float kLodRelativeError[kLodLevels] = {0.0f, 0.01f, 0.03f, 0.1f};
+inline constexpr int kLodFreeSheetLevel = 2;
+inline constexpr float kLodNormalWeight = 0.45f;
 
 struct MeshLod {
     std::vector<uint32_t> indices;      // triangle list into PlantMesh::positions, part by part

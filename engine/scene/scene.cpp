@@ -132,15 +132,52 @@ bool readCamera(Reader& r, const json& j, Scene& scene) {
            r.number(j, "margin", p, c.margin, 0.1, 100.0);
 }
 
+}  // namespace
+
+bool parseLod(const std::string& text, int& out) {
+    static const char* const kNames[] = {"auto", "off", "0", "1", "2", "3"};
+    static const int kValues[] = {-1, 0, 0, 1, 2, 3};
+    for (size_t i = 0; i < std::size(kNames); ++i)
+        if (text == kNames[i]) {
+            out = kValues[i];
+            return true;
+        }
+    return false;
+}
+
+const char* lodName(int lod) {
+    switch (lod) {
+    case -1: return "auto";
+    case 0: return "off";
+    case 1: return "1";
+    case 2: return "2";
+    case 3: return "3";
+    }
+    return "?";
+}
+
+namespace {
+
 bool readRender(Reader& r, const json& j, Scene& scene) {
     const std::string p = "render";
     RenderDef& d = scene.render;
-    if (!(r.object(j, p, {"width", "height", "frames", "fps", "samples"}) &&
+    if (!(r.object(j, p, {"width", "height", "frames", "fps", "samples", "lod", "lod_pixels", "cull"}) &&
           r.integer(j, "width", p, d.width, 1, kMaxImageSide) &&
           r.integer(j, "height", p, d.height, 1, kMaxImageSide) &&
           r.integer(j, "frames", p, d.frames, 1, kMaxFrames) &&
-          r.number(j, "fps", p, d.fps, 0.1, 1000.0)))
+          r.number(j, "fps", p, d.fps, 0.1, 1000.0) &&
+          r.number(j, "lod_pixels", p, d.lodPixels, 0.01, 1000.0)))
         return false;
+    if (j.contains("cull")) {
+        if (!j["cull"].is_boolean()) return r.fail(p + ".cull", "expected true or false, got " + j["cull"].dump());
+        d.cull = j["cull"].get<bool>();
+    }
+    if (j.contains("lod")) {
+        const json& l = j["lod"];
+        if (!(l.is_string() && parseLod(l.get<std::string>(), d.lod)) &&
+            !(l.is_number_integer() && parseLod(l.dump(), d.lod)))
+            return r.fail(p + ".lod", "expected \"auto\", \"off\" or a level 0 to 3, got " + l.dump());
+    }
     if (!j.contains("samples")) return true;
     const json& s = j["samples"];
     if (!s.is_number_integer() || !(s == 1 || s == 2 || s == 4 || s == 8))

@@ -30,6 +30,10 @@ struct RenderDef {
     int frames = 48;
     float fps = 24.0f;
     int samples = 0;  // MSAA samples per pixel, 1, 2, 4 or 8; 0: automatic (gpu::defaultSamples)
+    int lod = -1;     // level of detail: -1 auto (per plant from its screen-space error), 0 (off:
+                      // the meshes as made) to 3 (every plant at that level); engine/gpu/draw_list.h
+    float lodPixels = 1.0f;  // auto: the deviation a level may project to, pixels
+    bool cull = true;        // plants wholly outside the view are not drawn
 };
 
 // A field of plants (the paper's future work: "several hundred models"): a jittered grid with
@@ -75,6 +79,10 @@ struct Scene {
 };
 
 Scene defaultScene();
+
+// render.lod and --lod: "auto" (-1), "off" or "0" (0), "1" to "3". False for anything else.
+bool parseLod(const std::string& text, int& out);
+const char* lodName(int lod);  // "auto", "off", "1", "2", "3"
 
 // Reads `path` over the defaults. Unknown keys are errors (a typo must not be ignored).
 Result<Scene> loadScene(const std::string& path);

@@ -1,6 +1,8 @@
 #include "engine/skin/skin.h"
 
+#include <algorithm>
 #include <cassert>
+#include <vector>
 
 namespace frond {
 
@@ -85,6 +87,23 @@ void bendPose(const Skeleton& skeleton, float radians, std::span<glm::quat> loca
         }
         local[s] = glm::angleAxis(angle, axis);
     }
+}
+
+float poseReach(const Skeleton& skeleton, std::span<const glm::vec3> positions,
+                std::span<const uint32_t> tags) {
+    std::vector<float> chain(skeleton.segments.size(), 0.0f);  // parents come first
+    for (size_t s = 0; s < skeleton.segments.size(); ++s) {
+        const Segment& seg = skeleton.segments[s];
+        if (seg.parent >= 0)
+            chain[s] = chain[size_t(seg.parent)] + glm::length(seg.origin - skeleton.segments[size_t(seg.parent)].origin);
+    }
+    float reach = 0.0f;
+    for (size_t v = 0; v < positions.size() && v < tags.size(); ++v) {
+        const size_t s = std::min<size_t>(tags[v], chain.size() - 1);
+        const glm::vec3 origin = s == 0 ? glm::vec3(0.0f) : skeleton.segments[s].origin;
+        reach = std::max(reach, chain[s] + glm::length(positions[v] - origin));
+    }
+    return reach;
 }
 
 }  // namespace frond

@@ -53,4 +53,12 @@ void skinVertices(std::span<const glm::vec3> positions, std::span<const glm::vec
 // rendering tests.
 void bendPose(const Skeleton& skeleton, float radians, std::span<glm::quat> local);
 
+// The radius about the anchor's origin (model space) of a sphere that holds the mesh in every
+// pose the skeleton can take, whatever the rotations: a segment's posed origin p_s lies at most
+// the sum of its ancestors' rest offsets |o_s - o_parent| from the anchor (p_anchor = 0), and a
+// vertex at most |x - o_s| from its segment's posed origin. The culling sphere of a plant
+// (issue 11): looser than its rest bounds grown by a largest swing, but never wrong.
+float poseReach(const Skeleton& skeleton, std::span<const glm::vec3> positions,
+                std::span<const uint32_t> tags);
+
 }  // namespace frond

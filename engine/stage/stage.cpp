@@ -137,6 +137,7 @@ Result<bool> resegmentStage(Stage& s, int segments) {
     for (PlantVariant& v : s.variants) {
         v.skeleton = segmentPlant(v.mesh, segments);
         tagVertices(v.mesh, v.skeleton, v.tags);
+        v.reach = poseReach(v.skeleton, v.mesh.positions, v.tags);
     }
     uint32_t base = 0;
     for (PlantInstance& p : s.plants) {

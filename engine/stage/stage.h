@@ -29,6 +29,8 @@ struct PlantVariant {
     Skeleton skeleton;
     std::vector<uint32_t> tags;    // per vertex: segment within the plant
     std::vector<uint32_t> colors;  // per vertex: packed RGBA8, linear
+    float reach = 0.0f;            // poseReach: model-space radius about the anchor that holds
+                                   // the mesh in every pose (the culling sphere of issue 11)
 };
 
 struct PlantInstance {

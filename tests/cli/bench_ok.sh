@@ -23,13 +23,16 @@ for run in doc["runs"]:
     assert run["vertices"] > 0 and run["segments"] > 0
     for path in ("gpu", "cpu", "static"):
         p = run[path]
-        for key in figures + ("samples", "repeats", "spread"):
+        for key in figures + ("samples", "lod", "cull", "plants_drawn", "triangles_drawn", "repeats", "spread"):
             assert key in p, f"{path} lacks {key}"
         assert p["fps"] > 0, f"{path} fps {p['fps']}"
         assert p["repeats"] == 2, p["repeats"]
         # --samples 4 asked; the device may clamp it, never raise it.
         assert p["samples"] in (1, 2, 4), p["samples"]
         assert p["app_cpu_ms"] >= 0, p["app_cpu_ms"]
+        assert p["lod"] == "auto" and p["cull"] is True, (p["lod"], p["cull"])
+        assert p["plants_drawn"] == run["plants"], p["plants_drawn"]  # the default camera frames them all
+        assert p["triangles_drawn"] > 0, p["triangles_drawn"]
         for key in figures:
             assert key in p["spread"], f"{path} spread lacks {key}"
             s = p["spread"][key]
@@ -77,4 +80,21 @@ assert run["gpu"]["fps"] > 0 and run["gpu"]["steps_per_frame"] >= 1, run["gpu"]
 assert run["gpu"]["sim_ns_per_segment_step"] is None, run["gpu"]  # stepped on the device
 assert run["cpu"]["sim_ns_per_segment_step"] > 0, run["cpu"]      # stepped on the CPU
 print("ok: --paths motion and --sim gpu figures")
+PY
+# --lod and --cull pass through: every plant at level 3 draws fewer triangles than level 0, on
+# each path, and both count every plant.
+for lod in off 3; do
+  FROND_VALIDATION=1 "$frond" bench --plants 3 --frames 2 --warmup 0 --size 64x48 --repeats 1 --samples 1 \
+    --lod "$lod" --cull off --json "$work/lod-$lod.json" >/dev/null
+done
+python3 - "$work" <<'PY'
+import json, os, sys
+off, coarse = (json.load(open(os.path.join(sys.argv[1], f"lod-{l}.json")))["runs"][0] for l in ("off", "3"))
+for path in ("gpu", "cpu", "static"):
+    assert off[path]["lod"] == "off" and coarse[path]["lod"] == "3", (off[path]["lod"], coarse[path]["lod"])
+    assert off[path]["cull"] is False, off[path]["cull"]
+    assert off[path]["plants_drawn"] == coarse[path]["plants_drawn"] == 3
+    assert coarse[path]["triangles_drawn"] < off[path]["triangles_drawn"], (path, coarse[path], off[path])
+assert off["gpu"]["triangles_drawn"] == off["cpu"]["triangles_drawn"] == off["static"]["triangles_drawn"]
+print("ok: --lod and --cull reach every path")
 PY

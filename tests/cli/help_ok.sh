@@ -12,9 +12,9 @@ scene = ["--scene", "--model", "--segments", "--seed"]
 wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed", "--sim"]
 device = ["--device", "--validate"]
 expected = {
-    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples"] + wind + device,
-    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples"] + wind + device,
-    "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples"] + wind + device,
+    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
+    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
+    "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
     "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind + device,  # device: --sim gpu
     "export": scene + ["--fps", "--out", "--bake"] + wind + device,
     "info": ["--scene", "--segments", "--json"],

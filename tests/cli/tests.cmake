@@ -33,6 +33,14 @@ frond_bad_input(samples_three 2 "--samples" render --samples 3)
 frond_bad_input(samples_zero 2 "--samples" render --samples 0)
 frond_bad_input(samples_garbled 2 "--samples" render --samples four)
 frond_bad_input(scene_samples_16 2 "render.samples" render --scene ${CLI_DIR}/data/samples_16.json)
+frond_bad_input(lod_five 2 "--lod" render --lod 5)
+frond_bad_input(lod_garbled 2 "--lod" render --lod medium)
+frond_bad_input(lod_pixels_nan 2 "--lod-pixels" render --lod-pixels nan)
+frond_bad_input(lod_pixels_zero 2 "--lod-pixels" render --lod-pixels 0)
+frond_bad_input(cull_garbled 2 "--cull" render --cull yes)
+frond_bad_input(scene_lod_medium 2 "render.lod" render --scene ${CLI_DIR}/data/lod_medium.json)
+frond_bad_input(scene_cull_yes 2 "render.cull" render --scene ${CLI_DIR}/data/cull_yes.json)
+frond_bad_input(scene_lod_pixels_negative 2 "render.lod_pixels" render --scene ${CLI_DIR}/data/lod_pixels_negative.json)
 
 
 # frond trace (the motion model without rendering) and the paper's figure scenes.
@@ -105,7 +113,12 @@ foreach(case "bench_unknown_path|--paths gpu,cpux|bench|--paths|gpu,cpux"
              "view_cut_negative|--cut-at|view|--cut-at|-1"
              "view_samples_three|--samples|view|--samples|3"
              "bench_samples_three|--samples|bench|--samples|3"
-             "bench_scene_samples_16|render.samples|bench|--scene|${CLI_DIR}/data/samples_16.json")
+             "bench_scene_samples_16|render.samples|bench|--scene|${CLI_DIR}/data/samples_16.json"
+             "view_lod_five|--lod|view|--lod|5"
+             "view_cull_garbled|--cull|view|--cull|maybe"
+             "bench_lod_garbled|--lod|bench|--lod|x"
+             "bench_cull_garbled|--cull|bench|--cull|1"
+             "bench_scene_lod_medium|render.lod|bench|--scene|${CLI_DIR}/data/lod_medium.json")
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)
   list(GET parts 1 text)

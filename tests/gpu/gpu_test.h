@@ -27,13 +27,15 @@ protected:
     }
 
     // Renders the stage's current matrices once at scene.render's size with `samples` per
-    // pixel (4, what the golden images were made with, unless a test asks otherwise).
+    // pixel (4, what the golden images were made with, unless a test asks otherwise), drawn as
+    // `draw` says.
     ImageRgba render(const Stage& stage, const Scene& scene, gpu::Skinning skinning, uint32_t samples = 4) {
         gpu::RendererOptions options;
         options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
         options.samples = samples;
         options.framesInFlight = 1;
         gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(stage));
+        renderer.draw = draw;
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);
         if (skinning == gpu::Skinning::Static) {
             std::vector<glm::vec3> world(2 * size_t(renderer.worldVertexCount));
@@ -56,6 +58,8 @@ protected:
 
     gpu::Context ctx;
     ThreadPool pool{2};
+    // The mesh as made, culled: what the golden images pin. Tests of levels of detail set it.
+    gpu::DrawOptions draw = {.lod = 0};
 };
 
 }  // namespace frond::test

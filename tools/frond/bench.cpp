@@ -19,7 +19,8 @@ const char* const kFigures =
     "fps: min, median and max over the repeats of each repeat's median frame; the other columns are medians of the "
     "repeats' medians per frame: sim = motion model + segment matrices (gpu path with --sim gpu: the winds, the step is "
     "in gpu), ns/seg-st = sim over segments x steps taken, skin = CPU skinning or matrix upload, app cpu = this "
-    "thread's CPU work on a frame (sim, skin, recording, submission), gpu = device time (timestamps)";
+    "thread's CPU work on a frame (sim, skin, recording, submission), gpu = device time (timestamps), drawn and "
+    "triangles = plants and triangles the last frame drew (after culling and level of detail)";
 
 struct BenchArgs {
     app::SceneFlags flags;
@@ -44,7 +45,8 @@ nlohmann::json pathJson(const app::PathSpread& p) {
         {"fps", &p.fps}, {"frame_ms", &p.frameMs}, {"sim_ms", &p.simMs}, {"skin_ms", &p.skinMs},
         {"app_cpu_ms", &p.appCpuMs}, {"gpu_ms", &p.gpuMs}, {"sim_ns_per_segment_step", &p.simNsPerSegmentStep},
         {"steps_per_frame", &p.stepsPerFrame}};
-    nlohmann::json j = {{"samples", p.samples}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
+    nlohmann::json j = {{"samples", p.samples}, {"lod", lodName(p.lod)}, {"cull", p.cull}, {"plants_drawn", p.plantsDrawn},
+                        {"triangles_drawn", p.trianglesDrawn}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
     for (const auto& [name, spread] : figures) {
         j[name] = spread->median >= 0 ? nlohmann::json(spread->median) : nlohmann::json(nullptr);
         j["spread"][name] = spreadJson(*spread);
@@ -55,9 +57,10 @@ nlohmann::json pathJson(const app::PathSpread& p) {
 void printRow(const char* path, const app::PathSpread& p) {
     char gpuMs[16] = "n/a";
     if (p.gpuMs.median >= 0) std::snprintf(gpuMs, sizeof(gpuMs), "%.2f", p.gpuMs.median);
-    std::printf("  %-7s %7u %8.1f %8.1f %8.1f %9.2f %8.3f %9.2f %8.3f %8.2f %8s\n", path, p.samples, p.fps.min,
-                p.fps.median, p.fps.max, p.frameMs.median, p.simMs.median, p.simNsPerSegmentStep.median,
-                p.skinMs.median, p.appCpuMs.median, gpuMs);
+    std::printf("  %-7s %7u %8.1f %8.1f %8.1f %9.2f %8.3f %9.2f %8.3f %8.2f %8s %6u %10llu\n", path, p.samples,
+                p.fps.min, p.fps.median, p.fps.max, p.frameMs.median, p.simMs.median, p.simNsPerSegmentStep.median,
+                p.skinMs.median, p.appCpuMs.median, gpuMs, p.plantsDrawn, (unsigned long long)p.trianglesDrawn);
+    std::fflush(stdout);
 }
 
 nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const BenchArgs& a,
@@ -97,8 +100,8 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
         run.segments = stage.matrices.size();
     }
     std::printf("plants %d: %zu vertices, %zu segments\n", plants, run.vertices, run.segments);
-    std::printf("  %-7s %7s %8s %8s %8s %9s %8s %9s %8s %8s %8s\n", "path", "samples", "fps min", "median",
-                "max", "frame ms", "sim ms", "ns/seg-st", "skin ms", "app cpu", "gpu ms");
+    std::printf("  %-7s %7s %8s %8s %8s %9s %8s %9s %8s %8s %8s %6s %10s\n", "path", "samples", "fps min", "median",
+                "max", "frame ms", "sim ms", "ns/seg-st", "skin ms", "app cpu", "gpu ms", "drawn", "triangles");
     std::fflush(stdout);
     auto measure = [&](const char* name, gpu::Skinning skinning, app::PathSpread& out, bool& has) {
         if (a.paths.find(name) == std::string::npos) return;
@@ -107,7 +110,6 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
         if (!run.hasGpu && !run.hasCpu && !run.hasStatic) printMaterialWarnings(kCmd, out.warnings);
         has = true;
         printRow(name, out);
-        std::fflush(stdout);
     };
     measure("gpu", gpu::Skinning::Gpu, run.gpu, run.hasGpu);
     measure("cpu", gpu::Skinning::Cpu, run.cpu, run.hasCpu);
@@ -148,9 +150,9 @@ int runBench(const BenchArgs& a) {
     gpu::Context& ctx = *created;
     ThreadPool pool(a.threads > 0 ? unsigned(a.threads) : 0u);
     std::printf("frond bench: %s, %dx%d, %d frames after %d warm-up, %d repeats, --sim %s (%s), simulation "
-                "and CPU skinning on %u threads, commit %s\n", ctx.properties.deviceName, scene->render.width,
-                scene->render.height, a.frames, a.warmup, a.repeats, simPathName(scene->sim), batchTargetName(),
-                pool.size(), kCommit);
+                "and CPU skinning on %u threads, --lod %s, --cull %s, commit %s\n", ctx.properties.deviceName,
+                scene->render.width, scene->render.height, a.frames, a.warmup, a.repeats, simPathName(scene->sim),
+                batchTargetName(), pool.size(), lodName(scene->render.lod), scene->render.cull ? "on" : "off", kCommit);
     std::printf("  %s\n", kFigures);
     std::vector<RunResult> runs;
     for (int n : counts) runs.push_back(measureRun(ctx, *scene, n, a, pool, model));
@@ -179,7 +181,7 @@ Command addBenchCommand(CLI::App& root) {
         ->capture_default_str()->check(CLI::Range(0, kMaxFrames))->option_text("N");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
-                           app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags | app::kSamplesFlag);
+                           app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags | app::kSamplesFlag | app::kDrawFlags);
     app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: these three) and motion "
                                            "(the motion model alone, no drawing: its ns per segment-step)")
         ->option_text("P,P,...");
@@ -189,8 +191,8 @@ Command addBenchCommand(CLI::App& root) {
                     "warm-up, reduced to min, median and max")
         ->capture_default_str()->check(CLI::Range(1, 100))->option_text("N");
     app->add_option("--json", args->json, "Also write the figures as JSON: per run and path the medians over the repeats (fps, "
-                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame), samples, "
-                    "repeats, and spread: each figure's [min, median, max]")
+                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame), samples, lod, "
+                    "cull, plants_drawn, triangles_drawn (last frame), repeats, and spread: each figure's [min, median, max]")
         ->option_text("FILE");
     return {app, [args] { return runBench(*args); }};
 }

@@ -68,6 +68,7 @@ int run(const RenderArgs& a) {
     gpu::RendererOptions options;
     options.size = {uint32_t(scene->render.width), uint32_t(scene->render.height)};
     options.samples = uint32_t(scene->render.samples);
+    options.draw = app::drawOptions(scene->render);
     gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
     printMaterialWarnings(kCmd, renderer.materials.warnings);
     ThreadPool pool;
@@ -111,7 +112,7 @@ Command addRenderCommand(CLI::App& root) {
                        app::kSceneFlag | app::kModelFlag | app::kFramesFlag | app::kFpsFlag |
                            app::kSizeFlag | app::kSegmentsFlag | app::kPlantsFlag | app::kSeedFlag |
                            app::kPoseFlag | app::kSkinningFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags |
-                           app::kSamplesFlag);
+                           app::kSamplesFlag | app::kDrawFlags);
     app->add_option("--out", args->out, "Directory for frame_00000.png and up")
         ->capture_default_str()->option_text("DIR");
     app->add_option("--sheet", args->sheet, "Also write up to 12 frames as one contact sheet PNG")

@@ -167,7 +167,7 @@ Command addViewCommand(CLI::App& root) {
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
                            app::kPlantsFlag | app::kSeedFlag | app::kSkinningFlag | app::kWindFlags | app::kSimFlag |
-                           app::kDeviceFlags | app::kSamplesFlag,
+                           app::kDeviceFlags | app::kSamplesFlag | app::kDrawFlags,
                        {"gpu", "cpu"});
     CLI::Option* frames =
         app->add_option("--frames", args->frames, "Draw N frames, then exit (for tests and scripts)")

@@ -102,6 +102,7 @@ void createViewRenderer(ViewerState& st) {
     options.size = st.swapchain.extent;
     options.colorFormat = st.swapchain.format;
     options.samples = uint32_t(st.scene.render.samples);
+    options.draw = app::drawOptions(st.scene.render);
     options.offscreen = false;
     options.readback = false;
     options.cpuPath = true;  // the panel switches paths without re-creating the renderer
@@ -153,10 +154,12 @@ bool drawFrame(ViewerState& st) {
         copy = gpu::createBuffer(*st.ctx, VkDeviceSize(extent.width) * extent.height * 4,
                                  VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUse::Readback);
     const gpu::PushConstants constants = gpu::makePushConstants(viewProjection(st.camera, aspectRatio(st)));
+    st.renderer.draw = app::drawOptions(st.scene.render);  // the panel's and L, K's choices
     const app::SwapchainFrame f =
         app::playSwapchainFrame(*st.ctx, st.player, st.renderer, st.swapchain, st.frame, frameSeconds(st, sinceLastMs),
                                 constants, &st.overlay, screenshot ? &copy : nullptr, &st.pool);
     if (f.gpuMs >= 0.0) smooth(st.timings.gpuMs, f.gpuMs);
+    st.timings.drawn = f.drawStats;
     if (f.drawn) {
         st.screenshotRequested = false;
         st.lastFrame = now;

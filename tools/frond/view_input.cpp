@@ -136,6 +136,8 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
         applyWind(st);
         break;
     case GLFW_KEY_C: cutWind(st); break;
+    case GLFW_KEY_L: st.scene.render.lod = st.scene.render.lod >= 3 ? -1 : st.scene.render.lod + 1; break;
+    case GLFW_KEY_K: st.scene.render.cull = !st.scene.render.cull; break;
     case GLFW_KEY_SPACE: st.paused = !st.paused; break;
     case GLFW_KEY_N: st.stepOnce = st.paused; break;
     case GLFW_KEY_F: reframe(st); break;

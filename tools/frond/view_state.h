@@ -58,6 +58,7 @@ struct ViewSim {
 // Milliseconds, smoothed over recent frames.
 struct ViewTimings {
     double frameMs = 0.0, simMs = 0.0, skinMs = 0.0, gpuMs = -1.0;
+    gpu::DrawStats drawn;  // the last finished frame's plants and triangles
 };
 
 // What the panel changed that needs the renderer re-created; applied between frames.

@@ -74,6 +74,22 @@ void panelModel(ViewerState& st) {
     ImGui::TextDisabled("F1 or H: keys");
 }
 
+// Level of detail and culling (engine/gpu/draw_list.h), live; kept in the scene so that a
+// re-created renderer (plants, segments) draws the same way.
+void panelDraw(ViewerState& st) {
+    ImGui::Separator();
+    ImGui::TextUnformatted("Drawing (issue 11)");
+    RenderDef& render = st.scene.render;
+    int lod = render.lod + 1;  // 0 auto, 1 off, 2..4 levels 1..3
+    const char* names[] = {"auto", "off (level 0)", "level 1", "level 2", "level 3"};
+    ImGui::Combo("level of detail (L)", &lod, names, 5);
+    ImGui::SliderFloat("lod pixels", &render.lodPixels, 0.1f, 20.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
+    render.lod = lod - 1;
+    ImGui::Checkbox("cull outside the view (K)", &render.cull);
+    ImGui::Text("drawn: %u plants, %llu triangles", st.timings.drawn.plants,
+                (unsigned long long)st.timings.drawn.triangles);
+}
+
 void keyMap(ViewerState& st) {
     ImGui::SetNextWindowPos(ImVec2(360, 10), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Keys", &st.showHelp, ImGuiWindowFlags_AlwaysAutoResize)) {
@@ -88,6 +104,7 @@ void keyMap(ViewerState& st) {
         {"C", "cut the wind to zero"},    {"Space", "pause"},
         {"N", "step one frame (paused)"}, {"G", "GPU / CPU skinning"},
         {"M", "simulation in a compute shader / on the CPU"},
+        {"L", "level of detail: auto, off, 1, 2, 3"}, {"K", "culling on / off"},
         {"[ / ]", "segments per part / 2, x 2"}, {"- / =", "plants / 2, x 2"},
         {"P or F12", "screenshot PNG"},   {"Tab", "panel on / off"},
         {"F1 or H", "this key map"},      {"Esc or Q", "quit"},
@@ -128,6 +145,7 @@ void buildViewUi(ViewerState& st) {
             panelStats(st);
             panelWind(st);
             panelModel(st);
+            panelDraw(st);
         }
         ImGui::End();
     }

@@ -1,0 +1,73 @@
+#version 450
+#define FROND_CULL_COMPUTE 1
+#extension GL_GOOGLE_include_directive : require
+#include "shared.h"
+
+// The GPU path's draw lists (engine/gpu/draw_list.h): one invocation per plant tests its
+// every-pose sphere against the frustum, picks its level of detail from the screen-space error
+// and appends its segment base to the instance list of its mesh and level, counting it into
+// that level's indirect draw commands. The CPU and static paths make the same choice in C++
+// (engine/camera/view_choice.h); keep the two alike.
+
+layout(local_size_x = FROND_CULL_GROUP_SIZE) in;
+
+layout(std430, binding = FROND_CULL_BINDING_PLANTS) readonly buffer Plants { CullPlant plants[]; };
+layout(std430, binding = FROND_CULL_BINDING_MESHES) readonly buffer Meshes { CullMesh meshes[]; };
+layout(std430, binding = FROND_CULL_BINDING_COMMANDS) buffer Commands { uint commands[]; };
+layout(std430, binding = FROND_CULL_BINDING_INSTANCES) writeonly buffer Instances { uint instances[]; };
+layout(std430, binding = FROND_CULL_BINDING_LEVELS) buffer Levels { uint levels[]; };
+
+layout(push_constant) uniform CullConstants {
+    mat4 viewProj;
+    vec4 params;   // x the target's height in pixels, y threshold in pixels,
+                   // z forced level (negative: chosen per plant), w 1 to cull
+    uvec4 counts;  // x plants
+} pc;
+
+vec4 row(int r) { return vec4(pc.viewProj[0][r], pc.viewProj[1][r], pc.viewProj[2][r], pc.viewProj[3][r]); }
+
+bool sphereVisible(vec3 c, float radius) {
+    const vec4 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+    vec4 planes[6] = vec4[6](r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2);
+    for (int i = 0; i < 6; ++i)
+        if (dot(planes[i].xyz, c) + planes[i].w < -radius * length(planes[i].xyz)) return false;
+    return true;
+}
+
+// The coarsest level whose deviation projects to at most the threshold; with hysteresis
+// (FROND_LOD_HYSTERESIS) once the plant has a level.
+uint chooseLevel(vec4 error, float pixelsPerMetre, uint previous) {
+    const float t = pc.params.y;
+    uint level = previous;
+    if (level == FROND_LOD_NONE) {
+        level = 0;
+        while (level + 1 < FROND_LOD_LEVELS && error[level + 1] * pixelsPerMetre <= t) ++level;
+        return level;
+    }
+    level = min(level, FROND_LOD_LEVELS - 1);
+    while (level + 1 < FROND_LOD_LEVELS && error[level + 1] * pixelsPerMetre <= t * FROND_LOD_HYSTERESIS) ++level;
+    while (level > 0 && error[level] * pixelsPerMetre > t) --level;
+    return level;
+}
+
+void main() {
+    const uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.counts.x) return;
+    const CullPlant p = plants[i];
+    const CullMesh m = meshes[p.info.x];
+    uint level;
+    if (pc.params.z >= 0.0) {
+        level = uint(pc.params.z);
+    } else {
+        // Projected size at the sphere's near side: clip w is the distance along the view axis.
+        const float w = max(dot(row(3).xyz, p.sphere.xyz) + row(3).w - p.sphere.w, 1e-3);
+        const float scale = uintBitsToFloat(p.info.z);
+        level = chooseLevel(m.error, length(row(1).xyz) * 0.5 * pc.params.x * scale / w, levels[i]);
+        levels[i] = level;
+    }
+    if (pc.params.w > 0.0 && !sphereVisible(p.sphere.xyz, p.sphere.w)) return;
+    const uint first = m.firstCommand[level];
+    const uint at = atomicAdd(commands[first * 5 + 1], 1u);
+    for (uint k = 1; k < m.commandCount[level]; ++k) atomicAdd(commands[(first + k) * 5 + 1], 1u);
+    instances[m.firstInstance[level] + at] = p.info.y;
+}
