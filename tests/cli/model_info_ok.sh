@@ -24,8 +24,7 @@ check() {  # file summary-text part-rows [grep pattern for a row]...
   python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['parts'])==$rows, len(d['parts'])" \
     "$work/json" || fail "$file: --json"
   # Four levels of detail, level 0 the model's own triangles, none with more than the one before
-  # (a flat-shaded model, every triangle with its own vertices, is all border and keeps them all:
-  # the tree; engine/plant/lod.h).
+  # (a low-poly model with hard edges may keep them all: the grass; engine/plant/lod.h).
   grep -qE '^levels of detail .* 0: [0-9]+ .* 3: [0-9]+ ' "$work/out" || fail "$file: no levels-of-detail line"
   python3 -c "
 import json, sys

@@ -73,7 +73,7 @@ void printTable(const std::string& file, const ModelMesh& m, const Skeleton& ske
     std::printf("bounds: (%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m; size %.4g x %.4g x %.4g m\n",
                 double(lo.x), double(lo.y), double(lo.z), double(hi.x), double(hi.y), double(hi.z),
                 double(hi.x - lo.x), double(hi.y - lo.y), double(hi.z - lo.z));
-    std::printf("levels of detail (each part simplified alone, borders locked), triangles and largest deviation:");
+    std::printf("levels of detail (each part simplified alone; engine/plant/lod.h), triangles and largest deviation:");
     for (size_t l = 0; l < lods.size(); ++l)
         std::printf("%s %zu: %zu (%.3g mm)", l ? "," : "", l, lods[l].indices.size() / 3, double(lods[l].error) * 1e3);
     std::printf("\n");
