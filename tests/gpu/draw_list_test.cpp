@@ -2,7 +2,9 @@
 // swinging in from beyond the frame's edge is drawn, the GPU's indirect lists draw what the
 // CPU's direct draws do, and levels of detail stay close to the meshes as made. Validation
 // and synchronization validation on, as in every GpuTest.
+#include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -153,6 +155,67 @@ TEST_F(DrawLists, IndirectDrawsMatchDirectDraws) {
         const ImageDiff diff = compareImages(direct.image, indirect.image, 8);
         EXPECT_LE(diff.differingFraction, 1e-4) << diff.differingFraction * 100 << "% differ";
     }
+}
+
+// A camera that dollies out, then drifts back and forth by 3% where a plant changed level: the levels coarsen steadily on
+// the way out (the triangles drawn never rise), and the drift flips no plant back and forth
+// (they never rise either).
+// The device's choice (cull.comp, its level state carried across frames) stays the CPU's
+// every frame.
+TEST_F(DrawLists, SlowCameraMovesChangeLevelsWithoutFlicker) {
+    const Scene scene = fieldScene(100, 320, 180);
+    Stage stage = createStage(scene);
+    updateMatrices(stage);
+    const float aspect = 320.0f / 180.0f;
+    const Camera start = frameBounds(stage.bounds, scene.camera, aspect);
+    gpu::RendererOptions ro;
+    ro.size = {320, 180};
+    ro.samples = 1;
+    ro.framesInFlight = 1;
+    ro.readback = false;
+    std::vector<gpu::Renderer> renderers;
+    for (bool gpuLists : {true, false}) {
+        ro.draw = options(gpu::kLodAuto, false, gpuLists);  // culling off: levels alone
+        renderers.push_back(gpu::createRenderer(ctx, ro, gpu::stageGeometry(stage)));
+    }
+    auto frame = [&](float distance) {
+        Camera c = start;
+        c.distance = distance;
+        const gpu::PushConstants constants = gpu::makePushConstants(viewProjection(c, aspect));
+        gpu::DrawStats stats[2];
+        for (size_t i = 0; i < 2; ++i) {
+            gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderers[i], 0);
+            gpu::writeSegments(renderers[i], slot, stage.matrices);
+            gpu::submitFrame(ctx, renderers[i], slot, gpu::Skinning::Gpu, constants);
+            stats[i] = gpu::drawStats(renderers[i], gpu::acquireSlot(ctx, renderers[i], 0));
+        }
+        EXPECT_EQ(stats[0].triangles, stats[1].triangles) << "at distance " << distance;
+        EXPECT_EQ(stats[0].plants, stats[1].plants) << "at distance " << distance;
+        return stats[0].triangles;
+    };
+    float distance = 0.3f * start.distance;
+    uint64_t last = frame(distance), first = last;
+    float switched = 0.0f;  // the last distance at which some plant coarsened
+    for (int f = 0; f < 40; ++f) {
+        distance *= 1.04f;
+        const uint64_t t = frame(distance);
+        EXPECT_LE(t, last) << "moving away drew more triangles at frame " << f;
+        if (t < last) switched = distance;
+        last = t;
+    }
+    EXPECT_LT(last, first / 2) << "the dolly should have coarsened the field";
+    ASSERT_GT(switched, 0.0f);
+    // Back to where a plant last coarsened, then drifting 3% either way across that point:
+    // without hysteresis it would refine each time the drift comes closer and coarsen again as
+    // it goes back, so the triangles would rise and fall. With it, once coarse it stays so
+    // (refining takes 1 / 0.7 times closer).
+    last = frame(switched);
+    for (int f = 0; f < 30; ++f) {
+        const uint64_t t = frame(switched / 1.02f * (1.0f + 0.03f * std::sin(0.7f * float(f))));
+        EXPECT_LE(t, last) << "a 3% drift refined a plant back at frame " << f;
+        last = t;
+    }
+    for (gpu::Renderer& r : renderers) gpu::destroyRenderer(ctx, r);
 }
 
 // Quality, with the bound fixed before the first image was looked at: a 100-plant field at
