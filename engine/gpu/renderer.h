@@ -4,8 +4,10 @@
 //
 // Plants share meshes: a field of N plants uses a few mesh variants, each plant an instance of
 // one with its own run of segment matrices (its placement lives in its anchor's matrix). The
-// GPU path draws each variant's instances with one instanced draw; skin.vert reads matrix
-// segmentBase + tag. The CPU and static paths draw world-space vertices, one draw per plant.
+// GPU path draws each variant's instances at each level of detail with one indirect instanced
+// draw, from the lists a compute pass wrote (engine/gpu/draw_list.h); skin.vert reads matrix
+// segmentBase + tag. The CPU and static paths draw world-space vertices, one draw per plant
+// that is not culled, at its level.
 // Each mesh is drawn in sections, one per run of triangles sharing a material (engine/gpu/
 // material.h): a generated plant is one section; a glTF model one per material it uses.
 #pragma once
