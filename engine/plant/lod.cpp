@@ -26,7 +26,7 @@ std::vector<uint32_t> simplifyPart(const PlantMesh& mesh, const Part& part, int 
     const float scale = meshopt_simplifyScale(&mesh.positions[part.firstVertex].x, part.vertexCount, sizeof(glm::vec3));
     std::vector<glm::vec3> seen(mesh.positions.begin() + part.firstVertex,
                                 mesh.positions.begin() + part.firstVertex + part.vertexCount);
-    if (part.kind == PartKind::Static && mesh.normals.size() == mesh.positions.size())
+    if (part.kind == PartKind::Static && level < kLodFreeBorderLevel && mesh.normals.size() == mesh.positions.size())
         for (size_t v = 0; v < seen.size(); ++v) seen[v] += kLodNormalWeight * scale * mesh.normals[part.firstVertex + v];
     std::vector<uint32_t> out(local.size());
     float partError = 0.0f;

@@ -7,12 +7,14 @@
 // stopped at 102 of 294 triangles). At level 3, drawn only where a part covers a few pixels,
 // every border is free. Departures from the "borders locked", measured: with them the
 // default plant's level 3 kept 2,262 of 7,740 triangles, and 1,000 plants drew 2.26 M.
-// The simplifier sees each vertex moved along its normal (kLodNormalWeight of the part's
-// extent): an offset surface, flat where the part is flat, bent where its normals bend, so
-// that collapsing across a shading crease (a pot's lip) costs error like a geometric one; the
-// level's error is measured on that surface (an upper bound of the geometric deviation).
-// Without it the pots' shading smeared at levels 1 and 2 (4.2% of a 100-plant field's pixels
-// differed from the meshes as made; 0.5% with it: tests/gpu/draw_list_test.cpp). A
+// At levels 1 and 2 the simplifier sees each vertex of a static part moved along its normal
+// (kLodNormalWeight of the part's extent): an offset surface, flat where the part is flat, bent
+// where its normals bend, so that collapsing across a shading crease (a pot's lip) costs error
+// like a geometric one; the level's error is measured on that surface (an upper bound of the
+// geometric deviation). Without it the pots' shading smeared (4.2% of a 100-plant field's
+// pixels differed from the meshes as made; 0.7% with it: tests/gpu/draw_list_test.cpp). Level
+// 3, where a pot covers a few pixels, simplifies the surface itself: its pot keeps 76
+// triangles instead of 99, and its error (geometric) can be below level 2's (offset). A
 // flat-shaded model (each triangle with its own vertices) keeps its triangles at the levels
 // with borders locked: the kenney tree does. Welding equal positions first was tried and
 // simplified less within the error budget, not more.
