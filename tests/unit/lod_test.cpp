@@ -88,8 +88,9 @@ TEST(Lod, ModelLevelsHaveFewerTrianglesOverTheSameVerticesAndKeepEachPartWhole) 
         Result<ModelMesh> model = loadModel(path, defaultModelOptions());
         ASSERT_TRUE(model) << model.error();
         const std::vector<MeshLod> levels = expectValidLevels(model->plant, file);
-        if (std::string(file).find("Flower") != std::string::npos && levels.size() == size_t(kLodLevels))
+        if (std::string(file).find("Flower") != std::string::npos && levels.size() == size_t(kLodLevels)) {
             EXPECT_LT(triangles(levels.back()), triangles(levels[0])) << file << ": no level simplified anything";
+        }
     }
 }
 
