@@ -154,6 +154,8 @@ TEST_F(DrawLists, IndirectDrawsMatchDirectDraws) {
         // one depth the later wins, so a few pixels may differ. None may differ by much.
         const ImageDiff diff = compareImages(direct.image, indirect.image, 8);
         EXPECT_LE(diff.differingFraction, 1e-4) << diff.differingFraction * 100 << "% differ";
+        std::printf("indirect against direct, lod %d: %.4f%% of pixels differ by more than 8, %.4f%% at all\n", lod,
+                    diff.differingFraction * 100, compareImages(direct.image, indirect.image, 0).differingFraction * 100);
     }
 }
 
