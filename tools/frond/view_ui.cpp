@@ -78,7 +78,7 @@ void panelModel(ViewerState& st) {
 // re-created renderer (plants, segments) draws the same way.
 void panelDraw(ViewerState& st) {
     ImGui::Separator();
-    ImGui::TextUnformatted("Drawing (issue 11)");
+    ImGui::TextUnformatted("Drawing");
     RenderDef& render = st.scene.render;
     int lod = render.lod + 1;  // 0 auto, 1 off, 2..4 levels 1..3
     const char* names[] = {"auto", "off (level 0)", "level 1", "level 2", "level 3"};
