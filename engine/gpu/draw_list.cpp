@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "engine/gpu/compute.h"
 #include "engine/gpu/renderer.h"
 #include "shaders/cull.comp.h"
 
@@ -34,54 +35,13 @@ static_assert(sizeof(VkDrawIndexedIndirectCommand) == 5 * sizeof(uint32_t), "cul
 constexpr uint32_t kBindings = 5;
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 
-void createPipeline(const Context& ctx, DrawLists& d) {
-    VkDescriptorSetLayoutBinding bindings[kBindings] = {};
-    for (uint32_t b = 0; b < kBindings; ++b)
-        bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-    VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    setInfo.bindingCount = kBindings;
-    setInfo.pBindings = bindings;
-    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &d.setLayout));
-    const VkPushConstantRange range = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(CullConstants)};
-    VkPipelineLayoutCreateInfo layoutInfo = {VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    layoutInfo.setLayoutCount = 1;
-    layoutInfo.pSetLayouts = &d.setLayout;
-    layoutInfo.pushConstantRangeCount = 1;
-    layoutInfo.pPushConstantRanges = &range;
-    VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &d.layout));
-
-    VkShaderModuleCreateInfo moduleInfo = {VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    moduleInfo.codeSize = sizeof(cull_comp);
-    moduleInfo.pCode = cull_comp;
-    VkShaderModule module;
-    VK_CHECK(vkCreateShaderModule(ctx.device, &moduleInfo, nullptr, &module));
-    VkComputePipelineCreateInfo info = {VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    info.stage.module = module;
-    info.stage.pName = "main";
-    info.layout = d.layout;
-    VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &d.pipeline));
-    vkDestroyShaderModule(ctx.device, module, nullptr);
-}
-
 void writeDescriptors(const Context& ctx, const DrawLists& d, DrawListSlot& slot) {
-    const Buffer* buffers[kBindings] = {&d.plants, &d.meshes, &slot.commands, &slot.instances, &d.levels};
     static_assert(FROND_CULL_BINDING_PLANTS == 0 && FROND_CULL_BINDING_MESHES == 1 &&
                   FROND_CULL_BINDING_COMMANDS == 2 && FROND_CULL_BINDING_INSTANCES == 3 &&
                   FROND_CULL_BINDING_LEVELS == 4);
-    VkDescriptorBufferInfo infos[kBindings];
-    VkWriteDescriptorSet writes[kBindings];
-    for (uint32_t b = 0; b < kBindings; ++b) {
-        infos[b] = {buffers[b]->buffer, 0, VK_WHOLE_SIZE};
-        writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[b].dstSet = slot.descriptors;
-        writes[b].dstBinding = b;
-        writes[b].descriptorCount = 1;
-        writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[b].pBufferInfo = &infos[b];
-    }
-    vkUpdateDescriptorSets(ctx.device, kBindings, writes, 0, nullptr);
+    const VkBuffer buffers[kBindings] = {d.plants.buffer, d.meshes.buffer, slot.commands.buffer,
+                                         slot.instances.buffer, d.levels.buffer};
+    slot.descriptors = allocateStorageSet(ctx, d.descriptorPool, d.setLayout, buffers);
 }
 
 // One list region per mesh and level, as long as the mesh has instances; one command per
@@ -143,14 +103,9 @@ void createDrawLists(const Context& ctx, Renderer& r) {
     d.levels = createBuffer(ctx, none.size() * sizeof(uint32_t), upload, MemoryUse::Device);
     uploadBuffer(ctx, r.pool, d.levels, none.data(), d.levels.size);
 
-    createPipeline(ctx, d);
-    const uint32_t slots = uint32_t(r.slots.size());
-    VkDescriptorPoolSize poolSize = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * slots};
-    VkDescriptorPoolCreateInfo dpInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    dpInfo.maxSets = slots;
-    dpInfo.poolSizeCount = 1;
-    dpInfo.pPoolSizes = &poolSize;
-    VK_CHECK(vkCreateDescriptorPool(ctx.device, &dpInfo, nullptr, &d.descriptorPool));
+    createStorageComputePipeline(ctx, cull_comp, sizeof(cull_comp), kBindings, sizeof(CullConstants), d.setLayout,
+                                 d.layout, d.pipeline);
+    d.descriptorPool = createStoragePool(ctx, uint32_t(r.slots.size()), kBindings);
     const VkDeviceSize commandBytes =
         std::max<size_t>(d.commandTemplate.size(), 1) * sizeof(VkDrawIndexedIndirectCommand);
     const VkDeviceSize listBytes = std::max<size_t>(plants, 1) * kViewLevels * sizeof(uint32_t);
@@ -160,11 +115,6 @@ void createDrawLists(const Context& ctx, Renderer& r) {
                                      MemoryUse::Upload);
         slot.instances = createBuffer(ctx, listBytes, kStorage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Device);
         slot.cpuInstances = createBuffer(ctx, listBytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Upload);
-        VkDescriptorSetAllocateInfo alloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-        alloc.descriptorPool = d.descriptorPool;
-        alloc.descriptorSetCount = 1;
-        alloc.pSetLayouts = &d.setLayout;
-        VK_CHECK(vkAllocateDescriptorSets(ctx.device, &alloc, &slot.descriptors));
         writeDescriptors(ctx, d, slot);
     }
 }
@@ -176,9 +126,7 @@ void destroyDrawLists(const Context& ctx, Renderer& r) {
             destroyBuffer(ctx, *b);
     for (Buffer* b : {&d.plants, &d.meshes, &d.levels}) destroyBuffer(ctx, *b);
     if (d.descriptorPool) vkDestroyDescriptorPool(ctx.device, d.descriptorPool, nullptr);
-    if (d.pipeline) vkDestroyPipeline(ctx.device, d.pipeline, nullptr);
-    if (d.layout) vkDestroyPipelineLayout(ctx.device, d.layout, nullptr);
-    if (d.setLayout) vkDestroyDescriptorSetLayout(ctx.device, d.setLayout, nullptr);
+    destroyStorageComputePipeline(ctx, d.setLayout, d.layout, d.pipeline);
     d = DrawLists{};
 }
 
@@ -208,8 +156,8 @@ void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const glm::m
     const uint32_t plants = uint32_t(r.geometry.instances.size());
     const CullConstants constants = {
         viewProj,
-        {float(height), r.draw.lodPixels, r.draw.lod == kLodAuto ? -1.0f : float(std::clamp(r.draw.lod, 0, kViewLevels - 1)),
-         r.draw.cull ? 1.0f : 0.0f},
+        {float(height), r.options.draw.lodPixels, r.options.draw.lod == kLodAuto ? -1.0f : float(std::clamp(r.options.draw.lod, 0, kViewLevels - 1)),
+         r.options.draw.cull ? 1.0f : 0.0f},
         {plants, 0, 0, 0}};
     vkCmdPushConstants(cmd, d.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
     vkCmdDispatch(cmd, (plants + FROND_CULL_GROUP_SIZE - 1) / FROND_CULL_GROUP_SIZE, 1, 1);
@@ -239,13 +187,13 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const glm::ma
         const Instance& inst = r.geometry.instances[i];
         const glm::vec3 centre(inst.sphere);
         uint32_t level;
-        if (r.draw.lod == kLodAuto) {
+        if (r.options.draw.lod == kLodAuto) {
             const float perMetre = pixelsPerMetre(viewProj, float(height), centre, inst.sphere.w) * inst.scale;
-            level = d.cpuLevel[i] = chooseLevel(d.meshError[inst.mesh], perMetre, d.cpuLevel[i], r.draw.lodPixels);
+            level = d.cpuLevel[i] = chooseLevel(d.meshError[inst.mesh], perMetre, d.cpuLevel[i], r.options.draw.lodPixels);
         } else {
-            level = uint32_t(std::clamp(r.draw.lod, 0, kViewLevels - 1));
+            level = uint32_t(std::clamp(r.options.draw.lod, 0, kViewLevels - 1));
         }
-        const bool visible = !r.draw.cull || sphereInFrustum(viewProj, centre, inst.sphere.w);
+        const bool visible = !r.options.draw.cull || sphereInFrustum(viewProj, centre, inst.sphere.w);
         d.cpuDrawn[i] = visible ? level : kNoLevel;
         if (!visible) continue;
         ++slot.cpuStats.plants;
@@ -264,7 +212,7 @@ void prepareDraws(VkCommandBuffer cmd, Renderer& r, FrameSlot& slot, Skinning sk
                   const PushConstants& constants, uint32_t height) {
     glm::mat4 viewProj;
     std::memcpy(&viewProj[0][0], constants.viewProj, sizeof(constants.viewProj));
-    if (skinning == Skinning::Gpu && r.draw.gpuLists)
+    if (skinning == Skinning::Gpu && r.options.draw.gpuLists)
         recordCull(cmd, r, slot, viewProj, height);
     else
         chooseOnCpu(r, slot, skinning, viewProj, height);

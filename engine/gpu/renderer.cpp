@@ -234,8 +234,9 @@ void uploadGeometry(const Context& ctx, Renderer& r) {
         uvs.insert(uvs.end(), mesh.uvs.begin(), mesh.uvs.begin() + std::min(mesh.uvs.size(), mesh.positions.size()));
         uvs.resize(positions.size(), glm::vec2(0.0f));
         indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
-        addSections(r, mesh.sections, range.firstIndex, range.indexCount, range.firstSection, range.sectionCount);
-        range.levels[0] = {range.firstSection, range.sectionCount, range.indexCount / 3};
+        LevelRange& made = range.levels[0];
+        addSections(r, mesh.sections, range.firstIndex, range.indexCount, made.firstSection, made.sectionCount);
+        made.triangles = range.indexCount / 3;
         for (size_t l = 1; l < size_t(kViewLevels); ++l) {
             LevelRange& level = range.levels[l];
             if (l > mesh.levels.size()) {
@@ -353,7 +354,6 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     Renderer r;
     r.options = options;
     r.geometry = std::move(geometry);
-    r.draw = options.draw;
     r.samples = pickSamples(ctx, options.samples == 0 ? defaultSamples(ctx) : options.samples);
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};

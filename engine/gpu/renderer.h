@@ -88,7 +88,7 @@ struct RendererOptions {
     bool readback = true;  // offscreen: copy each frame to a host buffer (readbackPixels)
     bool cpuPath = true;   // allocate the per-slot buffers the CPU path skins into
     glm::vec3 clearColor{0.62f, 0.74f, 0.86f};
-    DrawOptions draw;      // the renderer's first Renderer::draw
+    DrawOptions draw;      // culling and level of detail; may change between frames
 };
 
 struct FrameSlot {
@@ -116,8 +116,7 @@ struct MeshRange {
     int32_t vertexOffset = 0;  // into the rest buffers
     uint32_t vertexCount = 0;
     uint32_t firstInstance = 0, instanceCount = 0;
-    uint32_t firstSection = 0, sectionCount = 0;  // into Renderer::sections: level 0
-    LevelRange levels[kViewLevels];               // [0] is level 0's sections again
+    LevelRange levels[kViewLevels];  // [0] the mesh as made; a mesh without levels repeats it
 };
 
 struct Renderer {
@@ -140,7 +139,6 @@ struct Renderer {
     VkQueryPool timestamps = VK_NULL_HANDLE;  // two per slot; null if the queue has none
     std::vector<FrameSlot> slots;
     SimPass sim;  // the compute pass (--sim gpu), when attachSimPass made one; else empty
-    DrawOptions draw;  // culling and level of detail; may change between frames
     DrawLists lists;
 };
 

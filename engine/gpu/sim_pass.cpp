@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "engine/gpu/compute.h"
 #include "shaders/shared.h"
 #include "shaders/sim.comp.h"
 
@@ -54,37 +55,6 @@ glm::quat toQuat(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); }
 constexpr uint32_t kBindings = 6;
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 constexpr VkBufferUsageFlags kTransfer = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-
-void createPipeline(const Context& ctx, SimPass& pass) {
-    VkDescriptorSetLayoutBinding bindings[kBindings] = {};
-    for (uint32_t b = 0; b < kBindings; ++b)
-        bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-    VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    setInfo.bindingCount = kBindings;
-    setInfo.pBindings = bindings;
-    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &pass.setLayout));
-    const VkPushConstantRange range = {VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(SimConstants)};
-    VkPipelineLayoutCreateInfo layoutInfo = {VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-    layoutInfo.setLayoutCount = 1;
-    layoutInfo.pSetLayouts = &pass.setLayout;
-    layoutInfo.pushConstantRangeCount = 1;
-    layoutInfo.pPushConstantRanges = &range;
-    VK_CHECK(vkCreatePipelineLayout(ctx.device, &layoutInfo, nullptr, &pass.layout));
-
-    VkShaderModuleCreateInfo moduleInfo = {VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    moduleInfo.codeSize = sizeof(sim_comp);
-    moduleInfo.pCode = sim_comp;
-    VkShaderModule module;
-    VK_CHECK(vkCreateShaderModule(ctx.device, &moduleInfo, nullptr, &module));
-    VkComputePipelineCreateInfo info = {VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    info.stage.module = module;
-    info.stage.pName = "main";
-    info.layout = pass.layout;
-    VK_CHECK(vkCreateComputePipelines(ctx.device, VK_NULL_HANDLE, 1, &info, nullptr, &pass.pipeline));
-    vkDestroyShaderModule(ctx.device, module, nullptr);
-}
 
 // Every variant's segment constants and timing, from the state createSim made for its first
 // plant (the plants of a variant share them).
@@ -144,28 +114,12 @@ std::vector<SimPlant> plantRecords(const Stage& stage, const std::vector<uint32_
 }
 
 void writeSlotDescriptors(const Context& ctx, SimPass& pass, SimSlot& slot, const Buffer& output) {
-    VkDescriptorSetAllocateInfo alloc = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pass.descriptorPool;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = &pass.setLayout;
-    VK_CHECK(vkAllocateDescriptorSets(ctx.device, &alloc, &slot.descriptors));
     static_assert(FROND_SIM_BINDING_SEGMENTS == 0 && FROND_SIM_BINDING_WINDS == 1 && FROND_SIM_BINDING_STATE == 2 &&
                   FROND_SIM_BINDING_PLANTS == 3 && FROND_SIM_BINDING_CONSTANTS == 4 &&
                   FROND_SIM_BINDING_VARIANTS == 5);
     const VkBuffer buffers[kBindings] = {output.buffer, slot.winds.buffer, pass.state.buffer,
                                          pass.plants.buffer, pass.constants.buffer, pass.variants.buffer};
-    VkDescriptorBufferInfo infos[kBindings];
-    VkWriteDescriptorSet writes[kBindings];
-    for (uint32_t b = 0; b < kBindings; ++b) {
-        infos[b] = {buffers[b], 0, VK_WHOLE_SIZE};
-        writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[b].dstSet = slot.descriptors;
-        writes[b].dstBinding = b;
-        writes[b].descriptorCount = 1;
-        writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[b].pBufferInfo = &infos[b];
-    }
-    vkUpdateDescriptorSets(ctx.device, kBindings, writes, 0, nullptr);
+    slot.descriptors = allocateStorageSet(ctx, pass.descriptorPool, pass.setLayout, buffers);
 }
 
 }  // namespace
@@ -193,7 +147,8 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
     poolInfo.queueFamilyIndex = ctx.queueFamily;
     VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &pass.commandPool));
-    createPipeline(ctx, pass);
+    createStorageComputePipeline(ctx, sim_comp, sizeof(sim_comp), kBindings, sizeof(SimConstants), pass.setLayout,
+                                 pass.layout, pass.pipeline);
 
     uploadConstants(ctx, pass, stage, pass.constantBase);
     const VkDeviceSize stateBytes = VkDeviceSize(std::max(pass.segmentCount, 1u)) * sizeof(SimSegmentState);
@@ -202,12 +157,7 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     pass.plants = createBuffer(ctx, plantBytes, kStorage | kTransfer, MemoryUse::Device);
     pass.readback = createBuffer(ctx, stateBytes + plantBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
     const uint32_t slots = uint32_t(outputs.size());
-    VkDescriptorPoolSize poolSize = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindings * slots};
-    VkDescriptorPoolCreateInfo dpInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    dpInfo.maxSets = slots;
-    dpInfo.poolSizeCount = 1;
-    dpInfo.pPoolSizes = &poolSize;
-    VK_CHECK(vkCreateDescriptorPool(ctx.device, &dpInfo, nullptr, &pass.descriptorPool));
+    pass.descriptorPool = createStoragePool(ctx, slots, kBindings);
     pass.slots.resize(slots);
     const VkDeviceSize windBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps * sizeof(glm::vec4);
     for (uint32_t i = 0; i < slots; ++i) {
@@ -225,9 +175,7 @@ void destroySimPass(const Context& ctx, SimPass& pass) {
     for (Buffer* b : {&pass.state, &pass.plants, &pass.constants, &pass.variants, &pass.readback})
         destroyBuffer(ctx, *b);
     vkDestroyDescriptorPool(ctx.device, pass.descriptorPool, nullptr);
-    vkDestroyPipeline(ctx.device, pass.pipeline, nullptr);
-    vkDestroyPipelineLayout(ctx.device, pass.layout, nullptr);
-    vkDestroyDescriptorSetLayout(ctx.device, pass.setLayout, nullptr);
+    destroyStorageComputePipeline(ctx, pass.setLayout, pass.layout, pass.pipeline);
     vkDestroyCommandPool(ctx.device, pass.commandPool, nullptr);
     pass = SimPass{};
 }

@@ -21,25 +21,21 @@ struct Frame {
 
 class DrawLists : public GpuTest {
 protected:
-    // One frame of the stage's current matrices drawn with `d` from `viewProj`.
+    // One frame of the stage's current matrices drawn with `d` from `viewProj`, one sample.
     Frame draw(const Stage& stage, const Scene& scene, gpu::Skinning skinning, const gpu::DrawOptions& d,
                const glm::mat4& viewProj) {
-        gpu::RendererOptions options;
-        options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
-        options.samples = 1;
-        options.framesInFlight = 1;
-        options.draw = d;
-        gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(stage));
-        gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);
-        if (skinning == gpu::Skinning::Cpu)
-            app::skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), stage.matrices, &pool);
-        gpu::writeSegments(renderer, slot, stage.matrices);
-        gpu::submitFrame(ctx, renderer, slot, skinning, gpu::makePushConstants(viewProj));
-        gpu::acquireSlot(ctx, renderer, 0);
-        const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);
-        Frame f{{options.size.width, options.size.height, {pixels.begin(), pixels.end()}}, gpu::drawStats(renderer, slot)};
-        gpu::destroyRenderer(ctx, renderer);
+        Frame f;
+        f.image = renderView(stage, {uint32_t(scene.render.width), uint32_t(scene.render.height)}, skinning, 1, d,
+                             viewProj, &f.stats);
         return f;
+    }
+
+    // The field of `scene` after `seconds` of its wind.
+    Stage fieldInWind(const Scene& scene, double seconds) {
+        Stage stage = createStage(scene);
+        EXPECT_TRUE(startMotion(stage, scene));
+        advanceStage(stage, seconds, 1 << 20, &pool);
+        return stage;
     }
 };
 
@@ -80,9 +76,7 @@ glm::mat4 shifted(const glm::mat4& viewProj, float dx) {
 // A field of 100 plants seen closely from one side: most plants are outside the frame.
 TEST_F(DrawLists, CullingRemovesNoVisiblePixel) {
     const Scene scene = fieldScene(100, 320, 240);
-    Stage stage = createStage(scene);
-    ASSERT_TRUE(startMotion(stage, scene));
-    advanceStage(stage, 1.0, 1 << 20, &pool);
+    const Stage stage = fieldInWind(scene, 1.0);
     const glm::mat4 viewProj = shifted(glm::scale(glm::mat4(1.0f), glm::vec3(4.0f, 4.0f, 1.0f)) *
                                            stageViewProjection(stage, scene), 3.0f);
     for (gpu::Skinning skinning : {gpu::Skinning::Gpu, gpu::Skinning::Cpu}) {
@@ -138,9 +132,7 @@ TEST_F(DrawLists, PlantSwingingInAtTheEdgeIsNeverCulled) {
 // The compute pass's lists and indirect draws against the CPU's choice drawn directly.
 TEST_F(DrawLists, IndirectDrawsMatchDirectDraws) {
     const Scene scene = fieldScene(100, 320, 240);
-    Stage stage = createStage(scene);
-    ASSERT_TRUE(startMotion(stage, scene));
-    advanceStage(stage, 1.5, 1 << 20, &pool);
+    const Stage stage = fieldInWind(scene, 1.5);
     const glm::mat4 viewProj = shifted(glm::scale(glm::mat4(1.0f), glm::vec3(2.0f, 2.0f, 1.0f)) *
                                            stageViewProjection(stage, scene), 1.5f);
     for (int lod : {gpu::kLodAuto, 0, 3}) {
@@ -225,9 +217,7 @@ TEST_F(DrawLists, SlowCameraMovesChangeLevelsWithoutFlicker) {
 // by more than 8), on both paths; and auto draws fewer triangles.
 TEST_F(DrawLists, LodAutoStaysCloseToTheMeshesAsMade) {
     const Scene scene = fieldScene(100, 640, 360);
-    Stage stage = createStage(scene);
-    ASSERT_TRUE(startMotion(stage, scene));
-    advanceStage(stage, 1.5, 1 << 20, &pool);
+    const Stage stage = fieldInWind(scene, 1.5);
     const glm::mat4 viewProj = stageViewProjection(stage, scene);
     for (gpu::Skinning skinning : {gpu::Skinning::Gpu, gpu::Skinning::Cpu}) {
         SCOPED_TRACE(gpu::skinningName(skinning));

@@ -28,14 +28,23 @@ protected:
 
     // Renders the stage's current matrices once at scene.render's size with `samples` per
     // pixel (4, what the golden images were made with, unless a test asks otherwise), drawn as
-    // `draw` says.
+    // `draw` says, from the scene's camera.
     ImageRgba render(const Stage& stage, const Scene& scene, gpu::Skinning skinning, uint32_t samples = 4) {
-        gpu::RendererOptions options;
-        options.size = {uint32_t(scene.render.width), uint32_t(scene.render.height)};
-        options.samples = samples;
-        options.framesInFlight = 1;
-        gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(stage));
-        renderer.draw = draw;
+        return renderView(stage, {uint32_t(scene.render.width), uint32_t(scene.render.height)}, skinning, samples,
+                          draw, stageViewProjection(stage, scene));
+    }
+
+    // The same from `viewProj`, drawn with `options`; `stats`, when given, receives what the
+    // frame drew.
+    ImageRgba renderView(const Stage& stage, VkExtent2D size, gpu::Skinning skinning, uint32_t samples,
+                         const gpu::DrawOptions& options, const glm::mat4& viewProj,
+                         gpu::DrawStats* stats = nullptr) {
+        gpu::RendererOptions ro;
+        ro.size = size;
+        ro.samples = samples;
+        ro.framesInFlight = 1;
+        ro.draw = options;
+        gpu::Renderer renderer = gpu::createRenderer(ctx, ro, gpu::stageGeometry(stage));
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);
         if (skinning == gpu::Skinning::Static) {
             std::vector<glm::vec3> world(2 * size_t(renderer.worldVertexCount));
@@ -47,11 +56,11 @@ protected:
         if (skinning == gpu::Skinning::Cpu)
             app::skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), stage.matrices, &pool);
         gpu::writeSegments(renderer, slot, stage.matrices);
-        gpu::submitFrame(ctx, renderer, slot, skinning,
-                         gpu::makePushConstants(stageViewProjection(stage, scene)));
+        gpu::submitFrame(ctx, renderer, slot, skinning, gpu::makePushConstants(viewProj));
         gpu::acquireSlot(ctx, renderer, 0);
         const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);
-        ImageRgba image{options.size.width, options.size.height, {pixels.begin(), pixels.end()}};
+        ImageRgba image{size.width, size.height, {pixels.begin(), pixels.end()}};
+        if (stats) *stats = gpu::drawStats(renderer, slot);
         gpu::destroyRenderer(ctx, renderer);
         return image;
     }
