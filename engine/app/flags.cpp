@@ -193,6 +193,7 @@ void addSceneFlags(CLI::App& app, SceneFlags& f, unsigned groups,
         app.add_option("--skinning", f.skinning, help)->check(CLI::IsMember(skinningChoices))->capture_default_str();
     }
     if (groups & kWindFlags) addWindGroup(app, f);
+    if (groups & kForceFlags) addForceFlags(app, f);
     if (groups & kDeviceFlags) {
         app.add_option("--device", f.device,
                        "Use the Vulkan device whose name contains NAME (default: $FROND_DEVICE, else "
@@ -264,6 +265,7 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
             return Error{e};
     }
     if (std::string e = applyWind(f, scene.wind); !e.empty()) return Error{e};
+    if (std::string e = applyForceFlags(f, scene.forces); !e.empty()) return Error{e};
     scene.pose.kind = poseKind(f.pose, scene.pose.kind);
     if (!f.sim.empty() && !parseSimPath(f.sim, scene.sim)) return Error{"--sim: expected cpu, gpu or scalar, got " + f.sim};
     return scene;

@@ -31,6 +31,7 @@ enum Flag : unsigned {
     kSamplesFlag = 1u << 12,  // --samples 1|2|4|8
     kSimFlag = 1u << 13,      // --sim cpu|gpu|scalar
     kDrawFlags = 1u << 14,    // --lod auto|off|0..3, --lod-pixels PX, --cull on|off
+    kForceFlags = 1u << 15,   // --push, --sphere (repeatable), --rain RATE
 };
 
 // What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
@@ -45,6 +46,8 @@ struct SceneFlags {
     bool randomWind = false;
     std::string device;
     bool validate = false;
+    std::vector<std::string> pushes, spheres;  // as given, one entry per --push / --sphere
+    float rain = -1.0f;                        // negative: not given
 };
 
 // Registers the flags of `groups` on `app`. `skinningChoices` limits --skinning (the viewer
@@ -63,6 +66,12 @@ WindDef defaultBreeze(const WindDef& base);
 
 // True when any of the wind flags was given.
 bool windFlagsGiven(const SceneFlags& flags);
+
+// --push, --sphere and --rain (engine/app/force_flags.cpp), and their values added to `forces`
+// (pushes and spheres after the scene's own; --rain replaces the rate). Empty string on
+// success, else one line naming the flag and the value.
+void addForceFlags(CLI::App& app, SceneFlags& flags);
+std::string applyForceFlags(const SceneFlags& flags, ForcesDef& forces);
 
 // Rejects NaN and infinities, which CLI::Range lets through.
 CLI::Validator finiteNumber();

@@ -11,7 +11,8 @@ namespace frond::app {
 
 const char* const kTraceCsvHeader =
     "t,wind_x,wind_y,wind_z,stem_tip_x,stem_tip_y,stem_tip_z,leaf_tip_x,leaf_tip_y,leaf_tip_z,"
-    "leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating\n";
+    "leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating,push_fx,push_fy,push_fz,max_penetration,"
+    "rain_hits\n";
 
 std::string checkTraceLength(const Scene& scene, double seconds) {
     const double steps = std::ceil(seconds / double(scene.motion.dt) * (1.0 - 1e-7) - 1e-9);  // as traceSim
@@ -38,7 +39,8 @@ Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::str
         if (!segment) return Error{segment.error()};
         out.probe = *segment;
     }
-    Result<std::vector<TraceRow>> rows = traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds, out.probe, scene.sim);
+    Result<std::vector<TraceRow>> rows =
+        traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds, out.probe, scene.sim, scene.forces);
     if (!rows) return Error{rows.error()};
     out.rows = std::move(*rows);
     return out;
@@ -85,11 +87,12 @@ std::string traceCsv(const std::vector<TraceRow>& rows, bool probe) {
         // %.9g: every float column reads back to the same float; t is step * dt.
         const int n = std::snprintf(
             line, sizeof line,
-            "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", r.t,
-            double(r.wind.x), double(r.wind.y), double(r.wind.z), double(r.stemTip.x),
+            "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%.9g,%.9g,%.9g,%.9g,%lld\n",
+            r.t, double(r.wind.x), double(r.wind.y), double(r.wind.z), double(r.stemTip.x),
             double(r.stemTip.y), double(r.stemTip.z), double(r.leafTip.x), double(r.leafTip.y),
             double(r.leafTip.z), double(r.leafNormal.x), double(r.leafNormal.y),
-            double(r.leafNormal.z), r.restoring, r.oscillating);
+            double(r.leafNormal.z), r.restoring, r.oscillating, double(r.push.x), double(r.push.y),
+            double(r.push.z), double(r.maxPenetration), static_cast<long long>(r.rainHits));
         text.append(line, size_t(n) - 1);  // the probe's columns go before the newline
         if (probe) text.append(line, size_t(formatProbeCsv(line, sizeof line, r)));
         text += '\n';
@@ -101,10 +104,11 @@ Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std:
     Plot plot;
     plot.title = "frond trace: " + name + ", " + windTitle(scene.wind);
     plot.xLabel = "time (s)";
-    std::vector<double> wind, restoring, oscillating;
+    std::vector<double> wind, push, restoring, oscillating;
     for (const TraceRow& r : rows) {
         plot.x.push_back(r.t);
         wind.push_back(double(glm::length(r.wind)));
+        push.push_back(double(glm::length(r.push)));
         restoring.push_back(double(r.restoring));
         oscillating.push_back(double(r.oscillating));
     }
@@ -112,6 +116,10 @@ Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std:
     tips.series.push_back({"stem tip", signedDisplacement(rows, &TraceRow::stemTip), "#1f5fa8", false});
     tips.series.push_back({"leaf 0 tip", signedDisplacement(rows, &TraceRow::leafTip), "#2e9e3e", false});
     PlotPanel windPanel{"|wind| (wind units)", {{"wind magnitude", wind, "#444444", false}}, 1.0, true};
+    if (!scene.forces.pushes.empty()) {
+        windPanel.yLabel = "|wind|, |push| (wind units)";
+        windPanel.series.push_back({"push magnitude", push, "#c0392b", true});
+    }
     PlotPanel modes{"segment-axes", {}, 1.0, true};
     modes.series.push_back({"restoring", restoring, "#e07b00", false});
     modes.series.push_back({"oscillating", oscillating, "#8a4fbf", true});
@@ -126,6 +134,10 @@ Plot tracePlot(const std::vector<TraceRow>& rows, const Scene& scene, const std:
         plot.panels.insert(plot.panels.begin() + 1, p);
     }
     if (scene.wind.cutAt >= 0.0) plot.markers.push_back({scene.wind.cutAt, "wind cut"});
+    for (const PushDef& p : scene.forces.pushes) {
+        plot.markers.push_back({p.t0, "push"});
+        plot.markers.push_back({p.t1, "release"});
+    }
     return plot;
 }
 

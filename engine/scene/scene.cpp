@@ -307,6 +307,68 @@ bool readWind(Reader& r, const json& j, Scene& scene) {
     return ok;
 }
 
+// pushes, colliders and rain (engine/sim/forces.h); validateForcesDef checks what ranges cannot
+// (t1 after t0, keys in order), with the same JSON paths.
+bool readPushes(Reader& r, const json& j, Scene& scene) {
+    if (!j.is_array()) return r.fail("pushes", "expected a list of pushes, got " + j.dump());
+    for (size_t i = 0; i < j.size(); ++i) {
+        const std::string p = "pushes[" + std::to_string(i) + "]";
+        PushDef push;
+        float t0 = 0.0f, t1 = 0.0f;
+        if (!r.object(j[i], p, {"t0", "t1", "point", "force"})) return false;
+        for (const char* key : {"t0", "t1", "point", "force"})
+            if (!j[i].contains(key)) return r.fail(p + "." + key, "missing (a push needs t0, t1, point and force)");
+        if (!(r.number(j[i], "t0", p, t0, 0.0, kMaxForceTime) && r.number(j[i], "t1", p, t1, 0.0, kMaxForceTime) &&
+              r.vec3(j[i], "point", p, push.point, -kMaxForceCoordinate, kMaxForceCoordinate) &&
+              r.vec3(j[i], "force", p, push.force, -kMaxForce, kMaxForce)))
+            return false;
+        push.t0 = double(t0);
+        push.t1 = double(t1);
+        scene.forces.pushes.push_back(push);
+    }
+    return true;
+}
+
+bool readColliders(Reader& r, const json& j, Scene& scene) {
+    if (!j.is_array()) return r.fail("colliders", "expected a list of colliders, got " + j.dump());
+    for (size_t i = 0; i < j.size(); ++i) {
+        const std::string p = "colliders[" + std::to_string(i) + "]";
+        ColliderDef c;
+        if (!r.object(j[i], p, {"radius", "path"})) return false;
+        if (!j[i].contains("radius")) return r.fail(p + ".radius", "missing (metres)");
+        if (!j[i].contains("path") || !j[i]["path"].is_array() || j[i]["path"].empty())
+            return r.fail(p + ".path", "expected a list of keys {\"t\": s, \"centre\": [x, y, z]}");
+        if (!r.number(j[i], "radius", p, c.radius, 0.0, 1000.0)) return false;
+        const json& path = j[i]["path"];
+        for (size_t k = 0; k < path.size(); ++k) {
+            const std::string kp = p + ".path[" + std::to_string(k) + "]";
+            ColliderKey key;
+            float t = 0.0f;
+            if (!r.object(path[k], kp, {"t", "centre"})) return false;
+            if (!path[k].contains("t") || !path[k].contains("centre"))
+                return r.fail(kp, "a key needs t and centre");
+            if (!(r.number(path[k], "t", kp, t, 0.0, kMaxForceTime) &&
+                  r.vec3(path[k], "centre", kp, key.centre, -kMaxForceCoordinate, kMaxForceCoordinate)))
+                return false;
+            key.t = double(t);
+            c.path.push_back(key);
+        }
+        scene.forces.colliders.push_back(std::move(c));
+    }
+    return true;
+}
+
+bool readRain(Reader& r, const json& j, Scene& scene) {
+    RainDef& rain = scene.forces.rain;
+    int seed = int(rain.seed);
+    const bool ok = r.object(j, "rain", {"rate", "impulse", "seed"}) &&
+                    r.number(j, "rate", "rain", rain.rate, 0.0, kMaxRainRate) &&
+                    r.number(j, "impulse", "rain", rain.impulse, 0.0, kMaxRainImpulse) &&
+                    r.integer(j, "seed", "rain", seed, 0, 2147483647);
+    rain.seed = uint32_t(seed);
+    return ok;
+}
+
 }  // namespace
 
 Scene defaultScene() { return Scene{}; }
@@ -325,7 +387,8 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     }
     Reader r{name, {}};
     Scene scene = defaultScene();
-    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "motion", "wind", "model", "$schema", "description"});
+    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "motion", "wind", "model",
+                                  "pushes", "colliders", "rain", "$schema", "description"});
     if (ok && doc.contains("plant")) ok = readPlant(r, doc["plant"], scene);
     if (ok && doc.contains("camera")) ok = readCamera(r, doc["camera"], scene);
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
@@ -334,7 +397,11 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     if (ok && doc.contains("model")) ok = readModel(r, doc["model"], scene, sceneDir);
     if (ok && doc.contains("motion")) ok = readMotion(r, doc["motion"], scene);
     if (ok && doc.contains("wind")) ok = readWind(r, doc["wind"], scene);
+    if (ok && doc.contains("pushes")) ok = readPushes(r, doc["pushes"], scene);
+    if (ok && doc.contains("colliders")) ok = readColliders(r, doc["colliders"], scene);
+    if (ok && doc.contains("rain")) ok = readRain(r, doc["rain"], scene);
     if (!ok) return Error{r.error};
+    if (std::optional<Error> e = validateForcesDef(scene.forces)) return Error{name + ": " + e->message};
     return scene;
 }
 

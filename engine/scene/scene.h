@@ -9,6 +9,7 @@
 
 #include "engine/base/result.h"
 #include "engine/plant/plant.h"
+#include "engine/sim/forces.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
 #include "engine/camera/camera.h"
@@ -76,6 +77,7 @@ struct Scene {
     SimPath sim = SimPath::Batched;  // motion.sim: "cpu" (batched, the default), "gpu", "scalar"
     WindDef wind = defaultWindDef();
     GustDef gust;
+    ForcesDef forces;  // pushes, colliders, rain (issue 10)
 };
 
 Scene defaultScene();

@@ -23,7 +23,8 @@ enum : size_t {
     kRelativeOffset = 10,
     kFrameConjugate = 13, // F_s^-1, w x y z
     kOrigin = 17,         // o_s
-    kVariantFloats = 20,
+    kRestGravity = 20,    // SimState::restGravity
+    kVariantFloats = 23,
 };
 
 // Per segment of a batch, each kBatchLanes floats (SimBatch::state).
@@ -40,12 +41,17 @@ enum : size_t {
 // Per segment of a batch's scratch.
 enum : size_t { kPreviousFrame = 0, kPosedOrigin = 4, kScratchFloats = 7 };
 
+// Per segment of a batch's forces (SimBatch::forces), each kBatchLanes floats: SimState's
+// external, ride, contact and heldExternal.
+enum : size_t { kExternal = 0, kRide = 3, kContact = 4, kHeldExternal = 5, kForceFloats = 6 };
+
 struct StepArgs {
     const BatchVariant* variant;
     float* state;
     float* scratch;
     const float* wind;     // [3][kBatchLanes]
     const float* dropped;  // [kBatchLanes], 1 where the wind dropped this step
+    float* forces;         // SimBatch::forces, or null when no lane has any
     uint32_t lanes;
     float alpha, dt;
 };
@@ -278,7 +284,8 @@ HWY_INLINE Quat rotationFromDeflection(D d, V cx, V cy, V cz) {
 
 // One segment of one chunk of lanes: computeTargets, updateAxis per axis, the local rotation,
 // and the segment's new frame W_s = W_parent C_s q_s from its parent's, already new.
-HWY_INLINE void stepSegment(D d, const StepArgs& a, size_t s, size_t lane, const V wind[3], M dropped) {
+template <bool kForced>
+HWY_INLINE void stepSegment(D d, const StepArgs& a, size_t s, size_t lane, const V windIn[3], M dropped) {
     using hn::Add, hn::Mul;
     const BatchVariant& v = *a.variant;
     const float* c = v.constants.data() + s * kVariantFloats;
@@ -292,12 +299,32 @@ HWY_INLINE void stepSegment(D d, const StepArgs& a, size_t s, size_t lane, const
     const Quat relative = broadcastQuat(d, c + kRelativeFrame);
     const Quat tracker = mul(loadQuat(d, parentPrevious + kPreviousFrame * kBatchLanes), relative);
     const Mat3 r = toMatrix(d, tracker);
+    V wind[3] = {windIn[0], windIn[1], windIn[2]};
+    M ride = hn::FirstN(d, 0);
+    if constexpr (kForced) {
+        // stepSim's forced segment: its own force added to the wind, its drop, its contact.
+        float* fo = a.forces + s * kForceFloats * kBatchLanes + lane;
+        const V ex = hn::LoadU(d, fo), ey = hn::LoadU(d, fo + kBatchLanes), ez = hn::LoadU(d, fo + 2 * kBatchLanes);
+        const V magnitude = hn::Sqrt(Add(Add(Mul(ex, ex), Mul(ey, ey)), Mul(ez, ez)));
+        const V before = hn::LoadU(d, fo + kHeldExternal * kBatchLanes);
+        const V held = hn::Max(Add(before, Mul(hn::Sub(magnitude, before), hn::Set(d, a.alpha))), magnitude);
+        const M externalDropped = hn::Gt(hn::Sub(held, magnitude), hn::Set(d, v.restorationWindDrop));
+        hn::StoreU(hn::IfThenElse(externalDropped, magnitude, held), d, fo + kHeldExternal * kBatchLanes);
+        const M contact = hn::Gt(hn::LoadU(d, fo + kContact * kBatchLanes), hn::Zero(d));
+        hn::StoreU(hn::Zero(d), d, fo + kContact * kBatchLanes);
+        dropped = hn::Or(dropped, hn::Or(externalDropped, contact));
+        wind[0] = Add(wind[0], ex);
+        wind[1] = Add(wind[1], ey);
+        wind[2] = Add(wind[2], ez);
+        ride = hn::Gt(hn::LoadU(d, fo + kRide * kBatchLanes), hn::Zero(d));
+    }
     V ew[3], rotated[3];
     const V f = hn::Set(d, v.segmentFraction), minusGravity = hn::Set(d, -v.gravity);
     for (int i = 0; i < 3; ++i) {
         const V inverse = hn::Set(d, c[kInverseRigidity + size_t(i)]);
         ew[i] = Mul(Add(Add(Mul(r.m[i][0], wind[0]), Mul(r.m[i][1], wind[1])), Mul(r.m[i][2], wind[2])), inverse);
-        const V eg = Mul(Mul(r.m[i][1], minusGravity), inverse);
+        V eg = Mul(Mul(r.m[i][1], minusGravity), inverse);
+        if constexpr (kForced) eg = hn::IfThenElse(ride, hn::Set(d, c[kRestGravity + size_t(i)]), eg);
         rotated[i] = Mul(f, Add(ew[i], eg));
     }
     rotated[2] = Add(hn::Set(d, 1.0f), rotated[2]);
@@ -341,7 +368,11 @@ void StepLanes(const StepArgs& a) {
         const V wind[3] = {hn::LoadU(d, a.wind + lane), hn::LoadU(d, a.wind + kBatchLanes + lane),
                            hn::LoadU(d, a.wind + 2 * kBatchLanes + lane)};
         const M dropped = hn::Gt(hn::LoadU(d, a.dropped + lane), hn::Zero(d));
-        for (size_t s = 1; s < v.segments; ++s) stepSegment(d, a, s, lane, wind, dropped);
+        if (a.forces) {
+            for (size_t s = 1; s < v.segments; ++s) stepSegment<true>(d, a, s, lane, wind, dropped);
+        } else {
+            for (size_t s = 1; s < v.segments; ++s) stepSegment<false>(d, a, s, lane, wind, dropped);
+        }
     }
 }
 
@@ -466,6 +497,7 @@ BatchVariant createBatchVariant(const SimState& proto, const Skeleton* skeleton)
             c[kRest + size_t(i)] = proto.restDeflection[s][i];
             c[kRelativeOffset + size_t(i)] = proto.relativeOffset[s][i];
             c[kOrigin + size_t(i)] = origin[s][i];
+            c[kRestGravity + size_t(i)] = s < proto.restGravity.size() ? proto.restGravity[s][i] : 0.0f;
         }
     }
     for (int kind = 0; kind < 2; ++kind) {
@@ -523,6 +555,22 @@ void loadLane(SimBatch& b, uint32_t lane, const SimState& st) {
         stateAt(b, s, kFrame + 3)[lane] = w.z;
     }
     b.heldWind[lane] = st.heldWind;
+    if (!st.forced) return;
+    loadLaneForces(b, lane, st);
+    for (size_t s = 0; s < b.variant->segments; ++s) {
+        float* fo = b.forces.data() + s * kForceFloats * kBatchLanes + lane;
+        fo[kContact * kBatchLanes] = float(st.contact[s]);
+        fo[kHeldExternal * kBatchLanes] = st.heldExternal[s];
+    }
+}
+
+void loadLaneForces(SimBatch& b, uint32_t lane, const SimState& st) {
+    if (b.forces.empty()) b.forces.assign(b.variant->segments * kForceFloats * kBatchLanes, 0.0f);
+    for (size_t s = 0; s < b.variant->segments; ++s) {
+        float* fo = b.forces.data() + s * kForceFloats * kBatchLanes + lane;
+        for (size_t i = 0; i < 3; ++i) fo[(kExternal + i) * kBatchLanes] = st.external[s][int(i)];
+        fo[kRide * kBatchLanes] = float(st.ride[s]);
+    }
 }
 
 void storeLane(const SimBatch& b, uint32_t lane, SimState& st) {
@@ -555,6 +603,12 @@ void storeLane(const SimBatch& b, uint32_t lane, SimState& st) {
         st.chainRotation[s] = st.relativeFrame[s] * q;
     }
     st.heldWind = b.heldWind[lane];
+    if (!st.forced || b.forces.empty()) return;
+    for (size_t s = 0; s < b.variant->segments; ++s) {
+        const float* fo = b.forces.data() + s * kForceFloats * kBatchLanes + lane;
+        st.contact[s] = uint8_t(fo[kContact * kBatchLanes] > 0.0f);
+        st.heldExternal[s] = fo[kHeldExternal * kBatchLanes];
+    }
 }
 
 int stepBatch(SimBatch& b, std::span<const glm::vec3> winds, float dt) {
@@ -578,7 +632,8 @@ int stepBatch(SimBatch& b, std::span<const glm::vec3> winds, float dt) {
         b.heldWind[l] = drop ? magnitude : held;
         dropped[l] = drop ? 1.0f : 0.0f;
     }
-    const StepArgs args{&v, b.state.data(), b.scratch.data(), wind, dropped, b.lanes, alpha, dt};
+    const StepArgs args{&v, b.state.data(), b.scratch.data(), wind, dropped,
+                        b.forces.empty() ? nullptr : b.forces.data(), b.lanes, alpha, dt};
     HWY_DYNAMIC_DISPATCH(StepLanes)(args);
     return -1;
 }
@@ -610,10 +665,15 @@ PlantStepper::PlantStepper(SimState& state, SimPath path) : state_(&state), path
 
 bool PlantStepper::step(glm::vec3 wind, float dt) {
     if (path_ != SimPath::Batched) return stepSim(*state_, wind, dt);
+    if (state_->forced) loadLaneForces(batch_, 0, *state_);
     if (stepBatch(batch_, std::span<const glm::vec3>(&wind, 1), dt) >= 0) return false;
     storeLane(batch_, 0, *state_);
     state_->time += double(dt);
     return true;
+}
+
+void PlantStepper::reload() {
+    if (path_ == SimPath::Batched) loadLane(batch_, 0, *state_);
 }
 
 const char* batchTargetName() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }

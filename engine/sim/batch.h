@@ -53,6 +53,8 @@ struct SimBatch {
     std::vector<float> state;        // [segment][kStateFloats][kBatchLanes]
     std::vector<float> scratch;      // [segment][7][kBatchLanes]: previous frames, posed origins
     std::vector<float> placement;    // [12][kBatchLanes]: rows 0-2 of each lane's placement
+    std::vector<float> forces;       // [segment][6][kBatchLanes]: SimState's external, ride,
+                                     // contact and heldExternal; empty until a lane has forces
     float heldWind[kBatchLanes] = {};
 };
 
@@ -64,8 +66,13 @@ void setLanePlacement(SimBatch& batch, uint32_t lane, const glm::mat4& placement
 // Copies a plant's state into a lane, or a lane's state out into a SimState made by createSim
 // for the same variant (its local rotations recomputed from the shown deflections, chainRotation
 // from those). Neither allocates.
+// A state with forces (SimState::forced) carries them into and out of the lane as well; from
+// then on every step of the batch reads the forces of every lane (zero in the others).
 void loadLane(SimBatch& batch, uint32_t lane, const SimState& state);
 void storeLane(const SimBatch& batch, uint32_t lane, SimState& state);
+// Only what forces.h's applyForces sets (external and ride), before a step; the lane keeps its
+// own contact flags and held magnitudes. Allocates the first time.
+void loadLaneForces(SimBatch& batch, uint32_t lane, const SimState& state);
 
 // One step of every lane in use, lane l blowing with winds[l] (its model frame); what stepSim
 // does to each plant. Returns -1, or the first lane whose wind is not finite (or, for any
@@ -88,7 +95,8 @@ ModeCounts countBatchModes(const SimBatch& batch);
 class PlantStepper {
 public:
     PlantStepper(SimState& state, SimPath path);
-    bool step(glm::vec3 wind, float dt);  // as stepSim
+    bool step(glm::vec3 wind, float dt);  // as stepSim (with the state's forces, if any)
+    void reload();                        // after `state` was changed (resolveColliders)
     SimState& state() { return *state_; }
 
 private:

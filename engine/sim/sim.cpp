@@ -78,13 +78,15 @@ struct Targets {
 // keeps the bend of a whole part independent of the segment count (docs/motion-model.md).
 // After dividing by L/2: v = (0, 0, 1) + f * (effectiveWind + effectiveGravity).
 // tracker^-1 * v is R^T v with R the tracker's matrix; gravity (0, -g, 0) needs only R's row 1.
+// A segment that rides a push (SimState::ride) takes gravity through its rest tracker instead.
 inline __attribute__((always_inline)) Targets computeTargets(const SimState& st, size_t s, const glm::quat& tracker,
-                                                             glm::vec3 wind, float gravity) {
+                                                             glm::vec3 wind, float gravity, bool ride = false) {
     glm::mat3 r = glm::mat3_cast(tracker);
     glm::vec3 invRigidity = st.inverseRigidity[s];
     Targets t;
     t.effectiveWind = glm::vec3(glm::dot(r[0], wind), glm::dot(r[1], wind), glm::dot(r[2], wind)) * invRigidity;
     glm::vec3 effectiveGravity = glm::vec3(r[0].y, r[1].y, r[2].y) * (-gravity) * invRigidity;
+    if (ride) effectiveGravity = st.restGravity[s];
     float f = st.segmentFraction;
     glm::vec3 rotatedTarget = glm::vec3(0.0f, 0.0f, 1.0f) + f * (t.effectiveWind + effectiveGravity);
     glm::vec2 swing = pitchYawTarget(rotatedTarget);
@@ -374,8 +376,11 @@ Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts
     // The rest shape (2.3): the same forward pass as stepSim with no wind, each segment taking
     // its target at once. Parents come first, so each tracker already carries the parents' droop.
     st.chainRotation.assign(n, glm::quat(1, 0, 0, 0));
+    st.restGravity.assign(n, glm::vec3(0.0f));
     for (size_t s = 1; s < n; ++s) {
         const glm::quat& parentFrame = st.worldFrame[static_cast<size_t>(st.parent[s])];
+        const glm::mat3 r = glm::mat3_cast(parentFrame * st.relativeFrame[s]);
+        st.restGravity[s] = glm::vec3(r[0].y, r[1].y, r[2].y) * (-st.gravity) * st.inverseRigidity[s];
         Targets t = computeTargets(st, s, parentFrame * st.relativeFrame[s], glm::vec3(0.0f), st.gravity);
         st.restDeflection[s] = t.deflection;
         st.local[s] = rotationFromDeflection(t.deflection);
@@ -401,15 +406,32 @@ Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts
 // pass 2 as the only chain of dependent work, one quaternion product per segment; pass 1 has
 // none, so the CPU overlaps segments. The rest shape stays a fixed point: at rest the previous
 // trackers are the rest trackers createSim used. Roll is updated for leaves only.
-bool stepSim(SimState& st, glm::vec3 wind, float dt) {
-    if (!(std::isfinite(wind.x) && std::isfinite(wind.y) && std::isfinite(wind.z))) return false;
-    if (!(std::isfinite(dt) && dt > 0.0f && dt <= kMaxDt)) return false;
-    const float alpha = 1.0f - std::exp(-dt / st.windResponseTime);
-    const bool windDropped = detectWindDrop(st, glm::length(wind), alpha);
+//
+// With forces (SimState::forced, engine/sim/forces.h) a segment blows with the wind plus its own
+// external force, detects a drop of that force as the plant does of the wind, takes a
+// collider's release as a drop too, and a segment riding a push takes gravity at rest.
+namespace {
+
+template <bool kForced>
+void stepSegments(SimState& st, glm::vec3 wind, float dt, float alpha, bool windDropped) {
     const size_t n = st.parent.size();
     for (size_t s = 1; s < n; ++s) {
         glm::quat tracker = st.worldFrame[static_cast<size_t>(st.parent[s])] * st.relativeFrame[s];
-        Targets t = computeTargets(st, s, tracker, wind, st.gravity);
+        bool dropped = windDropped;
+        glm::vec3 segmentWind = wind;
+        bool ride = false;
+        if constexpr (kForced) {
+            const float magnitude = glm::length(st.external[s]);
+            float held = st.heldExternal[s] + (magnitude - st.heldExternal[s]) * alpha;
+            held = std::max(held, magnitude);
+            const bool externalDropped = held - magnitude > st.restorationWindDrop;
+            st.heldExternal[s] = externalDropped ? magnitude : held;
+            dropped = dropped || externalDropped || st.contact[s] != 0;
+            st.contact[s] = 0;
+            segmentWind += st.external[s];
+            ride = st.ride[s] != 0;
+        }
+        Targets t = computeTargets(st, s, tracker, segmentWind, st.gravity, ride);
         const AxisTiming& timing = st.timing[st.isLeaf[s]];
         glm::vec3 shown(0.0f);
         int axes = st.isLeaf[s] ? 3 : 2;
@@ -417,12 +439,27 @@ bool stepSim(SimState& st, glm::vec3 wind, float dt) {
             AxisConstants k{st.restorationThreshold, st.restorationStart, timing.growth[a], timing.restoreTime[a],
                             timing.speed[a], timing.totalTime[a], alpha};
             shown[a] = updateAxis(st.mode[s][static_cast<size_t>(a)], st.deflection[s][a], st.timer[s][a],
-                                  st.force[s][a], t.deflection[a], st.restDeflection[s][a], k, dt, windDropped);
+                                  st.force[s][a], t.deflection[a], st.restDeflection[s][a], k, dt, dropped);
         }
         st.shown[s] = shown;
         glm::quat q = rotationFromDeflection(shown);
         st.local[s] = q;
         st.chainRotation[s] = st.relativeFrame[s] * q;
+    }
+}
+
+}  // namespace
+
+bool stepSim(SimState& st, glm::vec3 wind, float dt) {
+    if (!(std::isfinite(wind.x) && std::isfinite(wind.y) && std::isfinite(wind.z))) return false;
+    if (!(std::isfinite(dt) && dt > 0.0f && dt <= kMaxDt)) return false;
+    const float alpha = 1.0f - std::exp(-dt / st.windResponseTime);
+    const bool windDropped = detectWindDrop(st, glm::length(wind), alpha);
+    const size_t n = st.parent.size();
+    if (st.forced) {
+        stepSegments<true>(st, wind, dt, alpha, windDropped);
+    } else {
+        stepSegments<false>(st, wind, dt, alpha, windDropped);
     }
     for (size_t s = 1; s < n; ++s) {
         st.worldFrame[s] = renormalise(st.worldFrame[static_cast<size_t>(st.parent[s])] * st.chainRotation[s]);
@@ -430,6 +467,27 @@ bool stepSim(SimState& st, glm::vec3 wind, float dt) {
     st.time += static_cast<double>(dt);
     return true;
 }
+
+void enableForces(SimState& st) {
+    const size_t n = st.parent.size();
+    st.forced = true;
+    st.external.assign(n, glm::vec3(0.0f));
+    st.heldExternal.assign(n, 0.0f);
+    st.ride.assign(n, 0);
+    st.contact.assign(n, 0);
+}
+
+void segmentOrigins(const SimState& st, std::span<glm::vec3> out) {
+    out[0] = glm::vec3(0.0f);
+    for (size_t s = 1; s < st.parent.size(); ++s) {
+        const size_t p = static_cast<size_t>(st.parent[s]);
+        out[s] = out[p] + st.worldFrame[p] * st.relativeOffset[s];
+    }
+}
+
+glm::quat deflectionRotation(glm::vec3 c) { return rotationFromDeflection(c); }
+
+glm::vec2 deflectionToward(glm::vec3 direction) { return pitchYawTarget(direction); }
 
 // p_s = p_parent + D_parent (o_s - o_parent) = p_parent + W_parent (F_parent^-1 (o_s - o_parent))
 // summed up the chain (the anchor has p = o = 0, skin.h); tip = p_s + W_s (0, 0, L).

@@ -105,6 +105,20 @@ struct SimState {
     float heldWind = 0.0f;                  // wind magnitude the plant follows (drop detection)
     double time = 0.0;                      // s simulated
     int stemTip = -1, leafTip = -1;         // probe segments: the first stem's and leaf 0's tips
+    // Forces other than wind and gravity (issue 10: pushes, colliders, rain), which
+    // engine/sim/forces.h sets between steps. stepSim reads them only while `forced` is set, so
+    // a plant that nothing touches steps exactly as before.
+    bool forced = false;
+    std::vector<glm::vec3> external;        // model-space force on the segment this step, in wind
+                                            // units: added to the wind of this segment alone
+    std::vector<float> heldExternal;        // the magnitude of `external` the segment follows,
+                                            // per segment as heldWind is per plant (drop detection)
+    std::vector<uint8_t> ride;              // 1: gravity through the rest tracker (restGravity), so
+                                            // that the segment keeps its rest angle to its parent
+                                            // while a push bends the chain below it
+    std::vector<uint8_t> contact;           // 1: a collider turned the segment in the last step;
+                                            // its next step treats that as a drop (restoration)
+    std::vector<glm::vec3> restGravity;     // effective gravity through the rest tracker
 };
 
 // Builds the state for `skeleton`, whose segments' `part` index `parts` (PlantMesh::parts), and
@@ -119,6 +133,18 @@ bool stepSim(SimState& state, glm::vec3 wind, float dt);
 // advances from stepStartTime(k, dt) to stepStartTime(k + 1, dt) and blows with the wind sampled
 // at its start. Time is the step count times dt, never a running sum, so it cannot drift.
 inline double stepStartTime(int64_t step, float dt) { return static_cast<double>(step) * static_cast<double>(dt); }
+
+// Turns on reading SimState's external, ride and contact arrays in stepSim (and clears them).
+void enableForces(SimState& state);
+
+// The origin p_s of every segment (model space) from worldFrame in one pass parents-first, into
+// `out` (one per segment). No allocation.
+void segmentOrigins(const SimState& state, std::span<glm::vec3> out);
+
+// The local rotation of chord deflection c, as stepSim builds it (pitch/yaw times roll).
+glm::quat deflectionRotation(glm::vec3 c);
+// The pitch/yaw chord deflection that turns local +z onto `direction` (any length > 0).
+glm::vec2 deflectionToward(glm::vec3 direction);
 
 // Current positions and normals (model space) computed from worldFrame by walking up the
 // chain; O(depth), no allocation. Segment index must be valid.

@@ -67,7 +67,7 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe) {
 
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
                                        const SimDef& def, const WindDef& windDef, double seconds,
-                                       int probe, SimPath path) {
+                                       int probe, SimPath path, const ForcesDef& forcesDef) {
     if (path == SimPath::Compute) return Error{"traceSim: the compute path traces through engine/gpu"};
     if (!(std::isfinite(seconds) && seconds >= 0.0 && seconds <= 1e6)) {
         char buffer[96];
@@ -78,9 +78,12 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
         return Error{"trace.probe: must be a segment index in 1.." + std::to_string(skeleton.segments.size() - 1) +
                      ", got " + std::to_string(probe)};
     if (auto e = validateWindDef(windDef)) return *e;
+    if (auto e = validateForcesDef(forcesDef)) return *e;
     Result<SimState> created = createSim(skeleton, parts, def);
     if (!created) return Error{created.error()};
     SimState& state = *created;
+    const glm::mat4 placement(1.0f);
+    Forces forces = createForces(forcesDef, std::span<SimState>(&state, 1), std::span<const glm::mat4>(&placement, 1), def);
     PlantStepper stepper(state, path);
     Wind wind = createWind(windDef);
 
@@ -95,9 +98,17 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
         // Step k blows with the wind at its start (the one clock, sim.h): a cut at a multiple
         // of dt then takes effect at the same instant for every dt.
         glm::vec3 w = sampleWind(wind, stepStartTime(k, def.dt));
+        applyForces(forces, 0, state, k, def.dt);
         stepper.step(w, def.dt);  // cannot fail: the wind and dt were validated
         state.time = stepStartTime(k + 1, def.dt);
-        rows.push_back(traceRow(state, w, probe));
+        if (resolveColliders(forces, 0, state, state.time)) stepper.reload();
+        TraceRow row = traceRow(state, w, probe);
+        if (forces.active) {
+            row.push = pushSum(forcesDef, stepStartTime(k, def.dt));
+            row.maxPenetration = forces.plants[0].maxPenetration;
+            row.rainHits = forces.plants[0].rainHits;
+        }
+        rows.push_back(row);
     }
     return rows;
 }

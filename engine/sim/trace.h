@@ -14,6 +14,7 @@
 
 #include "engine/base/result.h"
 #include "engine/plant/plant.h"
+#include "engine/sim/forces.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
 
@@ -32,6 +33,10 @@ struct TraceRow {
     // its mode per axis.
     glm::vec3 probe{0.0f};
     std::array<AxisMode, 3> probeMode{AxisMode::None, AxisMode::None, AxisMode::None};
+    // Forces (engine/sim/forces.h), zero without them.
+    glm::vec3 push{0.0f};           // the sum of the pushes acting in the step that ended at t
+    float maxPenetration = 0.0f;    // m: the deepest point of any segment inside any collider
+    int64_t rainHits = 0;           // drops landed so far
 };
 
 // How segments are numbered, for `frond info` and `frond trace --help`: three lines, no final
@@ -57,9 +62,11 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe = -1);
 // definition, a probe out of range, or a negative or non-finite `seconds` is an error naming
 // the field.
 // `path` is the CPU implementation that steps it (SimPath::Compute is engine/gpu's: refused).
+// `forces` act on the plant, which stands at the origin unturned (an invalid one is an error).
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
                                        const SimDef& def, const WindDef& wind, double seconds,
-                                       int probe = -1, SimPath path = SimPath::Scalar);
+                                       int probe = -1, SimPath path = SimPath::Scalar,
+                                       const ForcesDef& forces = {});
 
 // The probe's CSV columns after the others, for `frond trace --probe`: the header text
 // ",probe_x,probe_y,probe_z,probe_mode_x,probe_mode_y,probe_mode_z" (no newline), and a row's

@@ -295,6 +295,9 @@ Result<bool> createSims(Stage& s) {
         const glm::mat3 linear(p.placement);
         m.toModel.push_back(glm::transpose(linear) / glm::length(linear[0]));
     }
+    std::vector<glm::mat4> placements;
+    for (const PlantInstance& p : s.plants) placements.push_back(p.placement);
+    m.forces = createForces(m.forces.def, m.sims, placements, m.def);
     if (m.path == SimPath::Batched) buildBatches(s);
     return true;
 }
@@ -304,9 +307,14 @@ Result<bool> createSims(Stage& s) {
 Result<bool> startMotion(Stage& s, const Scene& scene) {
     if (std::optional<Error> e = validateSimDef(scene.motion)) return *e;
     if (std::optional<Error> e = validateWindDef(scene.wind)) return *e;
+    if (std::optional<Error> e = validateForcesDef(scene.forces)) return *e;
+    if (scene.sim == SimPath::Compute && !scene.forces.empty())
+        return Error{"motion.sim gpu: pushes, colliders and rain are stepped on the CPU paths only "
+                     "(--sim cpu or scalar); the compute shader does not take them yet"};
     StageMotion& m = s.motion;
     m = StageMotion();
     m.def = scene.motion;
+    m.forces.def = scene.forces;
     m.path = scene.sim;
     m.gust = scene.gust;
     if (Result<bool> ok = createSims(s); !ok) return ok;
@@ -355,11 +363,13 @@ void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstSte
     StageMotion& m = s.motion;
     for (size_t i = first; i < last; ++i) {
         for (int k = 0; k < steps; ++k) {
+            applyForces(m.forces, i, m.sims[i], firstStep + k, m.def.dt);
             if (!stepSim(m.sims[i], plantWind(s, i, firstStep + k), m.def.dt)) {
                 m.refusedAt[i] = plantTime(s, i, firstStep + k);
                 break;
             }
             m.sims[i].time = stepStartTime(firstStep + k + 1, m.def.dt);
+            resolveColliders(m.forces, i, m.sims[i], m.sims[i].time);
         }
     }
 }
@@ -371,11 +381,28 @@ void stepBatchPlants(Stage& s, PlantBatch& b, int steps, int64_t firstStep, std:
     glm::vec3 winds[kBatchLanes];
     for (int k = 0; k < steps; ++k) {
         for (uint32_t l = 0; l < b.sim.lanes; ++l) winds[l] = plantWind(s, b.plants[l], firstStep + k);
+        // Forces reach a lane through its plant's SimState, which carries their arrays (the rest
+        // of it lags the lane on this path, and applyForces reads none of that).
+        if (m.forces.active) {
+            for (uint32_t l = 0; l < b.sim.lanes; ++l) {
+                applyForces(m.forces, b.plants[l], m.sims[b.plants[l]], firstStep + k, m.def.dt);
+                loadLaneForces(b.sim, l, m.sims[b.plants[l]]);
+            }
+        }
         const int refused = stepBatch(b.sim, std::span<const glm::vec3>(winds, b.sim.lanes), m.def.dt);
         if (refused >= 0) {
             const uint32_t i = b.plants[refused];
             m.refusedAt[i] = plantTime(s, i, firstStep + k);
             break;
+        }
+        // A collider works on a plant's current frames: a lane it reaches goes out to the
+        // plant's state and, if a segment was turned, back.
+        const double end = stepStartTime(firstStep + k + 1, m.def.dt);
+        for (uint32_t l = 0; m.forces.active && l < b.sim.lanes; ++l) {
+            if (!collidersNear(m.forces, b.plants[l], end)) continue;
+            SimState& st = m.sims[b.plants[l]];
+            storeLane(b.sim, l, st);
+            if (resolveColliders(m.forces, b.plants[l], st, end)) loadLane(b.sim, l, st);
         }
     }
     if (!out.empty()) writeBatchMatrices(s, b, out);

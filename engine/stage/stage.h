@@ -68,6 +68,8 @@ struct StageMotion {
     double time = 0.0, accumulator = 0.0;
     glm::vec3 wind{0.0f};             // the wind as given (before gusts) at `time`: the next
                                       // step's wind (the one clock of sim.h)
+    Forces forces;                    // pushes, colliders, rain (engine/sim/forces.h); per plant
+                                      // its max penetration and drops landed
     std::vector<double> refusedAt;    // per plant: the time of a step stepSim refused, or -1
     std::string error;                // why the motion stopped (a step was refused); empty if not
 };

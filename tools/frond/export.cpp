@@ -103,7 +103,7 @@ Command addExportCommand(CLI::App& root) {
         "written, 2 bad input.");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kFpsFlag | app::kSegmentsFlag |
-                           app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags);
+                           app::kSeedFlag | app::kWindFlags | app::kForceFlags | app::kSimFlag | app::kDeviceFlags);
     app->add_option("--out", args->out, "Write here; the extension (.gltf or .glb) picks the format (required)")
         ->required()->option_text("FILE");
     app->add_option("--bake", args->bake,

@@ -111,7 +111,7 @@ Command addRenderCommand(CLI::App& root) {
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kFramesFlag | app::kFpsFlag |
                            app::kSizeFlag | app::kSegmentsFlag | app::kPlantsFlag | app::kSeedFlag |
-                           app::kPoseFlag | app::kSkinningFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags |
+                           app::kPoseFlag | app::kSkinningFlag | app::kWindFlags | app::kForceFlags | app::kSimFlag | app::kDeviceFlags |
                            app::kSamplesFlag | app::kDrawFlags);
     app->add_option("--out", args->out, "Directory for frame_00000.png and up")
         ->capture_default_str()->option_text("DIR");

@@ -107,7 +107,7 @@ Command addTraceCommand(CLI::App& root) {
         "\nN is --segments, the segments per part.");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSegmentsFlag | app::kSeedFlag |
-                           app::kWindFlags | app::kSimFlag | app::kDeviceFlags);
+                           app::kWindFlags | app::kForceFlags | app::kSimFlag | app::kDeviceFlags);
     app->add_option("--seconds", args->seconds,
                     "Simulated time (default: the scene's frames / fps, 2 s for the default scene; "
                     "at most 3600, and at most 1000000 steps)")

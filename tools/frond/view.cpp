@@ -167,7 +167,7 @@ Command addViewCommand(CLI::App& root) {
         "view", "Interactive viewer: the field in wind in a window (F1 or H in it lists the keys)");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
-                           app::kPlantsFlag | app::kSeedFlag | app::kSkinningFlag | app::kWindFlags | app::kSimFlag |
+                           app::kPlantsFlag | app::kSeedFlag | app::kSkinningFlag | app::kWindFlags | app::kForceFlags | app::kSimFlag |
                            app::kDeviceFlags | app::kSamplesFlag | app::kDrawFlags,
                        {"gpu", "cpu"});
     CLI::Option* frames =

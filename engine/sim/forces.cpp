@@ -1,0 +1,418 @@
+// Pushes, colliders and rain (forces.h). Everything here works in one plant's model frame: the
+// definitions are in world metres and each plant takes them through its placement inverted.
+#include "engine/sim/forces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "engine/plant/random.h"
+
+namespace frond {
+
+namespace {
+
+std::optional<Error> bad(const std::string& field, const char* rule, double value) {
+    char buffer[256];
+    std::snprintf(buffer, sizeof buffer, "%s: must be %s, got %g", field.c_str(), rule, value);
+    return Error{buffer};
+}
+
+std::optional<Error> checkVec(const std::string& field, glm::vec3 v, float limit, const char* rule) {
+    for (int i = 0; i < 3; ++i)
+        if (!(std::isfinite(v[i]) && std::fabs(v[i]) <= limit))
+            return bad(field + "[" + std::to_string(i) + "]", rule, v[i]);
+    return std::nullopt;
+}
+
+bool timeOk(double t) { return std::isfinite(t) && t >= 0.0 && t <= kMaxForceTime; }
+
+std::optional<Error> validatePush(const PushDef& p, const std::string& at) {
+    if (!timeOk(p.t0)) return bad(at + ".t0", "seconds in 0..1e6", p.t0);
+    if (!timeOk(p.t1)) return bad(at + ".t1", "seconds in 0..1e6", p.t1);
+    if (!(p.t1 > p.t0)) {
+        char rule[64];
+        std::snprintf(rule, sizeof rule, "after t0 (%g)", p.t0);
+        return bad(at + ".t1", rule, p.t1);
+    }
+    if (auto e = checkVec(at + ".point", p.point, kMaxForceCoordinate, "a finite number of metres within 1e4")) return e;
+    return checkVec(at + ".force", p.force, kMaxForce, "a finite number within 1000");
+}
+
+std::optional<Error> validateCollider(const ColliderDef& c, const std::string& at) {
+    if (!(std::isfinite(c.radius) && c.radius > 0.0f && c.radius <= 1000.0f))
+        return bad(at + ".radius", "a number of metres in (0, 1000]", c.radius);
+    if (c.path.empty() || c.path.size() > kMaxColliderKeys)
+        return bad(at + ".path", "a list of 1..10000 keys; its length", double(c.path.size()));
+    for (size_t k = 0; k < c.path.size(); ++k) {
+        const std::string key = at + ".path[" + std::to_string(k) + "]";
+        if (!timeOk(c.path[k].t)) return bad(key + ".t", "seconds in 0..1e6", c.path[k].t);
+        if (k > 0 && !(c.path[k].t > c.path[k - 1].t)) {
+            char rule[80];
+            std::snprintf(rule, sizeof rule, "after the previous key's t (%g)", c.path[k - 1].t);
+            return bad(key + ".t", rule, c.path[k].t);
+        }
+        if (auto e = checkVec(key + ".centre", c.path[k].centre, kMaxForceCoordinate,
+                              "a finite number of metres within 1e4"))
+            return e;
+    }
+    return std::nullopt;
+}
+
+// Distance in the x-z plane from point q to the segment centre +- half.
+float groundDistance(glm::vec2 q, glm::vec3 centre, glm::vec3 half, float& along) {
+    const glm::vec2 c(centre.x, centre.z), h(half.x, half.z);
+    const float h2 = glm::dot(h, h);
+    along = h2 > 0.0f ? std::clamp(glm::dot(q - c, h) / h2, -1.0f, 1.0f) : 0.0f;
+    return glm::length(q - (c + along * h));
+}
+
+// Poisson-distributed count with mean `mean`: Knuth's product of uniforms for small means, a
+// rounded normal (Box-Muller) above 64, where the two agree closely enough for rain.
+uint32_t poisson(Rng& rng, double mean) {
+    if (mean <= 0.0) return 0;
+    if (mean > 64.0) {
+        const double u1 = std::max(double(rng.nextFloat()), 1e-7), u2 = double(rng.nextFloat());
+        const double g = std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+        return uint32_t(std::max(0.0, std::round(mean + std::sqrt(mean) * g)));
+    }
+    const double limit = std::exp(-mean);
+    uint32_t k = 0;
+    for (double p = rng.nextFloat(); p > limit; p *= rng.nextFloat()) ++k;
+    return k;
+}
+
+// The leaf segment a drop falling at model (x, z) lands on: the highest one whose centre line
+// passes within `catchRadius` in the ground plane; -1 when the drop misses the plant.
+int32_t catchDrop(const PlantForces& pf, const SimState& st, glm::vec2 q, float catchRadius) {
+    int32_t best = -1;
+    float bestHeight = -1e30f;
+    for (size_t s = 1; s < pf.restCentres.size(); ++s) {
+        if (!st.isLeaf[s]) continue;
+        float along = 0.0f;
+        if (groundDistance(q, pf.restCentres[s], pf.restHalf[s], along) > catchRadius) continue;
+        const float height = pf.restCentres[s].y + along * pf.restHalf[s].y;
+        if (height > bestHeight) {
+            bestHeight = height;
+            best = int32_t(s);
+        }
+    }
+    return best;
+}
+
+void rainStep(PlantForces& pf, const RainDef& rain, const SimState& st, int64_t step, float dt, double t) {
+    size_t kept = 0;
+    for (const RainHit& h : pf.hits)
+        if (h.until > t) pf.hits[kept++] = h;
+    pf.hits.resize(kept);
+    const glm::vec2 extent = pf.rainMax - pf.rainMin;
+    const double area = double(extent.x) * double(extent.y) * double(pf.scale) * double(pf.scale);
+    if (area <= 0.0) return;
+    // The drops of step k depend on the seed, the plant and k only: the same on every path, for
+    // any grouping of steps into frames, in any thread order.
+    Rng rng(uint64_t(step), (uint64_t(rain.seed) << 32) | pf.index);
+    const uint32_t count = poisson(rng, double(rain.rate) * area * double(dt));
+    for (uint32_t i = 0; i < count; ++i) {
+        const glm::vec2 q(rng.uniform(pf.rainMin.x, pf.rainMax.x), rng.uniform(pf.rainMin.y, pf.rainMax.y));
+        const int32_t s = catchDrop(pf, st, q, kRainCatch / pf.scale);
+        if (s < 0 || pf.hits.size() >= kMaxRainHits) continue;
+        pf.hits.push_back({s, t + double(kRainPulse)});  // within the reserved capacity
+        ++pf.rainHits;
+    }
+}
+
+// The rest geometry the drops fall on: every leaf segment's midpoint and half vector.
+void restLeaves(PlantForces& pf, const SimState& st) {
+    const size_t n = st.parent.size();
+    pf.restCentres.assign(n, glm::vec3(0.0f));
+    pf.restHalf.assign(n, glm::vec3(0.0f));
+    glm::vec2 lo(1e30f), hi(-1e30f);
+    for (size_t s = 1; s < n; ++s) {
+        const glm::vec3 half = st.worldFrame[s] * glm::vec3(0.0f, 0.0f, 0.5f * st.length[s]);
+        pf.restCentres[s] = pf.origins[s] + half;
+        pf.restHalf[s] = half;
+        if (!st.isLeaf[s]) continue;
+        for (glm::vec3 p : {pf.origins[s], pf.origins[s] + 2.0f * half}) {
+            lo = glm::min(lo, glm::vec2(p.x, p.z));
+            hi = glm::max(hi, glm::vec2(p.x, p.z));
+        }
+    }
+    const float margin = kRainCatch / pf.scale;
+    if (hi.x >= lo.x) {
+        pf.rainMin = lo - margin;
+        pf.rainMax = hi + margin;
+    }
+}
+
+// Every segment's children (where they hang from it) and how far from its origin they reach.
+void childLists(PlantForces& pf, const SimState& st) {
+    const size_t n = st.parent.size();
+    pf.childFirst.assign(n + 1, 0);
+    pf.extent.assign(n, 0.0f);
+    for (size_t s = 1; s < n; ++s) ++pf.childFirst[size_t(st.parent[s]) + 1];
+    for (size_t s = 0; s < n; ++s) pf.childFirst[s + 1] += pf.childFirst[s];
+    pf.children.assign(n > 0 ? n - 1 : 0, 0);
+    std::vector<uint32_t> fill(pf.childFirst.begin(), pf.childFirst.end() - 1);
+    for (size_t s = 1; s < n; ++s) {
+        const size_t p = size_t(st.parent[s]);
+        pf.children[fill[p]++] = uint32_t(s);
+        pf.extent[p] = std::max(pf.extent[p], glm::length(st.relativeOffset[s]));
+    }
+    for (size_t s = 0; s < n; ++s) pf.extent[s] = std::max(pf.extent[s], st.length[s]);
+}
+
+float segmentDistance(glm::vec3 c, glm::vec3 origin, glm::vec3 dir, float length) {
+    const float along = std::clamp(glm::dot(c - origin, dir), 0.0f, length);
+    return glm::length(c - (origin + along * dir));
+}
+
+// The least turn of unit `dir` about `origin` that keeps the segment of `length` outside the
+// sphere (c, r); false (dir unchanged) when it is already outside or its origin is inside.
+bool turnOut(glm::vec3 origin, glm::vec3& dir, float length, glm::vec3 c, float r, glm::vec3 sideways) {
+    const glm::vec3 toCentre = c - origin;
+    const float d = glm::length(toCentre);
+    if (!(d > 0.0f) || length <= 0.0f) return false;
+    const glm::vec3 u = toCentre / d;
+    if (d <= r) {  // the origin is inside: point straight out, the most that a turn can do
+        if (glm::dot(dir, -u) > 0.9999f) return false;
+        dir = -u;
+        return true;
+    }
+    float least = 0.0f;  // the smallest angle from u that clears the sphere
+    if (length * length >= d * d - r * r) {
+        least = std::asin(r / d);  // the tangent: every ray closer to u meets the sphere within length
+    } else {
+        least = std::acos(std::clamp((d * d + length * length - r * r) / (2.0f * d * length), -1.0f, 1.0f));
+    }
+    const float along = std::clamp(glm::dot(dir, u), -1.0f, 1.0f);
+    if (std::acos(along) >= least) return false;
+    glm::vec3 e = dir - along * u;
+    if (glm::dot(e, e) < 1e-12f) e = sideways - glm::dot(sideways, u) * u;
+    if (glm::dot(e, e) < 1e-12f) e = glm::abs(u.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    e = glm::normalize(e - glm::dot(e, u) * u);
+    dir = std::cos(least) * u + std::sin(least) * e;
+    return true;
+}
+
+// The least turn about `origin` that takes the point origin + arm out of the sphere (c, r), or
+// false when it is outside already (or the origin is inside, where no turn can help).
+bool turnPointOut(glm::vec3 origin, glm::vec3 arm, glm::vec3 c, float r, glm::quat& turn) {
+    const glm::vec3 toCentre = c - origin;
+    const float d = glm::length(toCentre), rho = glm::length(arm);
+    if (!(d > r) || !(rho > 1e-7f) || glm::length(origin + arm - c) >= r) return false;
+    const glm::vec3 u = toCentre / d, a = arm / rho;
+    const float least = std::acos(std::clamp((d * d + rho * rho - r * r) / (2.0f * d * rho), -1.0f, 1.0f));
+    const float along = std::clamp(glm::dot(a, u), -1.0f, 1.0f);
+    glm::vec3 e = a - along * u;
+    if (glm::dot(e, e) < 1e-12f) e = glm::abs(u.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    e = glm::normalize(e - glm::dot(e, u) * u);
+    const glm::vec3 target = std::cos(least) * u + std::sin(least) * e;
+    const glm::vec3 axis = glm::cross(a, target);
+    const float s = glm::length(axis);
+    if (!(s > 1e-9f)) return false;
+    turn = glm::angleAxis(std::atan2(s, glm::dot(a, target)), axis / s);
+    return true;
+}
+
+// Writes the new direction of segment s into its state: the pitch/yaw deflection that points it
+// there (roll kept), shown and followed alike, its pitch and yaw back to following mode.
+void setDirection(SimState& st, size_t s, glm::vec3 dir) {
+    const size_t p = size_t(st.parent[s]);
+    const glm::quat tracker = st.worldFrame[p] * st.relativeFrame[s];
+    const glm::vec2 swing = deflectionToward(glm::conjugate(tracker) * dir);
+    for (int a = 0; a < 2; ++a) {
+        st.shown[s][a] = swing[a];
+        st.deflection[s][a] = swing[a];
+        st.mode[s][size_t(a)] = AxisMode::None;
+        st.timer[s][a] = 0.0f;
+        st.force[s][a] = 0.0f;
+    }
+    st.local[s] = deflectionRotation(st.shown[s]);
+    st.chainRotation[s] = st.relativeFrame[s] * st.local[s];
+    st.worldFrame[s] = glm::normalize(st.worldFrame[p] * st.chainRotation[s]);
+    st.contact[s] = 1;
+}
+
+}  // namespace
+
+std::optional<Error> validateForcesDef(const ForcesDef& def) {
+    if (def.pushes.size() > kMaxPushes) return bad("pushes", "a list of at most 1000; its length", double(def.pushes.size()));
+    for (size_t i = 0; i < def.pushes.size(); ++i)
+        if (auto e = validatePush(def.pushes[i], "pushes[" + std::to_string(i) + "]")) return e;
+    if (def.colliders.size() > kMaxColliders)
+        return bad("colliders", "a list of at most 1000; its length", double(def.colliders.size()));
+    for (size_t i = 0; i < def.colliders.size(); ++i)
+        if (auto e = validateCollider(def.colliders[i], "colliders[" + std::to_string(i) + "]")) return e;
+    if (!(std::isfinite(def.rain.rate) && def.rain.rate >= 0.0f && def.rain.rate <= kMaxRainRate))
+        return bad("rain.rate", "drops per second per square metre in 0..100000", def.rain.rate);
+    if (!(std::isfinite(def.rain.impulse) && def.rain.impulse > 0.0f && def.rain.impulse <= kMaxRainImpulse))
+        return bad("rain.impulse", "a number in (0, 100]", def.rain.impulse);
+    return std::nullopt;
+}
+
+glm::vec3 colliderCentre(const ColliderDef& c, double t) {
+    if (c.path.empty()) return glm::vec3(0.0f);
+    if (t <= c.path.front().t) return c.path.front().centre;
+    if (t >= c.path.back().t) return c.path.back().centre;
+    const auto next = std::upper_bound(c.path.begin(), c.path.end(), t,
+                                       [](double v, const ColliderKey& k) { return v < k.t; });
+    const ColliderKey& a = *(next - 1);
+    const ColliderKey& b = *next;
+    const float u = float((t - a.t) / (b.t - a.t));
+    return a.centre + (b.centre - a.centre) * u;
+}
+
+glm::vec3 pushSum(const ForcesDef& def, double t) {
+    glm::vec3 sum(0.0f);
+    for (const PushDef& p : def.pushes)
+        if (t >= p.t0 && t < p.t1) sum += p.force;
+    return sum;
+}
+
+Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<const glm::mat4> placements,
+                    const SimDef& simDef) {
+    Forces f;
+    f.def = def;
+    f.active = !def.empty();
+    f.settle = double(settleTime(simDef));
+    if (!f.active) return f;
+    f.plants.resize(sims.size());
+    for (size_t i = 0; i < sims.size(); ++i) {
+        SimState& st = sims[i];
+        PlantForces& pf = f.plants[i];
+        enableForces(st);
+        pf.index = uint32_t(i);
+        pf.scale = glm::length(glm::vec3(placements[i][0]));
+        pf.toModel = glm::inverse(placements[i]);
+        pf.directionToModel = glm::mat3(pf.toModel) * pf.scale;
+        pf.origins.assign(st.parent.size(), glm::vec3(0.0f));
+        segmentOrigins(st, pf.origins);
+        for (size_t s = 1; s < st.parent.size(); ++s)
+            pf.reach = std::max(pf.reach, glm::length(pf.origins[s]) + st.length[s]);
+        restLeaves(pf, st);
+        pf.hits.reserve(kMaxRainHits);
+        pf.pushSegment.assign(def.pushes.size(), -1);
+        pf.spheres.assign(def.colliders.size(), glm::vec4(0.0f));
+        pf.moved.assign(st.parent.size(), 0);
+        childLists(pf, st);
+    }
+    // Each push goes to the nearest segment of any plant, in world metres, at rest.
+    for (size_t j = 0; j < def.pushes.size(); ++j) {
+        float best = 1e30f;
+        size_t bestPlant = 0;
+        int32_t bestSegment = -1;
+        for (size_t i = 0; i < sims.size(); ++i) {
+            const PlantForces& pf = f.plants[i];
+            const glm::vec3 q = glm::vec3(pf.toModel * glm::vec4(def.pushes[j].point, 1.0f));
+            for (size_t s = 1; s < sims[i].parent.size(); ++s) {
+                const glm::vec3 dir = sims[i].worldFrame[s] * glm::vec3(0, 0, 1);
+                const float d = segmentDistance(q, pf.origins[s], dir, sims[i].length[s]) * pf.scale;
+                if (d < best) {
+                    best = d;
+                    bestPlant = i;
+                    bestSegment = int32_t(s);
+                }
+            }
+        }
+        if (bestSegment >= 0) f.plants[bestPlant].pushSegment[j] = bestSegment;
+    }
+    return f;
+}
+
+void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) {
+    if (!f.active) return;
+    PlantForces& pf = f.plants[plant];
+    const double t = stepStartTime(step, dt);
+    const size_t n = st.parent.size();
+    std::fill(st.external.begin(), st.external.end(), glm::vec3(0.0f));
+    std::fill(st.ride.begin(), st.ride.end(), uint8_t(0));
+    for (size_t j = 0; j < f.def.pushes.size(); ++j) {
+        const int32_t pushed = pf.pushSegment[j];
+        const PushDef& p = f.def.pushes[j];
+        if (pushed < 0 || t < p.t0 || t >= p.t1 + f.settle) continue;
+        if (t < p.t1) {
+            const glm::vec3 force = pf.directionToModel * p.force;
+            for (int32_t k = pushed; k > 0; k = st.parent[size_t(k)]) st.external[size_t(k)] += force;
+        }
+        // Parents come before children: one pass marks every segment above the pushed one.
+        for (size_t s = size_t(pushed) + 1; s < n; ++s) {
+            const int32_t up = st.parent[s];
+            if (up == pushed || (up > pushed && st.ride[size_t(up)] != 0)) st.ride[s] = 1;
+        }
+    }
+    if (f.def.rain.rate > 0.0f) {
+        rainStep(pf, f.def.rain, st, step, dt, t);
+        const glm::vec3 down = pf.directionToModel * glm::vec3(0.0f, -f.def.rain.impulse / kRainPulse, 0.0f);
+        for (const RainHit& h : pf.hits)
+            for (int32_t k = h.segment; k > 0 && st.isLeaf[size_t(k)]; k = st.parent[size_t(k)])
+                st.external[size_t(k)] += down;
+    }
+}
+
+bool collidersNear(Forces& f, size_t plant, double t) {
+    if (!f.active || f.def.colliders.empty()) return false;
+    PlantForces& pf = f.plants[plant];
+    bool near = false;
+    for (size_t i = 0; i < f.def.colliders.size(); ++i) {
+        const ColliderDef& c = f.def.colliders[i];
+        const glm::vec3 centre = glm::vec3(pf.toModel * glm::vec4(colliderCentre(c, t), 1.0f));
+        pf.spheres[i] = glm::vec4(centre, c.radius / pf.scale);
+        near = near || glm::length(centre) < pf.reach + pf.spheres[i].w;
+    }
+    if (!near) pf.maxPenetration = 0.0f;
+    return near;
+}
+
+bool resolveColliders(Forces& f, size_t plant, SimState& st, double t) {
+    if (!collidersNear(f, plant, t)) return false;
+    PlantForces& pf = f.plants[plant];
+    pf.maxPenetration = 0.0f;
+    bool changed = false;
+    float deepest = 0.0f;
+    const float margin = kContactMargin / pf.scale;
+    const size_t n = st.parent.size();
+    pf.origins[0] = glm::vec3(0.0f);
+    pf.moved[0] = 0;
+    for (size_t s = 1; s < n; ++s) {
+        const size_t p = size_t(st.parent[s]);
+        const glm::vec3 origin = pf.origins[p] + st.worldFrame[p] * st.relativeOffset[s];
+        pf.origins[s] = origin;
+        // A parent turned out of a sphere carries this segment with it (stepSim's pass 2 again).
+        pf.moved[s] = pf.moved[p];
+        if (pf.moved[s]) st.worldFrame[s] = glm::normalize(st.worldFrame[p] * st.chainRotation[s]);
+        // The segment's centre line and the points its children hang from are one rigid body:
+        // a few rounds of least turns clear them all (each round at most one turn per sphere
+        // and point; in practice one or two rounds).
+        for (int round = 0; round < 4; ++round) {
+            bool turned = false;
+            for (const glm::vec4& sphere : pf.spheres) {
+                const glm::vec3 centre(sphere);
+                const float r = sphere.w + margin;
+                if (glm::length(centre - origin) > r + pf.extent[s]) continue;
+                glm::vec3 dir = st.worldFrame[s] * glm::vec3(0, 0, 1);
+                if (turnOut(origin, dir, st.length[s], centre, r, st.worldFrame[s] * glm::vec3(1, 0, 0))) {
+                    setDirection(st, s, dir);
+                    turned = true;
+                }
+                for (uint32_t k = pf.childFirst[s]; k < pf.childFirst[s + 1]; ++k) {
+                    const glm::vec3 arm = st.worldFrame[s] * st.relativeOffset[pf.children[k]];
+                    glm::quat turn;
+                    if (!turnPointOut(origin, arm, centre, r, turn)) continue;
+                    setDirection(st, s, turn * (st.worldFrame[s] * glm::vec3(0, 0, 1)));
+                    turned = true;
+                }
+            }
+            if (!turned) break;
+            changed = true;
+            pf.moved[s] = 1;
+        }
+        const glm::vec3 dir = st.worldFrame[s] * glm::vec3(0, 0, 1);
+        for (const glm::vec4& sphere : pf.spheres)
+            deepest = std::max(deepest, sphere.w - segmentDistance(glm::vec3(sphere), origin, dir, st.length[s]));
+    }
+    pf.maxPenetration = deepest * pf.scale;
+    return changed;
+}
+
+}  // namespace frond

@@ -1,0 +1,143 @@
+// Forces other than wind and gravity, which the paper leaves to future work (section 6: "other
+// external forces such as rain" and "single point contact forces such as pushing the plant in
+// the centre of the stem"): pushes, colliders and rain (issue 10). Each acts through the motion
+// model as it stands rather than beside it:
+//   - a push is a force in wind units on the segment nearest its point and on every segment
+//     below it down the chain to the anchor; it enters each of them as wind does (through the
+//     tracker, divided by the rigidity: Algorithms 1-3), and its end is a drop that starts
+//     restoration and oscillation (section 4) on that chain alone. The segments above it ride
+//     along at their rest angle to their parent (gravity through their rest tracker) from the
+//     push's start until the chain has settled after it (docs/motion-model.md says why);
+//   - a collider is a sphere on a keyframed path. After each step every segment that reaches
+//     into it is turned about its origin, parents first, by the least rotation that takes it out
+//     (plus kContactMargin): a kinematic contact, not a force, so that a fast sphere cannot pass
+//     through. That rotation is written into the segment's deflection, and the step after the
+//     sphere lets go it restores and oscillates as after a cut wind;
+//   - rain is seeded drops per plant at a rate per square metre of ground; a drop caught by a
+//     leaf segment pushes it and the leaf's segments below it down for kRainPulse seconds, a
+//     small push whose end the leaf takes up through restoration and oscillation.
+// Positions are world metres; each plant takes them into its model frame by its placement.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "engine/base/result.h"
+#include "engine/sim/sim.h"
+
+namespace frond {
+
+struct PushDef {
+    double t0 = 0.0, t1 = 0.0;   // s: acts for t0 <= t < t1 (step start times)
+    glm::vec3 point{0.0f};       // world metres: the nearest segment of any plant (at rest) takes it
+    glm::vec3 force{0.0f};       // wind units, world directions
+};
+
+struct ColliderKey {
+    double t = 0.0;              // s
+    glm::vec3 centre{0.0f};      // world metres
+};
+
+// A sphere moving in straight lines between its keys (times increasing), resting at the first
+// key before it and at the last after it.
+struct ColliderDef {
+    std::vector<ColliderKey> path;
+    float radius = 0.0f;         // metres
+};
+
+struct RainDef {
+    float rate = 0.0f;           // drops per second per square metre of ground; 0: no rain
+    float impulse = 0.1f;        // wind units times seconds per drop: the pulse's force times
+                                 // kRainPulse
+    uint32_t seed = 1;
+};
+
+struct ForcesDef {
+    std::vector<PushDef> pushes;
+    std::vector<ColliderDef> colliders;
+    RainDef rain;
+    bool empty() const { return pushes.empty() && colliders.empty() && rain.rate == 0.0f; }
+};
+
+inline constexpr float kRainPulse = 0.05f;       // s that a drop pushes its leaf
+inline constexpr float kRainCatch = 0.012f;      // m: a drop lands on a leaf segment whose centre
+                                                 // line it falls within this of (about half the
+                                                 // default leaf's width)
+inline constexpr float kContactMargin = 0.0005f; // m outside a sphere that a turned segment ends
+inline constexpr uint32_t kMaxRainHits = 256;    // drops pushing one plant at once (more are dropped)
+inline constexpr float kMaxForce = 1000.0f;      // wind units, the most a push may give
+inline constexpr float kMaxRainRate = 100000.0f; // drops / s / m^2
+inline constexpr float kMaxRainImpulse = 100.0f;
+inline constexpr double kMaxForceTime = 1e6;     // s
+inline constexpr float kMaxForceCoordinate = 1e4f; // m
+inline constexpr size_t kMaxPushes = 1000, kMaxColliders = 1000, kMaxColliderKeys = 10000;
+
+// The first bad value, named by its JSON path, e.g. "pushes[0].t1: must be >= t0 (2), got 1".
+std::optional<Error> validateForcesDef(const ForcesDef& def);
+
+// Where the collider is at time t.
+glm::vec3 colliderCentre(const ColliderDef& def, double t);
+
+// The sum of the pushes acting at t (world, wind units).
+glm::vec3 pushSum(const ForcesDef& def, double t);
+
+struct RainHit {
+    int32_t segment = 0;
+    double until = 0.0;          // s: pushes while t < until
+};
+
+// One plant's share of the forces and its scratch, sized once so that stepping allocates nothing.
+struct PlantForces {
+    glm::mat4 toModel{1.0f};     // world to model: its placement inverted
+    glm::mat3 directionToModel{1.0f};
+    float scale = 1.0f;          // model metres per world metre is 1 / scale
+    float reach = 0.0f;          // model metres about the anchor that every segment stays within
+    std::vector<int32_t> pushSegment;  // per push: the segment of this plant that takes it, or -1
+    std::vector<RainHit> hits;   // capacity kMaxRainHits
+    std::vector<glm::vec3> origins;        // per segment: scratch of resolveColliders
+    std::vector<uint8_t> moved;            // per segment: scratch of resolveColliders
+    std::vector<uint32_t> childFirst, children;  // per segment: its children, children[first[s]
+                                                 // .. first[s + 1])
+    std::vector<float> extent;             // per segment: how far from its origin it and the
+                                           // points its children hang from reach
+    std::vector<glm::vec4> spheres;        // per collider: its centre and radius in model space
+    std::vector<glm::vec3> restCentres, restHalf;  // leaf segments' rest midpoints and half
+                                                   // vectors (model), for the drops
+    glm::vec2 rainMin{0.0f}, rainMax{0.0f};        // model x-z square the plant's drops fall on
+    float maxPenetration = 0.0f; // m (world) after the last step: deepest point inside a sphere
+    int64_t rainHits = 0;        // drops landed so far
+    uint32_t index = 0;          // the plant's number (its rain stream)
+};
+
+struct Forces {
+    ForcesDef def;
+    std::vector<PlantForces> plants;
+    double settle = 0.0;         // s after a push ends that the riders keep riding (settleTime)
+    bool active = false;
+};
+
+// Sets up `def` over plants whose rest states are `sims` (enableForces is called on each) and
+// placements `placements` (model to world, uniform scale): each push goes to the segment
+// nearest its point over all plants at rest. `def` must pass validateForcesDef.
+Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<const glm::mat4> placements,
+                    const SimDef& simDef);
+
+// Before plant `plant`'s step k (starting at t = stepStartTime(k, dt)): its external forces and
+// riders for that step, with step k's drops (which depend only on the seed, the plant and k).
+// No allocation.
+void applyForces(Forces& forces, size_t plant, SimState& state, int64_t step, float dt);
+
+// Whether a collider at time t comes within reach of plant `plant` (resolveColliders has work).
+bool collidersNear(Forces& forces, size_t plant, double t);
+
+// After that step (ending at `t`): turns the segments out of the colliders and records the
+// deepest point left inside any. Returns true when it turned a segment (the state changed).
+// No allocation.
+bool resolveColliders(Forces& forces, size_t plant, SimState& state, double t);
+
+}  // namespace frond
