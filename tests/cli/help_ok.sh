@@ -11,12 +11,13 @@ frond = sys.argv[1]
 scene = ["--scene", "--model", "--segments", "--seed"]
 wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed", "--sim"]
 device = ["--device", "--validate"]
+forces = ["--push", "--sphere", "--rain"]
 expected = {
-    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
-    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
+    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + forces + device,
+    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + forces + device,
     "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
-    "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind + device,  # device: --sim gpu
-    "export": scene + ["--fps", "--out", "--bake"] + wind + device,
+    "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind + forces + device,  # device: --sim gpu
+    "export": scene + ["--fps", "--out", "--bake"] + wind + forces + device,
     "info": ["--scene", "--segments", "--json"],
 }
 # Flags whose meaning is the command's own, named here so that no other may differ unnoticed.

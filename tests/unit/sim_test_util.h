@@ -120,6 +120,9 @@ inline uint64_t hashRows(const std::vector<TraceRow>& rows) {
         hashBytes(h, &row.restoring, sizeof row.restoring);
         hashBytes(h, &row.oscillating, sizeof row.oscillating);
         hashBytes(h, row.probeMode.data(), sizeof row.probeMode);
+        hashBytes(h, &row.push, sizeof row.push);
+        hashBytes(h, &row.maxPenetration, sizeof row.maxPenetration);
+        hashBytes(h, &row.rainHits, sizeof row.rainHits);
     }
     return h;
 }
