@@ -99,7 +99,7 @@ void addForceFlags(CLI::App& app, SceneFlags& f) {
                    "segment of any plant at rest takes it) with the force FX,FY,FZ (wind units): that "
                    "segment and those below it bend, those above ride along, and on release the chain "
                    "restores and oscillates. Repeatable; added to the scene's pushes")
-        ->option_text("T0,T1,X,Y,Z,FX,FY,FZ");
+        ->option_text("T0,T1,X,Y,Z,FX,FY,FZ ");  // the space: the description goes below
     app.add_option("--sphere", f.spheres,
                    "A sphere of radius R metres moving in a straight line from X0,Y0,Z0 at T0 to "
                    "X1,Y1,Z1 at T1 (resting there outside that window); segments it reaches are turned "

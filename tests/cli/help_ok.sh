@@ -35,7 +35,7 @@ for command, flags in expected.items():
     lines = text.splitlines()
     found = {}
     for i, line in enumerate(lines):
-        m = re.match(r"^\s{2}(--[a-z-]+)((?: \S+)*)(\s{2,}(.*))?$", line)
+        m = re.match(r"^\s{2}(--[a-z-]+)((?: \S+)*)(\s{2,}(.*)|\s*)$", line)
         if not m:
             continue
         desc = (m.group(4) or "").strip()

@@ -41,6 +41,12 @@ frond_bad_input(cull_garbled 2 "--cull" render --cull yes)
 frond_bad_input(scene_lod_medium 2 "render.lod" render --scene ${CLI_DIR}/data/lod_medium.json)
 frond_bad_input(scene_cull_yes 2 "render.cull" render --scene ${CLI_DIR}/data/cull_yes.json)
 frond_bad_input(scene_lod_pixels_negative 2 "render.lod_pixels" render --scene ${CLI_DIR}/data/lod_pixels_negative.json)
+# Pushes, spheres and rain (issue 10).
+frond_bad_input(push_t1_before_t0 2 "T1 (1) must be after T0 (2)" render --push 2,1,0,0.25,0,1,0,0)
+frond_bad_input(sphere_radius_negative 2 "R must be a radius" render --sphere 0,-1,0.25,0,1,1,0.25,0,-0.1)
+frond_bad_input(rain_negative 2 "--rain" render --rain -1)
+frond_bad_input(scene_push_t1_before_t0 2 "pushes[0].t1" render --scene ${CLI_DIR}/data/push_t1_before_t0.json)
+frond_bad_input(scene_rain_negative 2 "rain.rate" render --scene ${CLI_DIR}/data/rain_negative.json)
 
 
 # frond trace (the motion model without rendering) and the paper's figure scenes.
@@ -73,6 +79,24 @@ frond_trace_bad_input(missing_scene 2 "no-such-scene.json" --scene @WORK@/no-suc
 frond_trace_bad_input(scene_negative_rigidity 2 "motion.leaf.rigidity[1]"
                       --scene ${CLI_DIR}/data/negative_rigidity.json)
 frond_trace_bad_input(scene_bad_ramp 2 "wind.ramp_seconds" --scene ${CLI_DIR}/data/bad_ramp.json)
+frond_trace_bad_input(push_short 2 "--push 1,2,3: expected T0,T1,X,Y,Z,FX,FY,FZ" --push 1,2,3)
+frond_trace_bad_input(push_t1_before_t0 2 "T1 (1) must be after T0 (2)" --push 2,1,0,0.25,0,1,0,0)
+frond_trace_bad_input(push_nan 2 "--push 0,1,nan" --push 0,1,nan,0.25,0,1,0,0)
+frond_trace_bad_input(push_garbled 2 "--push 0,1,a" --push 0,1,a,0.25,0,1,0,0)
+frond_trace_bad_input(push_absurd_force 2 "the force" --push 0,1,0,0.25,0,1e9,0,0)
+frond_trace_bad_input(sphere_short 2 "--sphere 0,0,0,0,1,1,1,1: expected" --sphere 0,0,0,0,1,1,1,1)
+frond_trace_bad_input(sphere_t1_before_t0 2 "T1 (0.5) must be after T0 (1)" --sphere 1,-1,0.25,0,0.5,1,0.25,0,0.1)
+frond_trace_bad_input(sphere_radius_zero 2 "R must be a radius" --sphere 0,-1,0.25,0,1,1,0.25,0,0)
+frond_trace_bad_input(sphere_nan 2 "--sphere" --sphere 0,-1,0.25,0,1,1,0.25,0,nan)
+frond_trace_bad_input(rain_negative 2 "--rain" --rain -1)
+frond_trace_bad_input(rain_nan 2 "--rain" --rain nan)
+frond_trace_bad_input(rain_absurd 2 "--rain" --rain 1e9)
+frond_trace_bad_input(scene_push_t1_before_t0 2 "pushes[0].t1" --scene ${CLI_DIR}/data/push_t1_before_t0.json)
+frond_trace_bad_input(scene_sphere_radius_zero 2 "colliders[0].radius" --scene ${CLI_DIR}/data/sphere_radius_zero.json)
+frond_trace_bad_input(scene_sphere_keys_backwards 2 "colliders[0].path[1].t"
+                      --scene ${CLI_DIR}/data/sphere_keys_backwards.json)
+frond_trace_bad_input(scene_rain_negative 2 "rain.rate" --scene ${CLI_DIR}/data/rain_negative.json)
+frond_trace_bad_input(sim_gpu_with_forces 2 "--sim cpu or scalar" --sim gpu --rain 100)
 add_test(NAME cli.trace_bad_input.unwritable_csv
          COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 1 "no-such-dir" --
                  trace --csv @OUT@/no-such-dir/t.csv --svg @OUT@/trace.svg)
@@ -98,6 +122,7 @@ frond_export_bad_input(model_not_gltf 2 "malformed.json" --model ${CLI_DIR}/data
 frond_export_bad_input(missing_scene 2 "no-such-scene.json" --scene @WORK@/no-such-scene.json --out @OUT@/p.glb)
 frond_export_bad_input(bake_negative 2 "--bake" --bake -1 --out @OUT@/p.glb)
 frond_export_bad_input(bake_nan 2 "--bake" --bake nan --out @OUT@/p.glb)
+frond_export_bad_input(push_short 2 "--push 1,2" --push 1,2 --out @OUT@/p.glb)
 frond_export_bad_input(bake_absurd 2 "--bake" --bake 1e9 --out @OUT@/p.glb)
 frond_export_bad_input(bake_below_one_frame 2 "one frame" --bake 0.01 --out @OUT@/p.glb)
 frond_export_bad_input(too_many_keyframes 2 "keyframes" --bake 3600 --fps 1000 --out @OUT@/p.glb)
@@ -116,6 +141,9 @@ foreach(case "bench_unknown_path|--paths gpu,cpux|bench|--paths|gpu,cpux"
              "bench_scene_samples_16|render.samples|bench|--scene|${CLI_DIR}/data/samples_16.json"
              "view_lod_five|--lod|view|--lod|5"
              "view_cull_garbled|--cull|view|--cull|maybe"
+             "view_push_short|--push 0,1,2|view|--push|0,1,2"
+             "view_sphere_radius_zero|R must be a radius|view|--sphere|0,-1,0.25,0,1,1,0.25,0,0"
+             "view_rain_negative|--rain|view|--rain|-5"
              "bench_lod_garbled|--lod|bench|--lod|x"
              "bench_cull_garbled|--cull|bench|--cull|1"
              "bench_scene_lod_medium|render.lod|bench|--scene|${CLI_DIR}/data/lod_medium.json")
