@@ -1,7 +1,7 @@
 # GLSL to SPIR-V at build time; each shader becomes a header holding a uint32_t array, so the
 # frond program carries its shaders and needs no files beside it at run time.
 # glslangValidator is found in third_party/CMakeLists.txt.
-set(FROND_SHADERS skin.vert static.vert plant.frag sim.comp cull.comp)
+set(FROND_SHADERS skin.vert static.vert plant.frag sim.comp cull.comp scenery.vert scenery.frag)
 set(FROND_SHADER_HEADERS)
 foreach(shader ${FROND_SHADERS})
   string(REPLACE "." "_" symbol ${shader})

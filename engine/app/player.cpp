@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/gpu/scenery.h"
 #include "engine/gpu/stage_geometry.h"
 
 namespace frond::app {
@@ -127,10 +128,13 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
     if (p.skinning == gpu::Skinning::Static) return work;  // drawn as placed at load
     const Clock::time_point t0 = Clock::now();
     p.time += seconds;
+    // The spheres and rain streaks at the time the frame shows (nothing without them).
+    auto scenery = [&] { gpu::setSceneryCounts(slot, buildScenery(p.stage, gpu::sceneryTarget(slot))); };
     if (usesComputePass(p) && renderer.sim.pipeline) {
         // The compute pass steps and writes the slot's matrices in the frame's submission.
         work.steps = prepareComputeFrame(p, renderer, slot, seconds);
         if (p.stage.motion.active) {
+            scenery();
             work.simMs = msBetween(t0, Clock::now());
             return work;
         }
@@ -155,6 +159,7 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
         skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), p.stage.matrices, pool);
     else if (!written)
         gpu::writeSegments(renderer, slot, p.stage.matrices);
+    scenery();
     work.simMs = msBetween(t0, t1);
     work.skinMs = msBetween(t1, Clock::now());
     return work;

@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "engine/gpu/scenery.h"
+#include "shaders/scenery.frag.h"
+#include "shaders/scenery.vert.h"
 #include "shaders/plant.frag.h"
 #include "shaders/skin.vert.h"
 #include "shaders/static.vert.h"
@@ -111,10 +114,31 @@ VkPipelineVertexInputStateCreateInfo vertexInputState(bool gpuSkin) {
     return info;
 }
 
-VkPipeline createPipeline(const Context& ctx, const Renderer& r, bool gpuSkin) {
-    VkShaderModule vert = gpuSkin ? createShader(ctx, skin_vert, sizeof(skin_vert))
-                                  : createShader(ctx, static_vert, sizeof(static_vert));
-    VkShaderModule frag = createShader(ctx, plant_frag, sizeof(plant_frag));
+// The scenery's vertices (engine/stage/scenery.h): a position and a packed colour.
+VkPipelineVertexInputStateCreateInfo sceneryInputState() {
+    static const VkVertexInputBindingDescription kBinding = {0, sizeof(SceneryVertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    static const VkVertexInputAttributeDescription kAttributes[2] = {
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(SceneryVertex, position)},
+        {1, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(SceneryVertex, color)}};
+    VkPipelineVertexInputStateCreateInfo info = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    info.vertexBindingDescriptionCount = 1;
+    info.pVertexBindingDescriptions = &kBinding;
+    info.vertexAttributeDescriptionCount = 2;
+    info.pVertexAttributeDescriptions = kAttributes;
+    return info;
+}
+
+struct ShaderCode {
+    const uint32_t* code;
+    size_t bytes;
+};
+
+// The plants' pipelines (skin or static vertex shader) and the scenery's (triangles or lines):
+// one layout, the same depth test and dynamic state.
+VkPipeline createPipeline(const Context& ctx, const Renderer& r, ShaderCode vertCode, ShaderCode fragCode,
+                          const VkPipelineVertexInputStateCreateInfo& vertexInput, VkPrimitiveTopology topology) {
+    VkShaderModule vert = createShader(ctx, vertCode.code, vertCode.bytes);
+    VkShaderModule frag = createShader(ctx, fragCode.code, fragCode.bytes);
 
     VkPipelineShaderStageCreateInfo stages[2] = {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
@@ -126,11 +150,10 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, bool gpuSkin) {
     stages[1].module = frag;
     stages[1].pName = "main";
 
-    const VkPipelineVertexInputStateCreateInfo vertexInput = vertexInputState(gpuSkin);
 
     VkPipelineInputAssemblyStateCreateInfo assembly = {
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    assembly.topology = topology;
     VkPipelineViewportStateCreateInfo viewport = {VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     viewport.viewportCount = 1;
     viewport.scissorCount = 1;
@@ -369,8 +392,16 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     VK_CHECK(vkCreateDescriptorPool(ctx.device, &dpInfo, nullptr, &r.descriptorPool));
 
     createLayouts(ctx, r);
-    r.skinPipeline = createPipeline(ctx, r, true);
-    r.staticPipeline = createPipeline(ctx, r, false);
+    const ShaderCode plant{plant_frag, sizeof(plant_frag)};
+    r.skinPipeline = createPipeline(ctx, r, {skin_vert, sizeof(skin_vert)}, plant, vertexInputState(true),
+                                    VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST);
+    r.staticPipeline = createPipeline(ctx, r, {static_vert, sizeof(static_vert)}, plant, vertexInputState(false),
+                                      VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST);
+    const ShaderCode sceneryVert{scenery_vert, sizeof(scenery_vert)}, sceneryFrag{scenery_frag, sizeof(scenery_frag)};
+    r.sceneryTriangles = createPipeline(ctx, r, sceneryVert, sceneryFrag, sceneryInputState(),
+                                        VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST);
+    r.sceneryLines = createPipeline(ctx, r, sceneryVert, sceneryFrag, sceneryInputState(),
+                                    VK_PRIMITIVE_TOPOLOGY_LINE_LIST);
     createMaterials(ctx, r.pool, r.geometry.textures, r.geometry.materials, r.materials);
     r.geometry.textures.clear();  // their pixels belong to the caller and are on the GPU now
     uploadGeometry(ctx, r);
@@ -392,6 +423,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
         createSlotImages(ctx, r, slot);
     }
     createDrawLists(ctx, r);
+    createScenery(ctx, r);
     return r;
 }
 
@@ -399,6 +431,7 @@ void destroyRenderer(const Context& ctx, Renderer& r) {
     finishFrames(ctx, r);
     destroySimPass(ctx, r.sim);
     destroyDrawLists(ctx, r);
+    destroyScenery(ctx, r);
     for (FrameSlot& slot : r.slots) destroySlot(ctx, slot);
     if (r.timestamps) vkDestroyQueryPool(ctx.device, r.timestamps, nullptr);
     for (Buffer* b : {&r.restPositions, &r.restNormals, &r.attributes, &r.indices,
@@ -407,6 +440,8 @@ void destroyRenderer(const Context& ctx, Renderer& r) {
     destroyMaterials(ctx, r.materials);
     vkDestroyPipeline(ctx.device, r.skinPipeline, nullptr);
     vkDestroyPipeline(ctx.device, r.staticPipeline, nullptr);
+    vkDestroyPipeline(ctx.device, r.sceneryTriangles, nullptr);
+    vkDestroyPipeline(ctx.device, r.sceneryLines, nullptr);
     vkDestroyPipelineLayout(ctx.device, r.pipelineLayout, nullptr);
     vkDestroyDescriptorSetLayout(ctx.device, r.setLayout, nullptr);
     vkDestroyDescriptorPool(ctx.device, r.descriptorPool, nullptr);
@@ -629,6 +664,7 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skin
     prepareDraws(cmd, r, slot, skinning, constants, size.height);
     beginSlotRendering(cmd, r, slot, slot.resolve.view, size);
     recordDraws(cmd, r, slot, skinning, constants);
+    recordScenery(cmd, r, slot, constants);
     vkCmdEndRendering(cmd);
 
     if (r.options.readback) {

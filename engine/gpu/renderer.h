@@ -103,6 +103,8 @@ struct FrameSlot {
     Image resolve;              // offscreen: the single-sampled image read back
     Buffer readback;            // offscreen: RGBA8 rows, tightly packed
     DrawListSlot lists;         // what the frame draws (engine/gpu/draw_list.h)
+    Buffer scenery;             // mapped: the frame's scenery vertices (engine/gpu/scenery.h)
+    uint32_t sceneryTriangles = 0, sceneryLines = 0;  // vertices of each to draw
 };
 
 // A level of detail of a mesh as uploaded: its sections in Renderer::sections.
@@ -133,6 +135,7 @@ struct Renderer {
     VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
     VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
     VkPipeline skinPipeline = VK_NULL_HANDLE, staticPipeline = VK_NULL_HANDLE;
+    VkPipeline sceneryTriangles = VK_NULL_HANDLE, sceneryLines = VK_NULL_HANDLE;  // scenery.h
     Buffer restPositions, restNormals, attributes, indices, instanceBases, uvs;
     Materials materials;
     Buffer placedVertices;  // static path: world positions then normals, built on first use

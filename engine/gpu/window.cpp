@@ -5,6 +5,8 @@
 #include <imgui.h>
 #include <imgui_impl_vulkan.h>
 
+#include "engine/gpu/scenery.h"
+
 namespace frond::gpu {
 
 std::vector<const char*> windowInstanceExtensions() {
@@ -96,6 +98,7 @@ void recordSwapchainFrame(Renderer& r, FrameSlot& slot, const Swapchain& swapcha
                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     beginSlotRendering(cmd, r, slot, swapchain.views[image], swapchain.extent);
     recordDraws(cmd, r, slot, skinning, constants);
+    recordScenery(cmd, r, slot, constants);
     vkCmdEndRendering(cmd);
 
     VkRenderPassBeginInfo pass = {VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};

@@ -55,6 +55,7 @@ add_test(NAME cli.trace_same_seed_same_bytes COMMAND ${CLI_DIR}/trace_seed.sh ${
 add_test(NAME cli.trace_svg_plot COMMAND ${CLI_DIR}/trace_svg_ok.sh ${FROND_BIN})
 add_test(NAME cli.trace_probe COMMAND ${CLI_DIR}/trace_probe_ok.sh ${FROND_BIN})
 add_test(NAME cli.scenes_load COMMAND ${CLI_DIR}/scenes_load.sh ${FROND_BIN} ${PROJECT_SOURCE_DIR}/scenes)
+add_test(NAME cli.render_draws_spheres_and_rain COMMAND ${CLI_DIR}/render_forces_ok.sh ${FROND_BIN})
 
 # As frond_bad_input, for trace: the CSV and SVG go to @OUT@, which must stay empty.
 function(frond_trace_bad_input name code text)
