@@ -59,6 +59,14 @@ glm::vec3 cameraPosition(const Camera& c) {
     return c.target + c.distance * dir;
 }
 
+glm::vec3 cameraRay(const Camera& c, float aspect, float x, float y) {
+    const glm::vec3 forward = glm::normalize(c.target - cameraPosition(c));
+    const glm::vec3 right = glm::normalize(glm::cross(forward, glm::vec3(0, 1, 0)));
+    const glm::vec3 up = glm::cross(right, forward);
+    const float h = std::tan(0.5f * c.fovY);
+    return glm::normalize(forward + (x * h * aspect) * right + (y * h) * up);
+}
+
 glm::mat4 viewProjection(const Camera& c, float aspect) {
     const glm::mat4 view = glm::lookAt(cameraPosition(c), c.target, glm::vec3(0, 1, 0));
     glm::mat4 proj = glm::perspective(c.fovY, aspect, c.nearPlane, c.farPlane);

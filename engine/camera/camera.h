@@ -37,6 +37,9 @@ CameraDef defaultCameraDef();
 Camera frameBounds(const Bounds& bounds, const CameraDef& def, float aspect);
 
 glm::vec3 cameraPosition(const Camera& camera);
+// The unit direction from the camera through the point (x, y) of the image, each in -1 .. 1
+// (x to the right, y up), at the given aspect ratio: the viewer's picking ray.
+glm::vec3 cameraRay(const Camera& camera, float aspect, float x, float y);
 // Vulkan clip space: y down, depth 0..1.
 glm::mat4 viewProjection(const Camera& camera, float aspect);
 

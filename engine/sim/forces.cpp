@@ -122,14 +122,23 @@ void rainStep(PlantForces& pf, const RainDef& rain, const SimState& st, int64_t 
     }
 }
 
-// The rest geometry the drops fall on: every leaf segment's midpoint and half vector.
-void restLeaves(PlantForces& pf, const SimState& st) {
+// The rest geometry that pushes find their segment on and drops fall on: every segment's
+// midpoint and half vector in the rest pose (rebuilt from the rest deflections, so that a plant
+// already in motion gives the same), and the leaves' ground footprint.
+void restGeometry(PlantForces& pf, const SimState& st) {
     const size_t n = st.parent.size();
+    std::vector<glm::quat> frames(n, glm::quat(1, 0, 0, 0));
+    pf.origins.assign(n, glm::vec3(0.0f));
+    for (size_t s = 1; s < n; ++s) {
+        const size_t p = size_t(st.parent[s]);
+        frames[s] = glm::normalize(frames[p] * (st.relativeFrame[s] * deflectionRotation(st.restDeflection[s])));
+        pf.origins[s] = pf.origins[p] + frames[p] * st.relativeOffset[s];
+    }
     pf.restCentres.assign(n, glm::vec3(0.0f));
     pf.restHalf.assign(n, glm::vec3(0.0f));
     glm::vec2 lo(1e30f), hi(-1e30f);
     for (size_t s = 1; s < n; ++s) {
-        const glm::vec3 half = st.worldFrame[s] * glm::vec3(0.0f, 0.0f, 0.5f * st.length[s]);
+        const glm::vec3 half = frames[s] * glm::vec3(0.0f, 0.0f, 0.5f * st.length[s]);
         pf.restCentres[s] = pf.origins[s] + half;
         pf.restHalf[s] = half;
         if (!st.isLeaf[s]) continue;
@@ -234,6 +243,8 @@ void setDirection(SimState& st, size_t s, glm::vec3 dir) {
     st.contact[s] = 1;
 }
 
+void resolvePush(Forces& f, size_t j);
+
 }  // namespace
 
 std::optional<Error> validateForcesDef(const ForcesDef& def) {
@@ -271,10 +282,10 @@ glm::vec3 pushSum(const ForcesDef& def, double t) {
 }
 
 Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<const glm::mat4> placements,
-                    const SimDef& simDef) {
+                    const SimDef& simDef, bool always) {
     Forces f;
     f.def = def;
-    f.active = !def.empty();
+    f.active = always || !def.empty();
     f.settle = double(settleTime(simDef));
     if (!f.active) return f;
     f.plants.resize(sims.size());
@@ -286,38 +297,108 @@ Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<co
         pf.scale = glm::length(glm::vec3(placements[i][0]));
         pf.toModel = glm::inverse(placements[i]);
         pf.directionToModel = glm::mat3(pf.toModel) * pf.scale;
-        pf.origins.assign(st.parent.size(), glm::vec3(0.0f));
-        segmentOrigins(st, pf.origins);
-        for (size_t s = 1; s < st.parent.size(); ++s)
-            pf.reach = std::max(pf.reach, glm::length(pf.origins[s]) + st.length[s]);
-        restLeaves(pf, st);
+        restGeometry(pf, st);
+        // Every segment stays within the sum of the offsets and lengths down its chain.
+        std::vector<float> chain(st.parent.size(), 0.0f);
+        for (size_t s = 1; s < st.parent.size(); ++s) {
+            chain[s] = chain[size_t(st.parent[s])] + glm::length(st.relativeOffset[s]);
+            pf.reach = std::max(pf.reach, chain[s] + st.length[s]);
+        }
         pf.hits.reserve(kMaxRainHits);
         pf.pushSegment.assign(def.pushes.size(), -1);
         pf.spheres.assign(def.colliders.size(), glm::vec4(0.0f));
         pf.moved.assign(st.parent.size(), 0);
         childLists(pf, st);
     }
-    // Each push goes to the nearest segment of any plant, in world metres, at rest.
-    for (size_t j = 0; j < def.pushes.size(); ++j) {
-        float best = 1e30f;
-        size_t bestPlant = 0;
-        int32_t bestSegment = -1;
-        for (size_t i = 0; i < sims.size(); ++i) {
-            const PlantForces& pf = f.plants[i];
-            const glm::vec3 q = glm::vec3(pf.toModel * glm::vec4(def.pushes[j].point, 1.0f));
-            for (size_t s = 1; s < sims[i].parent.size(); ++s) {
-                const glm::vec3 dir = sims[i].worldFrame[s] * glm::vec3(0, 0, 1);
-                const float d = segmentDistance(q, pf.origins[s], dir, sims[i].length[s]) * pf.scale;
-                if (d < best) {
-                    best = d;
-                    bestPlant = i;
-                    bestSegment = int32_t(s);
-                }
+    for (size_t j = 0; j < def.pushes.size(); ++j) resolvePush(f, j);
+    return f;
+}
+
+namespace {
+
+// Push j goes to the nearest segment of any plant at rest, in world metres.
+void resolvePush(Forces& f, size_t j) {
+    float best = 1e30f;
+    size_t bestPlant = 0;
+    int32_t bestSegment = -1;
+    for (size_t i = 0; i < f.plants.size(); ++i) {
+        PlantForces& pf = f.plants[i];
+        pf.pushSegment.resize(f.def.pushes.size(), -1);
+        const glm::vec3 q = glm::vec3(pf.toModel * glm::vec4(f.def.pushes[j].point, 1.0f));
+        for (size_t s = 1; s < pf.restCentres.size(); ++s) {
+            const glm::vec3 half = pf.restHalf[s];
+            const float length = 2.0f * glm::length(half);
+            const glm::vec3 dir = length > 0.0f ? half * (2.0f / length) : glm::vec3(0, 0, 1);
+            const float d = segmentDistance(q, pf.restCentres[s] - half, dir, length) * pf.scale;
+            if (d < best) {
+                best = d;
+                bestPlant = i;
+                bestSegment = int32_t(s);
             }
         }
-        if (bestSegment >= 0) f.plants[bestPlant].pushSegment[j] = bestSegment;
     }
-    return f;
+    if (bestSegment >= 0) f.plants[bestPlant].pushSegment[j] = bestSegment;
+}
+
+}  // namespace
+
+size_t addPush(Forces& f, const PushDef& push) {
+    f.def.pushes.push_back(push);
+    resolvePush(f, f.def.pushes.size() - 1);
+    return f.def.pushes.size() - 1;
+}
+
+size_t addCollider(Forces& f, const ColliderDef& collider) {
+    f.def.colliders.push_back(collider);
+    for (PlantForces& pf : f.plants) pf.spheres.resize(f.def.colliders.size(), glm::vec4(0.0f));
+    return f.def.colliders.size() - 1;
+}
+
+void removeCollider(Forces& f, size_t index) {
+    f.def.colliders.erase(f.def.colliders.begin() + std::ptrdiff_t(index));
+    for (PlantForces& pf : f.plants) {
+        pf.spheres.resize(f.def.colliders.size());
+        if (f.def.colliders.empty()) pf.maxPenetration = 0.0f;
+    }
+}
+
+ForceTotals forceTotals(const Forces& f) {
+    ForceTotals t;
+    for (const PlantForces& pf : f.plants) {
+        t.deepest = std::max(t.deepest, pf.maxPenetration);
+        t.drops += pf.rainHits;
+    }
+    return t;
+}
+
+SegmentPick pickSegment(const Forces& f, glm::vec3 origin, glm::vec3 direction, float radius) {
+    SegmentPick pick;
+    float bestAlong = 1e30f;
+    const glm::vec3 dir = glm::normalize(direction);
+    for (size_t i = 0; i < f.plants.size(); ++i) {
+        const PlantForces& pf = f.plants[i];
+        const glm::vec3 o = glm::vec3(pf.toModel * glm::vec4(origin, 1.0f));
+        const glm::vec3 d = glm::normalize(glm::mat3(pf.toModel) * dir);
+        if (glm::length(glm::cross(-o, d)) > pf.reach + radius / pf.scale) continue;  // the ray misses it
+        for (size_t s = 1; s < pf.restCentres.size(); ++s) {
+            // The closest points of the ray and the segment's rest centre line.
+            const glm::vec3 a = pf.restCentres[s] - pf.restHalf[s], u = 2.0f * pf.restHalf[s];
+            const float uu = glm::dot(u, u), ud = glm::dot(u, d);
+            const glm::vec3 w = a - o;
+            const float denom = uu - ud * ud;
+            float sPar = denom > 1e-12f ? std::clamp((ud * glm::dot(w, d) - glm::dot(w, u)) / denom, 0.0f, 1.0f) : 0.0f;
+            const glm::vec3 onSegment = a + sPar * u;
+            const float along = glm::dot(onSegment - o, d);
+            if (along <= 0.0f) continue;
+            const float miss = glm::length(onSegment - (o + along * d)) * pf.scale;
+            if (miss > radius || along * pf.scale >= bestAlong) continue;
+            bestAlong = along * pf.scale;
+            pick.plant = int32_t(i);
+            pick.segment = int32_t(s);
+            pick.point = glm::vec3(glm::inverse(pf.toModel) * glm::vec4(onSegment, 1.0f));
+        }
+    }
+    return pick;
 }
 
 void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) {
@@ -327,7 +408,7 @@ void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) 
     const size_t n = st.parent.size();
     std::fill(st.external.begin(), st.external.end(), glm::vec3(0.0f));
     std::fill(st.ride.begin(), st.ride.end(), uint8_t(0));
-    for (size_t j = 0; j < f.def.pushes.size(); ++j) {
+    for (size_t j = 0; j < f.def.pushes.size() && j < pf.pushSegment.size(); ++j) {
         const int32_t pushed = pf.pushSegment[j];
         const PushDef& p = f.def.pushes[j];
         if (pushed < 0 || t < p.t0 || t >= p.t1 + f.settle) continue;

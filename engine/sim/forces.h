@@ -121,11 +121,36 @@ struct Forces {
     bool active = false;
 };
 
-// Sets up `def` over plants whose rest states are `sims` (enableForces is called on each) and
-// placements `placements` (model to world, uniform scale): each push goes to the segment
-// nearest its point over all plants at rest. `def` must pass validateForcesDef.
+// Sets up `def` over plants whose states are `sims` (enableForces is called on each; their rest
+// shapes are used, whatever their pose) and placements `placements` (model to world, uniform
+// scale): each push goes to the segment nearest its point over all plants at rest. Inactive
+// (nothing to do) when `def` is empty, unless `always` (the viewer adds forces as it runs).
+// `def` must pass validateForcesDef.
 Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<const glm::mat4> placements,
-                    const SimDef& simDef);
+                    const SimDef& simDef, bool always = false);
+
+// Forces added and removed while the motion runs (the viewer); they allocate. addPush resolves
+// its segment as createForces does and returns its index in def.pushes (end it by setting its
+// t1); addCollider returns its index in def.colliders (move it by editing its path).
+size_t addPush(Forces& forces, const PushDef& push);
+size_t addCollider(Forces& forces, const ColliderDef& collider);
+void removeCollider(Forces& forces, size_t index);
+
+// Over every plant: the deepest point inside a sphere after the last step (m) and the drops
+// landed so far.
+struct ForceTotals {
+    float deepest = 0.0f;
+    int64_t drops = 0;
+};
+ForceTotals forceTotals(const Forces& forces);
+
+// The segment whose rest centre line a world ray (origin, direction) passes nearest its origin
+// within `radius` metres, and the point on it; plant -1 when the ray meets none.
+struct SegmentPick {
+    int32_t plant = -1, segment = -1;
+    glm::vec3 point{0.0f};
+};
+SegmentPick pickSegment(const Forces& forces, glm::vec3 origin, glm::vec3 direction, float radius);
 
 // Before plant `plant`'s step k (starting at t = stepStartTime(k, dt)): its external forces and
 // riders for that step, with step k's drops (which depend only on the seed, the plant and k).

@@ -501,6 +501,17 @@ bool writePlantWinds(Stage& s, int steps, std::span<glm::vec4> out) {
     return true;
 }
 
+Forces* liveForces(Stage& s) {
+    StageMotion& m = s.motion;
+    if (!m.active || m.path == SimPath::Compute) return nullptr;
+    if (!m.forces.active) {
+        std::vector<glm::mat4> placements;
+        for (const PlantInstance& p : s.plants) placements.push_back(p.placement);
+        m.forces = createForces(m.forces.def, m.sims, placements, m.def, true);
+    }
+    return &m.forces;
+}
+
 void refuseWind(Stage& s, size_t plant, double at) {
     char buffer[200];
     std::snprintf(buffer, sizeof buffer,

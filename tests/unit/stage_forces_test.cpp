@@ -103,3 +103,51 @@ TEST(StageForces, ComputePathRefusesForcesWithAMessage) {
 
 }  // namespace
 }  // namespace frond
+
+namespace frond {
+namespace {
+
+// The viewer's live forces: a ray from the side through the stem's middle picks a stem segment
+// there, a push added at that point as the motion runs bends the stem toward the force, and
+// ending it lets the stem spring back; a sphere added live is resolved from the next step.
+TEST(StageForces, LivePushFromAPickedPointAndALiveSphere) {
+    Scene scene = defaultScene();
+    scene.wind.vector = glm::vec3(0.0f);
+    scene.wind.randomised = false;
+    Stage stage = createStage(scene);
+    ASSERT_TRUE(startMotion(stage, scene));
+    Forces* forces = liveForces(stage);
+    ASSERT_NE(forces, nullptr);
+    const SegmentPick pick = pickSegment(*forces, glm::vec3(-1.0f, 0.265f, 0.0f), glm::vec3(1, 0, 0), 0.02f);
+    ASSERT_EQ(pick.plant, 0);  // the first segment along the ray: a leaf on the plant's left
+    EXPECT_NEAR(pick.point.y, 0.265f, 0.02f);
+    EXPECT_NEAR(pick.point.z, 0.0f, 0.02f);
+    EXPECT_LT(pick.point.x, 0.0f);
+    const int seg = pick.segment;
+    const SegmentPick miss = pickSegment(*forces, glm::vec3(-1.0f, 2.0f, 0.0f), glm::vec3(1, 0, 0), 0.02f);
+    EXPECT_EQ(miss.plant, -1);
+
+    syncPlantStates(stage);
+    const SimState& st = stage.motion.sims[0];
+    const glm::vec3 rest = segmentTipPosition(st, seg);
+    const size_t push = addPush(*forces, {stage.motion.time, kMaxForceTime, pick.point, glm::vec3(0, 0, 2)});
+    for (int i = 0; i < 120; ++i) ASSERT_TRUE(stepStage(stage));
+    syncPlantStates(stage);
+    EXPECT_GT(segmentTipPosition(stage.motion.sims[0], seg).z - rest.z, 0.01f);
+    forces->def.pushes[push].t1 = stage.motion.time;
+    for (int i = 0; i < int(settleTime(scene.motion) / scene.motion.dt) + 120; ++i) ASSERT_TRUE(stepStage(stage));
+    syncPlantStates(stage);
+    EXPECT_LT(glm::length(segmentTipPosition(stage.motion.sims[0], seg) - rest), 1e-3f);
+
+    ColliderDef sphere;
+    sphere.radius = 0.05f;
+    sphere.path = {{0.0, pick.point + glm::vec3(0.0f, 0.0f, 0.03f)}};  // on the picked leaf
+    addCollider(*forces, sphere);
+    ASSERT_TRUE(stepStage(stage));
+    EXPECT_LE(forces->plants[0].maxPenetration, 0.005f);
+    syncPlantStates(stage);
+    EXPECT_GT(glm::length(segmentTipPosition(stage.motion.sims[0], seg) - rest), 0.01f);
+}
+
+}  // namespace
+}  // namespace frond

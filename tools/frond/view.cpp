@@ -94,7 +94,7 @@ void printSummary(ViewerState& st) {
     }
     const glm::vec3 w = st.wind.vector;
     std::printf("frond view: %llu frames %ux%u on %s, %s skinning, %s sim, %zu plants, %zu segments, "
-                "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, lod %s, cull %s, %u drawn, %.2f ms/frame\n",
+                "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, lod %s, cull %s, %u drawn, %.2f ms/frame%s\n",
                 static_cast<unsigned long long>(st.frame), st.swapchain.extent.width,
                 st.swapchain.extent.height, st.ctx->properties.deviceName,
                 gpu::skinningName(st.player.skinning), simPathName(st.player.stage.motion.path),
@@ -102,7 +102,8 @@ void printSummary(ViewerState& st) {
                 st.player.stage.matrices.size(),
                 double(w.x), double(w.y), double(w.z), st.wind.randomised ? " randomised" : "",
                 st.sim.modes.restoring, st.sim.modes.oscillating, lodName(st.scene.render.lod),
-                st.scene.render.cull ? "on" : "off", st.timings.drawn.plants, st.timings.frameMs);
+                st.scene.render.cull ? "on" : "off", st.timings.drawn.plants, st.timings.frameMs,
+                forcesSummary(st).c_str());
 }
 
 // GLFW and a Vulkan context that can present; an empty string, or the error and its exit code.

@@ -58,15 +58,19 @@ void onCursor(GLFWwindow* window, double x, double y) {
     const float dx = float(x - st.cursorX), dy = float(y - st.cursorY);
     st.cursorX = x;
     st.cursorY = y;
+    if (st.forces.push >= 0) dragPush(st, x, y);
     if (st.orbiting) orbit(st, dx, dy);
     if (st.panning) pan(st, dx, dy);
 }
 
-void onMouseButton(GLFWwindow* window, int button, int action, int /*mods*/) {
+void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
     ViewerState& st = stateOf(window);
     const bool press = action == GLFW_PRESS;
     if (press && ImGui::GetIO().WantCaptureMouse) return;
     glfwGetCursorPos(window, &st.cursorX, &st.cursorY);
+    if (button == GLFW_MOUSE_BUTTON_LEFT && !press) endDragPush(st);
+    if (button == GLFW_MOUSE_BUTTON_LEFT && press && (mods & GLFW_MOD_SHIFT) && beginDragPush(st, st.cursorX, st.cursorY))
+        return;  // Shift + left drag on a plant pushes it
     if (button == GLFW_MOUSE_BUTTON_LEFT) st.orbiting = press;
     if (button == GLFW_MOUSE_BUTTON_RIGHT || button == GLFW_MOUSE_BUTTON_MIDDLE) st.panning = press;
 }
@@ -118,18 +122,8 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
 
 }  // namespace
 
-// The scene's wind (seed, step, range, tick rate) with the user's vector and mode, and the
-// timed cut until the user changes the wind (the viewer's own cut is immediate: cutWind).
-WindDef viewWindDef(const ViewerState& st) {
-    WindDef def = st.scene.wind;
-    def.vector = st.wind.vector;
-    def.randomised = st.wind.randomised;
-    def.cutAt = st.wind.cutAt;
-    return def;
-}
-
 void pressKey(ViewerState& st, int key, int mods, bool repeat) {
-    if (windKey(st, key, (mods & GLFW_MOD_SHIFT) != 0) || repeat || fieldKey(st, key)) return;
+    if (windKey(st, key, (mods & GLFW_MOD_SHIFT) != 0) || forceKey(st, key) || repeat || fieldKey(st, key)) return;
     switch (key) {
     case GLFW_KEY_R:
         st.wind.randomised = !st.wind.randomised;
@@ -161,24 +155,18 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
 }
 
 void setViewPaths(ViewerState& st, SimPath sim, gpu::Skinning skinning) {
+    const ForcesDef& forces = st.player.stage.motion.forces.def;
+    const bool pushing = std::any_of(forces.pushes.begin(), forces.pushes.end(),
+                                     [&](const PushDef& p) { return p.t1 > st.player.stage.motion.time; });
+    if (sim == SimPath::Compute && (!st.scene.forces.empty() || pushing)) {
+        st.message = "the compute shader does not take pushes, spheres or rain yet: staying on the CPU";
+        sim = st.player.stage.motion.path;
+    }
     // --sim gpu needs GPU skinning: asking for it skins on the GPU, and CPU skinning steps on
     // the CPU.
     if (sim == SimPath::Compute && st.player.stage.motion.path != SimPath::Compute) skinning = gpu::Skinning::Gpu;
     app::setPlayerPaths(*st.ctx, st.player, st.renderer, sim, skinning);
     st.scene.sim = st.player.stage.motion.path;  // a restart of the motion keeps it
-}
-
-void applyWind(ViewerState& st) {
-    st.wind.cutAt = -1.0;  // the user has taken over from the timed cut
-    if (st.player.stage.motion.active) setStageWind(st.player.stage, viewWindDef(st));
-}
-
-void cutWind(ViewerState& st) {
-    // The paper's closed window (4.1): the wind drops to zero at once; restoration and then
-    // oscillation bring every segment back to rest.
-    st.wind.vector = glm::vec3(0.0f);
-    st.wind.randomised = false;
-    applyWind(st);
 }
 
 void installCallbacks(ViewerState& st) {

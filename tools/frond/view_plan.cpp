@@ -24,6 +24,10 @@ int parseKey(const std::string& name, int& mods) {
     if (k == "tab") return GLFW_KEY_TAB;
     if (k == "f1") return GLFW_KEY_F1;
     if (k == "f12") return GLFW_KEY_F12;
+    if (k == "left") return GLFW_KEY_LEFT;
+    if (k == "right") return GLFW_KEY_RIGHT;
+    if (k == "up") return GLFW_KEY_UP;
+    if (k == "down") return GLFW_KEY_DOWN;
     return -1;
 }
 
@@ -35,7 +39,7 @@ std::string resolvePresses(const ViewArgs& a, ViewPlan& plan) {
         const int key = parseKey(name, mods);
         if (key < 0)
             return "--press-at " + std::to_string(frame) + " " + name +
-                   ": unknown key (a-z, shift+a-z, space, tab, f1, f12, [, ], -, =)";
+                   ": unknown key (a-z, shift+a-z, space, tab, f1, f12, [, ], -, =, left, right, up, down)";
         if (frame < 0) return "--press-at " + std::to_string(frame) + ": expected a frame >= 0";
         plan.presses.push_back({frame, key, mods});
     }

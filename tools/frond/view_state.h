@@ -4,7 +4,8 @@
 //   view_plan.cpp   the test hooks (--frames, --resize-at, --press-at);
 //   view_frame.cpp  one frame through the frame player (engine/app/player.h), the motion
 //                   model's (re)starts, the swapchain's re-creation;
-//   view_input.cpp  GLFW callbacks: camera (orbit, pan, zoom), keys, the user's wind (5.1);
+//   view_input.cpp  GLFW callbacks: camera (orbit, pan, zoom), keys;
+//   view_forces.cpp the user's wind (5.1), pushes, sphere and rain;
 //   view_ui.cpp     the Dear ImGui panel and key map.
 #pragma once
 
@@ -47,6 +48,15 @@ struct WindControl {
     float keyStep = 0.1f;  // wind units per key press
 };
 
+// The user's pushes, sphere and rain (view_forces.cpp).
+struct ForceControl {
+    int push = -1;            // the push being dragged: its index in the live forces, or -1
+    glm::vec3 grab{0.0f};     // where the drag took hold (world)
+    double grabX = 0.0, grabY = 0.0;
+    int sphere = -1;          // the user's sphere: its index in the scene's colliders, or -1
+    float rainRate = 800.0f;  // drops / s / m^2 that W and the panel's switch turn on
+};
+
 // The panel's view of the stage's motion model (Stage::motion does the work).
 struct ViewSim {
     SimDef def = defaultSimDef();  // what the rigidity sliders edit; applied on release
@@ -80,6 +90,7 @@ struct ViewerState {
     ThreadPool pool;  // motion and CPU skinning, one thread per core
 
     WindControl wind;
+    ForceControl forces;
     ViewSim sim;
     bool paused = false, stepOnce = false;
 
@@ -148,13 +159,24 @@ void stopViewSim(ViewerState& state);
 // Switches the motion model's path (M, the panel) and the skinning (G, the panel) live;
 // --sim gpu goes with GPU skinning (app::setPlayerPaths).
 void setViewPaths(ViewerState& state, SimPath sim, gpu::Skinning skinning);
-// view_input.cpp: the wind
+// view_forces.cpp: the wind
 // The scene's wind definition with the user's vector and randomised mode.
 WindDef viewWindDef(const ViewerState& state);
 // Applies state.wind to the stage's wind from now on (the keys and the panel call it).
 void applyWind(ViewerState& state);
 // Sets the wind to zero at once, randomising off; restoration and oscillation follow.
 void cutWind(ViewerState& state);
+// view_forces.cpp: pushes, the sphere, rain. forceKey handles O, W and the arrows (true when
+// it did); a Shift + left press starts a push when the ray meets a plant (true), the cursor
+// drags its force, the release ends it; panelForces is the panel's section.
+bool forceKey(ViewerState& state, int key);
+bool beginDragPush(ViewerState& state, double x, double y);
+void dragPush(ViewerState& state, double x, double y);
+void endDragPush(ViewerState& state);
+void panelForces(ViewerState& state);
+// ", N spheres, sphere at X Y Z, rain R, deepest D mm, N drops" for the summary line; empty
+// when no force was ever used.
+std::string forcesSummary(const ViewerState& state);
 
 // view_ui.cpp
 // The panel: Dear ImGui's context, its GLFW backend, and its Vulkan side (state.overlay).

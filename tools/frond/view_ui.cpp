@@ -107,6 +107,9 @@ void keyMap(ViewerState& st) {
         {"L", "level of detail: auto, off, 1, 2, 3"}, {"K", "culling on / off"},
         {"[ / ]", "segments per part / 2, x 2"}, {"- / =", "plants / 2, x 2"},
         {"P or F12", "screenshot PNG"},   {"Tab", "panel on / off"},
+        {"Shift + left drag", "push the plant where the ray meets it; release: it springs back"},
+        {"O", "a sphere beside the field on / off"}, {"arrows", "move the sphere"},
+        {"W", "rain on / off"},
         {"F1 or H", "this key map"},      {"Esc or Q", "quit"},
     };
     for (const auto& row : rows) {
@@ -144,6 +147,7 @@ void buildViewUi(ViewerState& st) {
         if (ImGui::Begin("frond view", &st.showPanel, ImGuiWindowFlags_AlwaysAutoResize)) {
             panelStats(st);
             panelWind(st);
+            panelForces(st);
             panelModel(st);
             panelDraw(st);
         }
