@@ -305,6 +305,7 @@ Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<co
             pf.reach = std::max(pf.reach, chain[s] + st.length[s]);
         }
         pf.hits.reserve(kMaxRainHits);
+        pf.records.resize(kMaxForceRecords);
         pf.pushSegment.assign(def.pushes.size(), -1);
         pf.spheres.assign(def.colliders.size(), glm::vec4(0.0f));
         pf.moved.assign(st.parent.size(), 0);
@@ -401,34 +402,61 @@ SegmentPick pickSegment(const Forces& f, glm::vec3 origin, glm::vec3 direction, 
     return pick;
 }
 
-void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) {
-    if (!f.active) return;
+uint32_t forceRecords(Forces& f, size_t plant, const SimState& st, int64_t step, float dt,
+                      std::span<ForceRecord> out) {
+    if (!f.active) return 0;
     PlantForces& pf = f.plants[plant];
     const double t = stepStartTime(step, dt);
-    const size_t n = st.parent.size();
-    std::fill(st.external.begin(), st.external.end(), glm::vec3(0.0f));
-    std::fill(st.ride.begin(), st.ride.end(), uint8_t(0));
+    uint32_t n = 0;
+    auto add = [&](int32_t segment, ForceKind kind, glm::vec3 force) {
+        if (n < out.size()) out[n++] = {glm::vec4(force, 0.0f), {uint32_t(segment), uint32_t(kind), 0u, 0u}};
+    };
     for (size_t j = 0; j < f.def.pushes.size() && j < pf.pushSegment.size(); ++j) {
         const int32_t pushed = pf.pushSegment[j];
         const PushDef& p = f.def.pushes[j];
         if (pushed < 0 || t < p.t0 || t >= p.t1 + f.settle) continue;
-        if (t < p.t1) {
-            const glm::vec3 force = pf.directionToModel * p.force;
-            for (int32_t k = pushed; k > 0; k = st.parent[size_t(k)]) st.external[size_t(k)] += force;
-        }
-        // Parents come before children: one pass marks every segment above the pushed one.
-        for (size_t s = size_t(pushed) + 1; s < n; ++s) {
-            const int32_t up = st.parent[s];
-            if (up == pushed || (up > pushed && st.ride[size_t(up)] != 0)) st.ride[s] = 1;
-        }
+        if (t < p.t1) add(pushed, ForceKind::Chain, pf.directionToModel * p.force);
+        add(pushed, ForceKind::Riders, glm::vec3(0.0f));
     }
     if (f.def.rain.rate > 0.0f) {
         rainStep(pf, f.def.rain, st, step, dt, t);
         const glm::vec3 down = pf.directionToModel * glm::vec3(0.0f, -f.def.rain.impulse / kRainPulse, 0.0f);
-        for (const RainHit& h : pf.hits)
-            for (int32_t k = h.segment; k > 0 && st.isLeaf[size_t(k)]; k = st.parent[size_t(k)])
-                st.external[size_t(k)] += down;
+        for (const RainHit& h : pf.hits) add(h.segment, ForceKind::LeafChain, down);
     }
+    return n;
+}
+
+void applyRecords(SimState& st, std::span<const ForceRecord> records) {
+    const size_t n = st.parent.size();
+    std::fill(st.external.begin(), st.external.end(), glm::vec3(0.0f));
+    std::fill(st.ride.begin(), st.ride.end(), uint8_t(0));
+    for (const ForceRecord& r : records) {
+        const auto segment = int32_t(r.info[0]);
+        const glm::vec3 force(r.force);
+        switch (ForceKind(r.info[1])) {
+        case ForceKind::Chain:
+            for (int32_t k = segment; k > 0; k = st.parent[size_t(k)]) st.external[size_t(k)] += force;
+            break;
+        case ForceKind::LeafChain:
+            for (int32_t k = segment; k > 0 && st.isLeaf[size_t(k)]; k = st.parent[size_t(k)])
+                st.external[size_t(k)] += force;
+            break;
+        case ForceKind::Riders:
+            // Parents come before children: one pass marks every segment above the pushed one.
+            for (size_t s = size_t(segment) + 1; s < n; ++s) {
+                const int32_t up = st.parent[s];
+                if (up == segment || (up > segment && st.ride[size_t(up)] != 0)) st.ride[s] = 1;
+            }
+            break;
+        }
+    }
+}
+
+void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) {
+    if (!f.active) return;
+    PlantForces& pf = f.plants[plant];
+    const uint32_t n = forceRecords(f, plant, st, step, dt, pf.records);
+    applyRecords(st, std::span<const ForceRecord>(pf.records.data(), n));
 }
 
 bool collidersNear(Forces& f, size_t plant, double t) {

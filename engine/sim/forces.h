@@ -86,6 +86,16 @@ glm::vec3 colliderCentre(const ColliderDef& def, double t);
 // The sum of the pushes acting at t (world, wind units).
 glm::vec3 pushSum(const ForcesDef& def, double t);
 
+// What acts on one plant in one step, as records that applyRecords (or the compute shader)
+// spreads over its segments: the force on a segment and every segment below it to the anchor
+// (a push), or to the leaf's root (a drop), or the riders above a pushed segment.
+enum class ForceKind : uint32_t { Chain = 0, LeafChain = 1, Riders = 2 };
+struct ForceRecord {
+    glm::vec4 force{0.0f};       // xyz model-space force, wind units
+    uint32_t info[4] = {};       // x the segment, y its ForceKind
+};
+inline constexpr uint32_t kMaxForceRecords = uint32_t(2 * kMaxPushes) + kMaxRainHits;  // per plant and step
+
 struct RainHit {
     int32_t segment = 0;
     double until = 0.0;          // s: pushes while t < until
@@ -99,6 +109,7 @@ struct PlantForces {
     float reach = 0.0f;          // model metres about the anchor that every segment stays within
     std::vector<int32_t> pushSegment;  // per push: the segment of this plant that takes it, or -1
     std::vector<RainHit> hits;   // capacity kMaxRainHits
+    std::vector<ForceRecord> records;  // kMaxForceRecords: applyForces' scratch
     std::vector<glm::vec3> origins;        // per segment: scratch of resolveColliders
     std::vector<uint8_t> moved;            // per segment: scratch of resolveColliders
     std::vector<uint32_t> childFirst, children;  // per segment: its children, children[first[s]
@@ -159,6 +170,13 @@ void applyForces(Forces& forces, size_t plant, SimState& state, int64_t step, fl
 
 // Whether a collider at time t comes within reach of plant `plant` (resolveColliders has work).
 bool collidersNear(Forces& forces, size_t plant, double t);
+
+// The same as records: step k's on plant `plant`, into `out` (at most out.size() of them, in
+// the order applyRecords sums them); returns how many. Advances the plant's rain to step k, so
+// call it once per step, in order, instead of applyForces. No allocation.
+uint32_t forceRecords(Forces& forces, size_t plant, const SimState& state, int64_t step, float dt,
+                      std::span<ForceRecord> out);
+void applyRecords(SimState& state, std::span<const ForceRecord> records);
 
 // After that step (ending at `t`): turns the segments out of the colliders and records the
 // deepest point left inside any. Returns true when it turned a segment (the state changed).

@@ -107,8 +107,12 @@ TEST_P(SimForces, PushBendsTheChainBelowAndTheSegmentsAboveKeepTheirRestAngle) {
         const float moved = glm::length(st.shown[s] - st.restDeflection[s]);
         // The first segment stands at the stiff root (it moves about 3e-5 here), those above it
         // 3e-3 and more, up to 3e-2 at the pushed one; rounding alone moves none by 1e-6.
-        if (below[s]) EXPECT_GT(moved, s == 1 ? 1e-5f : 1e-3f) << "segment " << s << " below the push";
-        if (above[s]) EXPECT_LT(moved, 1e-5f) << "segment " << s << " above the push";
+        if (below[s]) {
+            EXPECT_GT(moved, s == 1 ? 1e-5f : 1e-3f) << "segment " << s << " below the push";
+        }
+        if (above[s]) {
+            EXPECT_LT(moved, 1e-5f) << "segment " << s << " above the push";
+        }
     }
 }
 
@@ -132,7 +136,9 @@ TEST_P(SimForces, ReleaseCrossesRestWithShrinkingPeaksAndSettles) {
     }
     ASSERT_GE(peaks.size(), 4u) << "the tip must swing past rest and back";
     for (size_t i = 2; i < peaks.size(); ++i)
-        if (peaks[i - 1] > 1e-4f) EXPECT_LT(peaks[i], peaks[i - 1]) << "swing " << i;
+        if (peaks[i - 1] > 1e-4f) {
+            EXPECT_LT(peaks[i], peaks[i - 1]) << "swing " << i;
+        }
     const TraceRow& last = rows.back();
     EXPECT_LT(glm::length(last.stemTip - rows.front().stemTip), 1e-4f);
     EXPECT_EQ(last.restoring, 0);
