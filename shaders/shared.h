@@ -25,6 +25,9 @@
 #define FROND_SIM_BINDING_PLANTS 3    // SimPlant[]: per plant, heldWind read and written
 #define FROND_SIM_BINDING_CONSTANTS 4 // SimSegmentConstants[]: every variant's segments
 #define FROND_SIM_BINDING_VARIANTS 5  // SimVariant[]
+#define FROND_SIM_BINDING_FORCES 6    // SimForceRecord[]: the frame's pushes and drops (forces.h
+                                      // ForceRecord); a wind's w holds its step's first | count << 16
+#define FROND_SIM_FORCE_RECORDS 65536u // per frame in flight
 #define FROND_SIM_GROUP_SIZE 64       // plants per workgroup
 
 // The culling pass (shaders/cull.comp, engine/gpu/draw_list.h): one set, per frame in flight.
@@ -78,6 +81,7 @@ struct SimSegmentConstants {
     vec4 restDeflection;    // xyz
     vec4 frame;             // Segment::frame, F_s (skin.h)
     vec4 origin;            // xyz Segment::origin, o_s
+    vec4 restGravity;       // xyz SimState::restGravity
 };
 
 struct SimVariant {
@@ -93,7 +97,13 @@ struct SimPlant {
     uvec4 info;             // x first segment in the state and matrices, y segment count,
                             // z first of its variant's constants, w its variant
     mat4 placement;         // PlantInstance::placement
-    vec4 held;              // x SimState::heldWind
+    vec4 held;              // x SimState::heldWind, y 1 when the plant takes forces (SimState::forced)
+};
+
+struct SimForceRecord {
+    vec4 force;             // xyz model-space force
+    uvec4 info;             // x segment, y kind: 0 the chain to the anchor, 1 the chain within
+                            // the leaf, 2 the riders above the segment
 };
 
 struct SimSegmentState {
@@ -106,6 +116,8 @@ struct SimSegmentState {
     vec4 worldFrame;        // W_s
     vec4 rotation;          // D_s of skin.h: scratch of the matrices' forward pass
     vec4 posedOrigin;       // p_s, likewise
+    vec4 outside;           // xyz SimState::external this step, w SimState::heldExternal
+    uvec4 flags;            // x SimState::ride, y SimState::contact
 };
 
 struct CullPlant {

@@ -45,6 +45,9 @@ layout(std430, set = 0, binding = FROND_SIM_BINDING_CONSTANTS) readonly buffer C
 layout(std430, set = 0, binding = FROND_SIM_BINDING_VARIANTS) readonly buffer Variants {
     SimVariant variants[];
 };
+layout(std430, set = 0, binding = FROND_SIM_BINDING_FORCES) readonly buffer Forces {
+    SimForceRecord records[];
+};
 
 const uint kFollowing = 0u, kRestoration = 1u, kOscillation = 2u;
 
@@ -122,12 +125,14 @@ vec4 rotationFromDeflection(vec3 c) {
 
 // Algorithm 1 and the targets of Algorithms 2 and 3 (sim.cpp's computeTargets): the target
 // deflection of segment c under `wind` with tracker `tracker`.
-vec3 computeTargets(uint c, uint v, vec4 tracker, vec3 wind) {
+// A segment that rides a push takes gravity through its rest tracker (forces.h).
+vec3 computeTargets(uint c, uint v, vec4 tracker, vec3 wind, bool ride) {
     mat3 r = quatMatrix(tracker);
     vec3 invRigidity = constants[c].inverseRigidity.xyz;
     float gravity = variants[v].scalars0.y;
     vec3 effectiveWind = vec3(dot(r[0], wind), dot(r[1], wind), dot(r[2], wind)) * invRigidity;
     vec3 effectiveGravity = vec3(r[0].y, r[1].y, r[2].y) * (-gravity) * invRigidity;
+    if (ride) effectiveGravity = constants[c].restGravity.xyz;
     float f = variants[v].scalars0.x;
     vec3 rotatedTarget = vec3(0.0, 0.0, 1.0) + f * (effectiveWind + effectiveGravity);
     vec2 swing = pitchYawTarget(rotatedTarget);
@@ -220,11 +225,26 @@ bool detectWindDrop(uint p, float windMagnitude, float dropThreshold) {
     return dropped;
 }
 
-// Pass 1 of stepSim for segment s (state index g, constants index c).
-void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropped) {
+// Pass 1 of stepSim for segment s (state index g, constants index c); with forces, sim.cpp's
+// stepSegments<true>: the segment's own force added to the wind, its drop, its contact.
+void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropped, bool forced) {
     int parent = constants[c].info.x;
     vec4 tracker = quatMul(state[first + uint(parent)].worldFrame, constants[c].relativeFrame);
-    vec3 target = computeTargets(c, v, tracker, wind);
+    bool dropped = windDropped;
+    bool ride = false;
+    vec3 segmentWind = wind;
+    if (forced) {
+        vec4 outside = state[g].outside;
+        float magnitude = length(outside.xyz);
+        float held = max(outside.w + (magnitude - outside.w) * sc.alpha, magnitude);
+        bool externalDropped = held - magnitude > variants[v].scalars1.x;
+        state[g].outside.w = externalDropped ? magnitude : held;
+        dropped = dropped || externalDropped || state[g].flags.y != 0u;
+        state[g].flags.y = 0u;
+        segmentWind += outside.xyz;
+        ride = state[g].flags.x != 0u;
+    }
+    vec3 target = computeTargets(c, v, tracker, segmentWind, ride);
     uint kind = uint(constants[c].info.y);
     int axes = kind != 0u ? 3 : 2;
     vec3 shown = vec3(0.0);
@@ -234,7 +254,7 @@ void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropp
                                         variants[v].growth[kind][i], variants[v].restoreTime[kind][i],
                                         variants[v].speed[kind][i], variants[v].totalTime[kind][i], sc.alpha);
         Axis a = Axis(st.mode[i], st.deflection[i], st.timer[i], st.force[i]);
-        shown[i] = updateAxis(a, target[i], constants[c].restDeflection[i], k, sc.dt, windDropped);
+        shown[i] = updateAxis(a, target[i], constants[c].restDeflection[i], k, sc.dt, dropped);
         st.mode[i] = a.mode;
         st.deflection[i] = a.base;
         st.timer[i] = a.timer;
@@ -242,13 +262,46 @@ void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropp
     }
     st.shown = vec4(shown, 0.0);
     st.local = rotationFromDeflection(shown);
-    state[g] = st;
+    state[g].deflection = st.deflection;
+    state[g].shown = st.shown;
+    state[g].timer = st.timer;
+    state[g].force = st.force;
+    state[g].mode = st.mode;
+    state[g].local = st.local;
+}
+
+// forces.cpp's applyRecords: the step's records spread over the plant's segments.
+void applyRecords(uint first, uint count, uint constantBase, uint packed) {
+    for (uint s = 1u; s < count; ++s) {
+        state[first + s].outside.xyz = vec3(0.0);
+        state[first + s].flags.x = 0u;
+    }
+    uint firstRecord = packed & 0xffffu, records_ = packed >> 16u;
+    for (uint r = firstRecord; r < firstRecord + records_; ++r) {
+        int segment = int(records[r].info.x);
+        uint kind = records[r].info.y;
+        vec3 force = records[r].force.xyz;
+        if (kind == 2u) {  // riders: parents come before children
+            for (uint s = uint(segment) + 1u; s < count; ++s) {
+                int up = constants[constantBase + s].info.x;
+                if (up == segment || (up > segment && state[first + uint(up)].flags.x != 0u)) state[first + s].flags.x = 1u;
+            }
+            continue;
+        }
+        for (int k = segment; k > 0; k = constants[constantBase + uint(k)].info.x) {
+            if (kind == 1u && constants[constantBase + uint(k)].info.y == 0) break;
+            state[first + uint(k)].outside.xyz += force;
+        }
+    }
 }
 
 void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint step) {
-    vec3 wind = winds[p * sc.steps + step].xyz;
+    vec4 w = winds[p * sc.steps + step];
+    vec3 wind = w.xyz;
+    bool forced = plantInfo[p].held.y != 0.0;
+    if (forced) applyRecords(first, count, constantBase, floatBitsToUint(w.w));
     bool windDropped = detectWindDrop(p, length(wind), variants[v].scalars1.x);
-    for (uint s = 1u; s < count; ++s) updateSegment(first + s, constantBase + s, first, v, wind, windDropped);
+    for (uint s = 1u; s < count; ++s) updateSegment(first + s, constantBase + s, first, v, wind, windDropped, forced);
     for (uint s = 1u; s < count; ++s) {
         uint c = constantBase + s;
         vec4 chainRotation = quatMul(constants[c].relativeFrame, state[first + s].local);

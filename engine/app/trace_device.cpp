@@ -49,11 +49,18 @@ Result<SceneTrace> traceSceneOnDevice(const gpu::Context& ctx, const Scene& scen
     out.rows.push_back(traceRow(sim, plantWind(stage, 0, 0), out.probe));
     for (int64_t k = 0; k < *steps; ++k) {
         const glm::vec3 wind = plantWind(stage, 0, k);  // finite: the wind definition was validated
-        gpu::prepareSimFrame(pass, 0, 1)[0] = glm::vec4(wind, 0.0f);
+        const std::span<glm::vec4> winds = gpu::prepareSimFrame(pass, 0, 1);
+        winds[0] = glm::vec4(wind, 0.0f);
+        writePlantForces(stage, 1, winds, gpu::simForceRecords(pass, 0));
         gpu::runSimPass(ctx, pass, 0);
         advanceClock(stage, 1);
         gpu::readSimState(ctx, pass, stage);
-        out.rows.push_back(traceRow(sim, wind, out.probe));
+        TraceRow row = traceRow(sim, wind, out.probe);
+        if (stage.motion.forces.active) {
+            row.push = pushSum(one.forces, stepStartTime(k, one.motion.dt));
+            row.rainHits = stage.motion.forces.plants[0].rainHits;
+        }
+        out.rows.push_back(row);
     }
     gpu::destroySimPass(ctx, pass);
     gpu::destroyBuffer(ctx, matrices);

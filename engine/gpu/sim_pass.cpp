@@ -16,7 +16,7 @@ namespace {
 // C++ mirrors of shaders/shared.h's compute structs.
 struct SimSegmentConstants {
     int32_t info[4];
-    glm::vec4 relativeFrame, relativeOffset, inverseRigidity, restDeflection, frame, origin;
+    glm::vec4 relativeFrame, relativeOffset, inverseRigidity, restDeflection, frame, origin, restGravity;
 };
 struct SimVariant {
     glm::vec4 scalars0, scalars1;
@@ -30,29 +30,33 @@ struct SimPlant {
 struct SimSegmentState {
     glm::vec4 deflection, shown, timer, force;
     uint32_t mode[4];
-    glm::vec4 local, worldFrame, rotation, posedOrigin;
+    glm::vec4 local, worldFrame, rotation, posedOrigin, outside;  // outside: GLSL reserves "external"
+    uint32_t flags[4];
 };
 struct SimConstants {
     uint32_t steps, step, plants, matrices;
     float dt, alpha;
 };
-static_assert(sizeof(SimSegmentConstants) == 112 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
-                  offsetof(SimSegmentConstants, origin) == 96,
+static_assert(sizeof(SimSegmentConstants) == 128 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
+                  offsetof(SimSegmentConstants, origin) == 96 && offsetof(SimSegmentConstants, restGravity) == 112,
               "SimSegmentConstants must match shaders/shared.h");
 static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 &&
                   offsetof(SimVariant, totalTime) == 128,
               "SimVariant must match shaders/shared.h");
 static_assert(sizeof(SimPlant) == 96 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, held) == 80,
               "SimPlant must match shaders/shared.h");
-static_assert(sizeof(SimSegmentState) == 144 && offsetof(SimSegmentState, mode) == 64 &&
-                  offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, posedOrigin) == 128,
+static_assert(sizeof(SimSegmentState) == 176 && offsetof(SimSegmentState, mode) == 64 &&
+                  offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, posedOrigin) == 128 &&
+                  offsetof(SimSegmentState, outside) == 144 && offsetof(SimSegmentState, flags) == 160,
               "SimSegmentState must match shaders/shared.h");
 static_assert(sizeof(SimConstants) == 24);
+static_assert(sizeof(ForceRecord) == 32 && offsetof(ForceRecord, info) == 16,
+              "ForceRecord (engine/sim/forces.h) must match SimForceRecord in shaders/shared.h");
 
 glm::vec4 toVec4(const glm::quat& q) { return {q.x, q.y, q.z, q.w}; }
 glm::quat toQuat(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); }
 
-constexpr uint32_t kBindings = 6;
+constexpr uint32_t kBindings = 7;
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 constexpr VkBufferUsageFlags kTransfer = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
 
@@ -79,6 +83,7 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
             c.restDeflection = glm::vec4(st.restDeflection[s], 0.0f);
             c.frame = toVec4(seg.frame);
             c.origin = glm::vec4(seg.origin, 0.0f);
+            c.restGravity = glm::vec4(s < st.restGravity.size() ? st.restGravity[s] : glm::vec3(0.0f), 0.0f);
             constants.push_back(c);
         }
         SimVariant& out = variants[v];
@@ -116,9 +121,10 @@ std::vector<SimPlant> plantRecords(const Stage& stage, const std::vector<uint32_
 void writeSlotDescriptors(const Context& ctx, SimPass& pass, SimSlot& slot, const Buffer& output) {
     static_assert(FROND_SIM_BINDING_SEGMENTS == 0 && FROND_SIM_BINDING_WINDS == 1 && FROND_SIM_BINDING_STATE == 2 &&
                   FROND_SIM_BINDING_PLANTS == 3 && FROND_SIM_BINDING_CONSTANTS == 4 &&
-                  FROND_SIM_BINDING_VARIANTS == 5);
-    const VkBuffer buffers[kBindings] = {output.buffer, slot.winds.buffer, pass.state.buffer,
-                                         pass.plants.buffer, pass.constants.buffer, pass.variants.buffer};
+                  FROND_SIM_BINDING_VARIANTS == 5 && FROND_SIM_BINDING_FORCES == 6);
+    const VkBuffer buffers[kBindings] = {output.buffer,          slot.winds.buffer,     pass.state.buffer,
+                                         pass.plants.buffer,     pass.constants.buffer, pass.variants.buffer,
+                                         slot.forces.buffer};
     slot.descriptors = allocateStorageSet(ctx, pass.descriptorPool, pass.setLayout, buffers);
 }
 
@@ -162,6 +168,9 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     const VkDeviceSize windBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps * sizeof(glm::vec4);
     for (uint32_t i = 0; i < slots; ++i) {
         pass.slots[i].winds = createBuffer(ctx, windBytes, kStorage, MemoryUse::Upload);
+        // Only a stage with forces writes records; the others bind one unread record.
+        const VkDeviceSize records = stage.motion.forces.active ? FROND_SIM_FORCE_RECORDS : 1;
+        pass.slots[i].forces = createBuffer(ctx, records * sizeof(ForceRecord), kStorage, MemoryUse::Upload);
         writeSlotDescriptors(ctx, pass, pass.slots[i], outputs[i]);
     }
     uploadSimState(ctx, pass, stage);
@@ -171,7 +180,10 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
 void destroySimPass(const Context& ctx, SimPass& pass) {
     if (!pass.pipeline) return;
     VK_CHECK(vkDeviceWaitIdle(ctx.device));
-    for (SimSlot& slot : pass.slots) destroyBuffer(ctx, slot.winds);
+    for (SimSlot& slot : pass.slots) {
+        destroyBuffer(ctx, slot.winds);
+        destroyBuffer(ctx, slot.forces);
+    }
     for (Buffer* b : {&pass.state, &pass.plants, &pass.constants, &pass.variants, &pass.readback})
         destroyBuffer(ctx, *b);
     vkDestroyDescriptorPool(ctx.device, pass.descriptorPool, nullptr);
@@ -194,12 +206,24 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
             for (int a = 0; a < 3; ++a) out[s].mode[a] = uint32_t(st.mode[s][size_t(a)]);
             out[s].local = toVec4(st.local[s]);
             out[s].worldFrame = toVec4(st.worldFrame[s]);
+            if (!st.forced) continue;
+            out[s].outside = glm::vec4(st.external[s], st.heldExternal[s]);
+            out[s].flags[0] = st.ride[s];
+            out[s].flags[1] = st.contact[s];
         }
     }
     uploadBuffer(ctx, pass.commandPool, pass.state, state.data(), pass.state.size);
     std::vector<SimPlant> plants = plantRecords(stage, pass.constantBase);
-    for (size_t i = 0; i < stage.plants.size(); ++i) plants[i].held.x = stage.motion.sims[i].heldWind;
+    for (size_t i = 0; i < stage.plants.size(); ++i) {
+        plants[i].held.x = stage.motion.sims[i].heldWind;
+        plants[i].held.y = stage.motion.sims[i].forced ? 1.0f : 0.0f;
+    }
     uploadBuffer(ctx, pass.commandPool, pass.plants, plants.data(), pass.plants.size);
+}
+
+std::span<ForceRecord> simForceRecords(SimPass& pass, uint32_t slotIndex) {
+    SimSlot& slot = pass.slots[slotIndex % pass.slots.size()];
+    return {static_cast<ForceRecord*>(slot.forces.mapped), size_t(slot.forces.size / sizeof(ForceRecord))};
 }
 
 std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slotIndex, uint32_t steps) {
@@ -310,6 +334,9 @@ void readSimState(const Context& ctx, SimPass& pass, Stage& stage) {
             st.local[s] = toQuat(in[s].local);
             st.chainRotation[s] = st.relativeFrame[s] * st.local[s];
             st.worldFrame[s] = toQuat(in[s].worldFrame);
+            if (!st.forced) continue;
+            st.heldExternal[s] = in[s].outside.w;
+            st.contact[s] = uint8_t(in[s].flags[1]);
         }
         st.heldWind = plants[i].held.x;
         st.time = stage.motion.time;

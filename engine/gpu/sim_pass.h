@@ -19,6 +19,7 @@ namespace frond::gpu {
 
 struct SimSlot {
     Buffer winds;                  // mapped: vec4 per plant per step, plant p's step k at p * steps + k
+    Buffer forces;                 // mapped: the frame's ForceRecords (a stage with forces)
     VkDescriptorSet descriptors = VK_NULL_HANDLE;
     uint32_t steps = 0;            // what the next record dispatches
     bool prepared = false;         // prepareSimFrame ran since the last record
@@ -62,6 +63,10 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage);
 // written by the caller (plant p's step k at p * steps + k, w unused) before the slot is
 // recorded. The slot must be acquired (its fence waited). No allocation.
 std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slot, uint32_t steps);
+
+// The slot's force records (FROND_SIM_FORCE_RECORDS for a stage with forces, else one), for
+// writePlantForces (stage.h) after prepareSimFrame.
+std::span<ForceRecord> simForceRecords(SimPass& pass, uint32_t slot);
 
 // Records the slot's dispatch when prepareSimFrame ran for it (else nothing) and the barrier
 // that makes its matrices visible to skin.vert and its state to a later copy; outside any

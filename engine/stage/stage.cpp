@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <numbers>
 
@@ -308,9 +309,9 @@ Result<bool> startMotion(Stage& s, const Scene& scene) {
     if (std::optional<Error> e = validateSimDef(scene.motion)) return *e;
     if (std::optional<Error> e = validateWindDef(scene.wind)) return *e;
     if (std::optional<Error> e = validateForcesDef(scene.forces)) return *e;
-    if (scene.sim == SimPath::Compute && !scene.forces.empty())
-        return Error{"motion.sim gpu: pushes, colliders and rain are stepped on the CPU paths only "
-                     "(--sim cpu or scalar); the compute shader does not take them yet"};
+    if (scene.sim == SimPath::Compute && !scene.forces.colliders.empty())
+        return Error{"motion.sim gpu: colliders are stepped on the CPU paths only (--sim cpu or scalar); "
+                     "the compute shader takes pushes and rain but not spheres yet"};
     StageMotion& m = s.motion;
     m = StageMotion();
     m.def = scene.motion;
@@ -499,6 +500,21 @@ bool writePlantWinds(Stage& s, int steps, std::span<glm::vec4> out) {
         }
     }
     return true;
+}
+
+void writePlantForces(Stage& s, int steps, std::span<glm::vec4> winds, std::span<ForceRecord> records) {
+    StageMotion& m = s.motion;
+    if (!m.forces.active) return;
+    size_t used = 0;
+    for (size_t i = 0; i < s.plants.size(); ++i) {
+        for (int k = 0; k < steps; ++k) {
+            const size_t room = std::min<size_t>(records.size() - used, 0xffff);
+            const uint32_t n = forceRecords(m.forces, i, m.sims[i], m.steps + k, m.def.dt, records.subspan(used, room));
+            const uint32_t packed = uint32_t(used) | (n << 16);
+            std::memcpy(&winds[i * size_t(steps) + size_t(k)].w, &packed, sizeof packed);
+            used += n;
+        }
+    }
 }
 
 Forces* liveForces(Stage& s) {

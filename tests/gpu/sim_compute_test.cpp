@@ -114,6 +114,32 @@ TEST_F(SimCompute, FieldWithGustsTipsMatchCpu) {
     EXPECT_LE(worst, kTipTolerance);
 }
 
+// Pushes and rain through the frame player, several steps a frame, on a field: the device takes
+// each plant's force records and its tips stay with the scalar reference's.
+TEST_F(SimCompute, FieldWithPushesAndRainTipsMatchCpu) {
+    Scene scene = computeScene(6);
+    scene.field.variants = 3;
+    scene.wind.vector = glm::vec3(0.2f, 0.0f, 0.1f);
+    scene.wind.cutAt = -1.0;
+    Stage probe = createStage(scene);  // where the plants stand: push two of them mid-stem
+    for (size_t i : {size_t(0), size_t(4)}) {
+        const glm::vec3 anchor(probe.plants[i].placement[3]);
+        scene.forces.pushes.push_back({0.5 + 0.5 * double(i), 3.0, anchor + glm::vec3(0, 0.26f, 0), glm::vec3(0, 0, 2.5f)});
+    }
+    scene.forces.rain = {600.0f, 0.1f, 5};
+    start(scene);
+    float worst = 0.0f;
+    for (int f = 0; f < 180; ++f) {  // 6 s at 30 frames per second, 4 steps a frame
+        frame(1.0 / 30.0, 1 << 20);
+        if (f % 30 == 0) worst = std::max(worst, tipDifference());
+    }
+    worst = std::max(worst, tipDifference());
+    EXPECT_LE(worst, kTipTolerance);
+    for (size_t i = 0; i < reference.motion.forces.plants.size(); ++i)
+        EXPECT_EQ(player.stage.motion.forces.plants[i].rainHits, reference.motion.forces.plants[i].rainHits);
+    EXPECT_GT(reference.motion.forces.plants[0].rainHits, 0);
+}
+
 TEST_F(SimCompute, NoDriftOverSixHundredSeconds) {
     Scene scene = computeScene(1);
     scene.wind.cutAt = 400.0;
@@ -222,15 +248,17 @@ TEST_P(FigureScenesOnDevice, TraceMatchesTheScalarTrace) {
     EXPECT_EQ(oscillatedDevice, oscillatedCpu);
     // In wind the plant moved (a trace that stayed at rest would match trivially); in still air
     // (Figure 2) it holds its drooped rest shape on both, which `worst` checks.
-    if (glm::length(scene.wind.vector) > 0.0f || scene.wind.randomised) {
+    if (glm::length(scene.wind.vector) > 0.0f || scene.wind.randomised || !scene.forces.empty()) {
         EXPECT_GT(moved, 1e-3f);
     }
+    EXPECT_EQ(device->rows.back().rainHits, cpu->rows.back().rainHits);
+    for (size_t r = 0; r < cpu->rows.size(); ++r) EXPECT_EQ(device->rows[r].push, cpu->rows[r].push);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, FigureScenesOnDevice,
                          ::testing::Values("default.json", "figure02_droop.json", "figure11_x_wind.json",
                                            "figure12_y_wind.json", "figure13_restoration.json",
-                                           "figure14_random_wind.json"),
+                                           "figure14_random_wind.json", "push_mid_stem.json", "rain.json"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                              std::string name = p.param;
                              name = name.substr(0, name.find('.'));

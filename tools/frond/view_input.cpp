@@ -155,11 +155,8 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
 }
 
 void setViewPaths(ViewerState& st, SimPath sim, gpu::Skinning skinning) {
-    const ForcesDef& forces = st.player.stage.motion.forces.def;
-    const bool pushing = std::any_of(forces.pushes.begin(), forces.pushes.end(),
-                                     [&](const PushDef& p) { return p.t1 > st.player.stage.motion.time; });
-    if (sim == SimPath::Compute && (!st.scene.forces.empty() || pushing)) {
-        st.message = "the compute shader does not take pushes, spheres or rain yet: staying on the CPU";
+    if (sim == SimPath::Compute && !st.player.stage.motion.forces.def.colliders.empty()) {
+        st.message = "the compute shader does not take spheres yet (O removes it): staying on the CPU";
         sim = st.player.stage.motion.path;
     }
     // --sim gpu needs GPU skinning: asking for it skins on the GPU, and CPU skinning steps on
