@@ -81,7 +81,7 @@ struct SimSegmentConstants {
     vec4 restDeflection;    // xyz
     vec4 frame;             // Segment::frame, F_s (skin.h)
     vec4 origin;            // xyz Segment::origin, o_s
-    vec4 restGravity;       // xyz SimState::restGravity
+    vec4 restGravity;       // xyz SimState::restGravity, w forces.h PlantForces::extent
 };
 
 struct SimVariant {
@@ -97,13 +97,15 @@ struct SimPlant {
     uvec4 info;             // x first segment in the state and matrices, y segment count,
                             // z first of its variant's constants, w its variant
     mat4 placement;         // PlantInstance::placement
-    vec4 held;              // x SimState::heldWind, y 1 when the plant takes forces (SimState::forced)
+    vec4 held;              // x SimState::heldWind, y 1 when the plant takes forces (SimState::forced),
+                            // z the deepest point inside a sphere after the last step (model m)
 };
 
 struct SimForceRecord {
     vec4 force;             // xyz model-space force
     uvec4 info;             // x segment, y kind: 0 the chain to the anchor, 1 the chain within
-                            // the leaf, 2 the riders above the segment
+                            // the leaf, 2 the riders above the segment, 3 a sphere (force.xyz
+                            // its centre, w its radius, info.z the contact margin's float bits)
 };
 
 struct SimSegmentState {
@@ -117,7 +119,7 @@ struct SimSegmentState {
     vec4 rotation;          // D_s of skin.h: scratch of the matrices' forward pass
     vec4 posedOrigin;       // p_s, likewise
     vec4 outside;           // xyz SimState::external this step, w SimState::heldExternal
-    uvec4 flags;            // x SimState::ride, y SimState::contact
+    uvec4 flags;            // x SimState::ride, y SimState::contact, z scratch of the colliders
 };
 
 struct CullPlant {

@@ -281,6 +281,7 @@ void applyRecords(uint first, uint count, uint constantBase, uint packed) {
         int segment = int(records[r].info.x);
         uint kind = records[r].info.y;
         vec3 force = records[r].force.xyz;
+        if (kind == 3u) continue;  // a sphere: after the step
         if (kind == 2u) {  // riders: parents come before children
             for (uint s = uint(segment) + 1u; s < count; ++s) {
                 int up = constants[constantBase + s].info.x;
@@ -293,6 +294,117 @@ void applyRecords(uint first, uint count, uint constantBase, uint packed) {
             state[first + uint(k)].outside.xyz += force;
         }
     }
+}
+
+// forces.cpp's resolveColliders, with the spheres of the step's records (kind 3: force.xyz the
+// centre, force.w the radius, info.z the contact margin's bits, all in model units).
+float segmentDistance(vec3 c, vec3 origin, vec3 dir, float len) {
+    float along = clamp(dot(c - origin, dir), 0.0, len);
+    return length(c - (origin + along * dir));
+}
+
+bool turnOut(vec3 origin, inout vec3 dir, float len, vec3 c, float r, vec3 sideways) {
+    vec3 toCentre = c - origin;
+    float d = length(toCentre);
+    if (!(d > 0.0) || len <= 0.0) return false;
+    vec3 u = toCentre / d;
+    if (d <= r) {
+        if (dot(dir, -u) > 0.9999) return false;
+        dir = -u;
+        return true;
+    }
+    float least = len * len >= d * d - r * r ? asin(r / d)
+                                             : acos(clamp((d * d + len * len - r * r) / (2.0 * d * len), -1.0, 1.0));
+    float along = clamp(dot(dir, u), -1.0, 1.0);
+    if (acos(along) >= least) return false;
+    vec3 e = dir - along * u;
+    if (dot(e, e) < 1e-12) e = sideways - dot(sideways, u) * u;
+    if (dot(e, e) < 1e-12) e = abs(u.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+    e = normalize(e - dot(e, u) * u);
+    dir = cos(least) * u + sin(least) * e;
+    return true;
+}
+
+bool turnPointOut(vec3 origin, vec3 arm, vec3 c, float r, out vec4 turn) {
+    turn = vec4(0.0, 0.0, 0.0, 1.0);
+    vec3 toCentre = c - origin;
+    float d = length(toCentre), rho = length(arm);
+    if (!(d > r) || !(rho > 1e-7) || length(origin + arm - c) >= r) return false;
+    vec3 u = toCentre / d, a = arm / rho;
+    float least = acos(clamp((d * d + rho * rho - r * r) / (2.0 * d * rho), -1.0, 1.0));
+    float along = clamp(dot(a, u), -1.0, 1.0);
+    vec3 e = a - along * u;
+    if (dot(e, e) < 1e-12) e = abs(u.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
+    e = normalize(e - dot(e, u) * u);
+    vec3 target = cos(least) * u + sin(least) * e;
+    vec3 axis = cross(a, target);
+    float sinAngle = length(axis);
+    if (!(sinAngle > 1e-9)) return false;
+    float angle = atan(sinAngle, dot(a, target));
+    turn = vec4(axis / sinAngle * sin(0.5 * angle), cos(0.5 * angle));  // glm::angleAxis
+    return true;
+}
+
+void setDirection(uint g, uint c, uint first, vec3 dir) {
+    vec4 parentFrame = state[first + uint(constants[c].info.x)].worldFrame;
+    vec4 tracker = quatMul(parentFrame, constants[c].relativeFrame);
+    vec2 swing = pitchYawTarget(quatRotate(quatConjugate(tracker), dir));
+    state[g].shown.xy = swing;
+    state[g].deflection.xy = swing;
+    state[g].mode.xy = uvec2(kFollowing);
+    state[g].timer.xy = vec2(0.0);
+    state[g].force.xy = vec2(0.0);
+    vec4 local = rotationFromDeflection(state[g].shown.xyz);
+    state[g].local = local;
+    state[g].worldFrame = quatNormalize(quatMul(parentFrame, quatMul(constants[c].relativeFrame, local)));
+    state[g].flags.y = 1u;
+}
+
+float resolveColliders(uint first, uint count, uint constantBase, uint firstRecord, uint recordCount) {
+    float deepest = 0.0;
+    state[first].posedOrigin = vec4(0.0);  // scratch until writeMatrices: the origins p_s
+    state[first].flags.z = 0u;             // scratch: a parent was turned
+    for (uint s = 1u; s < count; ++s) {
+        uint c = constantBase + s, g = first + s;
+        uint gp = first + uint(constants[c].info.x);
+        vec3 origin = state[gp].posedOrigin.xyz + quatRotate(state[gp].worldFrame, constants[c].relativeOffset.xyz);
+        state[g].posedOrigin = vec4(origin, 0.0);
+        uint moved = state[gp].flags.z;
+        if (moved != 0u)
+            state[g].worldFrame = quatNormalize(quatMul(state[gp].worldFrame, quatMul(constants[c].relativeFrame, state[g].local)));
+        float len = constants[c].relativeOffset.w, extent = constants[c].restGravity.w;
+        for (int round = 0; round < 4; ++round) {
+            bool turned = false;
+            for (uint r = firstRecord; r < firstRecord + recordCount; ++r) {
+                if (records[r].info.y != 3u) continue;
+                vec3 centre = records[r].force.xyz;
+                float margin = uintBitsToFloat(records[r].info.z), radius = records[r].force.w + margin;
+                if (length(centre - origin) > radius + extent) continue;
+                vec3 dir = quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0));
+                if (turnOut(origin, dir, len, centre, radius, quatRotate(state[g].worldFrame, vec3(1.0, 0.0, 0.0)))) {
+                    setDirection(g, c, first, dir);
+                    turned = true;
+                }
+                for (uint k = s + 1u; k < count; ++k) {  // the points the children hang from
+                    if (constants[constantBase + k].info.x != int(s)) continue;
+                    vec3 arm = quatRotate(state[g].worldFrame, constants[constantBase + k].relativeOffset.xyz);
+                    vec4 turn;
+                    if (!turnPointOut(origin, arm, centre, radius, turn)) continue;
+                    setDirection(g, c, first, quatRotate(turn, quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0))));
+                    turned = true;
+                }
+            }
+            if (!turned) break;
+            moved = 1u;
+        }
+        state[g].flags.z = moved;
+        vec3 dir = quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0));
+        for (uint r = firstRecord; r < firstRecord + recordCount; ++r) {
+            if (records[r].info.y != 3u) continue;
+            deepest = max(deepest, records[r].force.w - segmentDistance(records[r].force.xyz, origin, dir, len));
+        }
+    }
+    return deepest;
 }
 
 void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint step) {
@@ -308,6 +420,11 @@ void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint s
         uint parent = uint(constants[c].info.x);
         state[first + s].worldFrame = renormalise(quatMul(state[first + parent].worldFrame, chainRotation));
     }
+    if (!forced) return;
+    uint packed = floatBitsToUint(w.w);
+    bool spheres = false;
+    for (uint r = packed & 0xffffu; r < (packed & 0xffffu) + (packed >> 16u); ++r) spheres = spheres || records[r].info.y == 3u;
+    plantInfo[p].held.z = spheres ? resolveColliders(first, count, constantBase, packed & 0xffffu, packed >> 16u) : 0.0;
 }
 
 // computeSegmentMatrices for one plant, from the local rotations of its last step.

@@ -59,6 +59,7 @@ Result<SceneTrace> traceSceneOnDevice(const gpu::Context& ctx, const Scene& scen
         if (stage.motion.forces.active) {
             row.push = pushSum(one.forces, stepStartTime(k, one.motion.dt));
             row.rainHits = stage.motion.forces.plants[0].rainHits;
+            row.maxPenetration = stage.motion.forces.plants[0].maxPenetration;
         }
         out.rows.push_back(row);
     }

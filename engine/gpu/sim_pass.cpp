@@ -83,7 +83,9 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
             c.restDeflection = glm::vec4(st.restDeflection[s], 0.0f);
             c.frame = toVec4(seg.frame);
             c.origin = glm::vec4(seg.origin, 0.0f);
-            c.restGravity = glm::vec4(s < st.restGravity.size() ? st.restGravity[s] : glm::vec3(0.0f), 0.0f);
+            const bool forced = stage.motion.forces.active && s < stage.motion.forces.plants[i].extent.size();
+            c.restGravity = glm::vec4(s < st.restGravity.size() ? st.restGravity[s] : glm::vec3(0.0f),
+                                      forced ? stage.motion.forces.plants[i].extent[s] : 0.0f);
             constants.push_back(c);
         }
         SimVariant& out = variants[v];
@@ -340,6 +342,10 @@ void readSimState(const Context& ctx, SimPass& pass, Stage& stage) {
         }
         st.heldWind = plants[i].held.x;
         st.time = stage.motion.time;
+        if (stage.motion.forces.active) {
+            PlantForces& pf = stage.motion.forces.plants[i];
+            pf.maxPenetration = plants[i].held.z * pf.scale;
+        }
     }
 }
 

@@ -441,6 +441,7 @@ void applyRecords(SimState& st, std::span<const ForceRecord> records) {
             for (int32_t k = segment; k > 0 && st.isLeaf[size_t(k)]; k = st.parent[size_t(k)])
                 st.external[size_t(k)] += force;
             break;
+        case ForceKind::Sphere: break;  // resolveColliders, after the step
         case ForceKind::Riders:
             // Parents come before children: one pass marks every segment above the pushed one.
             for (size_t s = size_t(segment) + 1; s < n; ++s) {

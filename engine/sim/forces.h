@@ -89,7 +89,9 @@ glm::vec3 pushSum(const ForcesDef& def, double t);
 // What acts on one plant in one step, as records that applyRecords (or the compute shader)
 // spreads over its segments: the force on a segment and every segment below it to the anchor
 // (a push), or to the leaf's root (a drop), or the riders above a pushed segment.
-enum class ForceKind : uint32_t { Chain = 0, LeafChain = 1, Riders = 2 };
+// Sphere records are the compute shader's alone (writePlantForces in stage.h): the CPU steps
+// resolve colliders from the definitions.
+enum class ForceKind : uint32_t { Chain = 0, LeafChain = 1, Riders = 2, Sphere = 3 };
 struct ForceRecord {
     glm::vec4 force{0.0f};       // xyz model-space force, wind units
     uint32_t info[4] = {};       // x the segment, y its ForceKind

@@ -309,9 +309,6 @@ Result<bool> startMotion(Stage& s, const Scene& scene) {
     if (std::optional<Error> e = validateSimDef(scene.motion)) return *e;
     if (std::optional<Error> e = validateWindDef(scene.wind)) return *e;
     if (std::optional<Error> e = validateForcesDef(scene.forces)) return *e;
-    if (scene.sim == SimPath::Compute && !scene.forces.colliders.empty())
-        return Error{"motion.sim gpu: colliders are stepped on the CPU paths only (--sim cpu or scalar); "
-                     "the compute shader takes pushes and rain but not spheres yet"};
     StageMotion& m = s.motion;
     m = StageMotion();
     m.def = scene.motion;
@@ -509,7 +506,18 @@ void writePlantForces(Stage& s, int steps, std::span<glm::vec4> winds, std::span
     for (size_t i = 0; i < s.plants.size(); ++i) {
         for (int k = 0; k < steps; ++k) {
             const size_t room = std::min<size_t>(records.size() - used, 0xffff);
-            const uint32_t n = forceRecords(m.forces, i, m.sims[i], m.steps + k, m.def.dt, records.subspan(used, room));
+            uint32_t n = forceRecords(m.forces, i, m.sims[i], m.steps + k, m.def.dt, records.subspan(used, room));
+            // The spheres where the step ends, in the plant's model frame, when one is near.
+            const PlantForces& pf = m.forces.plants[i];
+            if (collidersNear(m.forces, i, stepStartTime(m.steps + k + 1, m.def.dt))) {
+                const float margin = kContactMargin / pf.scale;
+                uint32_t bits = 0;
+                std::memcpy(&bits, &margin, sizeof bits);
+                for (const glm::vec4& sphere : pf.spheres) {
+                    if (n >= room) break;
+                    records[used + n++] = {sphere, {0u, uint32_t(ForceKind::Sphere), bits, 0u}};
+                }
+            }
             const uint32_t packed = uint32_t(used) | (n << 16);
             std::memcpy(&winds[i * size_t(steps) + size_t(k)].w, &packed, sizeof packed);
             used += n;

@@ -180,8 +180,9 @@ void setStageWind(Stage& stage, const WindDef& def);
 
 // The running motion's forces for the viewer to add pushes, spheres and rain to as it runs
 // (engine/sim/forces.h addPush, addCollider, def.rain), made (empty) when the scene had none.
-// Null when the motion is not running or runs on the compute path, which does not take them.
-// Allocates the first time.
+// Null when the motion is not running, or runs on the compute path (whose pass is sized and
+// flagged for the forces it started with: switch to a CPU path to add them). Allocates the
+// first time.
 Forces* liveForces(Stage& stage);
 
 // Segment-axes in restoration and in oscillation mode, over every plant.

@@ -97,7 +97,6 @@ frond_trace_bad_input(scene_sphere_radius_zero 2 "colliders[0].radius" --scene $
 frond_trace_bad_input(scene_sphere_keys_backwards 2 "colliders[0].path[1].t"
                       --scene ${CLI_DIR}/data/sphere_keys_backwards.json)
 frond_trace_bad_input(scene_rain_negative 2 "rain.rate" --scene ${CLI_DIR}/data/rain_negative.json)
-frond_trace_bad_input(sim_gpu_with_sphere 2 "--sim cpu or scalar" --sim gpu --sphere 0,-1,0.3,0,1,1,0.3,0,0.05)
 add_test(NAME cli.trace_bad_input.unwritable_csv
          COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 1 "no-such-dir" --
                  trace --csv @OUT@/no-such-dir/t.csv --svg @OUT@/trace.svg)

@@ -140,6 +140,54 @@ TEST_F(SimCompute, FieldWithPushesAndRainTipsMatchCpu) {
     EXPECT_GT(reference.motion.forces.plants[0].rainHits, 0);
 }
 
+// A sphere through a field of 100 plants at 2 m/s on the device (scenes/sphere_through_field.json
+// made smaller): the plants in its way are pushed aside, the far ones stay still, and after
+// every sampled frame no point of a segment is more than 5 mm inside it.
+TEST_F(SimCompute, SphereThroughAFieldOfAHundredPlants) {
+    Scene scene = defaultScene();
+    scene.field.plants = 100;
+    scene.wind.vector = glm::vec3(0.0f);
+    scene.pose.kind = PoseKind::Sim;
+    scene.segments = 8;  // quicker on lavapipe; the contact is the same
+    const Stage layout = createStage(scene);
+    const float z = layout.plants[45].placement[3].z;  // through that plant's stem
+    ColliderDef sphere;
+    sphere.radius = 0.08f;
+    sphere.path = {{0.2, glm::vec3(-3.0f, 0.25f, z)}, {3.2, glm::vec3(3.0f, 0.25f, z)}};
+    scene.forces.colliders = {sphere};
+    start(scene);
+    std::vector<glm::vec3> rest;
+    for (const SimState& st : player.stage.motion.sims) rest.push_back(segmentTipPosition(st, st.stemTip));
+    std::vector<float> moved(rest.size(), 0.0f);
+    float deepest = 0.0f;
+    for (int f = 0; f < 102; ++f) {  // 3.4 s at 30 frames per second
+        frame(1.0 / 30.0, 1 << 20);
+        if (f % 3 != 0) continue;
+        gpu::readSimState(ctx, renderer.sim, player.stage);
+        for (size_t i = 0; i < rest.size(); ++i) {
+            const SimState& st = player.stage.motion.sims[i];
+            moved[i] = std::max(moved[i], glm::length(segmentTipPosition(st, st.stemTip) - rest[i]));
+            deepest = std::max(deepest, player.stage.motion.forces.plants[i].maxPenetration);
+        }
+    }
+    EXPECT_LE(deepest, 0.005f);
+    int parted = 0, still = 0;
+    for (size_t i = 0; i < rest.size(); ++i) {
+        const float off = std::fabs(player.stage.plants[i].placement[3].z - z);
+        const float reach = player.stage.variants[player.stage.plants[i].variant].reach *
+                            glm::length(glm::vec3(player.stage.plants[i].placement[0]));
+        if (off < 0.5f * sphere.radius) {
+            EXPECT_GT(moved[i], 0.03f) << "plant " << i;
+            ++parted;
+        } else if (off > sphere.radius + reach) {
+            EXPECT_EQ(moved[i], 0.0f) << "plant " << i;
+            ++still;
+        }
+    }
+    EXPECT_GE(parted, 1);
+    EXPECT_GE(still, 30);
+}
+
 TEST_F(SimCompute, NoDriftOverSixHundredSeconds) {
     Scene scene = computeScene(1);
     scene.wind.cutAt = 400.0;
@@ -212,6 +260,41 @@ TEST_F(GpuTest, TraceOnDeviceMatchesCpuTrace) {
     EXPECT_LE(worst, kTipTolerance);
 }
 
+// The collider laws of tests/unit/sim_forces_test.cpp on the device: a sphere through the
+// stem's middle at 0.5 and 2 m/s leaves no point of a segment more than 5 mm inside it after
+// the step that met it, pushes the stem aside, and the plant is at rest a settle time after.
+// (Where a sphere goes through the stem, the side each segment is turned to and the contact's
+// restoration are discrete choices that rounding can flip: the device's tips then differ from
+// the CPU's for a while, docs/motion-model.md, so this compares behaviour, not tips.)
+TEST_F(GpuTest, SpheresOnDeviceLeaveNoSegmentMoreThan5mmInsideAndThePlantSettles) {
+    Scene scene = defaultScene();
+    scene.wind.vector = glm::vec3(0.0f);
+    scene.wind.randomised = false;
+    const PlantMesh mesh = generatePlant(scene.plant);
+    const Skeleton skeleton = segmentPlant(mesh, scene.segments);
+    const SimState rest = *createSim(skeleton, mesh.parts, scene.motion);
+    const glm::vec3 mid = segmentTipPosition(rest, *resolveProbe(skeleton, mesh.parts, "stem-mid"));
+    for (float speed : {0.5f, 2.0f}) {
+        ColliderDef sphere;
+        sphere.radius = 0.04f;
+        sphere.path = {{0.5, mid - glm::vec3(0.2f, 0, 0)}, {0.5 + 0.4 / double(speed), mid + glm::vec3(0.2f, 0, 0)}};
+        scene.forces.colliders = {sphere};
+        const double seconds = sphere.path.back().t + double(settleTime(scene.motion));
+        Result<app::SceneTrace> device = app::traceSceneOnDevice(ctx, scene, seconds, "");
+        ASSERT_TRUE(device) << device.error();
+        const std::vector<TraceRow>& rows = device->rows;
+        float deepest = 0.0f, moved = 0.0f;
+        for (size_t r = 1; r < rows.size(); ++r) {
+            deepest = std::max(deepest, rows[r].maxPenetration);
+            moved = std::max(moved, glm::length(rows[r].stemTip - rows[0].stemTip));
+        }
+        EXPECT_LE(deepest, 0.005f) << speed << " m/s";
+        EXPECT_GT(moved, 0.05f) << speed << " m/s";
+        EXPECT_LT(glm::length(rows.back().stemTip - rows[0].stemTip), 1e-3f) << speed << " m/s";
+        EXPECT_EQ(rows.back().restoring + rows.back().oscillating, 0) << speed << " m/s";
+    }
+}
+
 // The paper's figure scenes, each traced on the device and on the scalar path for its whole
 // length: the tips agree within the tolerance at every step, and the modes the figure shows
 // (restoration after a cut, oscillation) happen on the device when they happen on the CPU. With
@@ -252,13 +335,15 @@ TEST_P(FigureScenesOnDevice, TraceMatchesTheScalarTrace) {
         EXPECT_GT(moved, 1e-3f);
     }
     EXPECT_EQ(device->rows.back().rainHits, cpu->rows.back().rainHits);
+    for (size_t r = 1; r < cpu->rows.size(); ++r) EXPECT_LE(device->rows[r].maxPenetration, 0.005f);
     for (size_t r = 0; r < cpu->rows.size(); ++r) EXPECT_EQ(device->rows[r].push, cpu->rows[r].push);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, FigureScenesOnDevice,
                          ::testing::Values("default.json", "figure02_droop.json", "figure11_x_wind.json",
                                            "figure12_y_wind.json", "figure13_restoration.json",
-                                           "figure14_random_wind.json", "push_mid_stem.json", "rain.json"),
+                                           "figure14_random_wind.json", "push_mid_stem.json", "rain.json",
+                                           "sphere_through_plant.json"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                              std::string name = p.param;
                              name = name.substr(0, name.find('.'));

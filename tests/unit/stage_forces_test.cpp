@@ -93,13 +93,6 @@ TEST(StageForces, ASphereThroughAFieldPartsThePlantsAlongItsPath) {
     EXPECT_LT(worst, 1e-4f);
 }
 
-TEST(StageForces, ComputePathRefusesForcesWithAMessage) {
-    Scene scene = fieldWithSphere(SimPath::Compute, 0.0f);
-    Stage stage = createStage(scene);
-    Result<bool> started = startMotion(stage, scene);
-    ASSERT_FALSE(started);
-    EXPECT_NE(started.error().find("--sim cpu or scalar"), std::string::npos) << started.error();
-}
 
 }  // namespace
 }  // namespace frond

@@ -24,7 +24,7 @@ constexpr float kPickRadius = 0.02f;    // m: how near a segment's centre line t
 // The live forces, or null with the reason in the panel's message.
 Forces* forcesOrSay(ViewerState& st) {
     Forces* f = liveForces(st.player.stage);
-    if (!f) st.message = "pushes, spheres and rain need the motion running on the CPU (M switches)";
+    if (!f) st.message = "pushes, spheres and rain are added on the CPU paths (M switches), then run on either";
     return f;
 }
 

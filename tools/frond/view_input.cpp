@@ -155,10 +155,6 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
 }
 
 void setViewPaths(ViewerState& st, SimPath sim, gpu::Skinning skinning) {
-    if (sim == SimPath::Compute && !st.player.stage.motion.forces.def.colliders.empty()) {
-        st.message = "the compute shader does not take spheres yet (O removes it): staying on the CPU";
-        sim = st.player.stage.motion.path;
-    }
     // --sim gpu needs GPU skinning: asking for it skins on the GPU, and CPU skinning steps on
     // the CPU.
     if (sim == SimPath::Compute && st.player.stage.motion.path != SimPath::Compute) skinning = gpu::Skinning::Gpu;
