@@ -355,24 +355,30 @@ INSTANTIATE_TEST_SUITE_P(Scenes, FigureScenesOnDevice,
 // within the tolerance (a quaternion's components, so about radians / 2).
 TEST_F(GpuTest, BakeOnDeviceMatchesCpuBake) {
     constexpr float kRotationTolerance = 1e-4f;
-    Scene scene = computeScene(1);
-    scene.wind.cutAt = 1.0;
-    Stage cpuStage = createStage(scene), deviceStage = createStage(scene);
-    ASSERT_TRUE(startMotion(cpuStage, scene));
-    ASSERT_TRUE(startMotion(deviceStage, scene));
-    Result<BakedClip> cpu = app::bakeMotion(cpuStage, 2.0, 24.0);
-    ASSERT_TRUE(cpu) << cpu.error();
-    Result<BakedClip> device = app::bakeMotionOnDevice(ctx, deviceStage, 2.0, 24.0);
-    ASSERT_TRUE(device) << device.error();
-    ASSERT_EQ(device->frames, cpu->frames);
-    ASSERT_EQ(device->local.size(), cpu->local.size());
-    EXPECT_EQ(deviceStage.motion.steps, cpuStage.motion.steps);
-    float worst = 0.0f;
-    for (size_t i = 0; i < cpu->local.size(); ++i) {
-        const glm::quat d = device->local[i], c = cpu->local[i];
-        worst = std::max(worst, glm::length(glm::vec4(d.x - c.x, d.y - c.y, d.z - c.z, d.w - c.w)));
+    Scene wind = computeScene(1);
+    wind.wind.cutAt = 1.0;
+    Scene forces = computeScene(1);  // a push on the stem and rain, in a light wind
+    forces.wind.cutAt = -1.0;
+    forces.forces.pushes.push_back({0.3, 1.2, glm::vec3(0.0f, 0.26f, 0.0f), glm::vec3(0.0f, 0.0f, 2.0f)});
+    forces.forces.rain = {800.0f, 0.1f, 9};
+    for (const Scene& scene : {wind, forces}) {
+        Stage cpuStage = createStage(scene), deviceStage = createStage(scene);
+        ASSERT_TRUE(startMotion(cpuStage, scene));
+        ASSERT_TRUE(startMotion(deviceStage, scene));
+        Result<BakedClip> cpu = app::bakeMotion(cpuStage, 2.0, 24.0);
+        ASSERT_TRUE(cpu) << cpu.error();
+        Result<BakedClip> device = app::bakeMotionOnDevice(ctx, deviceStage, 2.0, 24.0);
+        ASSERT_TRUE(device) << device.error();
+        ASSERT_EQ(device->frames, cpu->frames);
+        ASSERT_EQ(device->local.size(), cpu->local.size());
+        EXPECT_EQ(deviceStage.motion.steps, cpuStage.motion.steps);
+        float worst = 0.0f;
+        for (size_t i = 0; i < cpu->local.size(); ++i) {
+            const glm::quat d = device->local[i], c = cpu->local[i];
+            worst = std::max(worst, glm::length(glm::vec4(d.x - c.x, d.y - c.y, d.z - c.z, d.w - c.w)));
+        }
+        EXPECT_LE(worst, kRotationTolerance) << (scene.forces.empty() ? "wind" : "push and rain");
     }
-    EXPECT_LE(worst, kRotationTolerance);
 }
 
 }  // namespace
