@@ -245,6 +245,16 @@ void setDirection(SimState& st, size_t s, glm::vec3 dir) {
 
 void resolvePush(Forces& f, size_t j);
 
+// A plant's drops and records as the definitions need them: nothing for rain until it falls,
+// two records a push. Allocates only when the need grows (createForces, and the viewer's live
+// pushes and rain).
+void sizeScratch(const Forces& f, PlantForces& pf) {
+    const bool rain = f.def.rain.rate > 0.0f;
+    if (rain && pf.hits.capacity() < kMaxRainHits) pf.hits.reserve(kMaxRainHits);
+    const size_t need = 2 * f.def.pushes.size() + (rain ? kMaxRainHits : 0);
+    if (pf.records.size() < need) pf.records.resize(need);
+}
+
 }  // namespace
 
 std::optional<Error> validateForcesDef(const ForcesDef& def) {
@@ -304,8 +314,7 @@ Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<co
             chain[s] = chain[size_t(st.parent[s])] + glm::length(st.relativeOffset[s]);
             pf.reach = std::max(pf.reach, chain[s] + st.length[s]);
         }
-        pf.hits.reserve(kMaxRainHits);
-        pf.records.resize(kMaxForceRecords);
+        sizeScratch(f, pf);
         pf.pushSegment.assign(def.pushes.size(), -1);
         pf.spheres.assign(def.colliders.size(), glm::vec4(0.0f));
         pf.moved.assign(st.parent.size(), 0);
@@ -406,6 +415,7 @@ uint32_t forceRecords(Forces& f, size_t plant, const SimState& st, int64_t step,
                       std::span<ForceRecord> out) {
     if (!f.active) return 0;
     PlantForces& pf = f.plants[plant];
+    if (f.def.rain.rate > 0.0f && pf.hits.capacity() < kMaxRainHits) pf.hits.reserve(kMaxRainHits);
     const double t = stepStartTime(step, dt);
     uint32_t n = 0;
     auto add = [&](int32_t segment, ForceKind kind, glm::vec3 force) {
@@ -456,6 +466,7 @@ void applyRecords(SimState& st, std::span<const ForceRecord> records) {
 void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) {
     if (!f.active) return;
     PlantForces& pf = f.plants[plant];
+    sizeScratch(f, pf);  // before forceRecords, which writes into pf.records
     const uint32_t n = forceRecords(f, plant, st, step, dt, pf.records);
     applyRecords(st, std::span<const ForceRecord>(pf.records.data(), n));
 }

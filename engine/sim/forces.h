@@ -96,7 +96,7 @@ struct ForceRecord {
     glm::vec4 force{0.0f};       // xyz model-space force, wind units
     uint32_t info[4] = {};       // x the segment, y its ForceKind
 };
-inline constexpr uint32_t kMaxForceRecords = uint32_t(2 * kMaxPushes) + kMaxRainHits;  // per plant and step
+inline constexpr uint32_t kMaxForceRecords = uint32_t(2 * kMaxPushes) + kMaxRainHits;  // per plant and step, at most
 
 struct RainHit {
     int32_t segment = 0;
@@ -111,7 +111,7 @@ struct PlantForces {
     float reach = 0.0f;          // model metres about the anchor that every segment stays within
     std::vector<int32_t> pushSegment;  // per push: the segment of this plant that takes it, or -1
     std::vector<RainHit> hits;   // capacity kMaxRainHits
-    std::vector<ForceRecord> records;  // kMaxForceRecords: applyForces' scratch
+    std::vector<ForceRecord> records;  // applyForces' scratch: two a push, kMaxRainHits in rain
     std::vector<glm::vec3> origins;        // per segment: scratch of resolveColliders
     std::vector<uint8_t> moved;            // per segment: scratch of resolveColliders
     std::vector<uint32_t> childFirst, children;  // per segment: its children, children[first[s]
