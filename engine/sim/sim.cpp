@@ -477,14 +477,6 @@ void enableForces(SimState& st) {
     st.contact.assign(n, 0);
 }
 
-void segmentOrigins(const SimState& st, std::span<glm::vec3> out) {
-    out[0] = glm::vec3(0.0f);
-    for (size_t s = 1; s < st.parent.size(); ++s) {
-        const size_t p = static_cast<size_t>(st.parent[s]);
-        out[s] = out[p] + st.worldFrame[p] * st.relativeOffset[s];
-    }
-}
-
 glm::quat deflectionRotation(glm::vec3 c) { return rotationFromDeflection(c); }
 
 glm::vec2 deflectionToward(glm::vec3 direction) { return pitchYawTarget(direction); }

@@ -137,10 +137,6 @@ inline double stepStartTime(int64_t step, float dt) { return static_cast<double>
 // Turns on reading SimState's external, ride and contact arrays in stepSim (and clears them).
 void enableForces(SimState& state);
 
-// The origin p_s of every segment (model space) from worldFrame in one pass parents-first, into
-// `out` (one per segment). No allocation.
-void segmentOrigins(const SimState& state, std::span<glm::vec3> out);
-
 // The local rotation of chord deflection c, as stepSim builds it (pitch/yaw times roll).
 glm::quat deflectionRotation(glm::vec3 c);
 // The pitch/yaw chord deflection that turns local +z onto `direction` (any length > 0).

@@ -67,7 +67,7 @@ SceneryCounts buildScenery(const Stage& stage, std::span<SceneryVertex> out) {
     const double fall = double(top) / double(kStreakSpeed);
     const double area = double(hi.x - lo.x) * double(hi.z - lo.z);
     const size_t room = (out.size() - counts.triangleVertices) / 2;
-    const size_t streaks = std::min(room, size_t(double(def.rain.rate) * area * fall));
+    const size_t streaks = std::min({room, size_t(kMaxStreaks), size_t(double(def.rain.rate) * area * fall)});
     const uint32_t color = packColor(glm::vec3(0.16f, 0.22f, 0.36f));
     SceneryVertex* line = out.data() + counts.triangleVertices;
     for (size_t i = 0; i < streaks; ++i) {

@@ -29,6 +29,9 @@ inline constexpr uint32_t kSphereVertices = 16 * 10 * 6;  // 16 around, 10 from 
 inline constexpr float kStreakSpeed = 4.0f;   // m/s
 inline constexpr float kStreakLength = 0.03f; // m
 inline constexpr float kStreakTop = 0.3f;     // m
+// At most this many streaks a frame: past a few thousand more lines read no more as rain, and
+// on lavapipe 32,768 of them cost 8 ms a frame (frond bench, 100 plants, 640x360).
+inline constexpr uint32_t kMaxStreaks = 8192;
 
 struct SceneryCounts {
     uint32_t triangleVertices = 0;  // out[0 .. triangleVertices): triangles
