@@ -56,11 +56,7 @@ Result<SceneTrace> traceSceneOnDevice(const gpu::Context& ctx, const Scene& scen
         advanceClock(stage, 1);
         gpu::readSimState(ctx, pass, stage);
         TraceRow row = traceRow(sim, wind, out.probe);
-        if (stage.motion.forces.active) {
-            row.push = pushSum(one.forces, stepStartTime(k, one.motion.dt));
-            row.rainHits = stage.motion.forces.plants[0].rainHits;
-            row.maxPenetration = stage.motion.forces.plants[0].maxPenetration;
-        }
+        traceForces(row, stage.motion.forces, stepStartTime(k, one.motion.dt));
         out.rows.push_back(row);
     }
     gpu::destroySimPass(ctx, pass);

@@ -83,9 +83,8 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
             c.restDeflection = glm::vec4(st.restDeflection[s], 0.0f);
             c.frame = toVec4(seg.frame);
             c.origin = glm::vec4(seg.origin, 0.0f);
-            const bool forced = stage.motion.forces.active && s < stage.motion.forces.plants[i].extent.size();
-            c.restGravity = glm::vec4(s < st.restGravity.size() ? st.restGravity[s] : glm::vec3(0.0f),
-                                      forced ? stage.motion.forces.plants[i].extent[s] : 0.0f);
+            c.restGravity = glm::vec4(st.restGravity[s],
+                                      stage.motion.forces.active ? stage.motion.forces.plants[i].extent[s] : 0.0f);
             constants.push_back(c);
         }
         SimVariant& out = variants[v];

@@ -497,7 +497,7 @@ BatchVariant createBatchVariant(const SimState& proto, const Skeleton* skeleton)
             c[kRest + size_t(i)] = proto.restDeflection[s][i];
             c[kRelativeOffset + size_t(i)] = proto.relativeOffset[s][i];
             c[kOrigin + size_t(i)] = origin[s][i];
-            c[kRestGravity + size_t(i)] = s < proto.restGravity.size() ? proto.restGravity[s][i] : 0.0f;
+            c[kRestGravity + size_t(i)] = proto.restGravity[s][i];
         }
     }
     for (int kind = 0; kind < 2; ++kind) {

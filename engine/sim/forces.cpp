@@ -3,6 +3,7 @@
 #include "engine/sim/forces.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -248,9 +249,13 @@ void resolvePush(Forces& f, size_t j);
 // A plant's drops and records as the definitions need them: nothing for rain until it falls,
 // two records a push. Allocates only when the need grows (createForces, and the viewer's live
 // pushes and rain).
+void reserveDrops(const Forces& f, PlantForces& pf) {
+    if (f.def.rain.rate > 0.0f && pf.hits.capacity() < kMaxRainHits) pf.hits.reserve(kMaxRainHits);
+}
+
 void sizeScratch(const Forces& f, PlantForces& pf) {
     const bool rain = f.def.rain.rate > 0.0f;
-    if (rain && pf.hits.capacity() < kMaxRainHits) pf.hits.reserve(kMaxRainHits);
+    reserveDrops(f, pf);
     const size_t need = 2 * f.def.pushes.size() + (rain ? kMaxRainHits : 0);
     if (pf.records.size() < need) pf.records.resize(need);
 }
@@ -415,7 +420,7 @@ uint32_t forceRecords(Forces& f, size_t plant, const SimState& st, int64_t step,
                       std::span<ForceRecord> out) {
     if (!f.active) return 0;
     PlantForces& pf = f.plants[plant];
-    if (f.def.rain.rate > 0.0f && pf.hits.capacity() < kMaxRainHits) pf.hits.reserve(kMaxRainHits);
+    reserveDrops(f, pf);
     const double t = stepStartTime(step, dt);
     uint32_t n = 0;
     auto add = [&](int32_t segment, ForceKind kind, glm::vec3 force) {
@@ -469,6 +474,18 @@ void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) 
     sizeScratch(f, pf);  // before forceRecords, which writes into pf.records
     const uint32_t n = forceRecords(f, plant, st, step, dt, pf.records);
     applyRecords(st, std::span<const ForceRecord>(pf.records.data(), n));
+}
+
+uint32_t sphereRecords(Forces& f, size_t plant, double t, std::span<ForceRecord> out) {
+    if (!collidersNear(f, plant, t)) return 0;
+    const PlantForces& pf = f.plants[plant];
+    const uint32_t margin = std::bit_cast<uint32_t>(kContactMargin / pf.scale);
+    uint32_t n = 0;
+    for (const glm::vec4& sphere : pf.spheres) {
+        if (n >= out.size()) break;
+        out[n++] = {sphere, {0u, uint32_t(ForceKind::Sphere), margin, 0u}};
+    }
+    return n;
 }
 
 bool collidersNear(Forces& f, size_t plant, double t) {

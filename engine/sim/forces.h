@@ -180,6 +180,11 @@ uint32_t forceRecords(Forces& forces, size_t plant, const SimState& state, int64
                       std::span<ForceRecord> out);
 void applyRecords(SimState& state, std::span<const ForceRecord> records);
 
+// The compute shader's sphere records for the step ending at t (ForceKind::Sphere: centre and
+// radius in the plant's model frame, the contact margin's float bits in info[2]), none when no
+// sphere comes near the plant; at most out.size(). No allocation.
+uint32_t sphereRecords(Forces& forces, size_t plant, double t, std::span<ForceRecord> out);
+
 // After that step (ending at `t`): turns the segments out of the colliders and records the
 // deepest point left inside any. Returns true when it turned a segment (the state changed).
 // No allocation.

@@ -78,6 +78,13 @@ struct Targets {
 // keeps the bend of a whole part independent of the segment count (docs/motion-model.md).
 // After dividing by L/2: v = (0, 0, 1) + f * (effectiveWind + effectiveGravity).
 // tracker^-1 * v is R^T v with R the tracker's matrix; gravity (0, -g, 0) needs only R's row 1.
+// Gravity (0, -g, 0) through a tracker whose matrix is r, divided by the rigidity: R^T g needs
+// only R's row 1.
+inline __attribute__((always_inline)) glm::vec3 effectiveGravity(const glm::mat3& r, float gravity,
+                                                                 glm::vec3 invRigidity) {
+    return glm::vec3(r[0].y, r[1].y, r[2].y) * (-gravity) * invRigidity;
+}
+
 // A segment that rides a push (SimState::ride) takes gravity through its rest tracker instead.
 inline __attribute__((always_inline)) Targets computeTargets(const SimState& st, size_t s, const glm::quat& tracker,
                                                              glm::vec3 wind, float gravity, bool ride = false) {
@@ -85,10 +92,9 @@ inline __attribute__((always_inline)) Targets computeTargets(const SimState& st,
     glm::vec3 invRigidity = st.inverseRigidity[s];
     Targets t;
     t.effectiveWind = glm::vec3(glm::dot(r[0], wind), glm::dot(r[1], wind), glm::dot(r[2], wind)) * invRigidity;
-    glm::vec3 effectiveGravity = glm::vec3(r[0].y, r[1].y, r[2].y) * (-gravity) * invRigidity;
-    if (ride) effectiveGravity = st.restGravity[s];
+    const glm::vec3 gravityForce = ride ? st.restGravity[s] : effectiveGravity(r, gravity, invRigidity);
     float f = st.segmentFraction;
-    glm::vec3 rotatedTarget = glm::vec3(0.0f, 0.0f, 1.0f) + f * (t.effectiveWind + effectiveGravity);
+    glm::vec3 rotatedTarget = glm::vec3(0.0f, 0.0f, 1.0f) + f * (t.effectiveWind + gravityForce);
     glm::vec2 swing = pitchYawTarget(rotatedTarget);
     float roll = st.isLeaf[s] ? rollTarget(f * t.effectiveWind) : 0.0f;
     t.deflection = glm::vec3(swing, roll);
@@ -379,9 +385,9 @@ Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts
     st.restGravity.assign(n, glm::vec3(0.0f));
     for (size_t s = 1; s < n; ++s) {
         const glm::quat& parentFrame = st.worldFrame[static_cast<size_t>(st.parent[s])];
-        const glm::mat3 r = glm::mat3_cast(parentFrame * st.relativeFrame[s]);
-        st.restGravity[s] = glm::vec3(r[0].y, r[1].y, r[2].y) * (-st.gravity) * st.inverseRigidity[s];
-        Targets t = computeTargets(st, s, parentFrame * st.relativeFrame[s], glm::vec3(0.0f), st.gravity);
+        const glm::quat tracker = parentFrame * st.relativeFrame[s];
+        st.restGravity[s] = effectiveGravity(glm::mat3_cast(tracker), st.gravity, st.inverseRigidity[s]);
+        Targets t = computeTargets(st, s, tracker, glm::vec3(0.0f), st.gravity);
         st.restDeflection[s] = t.deflection;
         st.local[s] = rotationFromDeflection(t.deflection);
         st.chainRotation[s] = st.relativeFrame[s] * st.local[s];

@@ -65,6 +65,13 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe) {
     return row;
 }
 
+void traceForces(TraceRow& row, const Forces& forces, double stepStart) {
+    if (!forces.active) return;
+    row.push = pushSum(forces.def, stepStart);
+    row.maxPenetration = forces.plants[0].maxPenetration;
+    row.rainHits = forces.plants[0].rainHits;
+}
+
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
                                        const SimDef& def, const WindDef& windDef, double seconds,
                                        int probe, SimPath path, const ForcesDef& forcesDef) {
@@ -103,11 +110,7 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
         state.time = stepStartTime(k + 1, def.dt);
         if (resolveColliders(forces, 0, state, state.time)) stepper.reload();
         TraceRow row = traceRow(state, w, probe);
-        if (forces.active) {
-            row.push = pushSum(forcesDef, stepStartTime(k, def.dt));
-            row.maxPenetration = forces.plants[0].maxPenetration;
-            row.rainHits = forces.plants[0].rainHits;
-        }
+        traceForces(row, forces, stepStartTime(k, def.dt));
         rows.push_back(row);
     }
     return rows;

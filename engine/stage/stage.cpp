@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <bit>
 #include <string>
 #include <numbers>
 
@@ -274,6 +274,14 @@ void buildBatches(Stage& s) {
     }
 }
 
+// The forces of motion.forces.def over every plant as placed (createForces; `always`: even
+// when there are none yet).
+Forces stageForces(Stage& s, bool always) {
+    std::vector<glm::mat4> placements;
+    for (const PlantInstance& p : s.plants) placements.push_back(p.placement);
+    return createForces(s.motion.forces.def, s.motion.sims, placements, s.motion.def, always);
+}
+
 // One state per plant from the skeletons as they are now: each plant's drooped rest shape,
 // posed at rest. m.def must be valid.
 Result<bool> createSims(Stage& s) {
@@ -296,9 +304,7 @@ Result<bool> createSims(Stage& s) {
         const glm::mat3 linear(p.placement);
         m.toModel.push_back(glm::transpose(linear) / glm::length(linear[0]));
     }
-    std::vector<glm::mat4> placements;
-    for (const PlantInstance& p : s.plants) placements.push_back(p.placement);
-    m.forces = createForces(m.forces.def, m.sims, placements, m.def);
+    m.forces = stageForces(s, false);
     if (m.path == SimPath::Batched) buildBatches(s);
     return true;
 }
@@ -506,20 +512,10 @@ void writePlantForces(Stage& s, int steps, std::span<glm::vec4> winds, std::span
     for (size_t i = 0; i < s.plants.size(); ++i) {
         for (int k = 0; k < steps; ++k) {
             const size_t room = std::min<size_t>(records.size() - used, 0xffff);
-            uint32_t n = forceRecords(m.forces, i, m.sims[i], m.steps + k, m.def.dt, records.subspan(used, room));
-            // The spheres where the step ends, in the plant's model frame, when one is near.
-            const PlantForces& pf = m.forces.plants[i];
-            if (collidersNear(m.forces, i, stepStartTime(m.steps + k + 1, m.def.dt))) {
-                const float margin = kContactMargin / pf.scale;
-                uint32_t bits = 0;
-                std::memcpy(&bits, &margin, sizeof bits);
-                for (const glm::vec4& sphere : pf.spheres) {
-                    if (n >= room) break;
-                    records[used + n++] = {sphere, {0u, uint32_t(ForceKind::Sphere), bits, 0u}};
-                }
-            }
-            const uint32_t packed = uint32_t(used) | (n << 16);
-            std::memcpy(&winds[i * size_t(steps) + size_t(k)].w, &packed, sizeof packed);
+            const std::span<ForceRecord> open = records.subspan(used, room);
+            uint32_t n = forceRecords(m.forces, i, m.sims[i], m.steps + k, m.def.dt, open);
+            n += sphereRecords(m.forces, i, stepStartTime(m.steps + k + 1, m.def.dt), open.subspan(n));
+            winds[i * size_t(steps) + size_t(k)].w = std::bit_cast<float>(uint32_t(used) | (n << 16));
             used += n;
         }
     }
@@ -528,11 +524,7 @@ void writePlantForces(Stage& s, int steps, std::span<glm::vec4> winds, std::span
 Forces* liveForces(Stage& s) {
     StageMotion& m = s.motion;
     if (!m.active || m.path == SimPath::Compute) return nullptr;
-    if (!m.forces.active) {
-        std::vector<glm::mat4> placements;
-        for (const PlantInstance& p : s.plants) placements.push_back(p.placement);
-        m.forces = createForces(m.forces.def, m.sims, placements, m.def, true);
-    }
+    if (!m.forces.active) m.forces = stageForces(s, true);
     return &m.forces;
 }
 
