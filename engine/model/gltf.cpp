@@ -7,7 +7,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <optional>
+#include <string_view>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <stb_image.h>
 
+#include "engine/base/input_file.h"
 #include "engine/model/accessor.h"
 #include "engine/model/model_internal.h"
 
@@ -54,23 +56,110 @@ std::string at(const char* array, size_t index) {
     return std::string(array) + "[" + std::to_string(index) + "]";
 }
 
+// What the loader's callbacks share: the model's folder and limits, and the first refusal, which
+// becomes the load's error whatever tinygltf makes of the callback's answer.
+struct LoadContext {
+    std::string folder;              // the model file's folder, as tinygltf joins URIs to it
+    std::filesystem::path realFolder;  // the same, canonical
+    uint64_t maxFileBytes = 0;
+    uint32_t maxTextureSize = 0;
+    std::string refusal;
+    void refuse(std::string why) {
+        if (refusal.empty()) refusal = std::move(why);
+    }
+};
+
+// A URI in a message: short, one line.
+std::string shownUri(const std::string& uri) {
+    std::string out = uri.size() > 60 ? uri.substr(0, 60) + "..." : uri;
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) < 0x20) c = '?';
+    return "URI \"" + out + "\"";
+}
+
+// Why `uri` (percent-decoded, as tinygltf hands it over) does not name a file inside the model's
+// folder, or nothing when it does: no scheme (data: never reaches here), not absolute, no `..`
+// climbing above the folder, and no symlink on the way that leads out of it.
+std::optional<std::string> outsideFolder(const LoadContext& ctx, const std::string& uri) {
+    const std::string rule = " (a model reads only files inside its folder, and data: URIs)";
+    size_t colon = uri.find(':');
+    if (colon != std::string::npos && colon > 0 && std::isalpha(static_cast<unsigned char>(uri[0])) &&
+        std::all_of(uri.begin(), uri.begin() + std::ptrdiff_t(colon), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
+        }))
+        return shownUri(uri) + " names a scheme other than data:" + rule;
+    if (!uri.empty() && uri[0] == '/') return shownUri(uri) + " is an absolute path" + rule;
+    int depth = 0;
+    for (size_t start = 0; start <= uri.size();) {
+        size_t end = std::min(uri.find('/', start), uri.size());
+        std::string_view segment(uri.data() + start, end - start);
+        if (segment == "..") {
+            if (--depth < 0) return shownUri(uri) + " climbs out of the model's folder" + rule;
+        } else if (!segment.empty() && segment != ".") {
+            ++depth;
+        }
+        start = end + 1;
+    }
+    std::error_code ec;
+    std::filesystem::path real = std::filesystem::weakly_canonical(ctx.realFolder / uri, ec);
+    if (ec) return std::nullopt;  // left to the read, which names the reason
+    if (std::mismatch(ctx.realFolder.begin(), ctx.realFolder.end(), real.begin(), real.end()).first !=
+        ctx.realFolder.end())
+        return shownUri(uri) + " leads out of the model's folder through a symbolic link" + rule;
+    return std::nullopt;
+}
+
+// tinygltf's file system: every path it asks for is its base directory (the model's folder)
+// joined to a decoded URI, then "." joined to it; only the first is answered, and only inside
+// the folder. Nothing outside it is opened, and nothing is ever written.
+bool fileExists(const std::string& path, void* user) {
+    LoadContext& ctx = *static_cast<LoadContext*>(user);
+    const std::string prefix = ctx.folder.back() == '/' ? ctx.folder : ctx.folder + "/";
+    if (path.size() <= prefix.size() || path.compare(0, prefix.size(), prefix) != 0) return false;
+    if (std::optional<std::string> why = outsideFolder(ctx, path.substr(prefix.size()))) {
+        ctx.refuse(*why);
+        return false;
+    }
+    std::error_code ec;
+    return std::filesystem::exists(path, ec);
+}
+
+std::string expandFilePath(const std::string& path, void*) { return path; }
+
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    LoadContext& ctx = *static_cast<LoadContext*>(user);
+    Result<std::string> bytes = readInputFile(path, ctx.maxFileBytes, "a file the model names");
+    if (!bytes) {
+        ctx.refuse(bytes.error());
+        if (err) *err = bytes.error();
+        return false;
+    }
+    out->assign(bytes->begin(), bytes->end());
+    return true;
+}
+
+bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "frond's model reader writes nothing";
+    return false;
+}
+
 // tinygltf's image callback: frond decodes every image to RGBA8 itself so that an oversized
 // image is refused from its header before any pixel memory is allocated. An image that cannot
 // be decoded leaves the model loadable, drawn untextured, with a warning.
 bool decodeImage(tinygltf::Image* image, const int index, std::string*, std::string* warn, int, int,
                  const unsigned char* bytes, int size, void* user) {
-    uint32_t maxSize = *static_cast<const uint32_t*>(user);
+    LoadContext& ctx = *static_cast<LoadContext*>(user);
     std::string name = at("images", static_cast<size_t>(index));
     int w = 0, h = 0, channels = 0;
     if (!stbi_info_from_memory(bytes, size, &w, &h, &channels)) {
         if (warn) *warn += name + ": cannot decode (" + stbi_failure_reason() + "), drawn untextured\n";
         return true;
     }
-    if (w <= 0 || h <= 0 || static_cast<uint32_t>(w) > maxSize || static_cast<uint32_t>(h) > maxSize) {
-        if (warn)
-            *warn += name + ": " + std::to_string(w) + "x" + std::to_string(h) + " is larger than " +
-                     std::to_string(maxSize) + " pixels a side, drawn untextured\n";
-        return true;
+    if (w <= 0 || h <= 0 || static_cast<uint32_t>(w) > ctx.maxTextureSize ||
+        static_cast<uint32_t>(h) > ctx.maxTextureSize) {
+        ctx.refuse(name + ": " + std::to_string(w) + "x" + std::to_string(h) + " is larger than the limit of " +
+                   std::to_string(ctx.maxTextureSize) + " pixels a side");
+        return false;
     }
     stbi_uc* pixels = stbi_load_from_memory(bytes, size, &w, &h, &channels, 4);
     if (!pixels) {
@@ -91,51 +180,67 @@ uint32_t readLe32(const unsigned char* p) {
     return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
 }
 
-// Checks what tinygltf would otherwise report vaguely: existence, size, a .glb's header.
-Result<bool> checkFile(const std::string& path, const ModelOptions& options, bool& binary) {
-    std::error_code ec;
-    std::filesystem::file_status status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) return Error{path + ": cannot open: no such file"};
-    if (!std::filesystem::is_regular_file(status)) return Error{path + ": cannot open: not a regular file"};
-    uintmax_t size = std::filesystem::file_size(path, ec);
-    if (ec) return Error{path + ": cannot read its size: " + ec.message()};
-    if (size > options.maxFileBytes)
-        return Error{path + ": " + std::to_string(size) + " bytes, more than the limit of " +
-                     std::to_string(options.maxFileBytes)};
-    unsigned char header[20] = {};
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Error{path + ": cannot open for reading"};
-    in.read(reinterpret_cast<char*>(header), sizeof header);
-    size_t got = static_cast<size_t>(in.gcount());
-    binary = got >= 4 && std::memcmp(header, "glTF", 4) == 0;
+// Checks what tinygltf would otherwise report vaguely, or not at all: a .glb's header (its
+// version, lengths and first chunk); and finds the JSON text, which `json` is set to.
+Result<bool> checkContainer(const std::string& path, const std::string& bytes, bool& binary,
+                            std::string_view& json) {
+    const auto* header = reinterpret_cast<const unsigned char*>(bytes.data());
+    const size_t size = bytes.size();
+    binary = size >= 4 && std::memcmp(header, "glTF", 4) == 0;
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
     if (ext == ".glb" && !binary) return Error{path + ": not a binary glTF: it does not start with \"glTF\""};
+    json = bytes;
     if (!binary) return true;
-    if (got < sizeof header)
+    constexpr size_t kHeader = 20;
+    if (size < kHeader)
         return Error{path + ": truncated: " + std::to_string(size) + " bytes, shorter than a .glb header"};
+    if (readLe32(header + 4) != 2)
+        return Error{path + ": GLB container version " + std::to_string(readLe32(header + 4)) +
+                     ", frond reads only version 2"};
     if (readLe32(header + 8) > size)
         return Error{path + ": truncated: its header says " + std::to_string(readLe32(header + 8)) +
                      " bytes, the file has " + std::to_string(size)};
-    if (uint64_t(sizeof header) + readLe32(header + 12) > size)
+    if (uint64_t(kHeader) + readLe32(header + 12) > size)
         return Error{path + ": JSON chunk of " + std::to_string(readLe32(header + 12)) +
                      " bytes runs past the end of the file (" + std::to_string(size) + " bytes)"};
+    if (readLe32(header + 16) != 0x4E4F534Au)
+        return Error{path + ": the first chunk is not JSON (chunk type " + std::to_string(readLe32(header + 16)) + ")"};
+    json = std::string_view(bytes).substr(kHeader, readLe32(header + 12));
     return true;
 }
 
 Result<tinygltf::Model> parseFile(const std::string& path, const ModelOptions& options,
                                   std::vector<std::string>& warnings) {
+    Result<std::string> bytes = readInputFile(path, options.maxFileBytes, "model");
+    if (!bytes) return Error{bytes.error()};
     bool binary = false;
-    Result<bool> checked = checkFile(path, options, binary);
+    std::string_view json;
+    Result<bool> checked = checkContainer(path, *bytes, binary, json);
     if (!checked) return Error{checked.error()};
+    // tinygltf parses extras recursively: the depth is bounded before it sees the text.
+    if (std::optional<size_t> deep = findTooDeep(json))
+        return Error{path + ": " + tooDeepMessage(*deep + size_t(json.data() - bytes->data()))};
+    LoadContext ctx;
+    ctx.folder = std::filesystem::path(path).parent_path().string();
+    if (ctx.folder.empty()) ctx.folder = ".";
+    std::error_code ec;
+    ctx.realFolder = std::filesystem::weakly_canonical(ctx.folder, ec);
+    if (ec) return Error{path + ": cannot resolve its folder: " + ec.message()};
+    ctx.maxFileBytes = options.maxFileBytes;
+    ctx.maxTextureSize = options.maxTextureSize;
     tinygltf::TinyGLTF loader;
-    uint32_t maxTexture = options.maxTextureSize;
-    loader.SetImageLoader(decodeImage, &maxTexture);
+    loader.SetImageLoader(decodeImage, &ctx);
+    loader.SetFsCallbacks({fileExists, expandFilePath, readWholeFile, writeWholeFile, &ctx});
     tinygltf::Model gltf;
     std::string err, warn;
-    bool ok = binary ? loader.LoadBinaryFromFile(&gltf, &err, &warn, path)
-                     : loader.LoadASCIIFromFile(&gltf, &err, &warn, path);
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes->data());
+    bool ok = binary ? loader.LoadBinaryFromMemory(&gltf, &err, &warn, data, static_cast<unsigned>(bytes->size()),
+                                                   ctx.folder)
+                     : loader.LoadASCIIFromString(&gltf, &err, &warn, bytes->data(),
+                                                  static_cast<unsigned>(bytes->size()), ctx.folder);
+    if (!ctx.refusal.empty()) return Error{path + ": " + ctx.refusal};
     if (!ok) return Error{path + ": " + (err.empty() ? std::string("cannot parse as glTF") : oneLine(err))};
     appendLines(warnings, warn);
     for (const std::string& ext : gltf.extensionsRequired)
@@ -191,7 +296,8 @@ Result<bool> applyExtras(const std::string& path, const tinygltf::Model& gltf, S
 // ---- materials ----
 
 struct MaterialUse {
-    int texCoord = 0;  // TEXCOORD_n of the base colour texture
+    int texCoord = 0;      // TEXCOORD_n of the base colour texture
+    bool textured = false;  // it has a base colour texture
 };
 
 Result<bool> readMaterials(const std::string& path, const tinygltf::Model& gltf, SourceModel& out,
@@ -234,7 +340,11 @@ Result<bool> readMaterials(const std::string& path, const tinygltf::Model& gltf,
             else
                 out.warnings.push_back(
                     where + ": base colour texture has no image that could be read, drawn untextured");
-            use.texCoord = std::max(src.pbrMetallicRoughness.baseColorTexture.texCoord, 0);
+            use.texCoord = src.pbrMetallicRoughness.baseColorTexture.texCoord;
+            use.textured = m.baseColorImage >= 0;  // an image drawn: its TEXCOORD_n must exist
+            if (use.texCoord < 0)
+                return Error{path + ": " + where + ".pbrMetallicRoughness.baseColorTexture.texCoord is " +
+                             std::to_string(use.texCoord) + ", not a TEXCOORD set"};
         }
         if (src.alphaMode == "MASK")
             m.alphaMode = AlphaMode::Mask;
@@ -292,26 +402,59 @@ Result<glm::mat4> localMatrix(const std::string& path, const tinygltf::Node& nod
     return m;
 }
 
-// Each node reachable from the scene once, parents before children, with its world transform
-// taken along its parent chain. A scene that lists a node which is also another node's child
-// (SCENE_NON_ROOT_NODE) reaches that node twice: it is drawn once.
-Result<std::vector<DrawnNode>> drawnNodes(const std::string& path, const tinygltf::Model& gltf) {
-    size_t n = gltf.nodes.size();
+// Each node's parent, or -1. glTF's nodes form a forest: a node that is its own child, a node
+// with two parents and a cycle are refused, each naming a node.
+Result<std::vector<int>> nodeParents(const std::string& path, const tinygltf::Model& gltf) {
+    const size_t n = gltf.nodes.size();
     std::vector<int> parent(n, -1);
     for (size_t i = 0; i < n; ++i)
         for (size_t c = 0; c < gltf.nodes[i].children.size(); ++c) {
-            int child = gltf.nodes[i].children[c];
+            const int child = gltf.nodes[i].children[c];
+            const std::string field = path + ": " + at("nodes", i) + "." + at("children", c) + " is " +
+                                      std::to_string(child);
             if (child < 0 || static_cast<size_t>(child) >= n)
-                return Error{path + ": " + at("nodes", i) + "." + at("children", c) + " is " +
-                             std::to_string(child) + ", but there are " + std::to_string(n) + " nodes"};
-            if (parent[static_cast<size_t>(child)] < 0 && static_cast<size_t>(child) != i)
-                parent[static_cast<size_t>(child)] = static_cast<int>(i);
+                return Error{field + ", but there are " + std::to_string(n) + " nodes"};
+            if (static_cast<size_t>(child) == i) return Error{field + ": the node is its own child"};
+            int& p = parent[static_cast<size_t>(child)];
+            if (p >= 0)
+                return Error{field + ", which is already a child of " + at("nodes", size_t(p)) +
+                             " (a node has at most one parent)"};
+            p = static_cast<int>(i);
         }
+    // With one parent each, a cycle is a walk up that meets itself; each node is walked once.
+    std::vector<uint8_t> state(n, 0);  // 0 unseen, 1 on the current walk, 2 leads to a root
+    for (size_t i = 0; i < n; ++i) {
+        size_t k = i;
+        while (state[k] == 0) {
+            state[k] = 1;
+            if (parent[k] < 0) break;
+            k = static_cast<size_t>(parent[k]);
+        }
+        if (state[k] == 1 && parent[k] >= 0)
+            return Error{path + ": " + at("nodes", k) + " is its own ancestor (its children lead back to it)"};
+        for (k = i; state[k] == 1; k = static_cast<size_t>(parent[k])) {
+            state[k] = 2;
+            if (parent[k] < 0) break;
+        }
+    }
+    return parent;
+}
+
+// Each node reachable from the scene once, parents before children, with its world transform
+// taken along its parent chain. A scene that lists a node which is also another node's child
+// (SCENE_NON_ROOT_NODE) reaches that node twice: it is drawn once. Linear in the nodes, however
+// deep their chains.
+Result<std::vector<DrawnNode>> drawnNodes(const std::string& path, const tinygltf::Model& gltf) {
+    const size_t n = gltf.nodes.size();
+    Result<std::vector<int>> parents = nodeParents(path, gltf);
+    if (!parents) return Error{parents.error()};
+    const std::vector<int>& parent = *parents;
+    if (gltf.defaultScene >= 0 && size_t(gltf.defaultScene) >= gltf.scenes.size())
+        return Error{path + ": scene is " + std::to_string(gltf.defaultScene) + ", but there are " +
+                     std::to_string(gltf.scenes.size()) + " scenes"};
     std::vector<int> roots;
     if (!gltf.scenes.empty()) {
-        size_t scene = gltf.defaultScene >= 0 && size_t(gltf.defaultScene) < gltf.scenes.size()
-                           ? size_t(gltf.defaultScene)
-                           : 0;
+        const size_t scene = gltf.defaultScene >= 0 ? size_t(gltf.defaultScene) : 0;
         for (size_t k = 0; k < gltf.scenes[scene].nodes.size(); ++k) {
             int node = gltf.scenes[scene].nodes[k];
             if (node < 0 || static_cast<size_t>(node) >= n)
@@ -323,27 +466,32 @@ Result<std::vector<DrawnNode>> drawnNodes(const std::string& path, const tinyglt
         for (size_t i = 0; i < n; ++i)
             if (parent[i] < 0) roots.push_back(static_cast<int>(i));
     }
-    std::vector<glm::mat4> local(n);
+    // World transforms of every node, from each true root down (every node has one).
+    std::vector<glm::mat4> world(n);
+    std::vector<int> stack;
     for (size_t i = 0; i < n; ++i) {
         Result<glm::mat4> m = localMatrix(path, gltf.nodes[i], i);
         if (!m) return Error{m.error()};
-        local[i] = *m;
+        world[i] = *m;
+        if (parent[i] < 0) stack.push_back(static_cast<int>(i));
+    }
+    while (!stack.empty()) {
+        const size_t node = static_cast<size_t>(stack.back());
+        stack.pop_back();
+        for (int c : gltf.nodes[node].children) {
+            world[static_cast<size_t>(c)] = world[node] * world[static_cast<size_t>(c)];
+            stack.push_back(c);
+        }
     }
     std::vector<DrawnNode> drawn;
     std::vector<bool> visited(n, false);
-    std::vector<int> stack(roots.rbegin(), roots.rend());
+    stack.assign(roots.rbegin(), roots.rend());
     while (!stack.empty()) {
         size_t node = static_cast<size_t>(stack.back());
         stack.pop_back();
         if (visited[node]) continue;
         visited[node] = true;
-        DrawnNode d{static_cast<uint32_t>(node), local[node]};
-        size_t steps = 0;
-        for (int p = parent[node]; p >= 0; p = parent[static_cast<size_t>(p)]) {
-            if (++steps > n) return Error{path + ": " + at("nodes", node) + " is its own ancestor"};
-            d.world = local[static_cast<size_t>(p)] * d.world;
-        }
-        drawn.push_back(d);
+        drawn.push_back(DrawnNode{static_cast<uint32_t>(node), world[node]});
         const std::vector<int>& children = gltf.nodes[node].children;
         for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back(*c);
     }
@@ -428,7 +576,7 @@ struct RawAttributes {
 };
 
 Result<RawAttributes> readAttributes(PrimitiveContext& ctx, const tinygltf::Primitive& prim,
-                                     const std::string& where, int texCoord) {
+                                     const std::string& where, int texCoord, bool textured) {
     RawAttributes raw;
     auto attribute = [&](const char* name) {
         auto it = prim.attributes.find(name);
@@ -471,6 +619,10 @@ Result<RawAttributes> readAttributes(PrimitiveContext& ctx, const tinygltf::Prim
         {"NORMAL", {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, &raw.normals},
         {"TEXCOORD_" + std::to_string(texCoord), {TINYGLTF_TYPE_VEC2}, normalized, &raw.uvs},
         {"COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4}, normalized, &raw.colors}};
+    if (textured && attribute(optional[1].name.c_str()) == -2)
+        return Error{ctx.path + ": " + where + " has no " + optional[1].name + ", which " +
+                     at("materials", size_t(prim.material)) +
+                     ".pbrMetallicRoughness.baseColorTexture.texCoord names"};
     for (const Optional& o : optional) {
         int index = attribute(o.name.c_str());
         if (index == -2) continue;
@@ -547,8 +699,8 @@ Result<bool> readPrimitive(PrimitiveContext& ctx, const DrawnNode& drawn, uint32
         return Error{ctx.path + ": " + where + ".material " + std::to_string(prim.material) +
                      " is not below the " + std::to_string(ctx.gltf.materials.size()) + " materials"};
     int material = materialFor(ctx, prim.material);
-    int texCoord = prim.material >= 0 ? ctx.uses[static_cast<size_t>(prim.material)].texCoord : 0;
-    Result<RawAttributes> raw = readAttributes(ctx, prim, where, texCoord);
+    const MaterialUse use = prim.material >= 0 ? ctx.uses[static_cast<size_t>(prim.material)] : MaterialUse{};
+    Result<RawAttributes> raw = readAttributes(ctx, prim, where, use.texCoord, use.textured);
     if (!raw) return Error{raw.error()};
     if (raw->triangles.empty()) {
         ctx.out.warnings.push_back(where + ": no triangles");

@@ -7,7 +7,9 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "engine/base/input_file.h"
 #include "engine/model/accessor.h"
+#include "engine/model/model.h"
 #include "engine/model/tinygltf_include.h"
 
 namespace frond {
@@ -18,21 +20,42 @@ constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
 constexpr int kUByte = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
 constexpr int kUShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
 
+// No file beside the one read: an export embeds its buffer (a .glb's chunk or a data: URI).
+bool refuseFile(const std::string&, void*) { return false; }
+std::string keepPath(const std::string& path, void*) { return path; }
+bool refuseRead(std::vector<unsigned char>*, std::string* err, const std::string& path, void*) {
+    if (err) *err = path + ": an exported file names no other file";
+    return false;
+}
+bool refuseWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (err) *err = "the skin reader writes nothing";
+    return false;
+}
+
 // Images play no part in the rig: accept and drop them.
 bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                void*) {
     return true;
 }
 
+// frond's own exports are read as any model is (engine/base/input_file.h): a regular file under
+// the model size limit, JSON no deeper than kMaxJsonDepth, and no file but this one opened (an
+// export embeds its buffer).
 Result<tinygltf::Model> parse(const std::string& path) {
+    Result<std::string> bytes = readInputFile(path, defaultModelOptions().maxFileBytes, "model");
+    if (!bytes) return Error{bytes.error()};
+    if (std::optional<size_t> deep = findTooDeep(*bytes)) return Error{path + ": " + tooDeepMessage(*deep)};
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(skipImage, nullptr);
+    loader.SetFsCallbacks({refuseFile, keepPath, refuseRead, refuseWrite, nullptr});
     tinygltf::Model gltf;
     std::string err, warn;
-    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&gltf, &err, &warn, path)
-                                  : loader.LoadASCIIFromFile(&gltf, &err, &warn, path);
+    const auto* data = reinterpret_cast<const unsigned char*>(bytes->data());
+    const auto size = static_cast<unsigned>(bytes->size());
+    const bool ok = ext == ".glb" ? loader.LoadBinaryFromMemory(&gltf, &err, &warn, data, size, ".")
+                                  : loader.LoadASCIIFromString(&gltf, &err, &warn, bytes->data(), size, ".");
     if (!ok) {
         std::replace(err.begin(), err.end(), '\n', ' ');
         return Error{path + ": " + (err.empty() ? std::string("cannot parse as glTF") : err)};

@@ -1,20 +1,64 @@
 #include "engine/scene/scene.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "engine/base/input_file.h"
 
 namespace frond {
 
 using nlohmann::json;
 
 namespace {
+
+// How much of a value or key a message shows: a wrong-typed 20 MB array is one short line.
+constexpr size_t kShownChars = 48;
+
+// `text` cut to kShownChars (at a UTF-8 boundary), "..." marking the cut; control characters
+// (a key may hold a newline) shown as '?' so that a message stays one line.
+std::string cut(const std::string& text) {
+    size_t end = text.size();
+    if (end > kShownChars) {
+        end = kShownChars;
+        while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
+    }
+    std::string out = text.substr(0, end);
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    return end < text.size() ? out + "..." : out;
+}
+
+// Appends `v` as JSON (dump()'s compact form) until `out` is longer than the shown prefix, so
+// that no more of a large value is ever serialised. The depth is bounded by kMaxJsonDepth.
+void appendBrief(const json& v, std::string& out) {
+    if (out.size() > kShownChars) return;
+    if (v.is_array() || v.is_object()) {
+        out += v.is_array() ? '[' : '{';
+        bool first = true;
+        for (auto it = v.begin(); it != v.end() && out.size() <= kShownChars; ++it, first = false) {
+            if (!first) out += ',';
+            if (v.is_object()) out += json(cut(it.key())).dump(-1, ' ', false, json::error_handler_t::replace) + ":";
+            appendBrief(*it, out);
+        }
+        if (out.size() <= kShownChars) out += v.is_array() ? ']' : '}';
+    } else if (v.is_string()) {
+        out += json(cut(v.get_ref<const std::string&>())).dump(-1, ' ', false, json::error_handler_t::replace);
+    } else {
+        out += v.dump();
+    }
+}
+
+// `v` for a message: its JSON, cut to a short prefix.
+std::string brief(const json& v) {
+    std::string out;
+    appendBrief(v, out);
+    return cut(out);
+}
 
 // Reads fields of one JSON document, remembering the first error with its JSON path.
 struct Reader {
@@ -28,14 +72,14 @@ struct Reader {
 
     // `j` must be an object whose keys are all in `keys`.
     bool object(const json& j, const std::string& path, std::initializer_list<const char*> keys) {
-        if (!j.is_object()) return fail(path, "expected an object, got " + j.dump());
+        if (!j.is_object()) return fail(path, "expected an object, got " + brief(j));
         for (auto it = j.begin(); it != j.end(); ++it) {
             bool known = false;
             for (const char* k : keys) known = known || it.key() == k;
             if (!known) {
                 std::string list;
                 for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + k;
-                return fail(path + "." + it.key(), "unknown key (expected one of: " + list + ")");
+                return fail(path + "." + cut(it.key()), "unknown key (expected one of: " + list + ")");
             }
         }
         return true;
@@ -46,10 +90,10 @@ struct Reader {
         if (!j.contains(key)) return true;
         const json& v = j[key];
         const std::string where = path + "." + key;
-        if (!v.is_number()) return fail(where, "expected a number, got " + v.dump());
+        if (!v.is_number()) return fail(where, "expected a number, got " + brief(v));
         const double d = v.get<double>();
         if (!std::isfinite(d) || d < lo || d > hi)
-            return fail(where, "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + v.dump());
+            return fail(where, "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + brief(v));
         out = float(d);
         return true;
     }
@@ -58,11 +102,11 @@ struct Reader {
         if (!j.contains(key)) return true;
         const json& v = j[key];
         const std::string where = path + "." + key;
-        if (!v.is_number_integer()) return fail(where, "expected an integer, got " + v.dump());
+        if (!v.is_number_integer()) return fail(where, "expected an integer, got " + brief(v));
         const long long i = v.get<long long>();
         if (i < lo || i > hi)
             return fail(where, "expected an integer in [" + std::to_string(lo) + ", " +
-                                   std::to_string(hi) + "], got " + v.dump());
+                                   std::to_string(hi) + "], got " + brief(v));
         out = int(i);
         return true;
     }
@@ -70,7 +114,7 @@ struct Reader {
     bool boolean(const json& j, const char* key, const std::string& path, bool& out) {
         if (!j.contains(key)) return true;
         if (!j[key].is_boolean())
-            return fail(path + "." + key, "expected true or false, got " + j[key].dump());
+            return fail(path + "." + key, "expected true or false, got " + brief(j[key]));
         out = j[key].get<bool>();
         return true;
     }
@@ -82,13 +126,13 @@ struct Reader {
         const json& v = j[key];
         const std::string where = path + "." + key;
         if (!v.is_array() || v.size() != 3)
-            return fail(where, "expected [x, y, z], got " + v.dump());
+            return fail(where, "expected [x, y, z], got " + brief(v));
         for (int i = 0; i < 3; ++i) {
             if (!v[size_t(i)].is_number() || !std::isfinite(v[size_t(i)].get<double>()) ||
                 v[size_t(i)].get<double>() < lo || v[size_t(i)].get<double>() > hi)
                 return fail(where + "[" + std::to_string(i) + "]",
                             "expected a number in [" + fmt(lo) + ", " + fmt(hi) + "], got " +
-                                v[size_t(i)].dump());
+                                brief(v[size_t(i)]));
             out[i] = v[size_t(i)].get<float>();
         }
         return true;
@@ -169,19 +213,19 @@ bool readRender(Reader& r, const json& j, Scene& scene) {
           r.number(j, "lod_pixels", p, d.lodPixels, 0.01, 1000.0)))
         return false;
     if (j.contains("cull")) {
-        if (!j["cull"].is_boolean()) return r.fail(p + ".cull", "expected true or false, got " + j["cull"].dump());
+        if (!j["cull"].is_boolean()) return r.fail(p + ".cull", "expected true or false, got " + brief(j["cull"]));
         d.cull = j["cull"].get<bool>();
     }
     if (j.contains("lod")) {
         const json& l = j["lod"];
         if (!(l.is_string() && parseLod(l.get<std::string>(), d.lod)) &&
             !(l.is_number_integer() && parseLod(l.dump(), d.lod)))
-            return r.fail(p + ".lod", "expected \"auto\", \"off\" or a level 0 to 3, got " + l.dump());
+            return r.fail(p + ".lod", "expected \"auto\", \"off\" or a level 0 to 3, got " + brief(l));
     }
     if (!j.contains("samples")) return true;
     const json& s = j["samples"];
     if (!s.is_number_integer() || !(s == 1 || s == 2 || s == 4 || s == 8))
-        return r.fail(p + ".samples", "expected 1, 2, 4 or 8, got " + s.dump());
+        return r.fail(p + ".samples", "expected 1, 2, 4 or 8, got " + brief(s));
     d.samples = s.get<int>();
     return true;
 }
@@ -196,7 +240,7 @@ bool readPose(Reader& r, const json& j, Scene& scene) {
         else if (k == "rest") d.kind = PoseKind::Rest;
         else if (k == "bend") d.kind = PoseKind::Bend;
         else if (k == "sway") d.kind = PoseKind::Sway;
-        else return r.fail(p + ".kind", "expected \"sim\", \"rest\", \"bend\" or \"sway\", got " + k.dump());
+        else return r.fail(p + ".kind", "expected \"sim\", \"rest\", \"bend\" or \"sway\", got " + brief(k));
     }
     return r.number(j, "bend_degrees", p, d.bendDegrees, -90.0, 90.0) &&
            r.number(j, "sway_period", p, d.swayPeriod, 0.01, 1000.0);
@@ -207,7 +251,7 @@ bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneD
     if (!r.object(j, p, {"file", "parts"})) return false;
     if (j.contains("file")) {
         if (!j["file"].is_string() || j["file"].get<std::string>().empty())
-            return r.fail(p + ".file", "expected a path to a .gltf or .glb file, got " + j["file"].dump());
+            return r.fail(p + ".file", "expected a path to a .gltf or .glb file, got " + brief(j["file"]));
         const std::filesystem::path file = j["file"].get<std::string>();
         scene.model.file = file.is_absolute() || sceneDir.empty() ? file.string()
                                                                   : (std::filesystem::path(sceneDir) / file).string();
@@ -217,12 +261,12 @@ bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneD
         if (!parts.is_object())
             return r.fail(p + ".parts", "expected an object of name: \"stem\" | \"leaf\" | \"static\"");
         for (auto it = parts.begin(); it != parts.end(); ++it) {
-            const std::string where = p + ".parts." + it.key();
+            const std::string where = p + ".parts." + cut(it.key());
             PartKind kind;
             if (*it == "stem") kind = PartKind::Stem;
             else if (*it == "leaf") kind = PartKind::Leaf;
             else if (*it == "static") kind = PartKind::Static;
-            else return r.fail(where, "expected \"stem\", \"leaf\" or \"static\", got " + it->dump());
+            else return r.fail(where, "expected \"stem\", \"leaf\" or \"static\", got " + brief(*it));
             scene.model.parts.emplace_back(it.key(), kind);
         }
     }
@@ -252,7 +296,7 @@ bool readRigidity(Reader& r, const json& j, const std::string& p, RigidityDef& d
         else if (k == "linear") d.profile = RigidityProfile::Linear;
         else if (k == "constant") d.profile = RigidityProfile::Constant;
         else return r.fail(p + ".profile", "expected \"inverse_distance\", \"linear\" or "
-                                           "\"constant\", got " + k.dump());
+                                           "\"constant\", got " + brief(k));
     }
     return r.vec3(j, "rigidity", p, d.rigidity, 1e-6, 1e6) &&
            r.number(j, "root_ratio", p, d.rootRatio, 1.0, 1000.0);
@@ -266,7 +310,7 @@ bool readMotion(Reader& r, const json& j, Scene& scene) {
     if (j.contains("sim")) {
         const json& k = j["sim"];
         if (!k.is_string() || !parseSimPath(k.get<std::string>(), scene.sim))
-            return r.fail(p + ".sim", "expected \"cpu\", \"gpu\" or \"scalar\", got " + k.dump());
+            return r.fail(p + ".sim", "expected \"cpu\", \"gpu\" or \"scalar\", got " + brief(k));
     }
     return (!j.contains("stem") || readRigidity(r, j["stem"], p + ".stem", d.stem)) &&
            (!j.contains("leaf") || readRigidity(r, j["leaf"], p + ".leaf", d.leaf)) &&
@@ -310,7 +354,7 @@ bool readWind(Reader& r, const json& j, Scene& scene) {
 // pushes, colliders and rain (engine/sim/forces.h); validateForcesDef checks what ranges cannot
 // (t1 after t0, keys in order), with the same JSON paths.
 bool readPushes(Reader& r, const json& j, Scene& scene) {
-    if (!j.is_array()) return r.fail("pushes", "expected a list of pushes, got " + j.dump());
+    if (!j.is_array()) return r.fail("pushes", "expected a list of pushes, got " + brief(j));
     for (size_t i = 0; i < j.size(); ++i) {
         const std::string p = "pushes[" + std::to_string(i) + "]";
         PushDef push;
@@ -330,7 +374,7 @@ bool readPushes(Reader& r, const json& j, Scene& scene) {
 }
 
 bool readColliders(Reader& r, const json& j, Scene& scene) {
-    if (!j.is_array()) return r.fail("colliders", "expected a list of colliders, got " + j.dump());
+    if (!j.is_array()) return r.fail("colliders", "expected a list of colliders, got " + brief(j));
     for (size_t i = 0; i < j.size(); ++i) {
         const std::string p = "colliders[" + std::to_string(i) + "]";
         ColliderDef c;
@@ -375,6 +419,11 @@ Scene defaultScene() { return Scene{}; }
 
 Result<Scene> parseScene(const std::string& text, const std::string& name) {
     const std::string sceneDir = std::filesystem::path(name).parent_path().string();
+    // nlohmann's parser would stop at a NUL and ignore the rest; its printer and destructor
+    // recurse, so the depth is bounded before it runs.
+    if (const size_t nul = text.find('\0'); nul != std::string::npos)
+        return Error{name + ": a NUL byte at byte " + std::to_string(nul) + " (a scene file is JSON text)"};
+    if (std::optional<size_t> deep = findTooDeep(text)) return Error{name + ": " + tooDeepMessage(*deep)};
     json doc;
     try {
         doc = json::parse(text);
@@ -389,6 +438,9 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     Scene scene = defaultScene();
     bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "motion", "wind", "model",
                                   "pushes", "colliders", "rain", "$schema", "description"});
+    for (const char* key : {"description", "$schema"})
+        if (ok && doc.contains(key) && !doc[key].is_string())
+            ok = r.fail(key, "expected a string, got " + brief(doc[key]));
     if (ok && doc.contains("plant")) ok = readPlant(r, doc["plant"], scene);
     if (ok && doc.contains("camera")) ok = readCamera(r, doc["camera"], scene);
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
@@ -406,11 +458,9 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
 }
 
 Result<Scene> loadScene(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Error{path + ": cannot open scene file (" + std::strerror(errno) + ")"};
-    std::stringstream text;
-    text << in.rdbuf();
-    return parseScene(text.str(), path);
+    Result<std::string> text = readInputFile(path, kMaxSceneBytes, "scene file");
+    if (!text) return Error{text.error()};
+    return parseScene(*text, path);
 }
 
 }  // namespace frond

@@ -86,7 +86,9 @@ Scene defaultScene();
 bool parseLod(const std::string& text, int& out);
 const char* lodName(int lod);  // "auto", "off", "1", "2", "3"
 
-// Reads `path` over the defaults. Unknown keys are errors (a typo must not be ignored).
+// Reads `path` over the defaults. Unknown keys are errors (a typo must not be ignored), and so
+// are a path that is not a regular file, a file over kMaxSceneBytes, a NUL byte and JSON nested
+// deeper than kMaxJsonDepth (engine/base/input_file.h); values in messages are cut short.
 Result<Scene> loadScene(const std::string& path);
 // The same from JSON text; `name` is used in messages in place of a path.
 Result<Scene> parseScene(const std::string& text, const std::string& name);
@@ -98,5 +100,6 @@ inline constexpr int kMaxFrames = 100000;
 inline constexpr int kMaxLeaves = 1000;
 inline constexpr int kMaxPlants = 100000;
 inline constexpr int kMaxVariants = 64;
+inline constexpr uint64_t kMaxSceneBytes = 16u << 20;  // a scene file, bytes
 
 }  // namespace frond
