@@ -222,6 +222,7 @@ Result<tinygltf::Model> parseFile(const std::string& path, const ModelOptions& o
     // tinygltf parses extras recursively: the depth is bounded before it sees the text.
     if (std::optional<size_t> deep = findTooDeep(json))
         return Error{path + ": " + tooDeepMessage(*deep + size_t(json.data() - bytes->data()))};
+    if (std::optional<std::string> broken = checkGltfSchema(json)) return Error{path + ": " + *broken};
     LoadContext ctx;
     ctx.folder = std::filesystem::path(path).parent_path().string();
     if (ctx.folder.empty()) ctx.folder = ".";

@@ -412,5 +412,26 @@ TEST(HostileModel, TextureOverTheSizeLimitIsRefused) {
     expectModelError(b.writeGltf(dir, "huge"), {"images[0]", "8193x1", "8192 pixels a side"});
 }
 
+// ---- fields tinygltf reports without a place, or drops ----
+
+TEST(HostileModel, BadAccessorCountNamesTheAccessorAndValue) {
+    GltfBuilder b = oneTriangle();
+    b.doc["accessors"][1]["count"] = -1;
+    expectModelError(b.writeGltf(test::testDirectory(), "count"), {"accessors[1].count is -1", "integer >= 1"});
+}
+
+TEST(HostileModel, AttributeThatIsNotAnIndexIsRefusedNotDropped) {
+    GltfBuilder b = oneTriangle();
+    b.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = "a";
+    expectModelError(b.writeGltf(test::testDirectory(), "attribute"),
+                     {"meshes[0].primitives[0].attributes.POSITION is \"a\"", "accessor index"});
+}
+
+TEST(HostileModel, MissingBufferViewLengthIsNamed) {
+    GltfBuilder b = oneTriangle();
+    b.doc["bufferViews"][0].erase("byteLength");
+    expectModelError(b.writeGltf(test::testDirectory(), "length"), {"bufferViews[0].byteLength is missing"});
+}
+
 }  // namespace
 }  // namespace frond
