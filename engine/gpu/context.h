@@ -14,7 +14,8 @@
 namespace frond::gpu {
 
 // Aborts with the expression, file:line and the VkResult's name, in every build type. For
-// results a user cannot cause; swapchain results are handled by their callers.
+// results a user cannot cause; swapchain results are handled by their callers. Out of host or
+// device memory, which a user can cause, throws OutOfMemory (engine/base/memory.h) instead.
 #define VK_CHECK(call)                                                              \
     do {                                                                            \
         VkResult vkCheckResult_ = (call);                                           \

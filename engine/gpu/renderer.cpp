@@ -362,6 +362,35 @@ void destroySlot(const Context& ctx, FrameSlot& slot) {
     destroySlotImages(ctx, slot);
 }
 
+// Refuses (OutOfMemory) a renderer whose buffers and images would not fit in the device's
+// memory, before any is allocated: per frame in flight the segment matrices, the CPU path's
+// skinned vertices, the draw lists (two lists of 4 levels per plant) and the images (colour and
+// depth at r.samples, the resolved image and its readback); once, the rest mesh (positions,
+// normals, tags and colours, uvs: 40 bytes a vertex) and its indices.
+void requireRendererMemory(const Context& ctx, const Renderer& r) {
+    const Geometry& g = r.geometry;
+    uint64_t worldVertices = 0, vertices = 0, indices = 0;
+    for (const Instance& inst : g.instances) worldVertices += g.meshes[inst.mesh].positions.size();
+    for (const MeshData& m : g.meshes) {
+        vertices += m.positions.size();
+        indices += m.indices.size();
+        for (const MeshLevel& level : m.levels) indices += level.indices.size();
+    }
+    const uint64_t pixels = uint64_t(r.options.size.width) * r.options.size.height;
+    const uint64_t samples = uint64_t(r.samples);
+    uint64_t slot = uint64_t(g.segmentCount) * sizeof(SegmentMatrix) + g.instances.size() * 2 * kViewLevels * 4 +
+                    pixels * 4 * samples * (samples > 1 ? 2 : 1);
+    if (r.options.cpuPath) slot += worldVertices * 2 * sizeof(glm::vec3);
+    if (r.options.offscreen) slot += pixels * 4 * (r.options.readback ? 2 : 1);
+    const uint64_t total = slot * r.options.framesInFlight + vertices * 40 + indices * 4;
+    std::string what = "drawing " + std::to_string(g.instances.size()) + " plants (" +
+                       std::to_string(g.segmentCount) + " segments";
+    if (r.options.cpuPath) what += ", " + std::to_string(worldVertices) + " vertices skinned on the CPU";
+    what += ") at " + std::to_string(r.options.size.width) + "x" + std::to_string(r.options.size.height) + ", " +
+            std::to_string(samples) + " sample(s), " + std::to_string(r.options.framesInFlight) + " frames in flight";
+    requireDeviceMemory(ctx, total, what);
+}
+
 }  // namespace
 
 const char* skinningName(Skinning skinning) {
@@ -378,6 +407,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     r.options = options;
     r.geometry = std::move(geometry);
     r.samples = pickSamples(ctx, options.samples == 0 ? defaultSamples(ctx) : options.samples);
+    requireRendererMemory(ctx, r);
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;

@@ -1,6 +1,10 @@
 #include "engine/gpu/resources.h"
 
+#include <algorithm>
 #include <cstring>
+#include <vector>
+
+#include "engine/base/memory.h"
 
 namespace frond::gpu {
 
@@ -15,6 +19,44 @@ uint32_t findMemoryType(const Context& ctx, uint32_t typeBits, VkMemoryPropertyF
         if (fallback == 0) break;
     }
     vkCheckFailed("findMemoryType", __FILE__, __LINE__, VK_ERROR_OUT_OF_DEVICE_MEMORY);
+}
+
+namespace {
+
+bool hasDeviceExtension(const Context& ctx, const char* name) {
+    uint32_t count = 0;
+    vkEnumerateDeviceExtensionProperties(ctx.physicalDevice, nullptr, &count, nullptr);
+    std::vector<VkExtensionProperties> extensions(count);
+    vkEnumerateDeviceExtensionProperties(ctx.physicalDevice, nullptr, &count, extensions.data());
+    for (const VkExtensionProperties& e : extensions)
+        if (std::strcmp(e.extensionName, name) == 0) return true;
+    return false;
+}
+
+}  // namespace
+
+uint64_t availableDeviceMemory(const Context& ctx) {
+    VkPhysicalDeviceMemoryBudgetPropertiesEXT budget = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MEMORY_BUDGET_PROPERTIES_EXT};
+    VkPhysicalDeviceMemoryProperties2 props = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MEMORY_PROPERTIES_2};
+    const bool budgets = hasDeviceExtension(ctx, VK_EXT_MEMORY_BUDGET_EXTENSION_NAME);
+    if (budgets) props.pNext = &budget;
+    vkGetPhysicalDeviceMemoryProperties2(ctx.physicalDevice, &props);
+    uint64_t best = 0;
+    for (uint32_t h = 0; h < props.memoryProperties.memoryHeapCount; ++h) {
+        if (!(props.memoryProperties.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)) continue;
+        uint64_t left = props.memoryProperties.memoryHeaps[h].size;
+        if (budgets) left = budget.heapBudget[h] > budget.heapUsage[h] ? budget.heapBudget[h] - budget.heapUsage[h] : 0;
+        best = std::max(best, left);
+    }
+    if (ctx.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) best = std::min(best, availableMemory());
+    return best;
+}
+
+void requireDeviceMemory(const Context& ctx, uint64_t bytes, const std::string& what) {
+    const uint64_t available = availableDeviceMemory(ctx);
+    if (bytes <= available) return;
+    throw OutOfMemory(what + " needs about " + formatBytes(bytes) + " of device memory; " +
+                      ctx.properties.deviceName + " has " + formatBytes(available) + " available");
 }
 
 Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use) {
@@ -43,6 +85,7 @@ Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags us
                               visible);
         break;
     }
+    requireDeviceMemory(ctx, req.size, "a buffer of " + formatBytes(req.size));
     VkMemoryAllocateInfo alloc = {VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     alloc.allocationSize = req.size;
     alloc.memoryTypeIndex = type;
@@ -91,6 +134,8 @@ Image createImage(const Context& ctx, VkExtent2D extent, VkFormat format, VkImag
 
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device, img.image, &req);
+    requireDeviceMemory(ctx, req.size,
+                        "an image of " + std::to_string(extent.width) + "x" + std::to_string(extent.height));
     VkMemoryAllocateInfo alloc = {VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     alloc.allocationSize = req.size;
     alloc.memoryTypeIndex =

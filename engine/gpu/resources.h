@@ -1,6 +1,9 @@
 // Buffers and images as plain structs of handles with a create/destroy pair.
 #pragma once
 
+#include <cstdint>
+#include <string>
+
 #include "engine/gpu/context.h"
 
 namespace frond::gpu {
@@ -60,6 +63,16 @@ void destroyImage(const Context& ctx, Image& image);
 
 uint32_t findMemoryType(const Context& ctx, uint32_t typeBits, VkMemoryPropertyFlags wanted,
                         VkMemoryPropertyFlags fallback = 0);
+
+// Device memory ctx's device may still give: its largest device-local heap's budget less its
+// use (VK_EXT_memory_budget) or, without that extension, the heap's size; on a CPU device
+// (lavapipe), whose device memory is this process's own, no more than availableMemory()
+// (engine/base/memory.h) either.
+uint64_t availableDeviceMemory(const Context& ctx);
+// Throws OutOfMemory "<what> needs about N of device memory; <device> has M available" when
+// `bytes` is more than availableDeviceMemory(ctx). createBuffer and createImage check each
+// allocation so; callers check the sum of theirs first, to say what was asked.
+void requireDeviceMemory(const Context& ctx, uint64_t bytes, const std::string& what);
 
 // An image layout transition as one synchronization2 barrier.
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,

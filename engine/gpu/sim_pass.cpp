@@ -157,16 +157,21 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     createStorageComputePipeline(ctx, sim_comp, sizeof(sim_comp), kBindings, sizeof(SimConstants), pass.setLayout,
                                  pass.layout, pass.pipeline);
 
-    uploadConstants(ctx, pass, stage, pass.constantBase);
     const VkDeviceSize stateBytes = VkDeviceSize(std::max(pass.segmentCount, 1u)) * sizeof(SimSegmentState);
     const VkDeviceSize plantBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * sizeof(SimPlant);
+    const VkDeviceSize windBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps * sizeof(glm::vec4);
+    // The state, the plants and their readback, and each slot's winds, before any is allocated
+    // (the constants are per segment of the few variants, not of the field).
+    requireDeviceMemory(ctx, 2 * (stateBytes + plantBytes) + outputs.size() * windBytes,
+                        "the compute pass over " + std::to_string(pass.plantCount) + " plants (" +
+                            std::to_string(pass.segmentCount) + " segments, --sim gpu)");
+    uploadConstants(ctx, pass, stage, pass.constantBase);
     pass.state = createBuffer(ctx, stateBytes, kStorage | kTransfer, MemoryUse::Device);
     pass.plants = createBuffer(ctx, plantBytes, kStorage | kTransfer, MemoryUse::Device);
     pass.readback = createBuffer(ctx, stateBytes + plantBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
     const uint32_t slots = uint32_t(outputs.size());
     pass.descriptorPool = createStoragePool(ctx, slots, kBindings);
     pass.slots.resize(slots);
-    const VkDeviceSize windBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps * sizeof(glm::vec4);
     for (uint32_t i = 0; i < slots; ++i) {
         pass.slots[i].winds = createBuffer(ctx, windBytes, kStorage, MemoryUse::Upload);
         // Only a stage with forces writes records; the others bind one unread record.

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <bit>
+#include <limits>
 #include <string>
 #include <numbers>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "engine/base/memory.h"
 #include "engine/model/model.h"
 #include "engine/plant/random.h"
 #include "engine/camera/camera.h"
@@ -134,12 +136,41 @@ namespace {
 Result<bool> createSims(Stage& s);
 }  // namespace
 
+namespace {
+
+// Host bytes a segment of the field takes once its motion runs: the stage's arrays (local,
+// matrices, worldRotation, posedOrigin: 92), a SimState's per-segment vectors (about 184:
+// measured 180 a segment on --sim scalar) and a batch's lanes (19 state and 7 scratch floats);
+// and a plant's own (its SimState's vectors and fixed fields, placement, wind, forces). The
+// estimate assumes the motion runs, as it does unless a test pose is asked for.
+constexpr uint64_t kFieldBytesPerSegment =
+    2 * sizeof(glm::quat) + sizeof(SegmentMatrix) + sizeof(glm::vec3) + 184 + 26 * sizeof(float);
+constexpr uint64_t kFieldBytesPerPlant = 4096;
+
+// Refuses (OutOfMemory) a field whose segments would not fit in memory, or not in the 32-bit
+// segment index that every path and shader uses, before any of it is allocated.
+void requireFieldMemory(const Stage& s, int segments) {
+    uint64_t total = 0;
+    for (const PlantInstance& p : s.plants) total += s.variants[p.variant].skeleton.segments.size();
+    const uint64_t plants = s.plants.size();
+    const std::string what = std::to_string(plants) + " plants of " +
+                             std::to_string(plants ? total / plants : 0) + " segments (" +
+                             std::to_string(segments) + " per stem or leaf: --plants, --segments, or the "
+                             "scene's field.plants, segments)";
+    if (total > std::numeric_limits<uint32_t>::max())
+        throw OutOfMemory(what + " are " + std::to_string(total) + " segments, more than the 2^32 a field can index");
+    requireMemory(total * kFieldBytesPerSegment + plants * kFieldBytesPerPlant, what);
+}
+
+}  // namespace
+
 Result<bool> resegmentStage(Stage& s, int segments) {
     for (PlantVariant& v : s.variants) {
         v.skeleton = segmentPlant(v.mesh, segments);
         tagVertices(v.mesh, v.skeleton, v.tags);
         v.reach = poseReach(v.skeleton, v.mesh.positions, v.tags);
     }
+    requireFieldMemory(s, segments);
     uint32_t base = 0;
     for (PlantInstance& p : s.plants) {
         p.segmentBase = base;

@@ -88,7 +88,9 @@ struct Stage {
 };
 
 // Lays out scene.field.plants generated plants; deterministic in scene.plant.seed and
-// scene.field.seed. Ignores scene.model.
+// scene.field.seed. Ignores scene.model. A field whose poses and motion would not fit in the
+// memory left (engine/base/memory.h) throws OutOfMemory before its arrays are allocated; so
+// do buildStage, createModelStage and resegmentStage.
 Stage createStage(const Scene& scene);
 
 // The stage of a scene: its model file's plant when scene.model.file is set (every plant of the
