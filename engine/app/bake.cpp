@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/base/interrupt.h"
+
 namespace frond::app {
 
 size_t bakedFrameCount(double seconds, double fps) { return size_t(std::floor(seconds * fps + 1e-9)) + 1; }
@@ -27,6 +29,10 @@ Result<BakedClip> bakeMotion(Stage& stage, double seconds, double fps) {
     clip.local.reserve(clip.frames * clip.segments);
     const double dt = double(stage.motion.def.dt);
     for (size_t k = 0; k < clip.frames; ++k) {
+        if (interruptSignal() != 0) {
+            clip.frames = k;  // what was baked: the caller sees the interrupt and writes nothing
+            break;
+        }
         const double t = double(k) / fps;
         while (stage.motion.time + 0.5 * dt <= t)
             if (Result<bool> ok = stepStage(stage); !ok) return Error{ok.error()};

@@ -19,7 +19,8 @@ std::string checkClipSize(double seconds, double fps, size_t joints);
 // Frame k is the pose at t = k / fps: the simulation after the whole number of fixed steps
 // nearest to t (so at an fps that divides 1 / dt, exactly t). The stage's motion model must
 // be running and at t = 0; it is advanced to `seconds`. A step the motion model refuses is
-// the Error.
+// the Error. Once an interrupt was asked for (engine/base/interrupt.h) it stops: the clip holds
+// the frames baked, fewer than asked.
 Result<BakedClip> bakeMotion(Stage& stage, double seconds, double fps);
 
 }  // namespace frond::app

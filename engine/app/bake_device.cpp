@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/base/interrupt.h"
 #include "engine/gpu/sim_pass.h"
 
 namespace frond::app {
@@ -44,6 +45,10 @@ Result<BakedClip> bakeMotionOnDevice(const gpu::Context& ctx, Stage& stage, doub
     const double dt = double(stage.motion.def.dt);
     bool ok = true;
     for (size_t k = 0; k < clip.frames && ok; ++k) {
+        if (interruptSignal() != 0) {
+            clip.frames = k;  // as bakeMotion
+            break;
+        }
         // bakeMotion's rule: step while the next step ends nearer to t than this one.
         const double t = double(k) / fps;
         int64_t steps = 0;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/interrupt.h"
+#include "engine/base/memory.h"
 #include "engine/gpu/scenery.h"
 #include "engine/gpu/stage_geometry.h"
 
@@ -84,6 +86,8 @@ gpu::Renderer createPlayerRenderer(const gpu::Context& ctx, const Player& player
     gpu::Renderer renderer = gpu::createRenderer(ctx, options, gpu::stageGeometry(player.stage));
     if (player.skinning == gpu::Skinning::Static) {
         // Placed once at load, from the pose the player starts in.
+        requireMemory(2 * uint64_t(renderer.worldVertexCount) * sizeof(glm::vec3),
+                      "placing " + std::to_string(renderer.worldVertexCount) + " vertices (--skinning static)");
         std::vector<glm::vec3> world(2 * size_t(renderer.worldVertexCount));
         const std::span<glm::vec3> all(world);
         skinOnCpu(renderer, {all.first(renderer.worldVertexCount), all.subspan(renderer.worldVertexCount)},
@@ -166,17 +170,19 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
     return work;
 }
 
-void playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer,
-                   const gpu::PushConstants& constants, int frames, double frameSeconds,
-                   ThreadPool* pool, std::span<FrameRecord> records,
-                   const std::function<void(int, gpu::FrameSlot&)>& finished) {
+int playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer,
+                  const gpu::PushConstants& constants, int frames, double frameSeconds,
+                  ThreadPool* pool, std::span<FrameRecord> records,
+                  const std::function<void(int, gpu::FrameSlot&)>& finished) {
     const int inFlight = int(renderer.slots.size());
     auto done = [&](int f, gpu::FrameSlot& slot) {
         if (!records.empty()) records[size_t(f)].gpuMs = gpu::gpuMilliseconds(ctx, renderer, uint32_t(f));
         if (finished) finished(f, slot);
     };
     const Clock::time_point start = Clock::now();
-    for (int f = 0; f < frames; ++f) {
+    int played = 0;
+    for (; played < frames && interruptSignal() == 0; ++played) {
+        const int f = played;
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, uint32_t(f));
         if (f >= inFlight) done(f - inFlight, slot);
         const Clock::time_point t0 = Clock::now();
@@ -188,8 +194,9 @@ void playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& rende
             records[size_t(f)].cpuMs = msBetween(t0, Clock::now());
         }
     }
-    for (int f = std::max(0, frames - inFlight); f < frames; ++f)
+    for (int f = std::max(0, played - inFlight); f < played; ++f)
         done(f, gpu::acquireSlot(ctx, renderer, uint32_t(f)));
+    return played;
 }
 
 SwapchainFrame playSwapchainFrame(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer,

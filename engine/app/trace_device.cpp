@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/base/interrupt.h"
 #include "engine/gpu/sim_pass.h"
 #include "engine/stage/stage.h"
 
@@ -47,7 +48,7 @@ Result<SceneTrace> traceSceneOnDevice(const gpu::Context& ctx, const Scene& scen
     const SimState& sim = stage.motion.sims[0];
     out.rows.reserve(size_t(*steps) + 1);
     out.rows.push_back(traceRow(sim, plantWind(stage, 0, 0), out.probe));
-    for (int64_t k = 0; k < *steps; ++k) {
+    for (int64_t k = 0; k < *steps && interruptSignal() == 0; ++k) {
         const glm::vec3 wind = plantWind(stage, 0, k);  // finite: the wind definition was validated
         const std::span<glm::vec4> winds = gpu::prepareSimFrame(pass, 0, 1);
         winds[0] = glm::vec4(wind, 0.0f);

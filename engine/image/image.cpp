@@ -11,19 +11,32 @@
 
 namespace frond {
 
+namespace {
+
+void appendBytes(void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
+}
+
+}  // namespace
+
+Result<std::string> encodePng(const ImageRgba& image) {
+    std::string bytes;
+    const int ok = stbi_write_png_to_func(appendBytes, &bytes, int(image.width), int(image.height), 4,
+                                          image.pixels.data(), int(image.width * 4));
+    if (!ok) return Error{"cannot encode a PNG of " + std::to_string(image.width) + "x" + std::to_string(image.height)};
+    return bytes;
+}
+
+Result<PendingFile> writePngTemporary(const std::string& path, const ImageRgba& image) {
+    Result<std::string> bytes = encodePng(image);
+    if (!bytes) return Error{path + ": " + bytes.error()};
+    return writeTemporaryFile(path, *bytes);
+}
+
 Result<bool> writePng(const std::string& path, const ImageRgba& image) {
-    const std::string tmp = path + ".tmp";
-    const int ok = stbi_write_png(tmp.c_str(), int(image.width), int(image.height), 4,
-                                  image.pixels.data(), int(image.width * 4));
-    if (!ok) {
-        std::remove(tmp.c_str());
-        return Error{path + ": cannot write PNG (" + std::strerror(errno) + ")"};
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        return Error{path + ": cannot write PNG (" + std::strerror(errno) + ")"};
-    }
-    return true;
+    Result<PendingFile> file = writePngTemporary(path, image);
+    if (!file) return Error{file.error()};
+    return commitFile(*file);
 }
 
 Result<ImageRgba> readPng(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/file.h"
 #include "engine/base/result.h"
 
 namespace frond {
@@ -14,8 +15,12 @@ struct ImageRgba {
     std::vector<uint8_t> pixels;  // width * height * 4, rows top to bottom
 };
 
-// Writes to `path` + ".tmp" then renames, so a failed or interrupted write leaves no file that
-// looks complete.
+// The image as PNG file bytes (stb, in memory).
+Result<std::string> encodePng(const ImageRgba& image);
+// Encodes and writes the PNG to a temporary beside `path`, not yet in place (engine/base/file.h:
+// a link or a target that is not a regular file is refused; every write checked).
+Result<PendingFile> writePngTemporary(const std::string& path, const ImageRgba& image);
+// writePngTemporary, then into place: whole or not at all (writeFileAtomically's rules).
 Result<bool> writePng(const std::string& path, const ImageRgba& image);
 Result<ImageRgba> readPng(const std::string& path);
 

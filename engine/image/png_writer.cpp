@@ -35,6 +35,17 @@ bool PngWriter::push(const std::string& path, uint32_t width, uint32_t height,
     return true;
 }
 
+PendingFiles PngWriter::takeFiles() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return count_ == 0; });
+    return std::move(files_);
+}
+
+int PngWriter::written() {
+    std::lock_guard lock(mutex_);
+    return written_;
+}
+
 Result<int> PngWriter::finish() {
     std::unique_lock lock(mutex_);
     changed_.wait(lock, [&] { return count_ == 0; });
@@ -50,11 +61,14 @@ void PngWriter::work() {
         Job& job = jobs_[head_];
         const bool failed = !error_.empty();
         lock.unlock();
-        Result<bool> ok = failed ? Result<bool>(true) : writePng(job.path, job.image);
+        Result<PendingFile> ok = failed ? Result<PendingFile>(PendingFile{}) : writePngTemporary(job.path, job.image);
         lock.lock();
-        if (!failed) {
-            if (ok) ++written_;
-            else if (error_.empty()) error_ = ok.error();
+        if (!failed && ok) {
+            files_.add(std::move(*ok));
+            ++written_;
+        } else if (!failed) {
+            error_ = ok.error();
+            files_.discard();  // none of this run's frames is left
         }
         head_ = (head_ + 1) % jobs_.size();
         --count_;

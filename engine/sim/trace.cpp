@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/base/interrupt.h"
 #include "engine/sim/batch.h"
 
 namespace frond {
@@ -101,7 +102,7 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     std::vector<TraceRow> rows;
     rows.reserve(static_cast<size_t>(steps) + 1);
     rows.push_back(traceRow(state, sampleWind(wind, 0.0), probe));
-    for (int64_t k = 0; k < steps; ++k) {
+    for (int64_t k = 0; k < steps && interruptSignal() == 0; ++k) {
         // Step k blows with the wind at its start (the one clock, sim.h): a cut at a multiple
         // of dt then takes effect at the same instant for every dt.
         glm::vec3 w = sampleWind(wind, stepStartTime(k, def.dt));

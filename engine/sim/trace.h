@@ -66,6 +66,7 @@ void traceForces(TraceRow& row, const Forces& forces, double stepStart);
 // the field.
 // `path` is the CPU implementation that steps it (SimPath::Compute is engine/gpu's: refused).
 // `forces` act on the plant, which stands at the origin unturned (an invalid one is an error).
+// Once an interrupt was asked for (engine/base/interrupt.h) it stops: fewer rows.
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,
                                        const SimDef& def, const WindDef& wind, double seconds,
                                        int probe = -1, SimPath path = SimPath::Scalar,

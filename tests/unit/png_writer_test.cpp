@@ -32,6 +32,8 @@ TEST(PngWriter, WritesEveryFrameToItsOwnFileInOrder) {
         Result<int> written = writer.finish();
         ASSERT_TRUE(written) << written.error();
         EXPECT_EQ(*written, kFrames);
+        Result<bool> committed = writer.takeFiles().commit();
+        ASSERT_TRUE(committed) << committed.error();
     }
     // Each file holds the pixels pushed for it, so no buffer of the ring was overwritten early;
     // and the files were written in push order (a file's time is not before its predecessor's).
@@ -75,8 +77,26 @@ TEST(PngWriter, AWriteThatCannotBeRenamedIntoPlaceLeavesNoTemporaryFile) {
     Result<int> written = writer.finish();
     ASSERT_FALSE(written);
     EXPECT_NE(written.error().find("frame.png"), std::string::npos) << written.error();
-    EXPECT_FALSE(std::filesystem::exists(dir / "frame.png.tmp")) << "the temporary file was left behind";
+    for (const std::filesystem::directory_entry& e : std::filesystem::directory_iterator(dir))
+        EXPECT_NE(e.path().extension(), ".tmp") << "the temporary file was left behind: " << e.path();
     EXPECT_TRUE(std::filesystem::is_directory(dir / "frame.png" / "occupied"));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(PngWriter, FramesNotTakenAndCommittedAreNotLeftInPlace) {
+    // A run that fails or is interrupted after its frames were encoded never takes them: the
+    // writer going leaves neither the frames nor their temporaries.
+    const std::filesystem::path dir = freshDirectory("frond_png_writer_not_taken");
+    {
+        PngWriter writer(2);
+        for (int f = 0; f < 4; ++f)
+            ASSERT_TRUE(writer.push((dir / ("frame_" + std::to_string(f) + ".png")).string(), 4, 2, frameOf(1)));
+        Result<int> written = writer.finish();
+        ASSERT_TRUE(written) << written.error();
+        EXPECT_EQ(*written, 4);
+        EXPECT_FALSE(std::filesystem::exists(dir / "frame_0.png")) << "a frame is in place before the commit";
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir)) << "left a frame (or a .tmp) behind";
     std::filesystem::remove_all(dir);
 }
 

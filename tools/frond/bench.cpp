@@ -130,6 +130,7 @@ int runBench(const BenchArgs& a) {
     std::string error;
     const std::vector<int> counts = app::parsePlantCounts(a.plants, error);
     if (!error.empty()) return fail(kCmd, error, kExitUsage);
+    if (error = checkOutputFlag("--json", a.json); !error.empty()) return fail(kCmd, error, kExitFailure);
     std::stringstream paths(a.paths);
     for (std::string path; std::getline(paths, path, ',');)
         if (path != "gpu" && path != "cpu" && path != "static" && path != "motion")
@@ -157,11 +158,9 @@ int runBench(const BenchArgs& a) {
     std::vector<RunResult> runs;
     for (int n : counts) runs.push_back(measureRun(ctx, *scene, n, a, pool, model));
 
-    int code = kExitOk;
-    if (!a.json.empty()) {
-        const std::string text = reportJson(ctx, *scene, a, pool.size(), runs).dump(2) + "\n";
-        if (Result<bool> ok = writeFileAtomically(a.json, text); !ok) code = fail(kCmd, ok.error(), kExitFailure);
-    }
+    Result<bool> ok = a.json.empty() ? Result<bool>(true)
+                                     : writeFileAtomically(a.json, reportJson(ctx, *scene, a, pool.size(), runs).dump(2) + "\n");
+    int code = ok ? kExitOk : fail(kCmd, "--json " + ok.error() + "; nothing written", kExitFailure);
     code = finishWithValidation(kCmd, ctx, code);
     gpu::destroyContext(ctx);
     return code;

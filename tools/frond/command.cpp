@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "engine/base/file.h"
 #include "engine/model/model.h"
 
 namespace frond::cli {
@@ -9,6 +10,12 @@ namespace frond::cli {
 int fail(const std::string& command, const std::string& message, int code) {
     std::fprintf(stderr, "frond %s: %s\n", command.c_str(), message.c_str());
     return code;
+}
+
+std::string checkOutputFlag(const char* flag, const std::string& path) {
+    if (path.empty()) return {};
+    std::optional<Error> refused = checkOutputPath(path);
+    return refused ? std::string(flag) + " " + refused->message : std::string();
 }
 
 gpu::ContextOptions contextOptions(const app::SceneFlags& flags) {

@@ -25,6 +25,10 @@ inline constexpr int kExitValidation = 3;  // the Vulkan validation layer report
 // Prints "frond <command>: <message>" on stderr; returns `code`.
 int fail(const std::string& command, const std::string& message, int code);
 
+// Why `flag`'s file `path` may not be written (engine/base/file.h's checkOutputPath: a link, a
+// device, a directory): "FLAG PATH: is ..." or an empty string when it may, or `path` is empty.
+std::string checkOutputFlag(const char* flag, const std::string& path);
+
 // The context options of --device and --validate.
 gpu::ContextOptions contextOptions(const app::SceneFlags& flags);
 

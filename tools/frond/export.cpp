@@ -7,6 +7,8 @@
 #include "command.h"
 #include "engine/app/bake.h"
 #include "engine/app/bake_device.h"
+#include "engine/base/file.h"
+#include "engine/base/interrupt.h"
 #include "engine/model/export.h"
 
 namespace frond::cli {
@@ -52,8 +54,17 @@ Result<BakedClip> bakeOnDevice(const ExportArgs& a, Stage& stage, double fps, in
     return baked;
 }
 
+// One line for a run stopped by SIGINT or SIGTERM: nothing was written.
+int interrupted(const char* during) {
+    const int signal = interruptSignal();
+    return fail(kCmd, "interrupted (" + interruptName(signal) + ") " + during + "; nothing written",
+                interruptExitCode(signal));
+}
+
 int run(const ExportArgs& a) {
+    installInterruptHandlers();  // the bake stops at the next frame; nothing is put in place
     if (std::optional<Error> e = checkExportPath(a.out)) return fail(kCmd, "--out " + e->message, kExitUsage);
+    if (std::string error = checkOutputFlag("--out", a.out); !error.empty()) return fail(kCmd, error, kExitFailure);
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     if (std::string error = resolveExport(a, *scene); !error.empty()) return fail(kCmd, error, kExitUsage);
@@ -74,13 +85,17 @@ int run(const ExportArgs& a) {
                                                                  : app::bakeMotion(stage, a.bake, fps);
         if (!baked) return fail(kCmd, baked.error(), code);
         clip = std::move(*baked);
+        if (interruptSignal() != 0) return interrupted(("at frame " + std::to_string(clip.frames) + " of the bake").c_str());
     }
     ExportOptions options;
     options.path = a.out;
     options.clip = a.bake > 0.0 ? &clip : nullptr;
     options.generator = std::string("frond ") + FROND_VERSION;
     const ExportPlant what{&plant.mesh, &plant.skeleton, plant.tags, plant.colors, plant.model.get()};
-    if (Result<bool> ok = exportGltf(what, options); !ok) return fail(kCmd, ok.error(), kExitFailure);
+    Result<bool> ok = exportGltf(what, options);
+    // commitFile refused the rename: nothing in place. A signal after it finds the work done.
+    if (!ok && interruptSignal() != 0) return interrupted("while writing");
+    if (!ok) return fail(kCmd, "--out " + ok.error() + "; nothing written", kExitFailure);
     std::printf("frond export: %zu vertices, %zu parts, %zu joints", plant.mesh.positions.size(),
                 plant.mesh.parts.size(), plant.skeleton.segments.size());
     if (options.clip) std::printf(", %zu frames at %g fps", clip.frames, fps);
@@ -100,7 +115,7 @@ Command addExportCommand(CLI::App& root) {
         "at rest (translation only), so the baked clip animates rotations alone, one keyframe per\n"
         "frame of --fps. .gltf embeds the buffer as base64; .glb is binary. The plant stands alone\n"
         "at the origin, model space +Y up, metres. Exit codes: 0 written, 1 the file could not be\n"
-        "written, 2 bad input.");
+        "written, 2 bad input, 130 or 143 stopped by SIGINT or SIGTERM (nothing written).");
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kFpsFlag | app::kSegmentsFlag |
                            app::kSeedFlag | app::kWindFlags | app::kForceFlags | app::kSimFlag | app::kDeviceFlags);

@@ -8,6 +8,8 @@
 
 #include "command.h"
 #include "engine/app/player.h"
+#include "engine/base/file.h"
+#include "engine/base/interrupt.h"
 #include "engine/image/image.h"
 #include "engine/image/png_writer.h"
 
@@ -50,17 +52,63 @@ struct FrameFiles {
     }
 };
 
+// Why the frames or the sheet cannot be written where asked (a link, a device, a directory in
+// a frame's place), before any work: an empty string, or the line naming the flag.
+std::string checkOutputs(const RenderArgs& a, int frames) {
+    if (std::string error = checkOutputFlag("--sheet", a.sheet); !error.empty()) return error;
+    std::error_code ec;
+    if (std::filesystem::exists(a.out, ec) && !std::filesystem::is_directory(a.out, ec))
+        return "--out " + a.out + ": is not a directory";
+    for (int f = 0; f < frames; ++f)
+        if (std::optional<Error> e = checkOutputPath(framePath(a.out, f))) return "--out " + e->message;
+    return {};
+}
+
+// Removes the --out directory this run created (and the parents it created) if it is empty when
+// the run ends: after a failure, an interrupt or an exception (OutOfMemory); frames in place
+// keep it.
+struct CreatedDirectory {
+    std::string dir, created;
+    ~CreatedDirectory() { removeCreatedDirectories(dir, created); }
+};
+
+// Puts the frames and the sheet in place together, or none of them: after a failure or an
+// interrupt no frame of this run is left, nor the --out directory if this run created it. The
+// exit code; the failure's one line printed.
+int commitOutputs(const RenderArgs& a, FrameFiles& files, const Stage& stage, int played) {
+    const Result<int> written = files.writer.finish();
+    PendingFiles pending = files.writer.takeFiles();
+    const std::string of = " of " + std::to_string(files.frames);
+    std::string error;
+    if (!written) error = "failed at frame " + std::to_string(files.writer.written()) + of + ": --out " + written.error();
+    else if (!stage.motion.error.empty()) error = stage.motion.error;
+    if (error.empty() && interruptSignal() == 0 && files.sheet) {
+        Result<PendingFile> sheet = writePngTemporary(a.sheet, contactSheet(files.sheetFrames, 4, 2));
+        if (sheet) pending.add(std::move(*sheet));
+        else error = "--sheet " + sheet.error();
+    }
+    if (error.empty() && interruptSignal() == 0) {
+        Result<bool> ok = pending.commit();
+        if (ok) return kExitOk;  // in place: a signal from here on finds the work done
+        error = (ok.error().rfind(a.sheet + ":", 0) == 0 && files.sheet ? "--sheet " : "--out ") + ok.error();
+    }
+    pending.discard();
+    if (const int signal = interruptSignal(); signal != 0)
+        return fail(kCmd, "interrupted (" + interruptName(signal) + ") at frame " + std::to_string(played) + of +
+                              "; nothing written", interruptExitCode(signal));
+    return fail(kCmd, error + "; nothing written", kExitFailure);
+}
+
 int run(const RenderArgs& a) {
+    installInterruptHandlers();  // stops at the next frame; commitOutputs then writes nothing
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     // Bad input (a model, the motion) is found before anything is written.
     Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags));
     if (!player) return fail(kCmd, player.error(), kExitUsage);
     printModelWarnings(kCmd, scene->model.file, player->stage);
-
-    std::error_code ec;
-    std::filesystem::create_directories(a.out, ec);
-    if (ec) return fail(kCmd, a.out + ": cannot create output directory (" + ec.message() + ")", kExitFailure);
+    const int frames = scene->render.frames;
+    if (std::string error = checkOutputs(a, frames); !error.empty()) return fail(kCmd, error, kExitFailure);
     Result<gpu::Context> created = gpu::createContext(contextOptions(a.flags));
     if (!created) return fail(kCmd, created.error(), kExitFailure);
     gpu::Context& ctx = *created;
@@ -69,36 +117,36 @@ int run(const RenderArgs& a) {
     options.size = {uint32_t(scene->render.width), uint32_t(scene->render.height)};
     options.samples = uint32_t(scene->render.samples);
     options.draw = app::drawOptions(scene->render);
+    options.cpuPath = false;  // createPlayerRenderer asks for the CPU path's buffers for --skinning cpu
     gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
     printMaterialWarnings(kCmd, renderer.materials.warnings);
     ThreadPool pool;
     const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player->stage, *scene));
-    const int frames = scene->render.frames;
+    Result<std::string> outDir = createOutputDirectory(a.out);
+    if (!outDir) {
+        gpu::destroyRenderer(ctx, renderer);
+        gpu::destroyContext(ctx);
+        return fail(kCmd, "--out " + outDir.error(), kExitFailure);
+    }
+    const CreatedDirectory removedIfEmpty{a.out, *outDir};  // declared first: goes after the frames
     FrameFiles files{a.out, !a.sheet.empty(), frames, false, {}, PngWriter(3)};
     files.progress = isatty(fileno(stderr)) != 0 && frames >= 20;
     const auto start = std::chrono::steady_clock::now();
-    app::playOffscreen(ctx, *player, renderer, constants, frames, 1.0 / double(scene->render.fps), &pool,
-                       {}, [&](int f, gpu::FrameSlot& slot) { files.add(f, slot); });
+    const int played = app::playOffscreen(ctx, *player, renderer, constants, frames, 1.0 / double(scene->render.fps),
+                                          &pool, {}, [&](int f, gpu::FrameSlot& slot) { files.add(f, slot); });
     if (files.progress) std::fprintf(stderr, "\r\033[K");
     const std::string deviceName = ctx.properties.deviceName;
     gpu::destroyRenderer(ctx, renderer);
 
-    const Result<int> written = files.writer.finish();
+    int code = commitOutputs(a, files, player->stage, played);
     const double totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    int code = written ? kExitOk : fail(kCmd, written.error(), kExitFailure);
-    if (code == kExitOk && !player->stage.motion.error.empty())
-        code = fail(kCmd, player->stage.motion.error, kExitFailure);
-    if (code == kExitOk && files.sheet) {
-        Result<bool> ok = writePng(a.sheet, contactSheet(files.sheetFrames, 4, 2));
-        if (!ok) code = fail(kCmd, ok.error(), kExitFailure);
-    }
     if (code == kExitOk)
         std::printf("frond render: %d frames %dx%d on %s, %s skinning, %.2f ms/frame mean "
                     "(PNG encoding included) -> %s%s%s\n",
-                    *written, scene->render.width, scene->render.height, deviceName.c_str(),
+                    frames, scene->render.width, scene->render.height, deviceName.c_str(),
                     gpu::skinningName(player->skinning), totalMs / frames, framePath(a.out, 0).c_str(),
                     files.sheet ? ", sheet " : "", a.sheet.c_str());
-    code = finishWithValidation(kCmd, ctx, code);
+    if (code == kExitOk || code == kExitFailure) code = finishWithValidation(kCmd, ctx, code);
     gpu::destroyContext(ctx);
     return code;
 }

@@ -9,6 +9,7 @@
 #include "engine/app/trace_device.h"
 #include "engine/app/trace_files.h"
 #include "engine/base/file.h"
+#include "engine/base/interrupt.h"
 
 namespace frond::cli {
 
@@ -59,27 +60,53 @@ Result<app::SceneTrace> traceOnDevice(const TraceArgs& a, const Scene& scene, do
     return trace;
 }
 
+// Why --csv or --svg cannot be written (a link, a device, a directory), before any work.
+std::string checkOutputs(const TraceArgs& a) {
+    std::string error = checkOutputFlag("--csv", a.csv);
+    return error.empty() ? checkOutputFlag("--svg", a.svg) : error;
+}
+
+// The CSV and the plot in place together or neither; an empty string or the line naming the flag.
+std::string writeOutputs(const TraceArgs& a, const std::string& csv, const std::string& svg) {
+    PendingFiles pending;
+    Result<PendingFile> csvFile = writeTemporaryFile(a.csv, csv);
+    if (!csvFile) return "--csv " + csvFile.error();
+    pending.add(std::move(*csvFile));
+    if (!a.svg.empty()) {
+        Result<PendingFile> svgFile = writeTemporaryFile(a.svg, svg);
+        if (!svgFile) return "--svg " + svgFile.error();
+        pending.add(std::move(*svgFile));
+    }
+    Result<bool> ok = pending.commit();
+    if (ok) return {};
+    return (ok.error().rfind(a.csv + ":", 0) == 0 ? "--csv " : "--svg ") + ok.error();
+}
+
 int run(const TraceArgs& a) {
+    installInterruptHandlers();  // the steps stop at the next one; nothing is written
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     double seconds = 0.0;
     if (std::string error = resolveTrace(a, *scene, seconds); !error.empty()) return fail(kCmd, error, kExitUsage);
+    if (std::string error = checkOutputs(a); !error.empty()) return fail(kCmd, error, kExitFailure);
     int messages = 0;
     Result<app::SceneTrace> trace = scene->sim == SimPath::Compute ? traceOnDevice(a, *scene, seconds, messages)
                                                                    : app::traceScene(*scene, seconds, a.probe);
     if (!trace) return fail(kCmd, trace.error(), trace.error().rfind(kNoDevice, 0) == 0 ? kExitFailure : kExitUsage);
     const std::vector<TraceRow>& rows = trace->rows;
-
-    std::string svg;
-    if (!a.svg.empty()) svg = plotSvg(app::tracePlot(rows, *scene, traceName(a.flags), trace->probe));
-    if (Result<bool> ok = writeFileAtomically(a.csv, app::traceCsv(rows, trace->probe >= 0)); !ok)
-        return fail(kCmd, ok.error(), kExitFailure);
-    if (!a.svg.empty()) {
-        if (Result<bool> ok = writeFileAtomically(a.svg, svg); !ok) {
-            std::remove(a.csv.c_str());  // all or nothing: no CSV without the plot asked for
-            return fail(kCmd, ok.error(), kExitFailure);
-        }
+    std::string svg, error;
+    const bool writing = interruptSignal() == 0;  // a signal before this point: nothing is written
+    if (writing) {
+        if (!a.svg.empty()) svg = plotSvg(app::tracePlot(rows, *scene, traceName(a.flags), trace->probe));
+        error = writeOutputs(a, app::traceCsv(rows, trace->probe >= 0), svg);
     }
+    if (const int signal = interruptSignal(); signal != 0 && (!writing || !error.empty())) {
+        char line[160];
+        std::snprintf(line, sizeof line, "interrupted (%s) at t = %g s of %g s; nothing written",
+                      interruptName(signal).c_str(), rows.back().t, seconds);
+        return fail(kCmd, line, interruptExitCode(signal));
+    }
+    if (!error.empty()) return fail(kCmd, error + "; nothing written", kExitFailure);
     std::printf("frond trace: %zu rows, %g s at dt %g s -> %s%s%s\n", rows.size(), seconds,
                 double(scene->motion.dt), a.csv.c_str(), a.svg.empty() ? "" : ", ", a.svg.c_str());
     if (messages > 0) return fail(kCmd, "the Vulkan validation layer reported messages (printed above)", kExitValidation);

@@ -132,6 +132,8 @@ int run(const ViewArgs& a) {
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     if (std::string error = resolveViewPlan(a, plan); !error.empty()) return fail(kCmd, error, kExitUsage);
+    if (std::string error = checkOutputFlag("--screenshot", a.screenshot); !error.empty())
+        return fail(kCmd, error, kExitFailure);
     // A bad model is bad input whether or not there is a display.
     Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags));
     if (!player) return fail(kCmd, player.error(), kExitUsage);

@@ -40,7 +40,7 @@ void saveScreenshot(ViewerState& st, const gpu::Buffer& buffer, VkExtent2D exten
     }
     const std::string path = screenshotName(st);
     Result<bool> ok = writePng(path, image);
-    st.message = ok ? "screenshot " + path : ok.error();
+    st.message = ok ? "screenshot " + path : (st.screenshotPath.empty() ? "" : "--screenshot ") + ok.error();
     if (!ok) st.failed = true;
     std::fprintf(ok ? stdout : stderr, "frond view: %s\n", st.message.c_str());
 }
