@@ -19,6 +19,20 @@ CLI::Validator finiteNumber() {
         "FINITE");
 }
 
+std::string emptyValueError(const CLI::App& app) {
+    for (const CLI::Option* opt : app.get_options()) {
+        if (opt->get_type_size_max() == 0) continue;  // a flag: it takes no value
+        for (const std::string& value : opt->results()) {
+            if (!value.empty()) continue;
+            std::string takes = opt->get_option_text();
+            if (takes.empty()) takes = opt->get_type_name();
+            if (takes.rfind("TEXT:", 0) == 0) takes = takes.substr(5);  // TEXT:{a,b}: the choices
+            return opt->get_name() + ": empty value" + (takes.empty() ? std::string() : " (expected " + takes + ")");
+        }
+    }
+    return {};
+}
+
 std::string parseVec3(const std::string& flag, const std::string& text, float out[3]) {
     const std::string bad = flag + " " + text + ": expected X,Y,Z of three finite numbers (for example 0.8,0,0)";
     size_t at = 0;

@@ -73,6 +73,12 @@ bool windFlagsGiven(const SceneFlags& flags);
 void addForceFlags(CLI::App& app, SceneFlags& flags);
 std::string applyForceFlags(const SceneFlags& flags, ForcesDef& forces);
 
+// The first option of `app` (a parsed command) given an empty value ("--size ''"), as one
+// line naming it and what it takes, or an empty string. An empty value is never taken for no
+// flag: every option that takes a value refuses it, new ones included, without a check of
+// their own.
+std::string emptyValueError(const CLI::App& app);
+
 // Rejects NaN and infinities, which CLI::Range lets through.
 CLI::Validator finiteNumber();
 

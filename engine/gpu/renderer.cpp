@@ -388,6 +388,9 @@ void requireRendererMemory(const Context& ctx, const Renderer& r) {
     if (r.options.cpuPath) what += ", " + std::to_string(worldVertices) + " vertices skinned on the CPU";
     what += ") at " + std::to_string(r.options.size.width) + "x" + std::to_string(r.options.size.height) + ", " +
             std::to_string(samples) + " sample(s), " + std::to_string(r.options.framesInFlight) + " frames in flight";
+    requireStorageRange(ctx, uint64_t(g.segmentCount) * sizeof(SegmentMatrix),
+                        "drawing " + std::to_string(g.instances.size()) + " plants: the matrices of their " +
+                            std::to_string(g.segmentCount) + " segments");
     requireDeviceMemory(ctx, total, what);
 }
 

@@ -59,7 +59,17 @@ void requireDeviceMemory(const Context& ctx, uint64_t bytes, const std::string& 
                       ctx.properties.deviceName + " has " + formatBytes(available) + " available");
 }
 
+void requireStorageRange(const Context& ctx, uint64_t bytes, const std::string& what) {
+    const uint64_t range = ctx.properties.limits.maxStorageBufferRange;
+    if (bytes <= range) return;
+    throw OutOfMemory(what + " take " + formatBytes(bytes) + " of device memory in one storage buffer, more than " +
+                      ctx.properties.deviceName + " can bind in one (maxStorageBufferRange, " + formatBytes(range) +
+                      ")");
+}
+
 Buffer createBuffer(const Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, MemoryUse use) {
+    // Every storage buffer is bound whole (VK_WHOLE_SIZE), which the device's range must cover.
+    if (usage & VK_BUFFER_USAGE_STORAGE_BUFFER_BIT) requireStorageRange(ctx, size, "the contents of a storage buffer");
     Buffer b;
     b.size = size;
     VkBufferCreateInfo info = {VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};

@@ -73,6 +73,10 @@ uint64_t availableDeviceMemory(const Context& ctx);
 // `bytes` is more than availableDeviceMemory(ctx). createBuffer and createImage check each
 // allocation so; callers check the sum of theirs first, to say what was asked.
 void requireDeviceMemory(const Context& ctx, uint64_t bytes, const std::string& what);
+// Throws OutOfMemory "<what> take N of device memory in one storage buffer, more than <device>
+// can bind in one" when `bytes` exceed maxStorageBufferRange (128 MiB on lavapipe); `what` is
+// plural. createBuffer checks every storage buffer so; callers check first, to say what was asked.
+void requireStorageRange(const Context& ctx, uint64_t bytes, const std::string& what);
 
 // An image layout transition as one synchronization2 barrier.
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,

@@ -162,6 +162,10 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     const VkDeviceSize windBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps * sizeof(glm::vec4);
     // The state, the plants and their readback, and each slot's winds, before any is allocated
     // (the constants are per segment of the few variants, not of the field).
+    requireStorageRange(ctx, stateBytes,
+                        "the compute pass over " + std::to_string(pass.plantCount) +
+                            " plants (--sim gpu): the states of their " + std::to_string(pass.segmentCount) +
+                            " segments");
     requireDeviceMemory(ctx, 2 * (stateBytes + plantBytes) + outputs.size() * windBytes,
                         "the compute pass over " + std::to_string(pass.plantCount) + " plants (" +
                             std::to_string(pass.segmentCount) + " segments, --sim gpu)");

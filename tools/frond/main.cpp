@@ -1,5 +1,7 @@
 // frond: animates small plants in wind (Wong and Datta), skinned on the GPU with Vulkan.
 #include <cstdio>
+#include <new>
+#include <string>
 #include <vector>
 
 #include "command.h"
@@ -12,8 +14,9 @@ constexpr const char* kDescription =
     "Real-time Realistic Movements in Small Plants\": stems and leaves are cut into\n"
     "equal-length segments, each turned by quaternions from wind and gravity, and the\n"
     "segment matrices skin the mesh in a Vulkan vertex shader.\n\n"
-    "Exit codes: 0 success, 1 the work failed (device, file system), 2 bad input\n"
-    "(flag, scene file, model), 3 the Vulkan validation layer reported a message.\n";
+    "Exit codes: 0 success, 1 the work failed (device, file system, memory), 2 bad input\n"
+    "(flag, scene file, model), 3 the Vulkan validation layer reported a message, 130 or\n"
+    "143 stopped by SIGINT or SIGTERM (what the run wrote is removed).\n";
 
 }  // namespace
 
@@ -41,12 +44,29 @@ int main(int argc, char** argv) {
     } catch (const CLI::Success& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::string where = "frond";
-        for (const CLI::App* sub : app.get_subcommands()) where += " " + sub->get_name();
-        std::fprintf(stderr, "%s: %s (see '%s --help')\n", where.c_str(), e.what(), where.c_str());
+        std::string where = "frond", why = e.what();
+        for (const CLI::App* sub : app.get_subcommands()) {
+            where += " " + sub->get_name();
+            // A choice's validator meets an empty value first; say what was wrong with it.
+            if (std::string empty = frond::app::emptyValueError(*sub); !empty.empty()) why = empty;
+        }
+        std::fprintf(stderr, "%s: %s (see '%s --help')\n", where.c_str(), why.c_str(), where.c_str());
         return frond::cli::kExitUsage;
     }
-    for (const frond::cli::Command& c : commands)
-        if (c.app->parsed()) return c.run();
+    for (const frond::cli::Command& c : commands) {
+        if (!c.app->parsed()) continue;
+        const std::string name = c.app->get_name();
+        if (std::string empty = frond::app::emptyValueError(*c.app); !empty.empty())
+            return frond::cli::fail(name, empty + " (see 'frond " + name + " --help')", frond::cli::kExitUsage);
+        try {
+            return c.run();
+        } catch (const std::bad_alloc& e) {
+            // The last resort: a field or frame the estimates let through (engine/base/memory.h),
+            // a Vulkan allocation that failed, or new itself. One line, exit 1, never an abort.
+            const std::string what = e.what();
+            return frond::cli::fail(name, what == std::bad_alloc().what() ? "out of memory (" + what + ")" : what,
+                                    frond::cli::kExitFailure);
+        }
+    }
     return frond::cli::kExitUsage;
 }
