@@ -168,5 +168,36 @@ endforeach()
 add_test(NAME cli.model_bad_input.info_without_model
          COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 2 "no model" -- info)
 
+# ---- hostile inputs and flags (issue 22)
+# Readers: deep nesting, FIFOs, devices, directories, huge values, URIs that leave the model's
+# folder, deep node chains. Flags: every empty value, absurd in-range plant counts.
+foreach(case deep_scene_trace deep_scene_render deep_scene_export deep_scene_bench deep_scene_view
+             deep_extras_info fifo_scene_trace fifo_scene_render fifo_model_info dev_zero_scene
+             directory_scene wrong_type_12mb wrong_type_20mb uri_parent_buffer uri_percent_buffer
+             uri_absolute_buffer uri_file_buffer uri_parent_image uri_inside node_chain_gltf node_chain_glb)
+  add_test(NAME cli.hostile_readers.${case} COMMAND ${CLI_DIR}/hostile_readers.sh ${FROND_BIN} ${case})
+endforeach()
+foreach(case empty_values plants_100000_render plants_100000_bench plants_100000_view plants_20000_render)
+  add_test(NAME cli.hostile_flags.${case} COMMAND ${CLI_DIR}/hostile_flags.sh ${FROND_BIN} ${case})
+endforeach()
+
+# ---- hostile outputs (issue 22)
+# Every output flag given /dev/full, a symlink to a file, a directory (and a character device
+# made with mknod, skipped without root); a disk that fills mid-run; SIGINT and SIGTERM mid-run.
+set(hostile_outputs render_out_dev_full render_out_symlink
+    render_frame_symlink render_frame_directory render_frame_char_device
+    render_sheet_dev_full render_sheet_symlink render_sheet_directory
+    trace_csv_dev_full trace_csv_symlink trace_csv_directory
+    trace_svg_dev_full trace_svg_symlink trace_svg_directory
+    export_out_dev_full export_out_symlink export_out_directory export_out_char_device
+    bench_json_dev_full bench_json_symlink bench_json_directory
+    render_full_disk render_old_frames_full_disk trace_full_disk export_full_disk
+    render_sigint render_sigterm render_old_frames_sigterm trace_sigint trace_sigterm
+    export_sigint export_sigterm)
+foreach(case ${hostile_outputs})
+  add_test(NAME cli.hostile_outputs.${case} COMMAND ${CLI_DIR}/hostile_outputs.sh ${FROND_BIN} ${case})
+  set_tests_properties(cli.hostile_outputs.${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 90)
+endforeach()
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli ENVIRONMENT FROND_VALIDATION=1)
