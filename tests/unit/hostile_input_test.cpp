@@ -29,7 +29,7 @@ using Clock = std::chrono::steady_clock;
 
 const std::vector<glm::vec3> kTriangle = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
 constexpr size_t kShortLine = 300;     // characters: a message that echoes a value stays this short
-constexpr double kQuickSeconds = 2.0;  // a refusal or a linear load of a 100,000-deep input
+constexpr double kQuickSeconds = 2.0;  // a refusal that must not parse, read or wait first (it takes ms)
 
 std::string nested(size_t depth, char open = '[', char close = ']') {
     return std::string(depth, open) + std::string(depth, close);
@@ -235,26 +235,32 @@ TEST(HostileModel, DeepExtrasInAGlbJsonChunkAreRefused) {
 
 // ---- the node graph ----
 
-// nodes[0] -> nodes[1] -> ... -> nodes[depth - 1], which draws the triangle.
-GltfBuilder nodeChain(int depth) {
+// nodes[0] -> nodes[1] -> ... -> nodes[depth - 1], which draws the triangle; each node but the
+// first moves its subtree `step` metres up.
+GltfBuilder nodeChain(int depth, float step = 0.0f) {
     GltfBuilder b;
     int mesh = b.addMesh("leaf", {b.primitive(kTriangle, {0, 1, 2})});
     for (int i = 0; i < depth; ++i) {
         nlohmann::json extra = nlohmann::json::object();
         if (i + 1 < depth) extra["children"] = {i + 1};
+        if (i > 0 && step != 0.0f) extra["translation"] = {0.0f, step, 0.0f};
         b.addNode("n", i + 1 == depth ? mesh : -1, i == 0, extra);
     }
     return b;
 }
 
-TEST(HostileModel, HundredThousandDeepNodeChainLoadsInLinearTime) {
-    const std::string path = nodeChain(100000).writeGlb(test::testDirectory(), "chain");
-    const Clock::time_point start = Clock::now();
+// The whole chain's transforms reach the triangle, taken once per node (the walk up each node's
+// parents that took 101 s is gone; cli.hostile_readers.node_chain_* bounds the time of the
+// release build, a sanitizer build here is too slow to time).
+TEST(HostileModel, HundredThousandDeepNodeChainLoadsWithEveryTransform) {
+    constexpr int kDepth = 100000;
+    constexpr float kStep = 0.25f;  // exact in float: the sum is exact too
+    const std::string path = nodeChain(kDepth, kStep).writeGlb(test::testDirectory(), "chain");
     Result<ModelMesh> m = loadModel(path, defaultModelOptions());
-    const double seconds = secondsSince(start);
     ASSERT_TRUE(m) << m.error();
     EXPECT_EQ(m->partInfo.size(), 1u);
-    EXPECT_LT(seconds, kQuickSeconds) << "the walk up each node's parents was quadratic (101 s)";
+    EXPECT_FLOAT_EQ(m->boundsMin.y, kStep * (kDepth - 1));
+    EXPECT_FLOAT_EQ(m->boundsMax.y, kStep * (kDepth - 1) + 1.0f);
 }
 
 TEST(HostileModel, NodeThatIsItsOwnChildIsRefused) {
