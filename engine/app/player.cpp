@@ -54,8 +54,8 @@ int prepareComputeFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot
 
 }  // namespace
 
-Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning) {
-    Result<Stage> stage = buildStage(scene);
+Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning, const FieldCheck& check) {
+    Result<Stage> stage = buildStage(scene, check);
     if (!stage) return Error{stage.error()};
     Player player;
     player.stage = std::move(*stage);

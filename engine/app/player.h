@@ -27,7 +27,8 @@ struct Player {
 
 // The stage of `scene` (its model file's, or generated plants) with its motion model started
 // when scene.pose.kind is Sim. An Error names the model file or the motion field and value.
-Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning);
+// `check` refuses a field before it is built (FieldCheck, engine/stage/stage.h).
+Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning, const FieldCheck& check = {});
 
 // A renderer for the player's stage and path: with the CPU path's buffers when it skins on the
 // CPU (or `options.cpuPath` asks for them), the static path's world vertices placed at rest,

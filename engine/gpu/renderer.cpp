@@ -388,13 +388,19 @@ void requireRendererMemory(const Context& ctx, const Renderer& r) {
     if (r.options.cpuPath) what += ", " + std::to_string(worldVertices) + " vertices skinned on the CPU";
     what += ") at " + std::to_string(r.options.size.width) + "x" + std::to_string(r.options.size.height) + ", " +
             std::to_string(samples) + " sample(s), " + std::to_string(r.options.framesInFlight) + " frames in flight";
-    requireStorageRange(ctx, uint64_t(g.segmentCount) * sizeof(SegmentMatrix),
-                        "drawing " + std::to_string(g.instances.size()) + " plants: the matrices of their " +
-                            std::to_string(g.segmentCount) + " segments");
+    requireFieldOnDevice(ctx, g.instances.size(), g.segmentCount, r.options.framesInFlight);
     requireDeviceMemory(ctx, total, what);
 }
 
 }  // namespace
+
+void requireFieldOnDevice(const Context& ctx, uint64_t plants, uint64_t segments, uint32_t framesInFlight) {
+    const std::string what = "drawing " + std::to_string(plants) + " plants: the matrices of their " +
+                             std::to_string(segments) + " segments";
+    requireStorageRange(ctx, segments * sizeof(SegmentMatrix), what);
+    requireDeviceMemory(ctx, segments * sizeof(SegmentMatrix) * framesInFlight,
+                        what + " (one copy per frame in flight, " + std::to_string(framesInFlight) + ")");
+}
 
 const char* skinningName(Skinning skinning) {
     switch (skinning) {

@@ -149,6 +149,14 @@ struct Renderer {
 // (lavapipe), which rasterises coverage per sample on the CPU (see kSoftwareSamples).
 uint32_t defaultSamples(const Context& ctx);
 
+// Refuses (OutOfMemory, one line) a field of `plants` plants and `segments` segments whose segment
+// matrices the device could not hold: in one storage buffer (maxStorageBufferRange), and one
+// copy per frame in flight in device memory. For a caller to run before the field is built
+// (FieldCheck, engine/stage/stage.h); createRenderer runs it too, then checks all it allocates.
+void requireFieldOnDevice(const Context& ctx, uint64_t plants, uint64_t segments, uint32_t framesInFlight);
+
+// Refuses (OutOfMemory) a renderer whose buffers and images would not fit the device, before
+// any is allocated.
 Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geometry geometry);
 void destroyRenderer(const Context& ctx, Renderer& renderer);
 

@@ -83,17 +83,17 @@ void computeStageBounds(Stage& s) {
 
 
 // Lays out the field over the variants already in the stage, cuts and tags them.
-void finishStage(Stage& s, const Scene& scene) {
+void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
     const Bounds b = computeBounds(s.variants[0].mesh.positions);
     const float width = std::max(b.max.x - b.min.x, b.max.z - b.min.z);
     layOutField(s, scene.field, 1.2f * width);
-    resegmentStage(s, scene.segments);  // no motion yet: cannot fail
+    resegmentStage(s, scene.segments, check);  // no motion yet: cannot fail (but may throw)
     computeStageBounds(s);
 }
 
 }  // namespace
 
-Stage createStage(const Scene& scene) {
+Stage createStage(const Scene& scene, const FieldCheck& check) {
     Stage s;
     const int variants = std::min(scene.field.plants, scene.field.variants);
     for (int v = 0; v < variants; ++v) {
@@ -101,7 +101,7 @@ Stage createStage(const Scene& scene) {
         def.seed = scene.plant.seed + uint32_t(v);
         s.variants.push_back(createVariant(def));
     }
-    finishStage(s, scene);
+    finishStage(s, scene, check);
     return s;
 }
 
@@ -113,7 +113,7 @@ Result<std::shared_ptr<const ModelMesh>> loadStageModel(const Scene& scene) {
     return std::make_shared<const ModelMesh>(std::move(*model));
 }
 
-Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model) {
+Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model, const FieldCheck& check) {
     PlantVariant v;
     v.mesh = model->plant;
     v.colors.resize(model->colors.size());
@@ -121,15 +121,15 @@ Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> mode
     v.model = std::move(model);
     Stage s;
     s.variants.push_back(std::move(v));
-    finishStage(s, scene);
+    finishStage(s, scene, check);
     return s;
 }
 
-Result<Stage> buildStage(const Scene& scene) {
-    if (scene.model.file.empty()) return createStage(scene);
+Result<Stage> buildStage(const Scene& scene, const FieldCheck& check) {
+    if (scene.model.file.empty()) return createStage(scene, check);
     Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
     if (!model) return Error{model.error()};
-    return createModelStage(scene, std::move(*model));
+    return createModelStage(scene, std::move(*model), check);
 }
 
 namespace {
@@ -148,8 +148,9 @@ constexpr uint64_t kFieldBytesPerSegment =
 constexpr uint64_t kFieldBytesPerPlant = 4096;
 
 // Refuses (OutOfMemory) a field whose segments would not fit in memory, or not in the 32-bit
-// segment index that every path and shader uses, before any of it is allocated.
-void requireFieldMemory(const Stage& s, int segments) {
+// segment index that every path and shader uses, or that `check` refuses, before any of it is
+// allocated.
+void requireFieldMemory(const Stage& s, int segments, const FieldCheck& check) {
     uint64_t total = 0;
     for (const PlantInstance& p : s.plants) total += s.variants[p.variant].skeleton.segments.size();
     const uint64_t plants = s.plants.size();
@@ -160,17 +161,18 @@ void requireFieldMemory(const Stage& s, int segments) {
     if (total > std::numeric_limits<uint32_t>::max())
         throw OutOfMemory(what + " are " + std::to_string(total) + " segments, more than the 2^32 a field can index");
     requireMemory(total * kFieldBytesPerSegment + plants * kFieldBytesPerPlant, what);
+    if (check) check(plants, total);
 }
 
 }  // namespace
 
-Result<bool> resegmentStage(Stage& s, int segments) {
+Result<bool> resegmentStage(Stage& s, int segments, const FieldCheck& check) {
     for (PlantVariant& v : s.variants) {
         v.skeleton = segmentPlant(v.mesh, segments);
         tagVertices(v.mesh, v.skeleton, v.tags);
         v.reach = poseReach(v.skeleton, v.mesh.positions, v.tags);
     }
-    requireFieldMemory(s, segments);
+    requireFieldMemory(s, segments, check);
     uint32_t base = 0;
     for (PlantInstance& p : s.plants) {
         p.segmentBase = base;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -87,27 +88,32 @@ struct Stage {
     StageMotion motion;
 };
 
+// Called once a field's plants and segments are known, before its arrays are allocated, by a
+// caller that knows limits beyond the host's memory (a device's: gpu::requireFieldOnDevice);
+// it throws OutOfMemory to refuse the field. Empty: the host's memory alone is checked.
+using FieldCheck = std::function<void(uint64_t plants, uint64_t segments)>;
+
 // Lays out scene.field.plants generated plants; deterministic in scene.plant.seed and
 // scene.field.seed. Ignores scene.model. A field whose poses and motion would not fit in the
-// memory left (engine/base/memory.h) throws OutOfMemory before its arrays are allocated; so
-// do buildStage, createModelStage and resegmentStage.
-Stage createStage(const Scene& scene);
+// memory left (engine/base/memory.h), or that `check` refuses, throws OutOfMemory before its
+// arrays are allocated; so do buildStage, createModelStage and resegmentStage.
+Stage createStage(const Scene& scene, const FieldCheck& check = {});
 
 // The stage of a scene: its model file's plant when scene.model.file is set (every plant of the
 // field an instance of it), else generated plants as createStage. A model that cannot be read
 // is an Error naming the file and what is wrong.
-Result<Stage> buildStage(const Scene& scene);
+Result<Stage> buildStage(const Scene& scene, const FieldCheck& check = {});
 
 // The model of scene.model.file as buildStage reads it (scene.model.parts applied), for callers
 // that build several stages of one model (frond bench); an Error names the file.
 Result<std::shared_ptr<const ModelMesh>> loadStageModel(const Scene& scene);
 // A stage whose every plant is an instance of `model`, laid out as scene.field says.
-Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model);
+Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model, const FieldCheck& check = {});
 
 // Re-cuts every variant into `segments` per part and re-tags every vertex; meshes untouched.
 // A running motion model restarts on the new skeletons; when it cannot (createSim refuses
 // them), the motion stops and the Error says why.
-Result<bool> resegmentStage(Stage& stage, int segments);
+Result<bool> resegmentStage(Stage& stage, int segments, const FieldCheck& check = {});
 
 // A deterministic test pose at time t seconds (see PoseDef), then the matrices from it.
 void poseStage(Stage& stage, const PoseDef& pose, double t);

@@ -95,7 +95,8 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
     RunResult run;
     run.plants = plants;
     {
-        const Stage stage = model ? createModelStage(scene, model) : createStage(scene);
+        const FieldCheck check = a.paths == "motion" ? FieldCheck() : deviceFieldCheck(ctx);  // before it is built
+        const Stage stage = model ? createModelStage(scene, model, check) : createStage(scene, check);
         run.vertices = stageVertexCount(stage);
         run.segments = stage.matrices.size();
     }

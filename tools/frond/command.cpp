@@ -18,6 +18,26 @@ std::string checkOutputFlag(const char* flag, const std::string& path) {
     return refused ? std::string(flag) + " " + refused->message : std::string();
 }
 
+FieldCheck deviceFieldCheck(const app::SceneFlags& flags, std::optional<gpu::Context>& early) {
+    return [&flags, &early](uint64_t plants, uint64_t segments) {
+        // Matrices within the smallest maxStorageBufferRange Vulkan allows (2^27 bytes) fit every
+        // device's range, and createRenderer checks their memory soon enough: no early device.
+        if (segments * sizeof(SegmentMatrix) <= (uint64_t(1) << 27)) return;
+        if (!early) {
+            Result<gpu::Context> made = gpu::createContext(contextOptions(flags));
+            if (!made) return;  // the command's own createContext says why
+            early = std::move(*made);
+        }
+        gpu::requireFieldOnDevice(*early, plants, segments, gpu::RendererOptions{}.framesInFlight);
+    };
+}
+
+FieldCheck deviceFieldCheck(const gpu::Context& ctx) {
+    return [&ctx](uint64_t plants, uint64_t segments) {
+        gpu::requireFieldOnDevice(ctx, plants, segments, gpu::RendererOptions{}.framesInFlight);
+    };
+}
+
 gpu::ContextOptions contextOptions(const app::SceneFlags& flags) {
     gpu::ContextOptions o;
     o.validation = flags.validate;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,13 @@ int fail(const std::string& command, const std::string& message, int code);
 // Why `flag`'s file `path` may not be written (engine/base/file.h's checkOutputPath: a link, a
 // device, a directory): "FLAG PATH: is ..." or an empty string when it may, or `path` is empty.
 std::string checkOutputFlag(const char* flag, const std::string& path);
+
+// A FieldCheck (engine/stage/stage.h) that refuses a field the device cannot draw before the
+// field is built (gpu::requireFieldOnDevice): for a field large enough to meet a device's
+// limits it makes the command's context early, into `early`; a smaller field makes none.
+FieldCheck deviceFieldCheck(const app::SceneFlags& flags, std::optional<gpu::Context>& early);
+// The same against a context the command has made already.
+FieldCheck deviceFieldCheck(const gpu::Context& ctx);
 
 // The context options of --device and --validate.
 gpu::ContextOptions contextOptions(const app::SceneFlags& flags);

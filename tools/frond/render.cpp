@@ -104,12 +104,16 @@ int run(const RenderArgs& a) {
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     // Bad input (a model, the motion) is found before anything is written.
-    Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags));
-    if (!player) return fail(kCmd, player.error(), kExitUsage);
-    printModelWarnings(kCmd, scene->model.file, player->stage);
+    std::optional<gpu::Context> early;  // made before a large field is built, to check it fits
+    Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags), deviceFieldCheck(a.flags, early));
     const int frames = scene->render.frames;
-    if (std::string error = checkOutputs(a, frames); !error.empty()) return fail(kCmd, error, kExitFailure);
-    Result<gpu::Context> created = gpu::createContext(contextOptions(a.flags));
+    std::string error = player ? checkOutputs(a, frames) : player.error();
+    if (!error.empty()) {
+        if (early) gpu::destroyContext(*early);
+        return fail(kCmd, error, player ? kExitFailure : kExitUsage);
+    }
+    printModelWarnings(kCmd, scene->model.file, player->stage);
+    Result<gpu::Context> created = early ? Result<gpu::Context>(std::move(*early)) : gpu::createContext(contextOptions(a.flags));
     if (!created) return fail(kCmd, created.error(), kExitFailure);
     gpu::Context& ctx = *created;
 
