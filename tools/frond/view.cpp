@@ -135,7 +135,9 @@ int run(const ViewArgs& a) {
     if (std::string error = checkOutputFlag("--screenshot", a.screenshot); !error.empty())
         return fail(kCmd, error, kExitFailure);
     // A bad model is bad input whether or not there is a display.
-    Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags));
+    std::optional<gpu::Context> probe;  // a large field is checked on the device before it is built
+    Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags), deviceFieldCheck(a.flags, probe));
+    if (probe) gpu::destroyContext(*probe);  // the window's context needs a surface: made below
     if (!player) return fail(kCmd, player.error(), kExitUsage);
     printModelWarnings(kCmd, scene->model.file, player->stage);
     std::optional<gpu::Context> ctx;
