@@ -24,6 +24,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "engine/base/input_file.h"
 #include "engine/base/interrupt.h"
 #include "engine/base/result.h"
 
@@ -39,10 +40,7 @@ inline std::optional<Error> checkOutputPath(const std::string& path) {
     }
     if (S_ISREG(st.st_mode)) return std::nullopt;
     if (S_ISLNK(st.st_mode)) return Error{path + ": is a symbolic link; not writing through or replacing it"};
-    const char* kind = S_ISDIR(st.st_mode) ? "a directory" : S_ISCHR(st.st_mode) ? "a character device"
-                       : S_ISBLK(st.st_mode) ? "a block device" : S_ISFIFO(st.st_mode) ? "a FIFO"
-                       : S_ISSOCK(st.st_mode) ? "a socket" : "not a regular file";
-    return Error{path + ": is " + kind + ", not a regular file; not replacing it"};
+    return Error{path + ": is " + fileKind(st) + ", not a regular file; not replacing it"};
 }
 
 // A file written whole to `temporary`, beside `path`, and not yet in place.

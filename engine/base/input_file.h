@@ -84,6 +84,20 @@ inline Result<std::string> readInputFile(const std::string& path, uint64_t maxBy
     return bytes;
 }
 
+// `text` for a one-line message: at most `max` bytes, cut at a UTF-8 boundary with "..." marking
+// the cut, control characters shown as '?'.
+inline std::string shownPrefix(std::string_view text, size_t max) {
+    size_t end = text.size();
+    if (end > max) {
+        end = max;
+        while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
+    }
+    std::string out(text.substr(0, end));
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    return end < text.size() ? out + "..." : out;
+}
+
 // The position (1-based, as the JSON parser counts bytes in its messages) of the first `[` or
 // `{` in `text` that opens a level deeper than `maxDepth`, or nothing. One pass, no recursion; brackets inside strings (escapes included) do not count.
 // It does not validate: the parser that runs after it reports malformed text.

@@ -240,6 +240,7 @@ Result<Context> createContext(const ContextOptions& options) {
     ctx.queueFamily = picked->queueFamily;
     ctx.properties = picked->properties;
     vkGetPhysicalDeviceMemoryProperties(ctx.physicalDevice, &ctx.memory);
+    ctx.memoryBudget = hasDeviceExtension(ctx.physicalDevice, VK_EXT_MEMORY_BUDGET_EXTENSION_NAME);
 
     float priority = 1.0f;
     VkDeviceQueueCreateInfo queueInfo = {VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

@@ -49,6 +49,7 @@ struct Context {
     VkQueue queue = VK_NULL_HANDLE;
     VkPhysicalDeviceProperties properties{};
     VkPhysicalDeviceMemoryProperties memory{};
+    bool memoryBudget = false;  // VK_EXT_memory_budget: heaps' budgets (availableDeviceMemory)
     bool validation = false;
     std::unique_ptr<ValidationLog> log;  // stable address: the messenger's user data
 };

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <vector>
 
 #include "engine/base/memory.h"
 
@@ -21,24 +20,10 @@ uint32_t findMemoryType(const Context& ctx, uint32_t typeBits, VkMemoryPropertyF
     vkCheckFailed("findMemoryType", __FILE__, __LINE__, VK_ERROR_OUT_OF_DEVICE_MEMORY);
 }
 
-namespace {
-
-bool hasDeviceExtension(const Context& ctx, const char* name) {
-    uint32_t count = 0;
-    vkEnumerateDeviceExtensionProperties(ctx.physicalDevice, nullptr, &count, nullptr);
-    std::vector<VkExtensionProperties> extensions(count);
-    vkEnumerateDeviceExtensionProperties(ctx.physicalDevice, nullptr, &count, extensions.data());
-    for (const VkExtensionProperties& e : extensions)
-        if (std::strcmp(e.extensionName, name) == 0) return true;
-    return false;
-}
-
-}  // namespace
-
 uint64_t availableDeviceMemory(const Context& ctx) {
     VkPhysicalDeviceMemoryBudgetPropertiesEXT budget = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MEMORY_BUDGET_PROPERTIES_EXT};
     VkPhysicalDeviceMemoryProperties2 props = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MEMORY_PROPERTIES_2};
-    const bool budgets = hasDeviceExtension(ctx, VK_EXT_MEMORY_BUDGET_EXTENSION_NAME);
+    const bool budgets = ctx.memoryBudget;
     if (budgets) props.pNext = &budget;
     vkGetPhysicalDeviceMemoryProperties2(ctx.physicalDevice, &props);
     uint64_t best = 0;

@@ -70,12 +70,7 @@ struct LoadContext {
 };
 
 // A URI in a message: short, one line.
-std::string shownUri(const std::string& uri) {
-    std::string out = uri.size() > 60 ? uri.substr(0, 60) + "..." : uri;
-    for (char& c : out)
-        if (static_cast<unsigned char>(c) < 0x20) c = '?';
-    return "URI \"" + out + "\"";
-}
+std::string shownUri(const std::string& uri) { return "URI \"" + shownPrefix(uri, 60) + "\""; }
 
 // Why `uri` (percent-decoded, as tinygltf hands it over) does not name a file inside the model's
 // folder, or nothing when it does: no scheme (data: never reaches here), not absolute, no `..`

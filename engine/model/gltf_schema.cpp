@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/base/input_file.h"
+
 namespace frond {
 
 namespace {
@@ -16,11 +18,7 @@ namespace {
 using nlohmann::json;
 
 // `v` for a message: its JSON, at most 40 characters.
-std::string shown(const json& v) {
-    std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
-    if (text.size() > 40) text = text.substr(0, 40) + "...";
-    return text;
-}
+std::string shown(const json& v) { return shownPrefix(v.dump(-1, ' ', false, json::error_handler_t::replace), 40); }
 
 struct Schema {
     std::optional<std::string> error;
@@ -113,7 +111,7 @@ struct Schema {
         if (!attributes->is_object()) return fail(where + ".attributes", *attributes, "an object of accessor indices");
         for (auto it = attributes->begin(); it != attributes->end(); ++it)
             if (!it->is_number_integer() || it->get<long long>() < 0)
-                return fail(where + ".attributes." + it.key().substr(0, 40), *it, "an accessor index (an integer >= 0)");
+                return fail(where + ".attributes." + shownPrefix(it.key(), 40), *it, "an accessor index (an integer >= 0)");
         return integer(p, "indices", where, 0) && integer(p, "material", where, 0) &&
                oneOf(p, "mode", where, {0, 1, 2, 3, 4, 5, 6}, "a mode from 0 to 6");
     }

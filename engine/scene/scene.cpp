@@ -19,19 +19,8 @@ namespace {
 // How much of a value or key a message shows: a wrong-typed 20 MB array is one short line.
 constexpr size_t kShownChars = 48;
 
-// `text` cut to kShownChars (at a UTF-8 boundary), "..." marking the cut; control characters
-// (a key may hold a newline) shown as '?' so that a message stays one line.
-std::string cut(const std::string& text) {
-    size_t end = text.size();
-    if (end > kShownChars) {
-        end = kShownChars;
-        while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
-    }
-    std::string out = text.substr(0, end);
-    for (char& c : out)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-    return end < text.size() ? out + "..." : out;
-}
+// `text` cut to kShownChars; a key may hold a newline, shown as '?'.
+std::string cut(const std::string& text) { return shownPrefix(text, kShownChars); }
 
 // Appends `v` as JSON (dump()'s compact form) until `out` is longer than the shown prefix, so
 // that no more of a large value is ever serialised. The depth is bounded by kMaxJsonDepth.
