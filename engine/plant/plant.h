@@ -29,6 +29,12 @@ struct Part {
     glm::vec3 normal{0.0f, 0.0f, 1.0f};  // surface normal of a leaf at rest; not used for a stem,
                                          // whose frame follows the model axes (segment.cpp)
     glm::vec3 color{1.0f};        // linear RGB base colour
+    // The rest path from axisStart to axisEnd when the part is curved (a turtle stem, a curled
+    // leaf, an imported bent stalk): a polyline, first point axisStart, last axisEnd. The
+    // run-time cut spaces its segments by arc length along it. Empty: the straight chord.
+    std::vector<glm::vec3> curve;
+    float stiffness = 1.0f;  // multiplies the part's rigidity (RigidityDef): a grammar stem's
+                             // grows with its width (docs/motion-model.md); 1 otherwise
 };
 
 struct PlantMesh {
