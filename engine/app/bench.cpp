@@ -20,7 +20,7 @@ double median(std::vector<double> v) {
 
 PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
                         int frames, int warmup, ThreadPool& pool,
-                        const std::shared_ptr<const ModelMesh>& model) {
+                        const StageModel& model) {
     // The compute pass writes what GPU skinning reads; the CPU path under --sim gpu steps on
     // the CPU's default (batched) path, as the viewer's G key does.
     Scene own = scene;
@@ -133,7 +133,7 @@ PathFigures measureSimOnDevice(const gpu::Context& ctx, Stage& stage, int frames
 }
 
 PathFigures measureSim(const gpu::Context& ctx, const Scene& scene, int frames, int warmup, ThreadPool& pool,
-                       const std::shared_ptr<const ModelMesh>& model) {
+                       const StageModel& model) {
     Stage stage = model ? createModelStage(scene, model) : createStage(scene);
     (void)startMotion(stage, scene);  // validated by the caller
     if (scene.sim == SimPath::Compute) return measureSimOnDevice(ctx, stage, frames, warmup);
@@ -191,7 +191,7 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
 }  // namespace
 
 PathSpread measureSimRepeated(const gpu::Context& ctx, const Scene& scene, int frames, int warmup, int repeats,
-                              ThreadPool& pool, const std::shared_ptr<const ModelMesh>& model) {
+                              ThreadPool& pool, const StageModel& model) {
     std::vector<PathFigures> runs;
     for (int i = 0; i < repeats; ++i) runs.push_back(measureSim(ctx, scene, frames, warmup, pool, model));
     return spreadOfRuns(runs, repeats);
@@ -199,7 +199,7 @@ PathSpread measureSimRepeated(const gpu::Context& ctx, const Scene& scene, int f
 
 PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
                                int frames, int warmup, int repeats, ThreadPool& pool,
-                               const std::shared_ptr<const ModelMesh>& model) {
+                               const StageModel& model) {
     std::vector<PathFigures> runs;
     for (int i = 0; i < repeats; ++i) runs.push_back(measurePath(ctx, scene, skinning, frames, warmup, pool, model));
     return spreadOfRuns(runs, repeats);

@@ -54,12 +54,12 @@ struct PathSpread {
 // scene's motion must have been validated (startMotion) by the caller.
 PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
                         int frames, int warmup, ThreadPool& pool,
-                        const std::shared_ptr<const ModelMesh>& model);
+                        const StageModel& model);
 
 // measurePath `repeats` times (each with its own renderer and warm-up), reduced to spreads.
 PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu::Skinning skinning,
                                int frames, int warmup, int repeats, ThreadPool& pool,
-                               const std::shared_ptr<const ModelMesh>& model);
+                               const StageModel& model);
 
 // The motion model alone, as the GPU path's frame loop runs it (fixed steps, then the matrices
 // of every plant), without drawing: `frames` frames of 1/60 s after `warmup`, repeated. fps and
@@ -68,7 +68,7 @@ PathSpread measurePathRepeated(const gpu::Context& ctx, const Scene& scene, gpu:
 // submission a frame, waited for: simMs is that submission's wall time (the device's steps and
 // matrices, with the submit and the wait), appCpuMs the CPU's share (the winds), gpuMs -1.
 PathSpread measureSimRepeated(const gpu::Context& ctx, const Scene& scene, int frames, int warmup, int repeats,
-                              ThreadPool& pool, const std::shared_ptr<const ModelMesh>& model);
+                              ThreadPool& pool, const StageModel& model);
 
 // Minimum, median (of an even count, the upper middle one) and maximum; zeros when empty.
 Spread spreadOf(std::vector<double> values);

@@ -28,9 +28,9 @@ Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::str
     if (scene.model.file.empty()) {
         mesh = generatePlant(scene.plant);
     } else {
-        Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
+        Result<StageModel> model = loadStageModel(scene);
         if (!model) return Error{model.error()};
-        mesh = (*model)->plant;
+        mesh = model->variants[0]->plant;
     }
     const Skeleton skeleton = segmentPlant(mesh, scene.segments);
     SceneTrace out;

@@ -41,7 +41,9 @@ struct RenderDef {
 // a seeded turn, scale and leaf arrangement per plant.
 struct FieldDef {
     int plants = 1;
-    int variants = 8;       // distinct generated plants (leaf arrangements) shared by the field
+    int variants = 0;       // distinct plants the field draws from (generated leaf arrangements
+                            // or grammar derivations); 0: auto, 8 generated or 16 grammar
+                            // plants (fieldVariants in engine/stage/stage.h)
     float spacing = 0.0f;   // metres between grid points; 0: from the plant's size
     float jitter = 0.35f;   // of spacing, each way
     float scaleJitter = 0.15f;  // plant scale in [1 - j, 1 + j]

@@ -7,10 +7,13 @@
 #include <limits>
 #include <string>
 #include <numbers>
+#include <optional>
+#include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "engine/base/memory.h"
+#include "engine/lsys/grow.h"
 #include "engine/model/model.h"
 #include "engine/plant/random.h"
 #include "engine/camera/camera.h"
@@ -95,7 +98,7 @@ void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
 
 Stage createStage(const Scene& scene, const FieldCheck& check) {
     Stage s;
-    const int variants = std::min(scene.field.plants, scene.field.variants);
+    const int variants = std::min(scene.field.plants, fieldVariants(scene.field, false));
     for (int v = 0; v < variants; ++v) {
         PlantDef def = scene.plant;
         def.seed = scene.plant.seed + uint32_t(v);
@@ -105,31 +108,92 @@ Stage createStage(const Scene& scene, const FieldCheck& check) {
     return s;
 }
 
-Result<std::shared_ptr<const ModelMesh>> loadStageModel(const Scene& scene) {
-    ModelOptions options = defaultModelOptions();
-    for (const auto& [name, kind] : scene.model.parts) options.partKinds[name] = kind;
-    Result<ModelMesh> model = loadModel(scene.model.file, options);
-    if (!model) return Error{model.error()};
-    return std::make_shared<const ModelMesh>(std::move(*model));
+bool isGrammarFile(const std::string& path) {
+    return path.size() > 5 && path.compare(path.size() - 5, 5, ".lsys") == 0;
 }
 
-Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model, const FieldCheck& check) {
+int fieldVariants(const FieldDef& field, bool grammar) {
+    const int wanted = field.variants > 0 ? field.variants : grammar ? 16 : 8;
+    return std::max(1, std::min(wanted, field.plants));
+}
+
+namespace {
+
+// Each variant v of a grammar's field is its own derivation from seed plant.seed + v; the
+// variants grow in parallel (each derivation is independent and deterministic in its seed).
+Result<StageModel> growStageModel(const Scene& scene) {
+    if (!scene.model.parts.empty())
+        return Error{scene.model.file + ": model.parts maps glTF node, mesh and material names; a grammar's "
+                     "parts come from its turtle (remove model.parts)"};
+    Result<lsys::Grammar> grammar = lsys::loadGrammar(scene.model.file);
+    if (!grammar) return Error{grammar.error()};
+    const int count = fieldVariants(scene.field, true);
+    std::vector<std::optional<Result<lsys::GrownPlant>>> grown(static_cast<size_t>(count));
+    ThreadPool pool(std::min(unsigned(count), std::max(1u, std::thread::hardware_concurrency())));
+    auto grow = [&](size_t first, size_t last) {
+        for (size_t v = first; v < last; ++v)
+            grown[v].emplace(lsys::growPlant(*grammar, scene.plant.seed + uint32_t(v), scene.segments));
+    };
+    pool.parallelFor(grown.size(), grow, 1);
+    StageModel model;
+    model.grammar = true;
+    for (std::optional<Result<lsys::GrownPlant>>& g : grown) {
+        if (!*g) return Error{g->error()};
+        model.variants.push_back(std::make_shared<const ModelMesh>(std::move((*g)->model)));
+    }
+    return model;
+}
+
+PlantVariant modelVariant(std::shared_ptr<const ModelMesh> model) {
     PlantVariant v;
     v.mesh = model->plant;
     v.colors.resize(model->colors.size());
     for (size_t i = 0; i < model->colors.size(); ++i) v.colors[i] = packRgba(model->colors[i]);
     v.model = std::move(model);
+    return v;
+}
+
+}  // namespace
+
+Result<StageModel> loadStageModel(const Scene& scene) {
+    if (isGrammarFile(scene.model.file)) return growStageModel(scene);
+    ModelOptions options = defaultModelOptions();
+    for (const auto& [name, kind] : scene.model.parts) options.partKinds[name] = kind;
+    Result<ModelMesh> model = loadModel(scene.model.file, options);
+    if (!model) return Error{model.error()};
+    StageModel out;
+    out.variants.push_back(std::make_shared<const ModelMesh>(std::move(*model)));
+    return out;
+}
+
+Stage createModelStage(const Scene& scene, const StageModel& model, const FieldCheck& check) {
     Stage s;
-    s.variants.push_back(std::move(v));
+    const size_t count = std::min(model.variants.size(), size_t(std::max(scene.field.plants, 1)));
+    for (size_t v = 0; v < count; ++v) s.variants.push_back(modelVariant(model.variants[v]));
     finishStage(s, scene, check);
     return s;
 }
 
+Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model, const FieldCheck& check) {
+    StageModel one;
+    one.variants.push_back(std::move(model));
+    return createModelStage(scene, one, check);
+}
+
+StageModel stageModelOf(const Stage& stage) {
+    StageModel out;
+    for (const PlantVariant& v : stage.variants) {
+        if (!v.model) return {};
+        out.variants.push_back(v.model);
+    }
+    return out;
+}
+
 Result<Stage> buildStage(const Scene& scene, const FieldCheck& check) {
     if (scene.model.file.empty()) return createStage(scene, check);
-    Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
+    Result<StageModel> model = loadStageModel(scene);
     if (!model) return Error{model.error()};
-    return createModelStage(scene, std::move(*model), check);
+    return createModelStage(scene, *model, check);
 }
 
 namespace {

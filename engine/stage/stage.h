@@ -104,11 +104,33 @@ Stage createStage(const Scene& scene, const FieldCheck& check = {});
 // is an Error naming the file and what is wrong.
 Result<Stage> buildStage(const Scene& scene, const FieldCheck& check = {});
 
-// The model of scene.model.file as buildStage reads it (scene.model.parts applied), for callers
-// that build several stages of one model (frond bench); an Error names the file.
-Result<std::shared_ptr<const ModelMesh>> loadStageModel(const Scene& scene);
-// A stage whose every plant is an instance of `model`, laid out as scene.field says.
+// The plants of scene.model.file: a glTF model's one mesh (scene.model.parts applied), or a
+// grammar's (.lsys, engine/lsys) plants, one per variant of the field, each derived from its own
+// seed scene.plant.seed + v. Empty: the generated plant.
+struct StageModel {
+    std::vector<std::shared_ptr<const ModelMesh>> variants;
+    bool grammar = false;  // grown from a .lsys file
+    explicit operator bool() const { return !variants.empty(); }
+};
+
+// True for a path that names a grammar file (.lsys), which the stage grows instead of reading
+// as glTF.
+bool isGrammarFile(const std::string& path);
+
+// Distinct plants a field of `plants` draws from: field.variants, or when it is 0 (auto) 8
+// generated plants or 16 grammar plants; at most `plants`; 1 for a glTF model.
+int fieldVariants(const FieldDef& field, bool grammar);
+
+// The model of scene.model.file as buildStage reads it, for callers that build several stages
+// of one model (frond bench): a grammar grows fieldVariants(scene.field, true) plants (in
+// parallel). An Error names the file and what is wrong.
+Result<StageModel> loadStageModel(const Scene& scene);
+// A stage whose plants are instances of `model`'s variants (as many as it has, at most
+// scene.field.plants), laid out as scene.field says.
+Stage createModelStage(const Scene& scene, const StageModel& model, const FieldCheck& check = {});
 Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> model, const FieldCheck& check = {});
+// The models a stage was built from (its variants' ModelMesh), to build it again.
+StageModel stageModelOf(const Stage& stage);
 
 // Re-cuts every variant into `segments` per part and re-tags every vertex; meshes untouched.
 // A running motion model restarts on the new skeletons; when it cannot (createSim refuses

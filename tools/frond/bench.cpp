@@ -1,5 +1,6 @@
 // frond bench: the same animated field rendered offscreen with each skinning path, timed
 // (engine/app/bench.h measures; this file parses, prints and writes the report).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -90,7 +91,7 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
 }
 
 RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const BenchArgs& a,
-                     ThreadPool& pool, const std::shared_ptr<const ModelMesh>& model) {
+                     ThreadPool& pool, const StageModel& model) {
     scene.field.plants = plants;
     RunResult run;
     run.plants = plants;
@@ -136,9 +137,10 @@ int runBench(const BenchArgs& a) {
     for (std::string path; std::getline(paths, path, ',');)
         if (path != "gpu" && path != "cpu" && path != "static" && path != "motion")
             return fail(kCmd, "--paths " + a.paths + ": '" + path + "' is not one of gpu, cpu, static, motion", kExitUsage);
-    std::shared_ptr<const ModelMesh> model;
+    StageModel model;
     if (!scene->model.file.empty()) {
-        Result<std::shared_ptr<const ModelMesh>> loaded = loadStageModel(*scene);
+        scene->field.plants = *std::max_element(counts.begin(), counts.end());  // a grammar grows this many variants
+        Result<StageModel> loaded = loadStageModel(*scene);
         if (!loaded) return fail(kCmd, loaded.error(), kExitUsage);
         model = *loaded;
     }

@@ -1,6 +1,7 @@
-// frond info: what frond made of a glTF model, so that a user sees why it moves as it does:
-// its parts (stem, leaf or static, and the rule that decided), their vertices and segments,
-// where each hangs from, the bounds, the materials and the loader's warnings. No Vulkan.
+// frond info: what frond made of a glTF model or a grammar, so that a user sees why it moves as
+// it does: its parts (stem, leaf or static, and the rule that decided), their vertices and
+// segments, where each hangs from, the bounds, the materials and the loader's warnings; for a
+// grammar also the derivation (info_grammar.cpp). No Vulkan.
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "info.h"
 #include "engine/model/model.h"
 #include "engine/plant/lod.h"
 #include "engine/scene/scene.h"
@@ -17,12 +19,6 @@
 namespace frond::cli {
 
 namespace {
-
-struct InfoArgs {
-    app::SceneFlags flags;
-    std::string file;
-    bool json = false;
-};
 
 // Where a part hangs from: the plant's anchor, or segment `segment` (1-based) of part `part`.
 struct Attachment {
@@ -61,7 +57,9 @@ std::string textureText(const ModelMesh& m, const ModelMaterial& mat) {
            std::to_string(image.height) + ")";
 }
 
-void printTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton, const std::vector<MeshLod>& lods) {
+}  // namespace
+
+void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton, const std::vector<MeshLod>& lods) {
     const std::vector<Part>& parts = m.plant.parts;
     int counts[3] = {0, 0, 0};
     for (const Part& p : parts) ++counts[int(p.kind)];
@@ -111,9 +109,11 @@ void printTable(const std::string& file, const ModelMesh& m, const Skeleton& ske
     for (const std::string& w : m.warnings) std::printf("  %s\n", w.c_str());
 }
 
+namespace {
 nlohmann::json vec3Json(glm::vec3 v) { return {v.x, v.y, v.z}; }
+}  // namespace
 
-nlohmann::json infoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
+nlohmann::json modelInfoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
                         const std::vector<MeshLod>& lods) {
     nlohmann::json doc = {{"file", file},
                           {"vertices", m.plant.positions.size()},
@@ -151,6 +151,8 @@ nlohmann::json infoJson(const std::string& file, const ModelMesh& m, const Skele
     return doc;
 }
 
+namespace {
+
 int run(const InfoArgs& a) {
     const std::string cmd = "info";
     Result<Scene> loaded = app::sceneFromFlags(a.flags);
@@ -158,14 +160,16 @@ int run(const InfoArgs& a) {
     Scene& scene = *loaded;
     if (!a.file.empty()) scene.model.file = a.file;
     if (scene.model.file.empty())
-        return fail(cmd, "no model: give FILE.gltf|FILE.glb, or a --scene with model.file", kExitUsage);
-    Result<std::shared_ptr<const ModelMesh>> model = loadStageModel(scene);
+        return fail(cmd, "no model: give FILE.gltf|FILE.glb|FILE.lsys, or a --scene with model.file", kExitUsage);
+    if (isGrammarFile(scene.model.file)) return runGrammarInfo(scene, a);
+    if (a.string) return fail(cmd, "--string: " + scene.model.file + " is not a grammar (.lsys)", kExitUsage);
+    Result<StageModel> model = loadStageModel(scene);
     if (!model) return fail(cmd, model.error(), kExitUsage);
-    const ModelMesh& m = **model;
+    const ModelMesh& m = *model->variants[0];
     const Skeleton skeleton = segmentPlant(m.plant, scene.segments);
     const std::vector<MeshLod> lods = buildLods(m.plant);
-    if (a.json) std::printf("%s\n", infoJson(scene.model.file, m, skeleton, lods).dump(2).c_str());
-    else printTable(scene.model.file, m, skeleton, lods);
+    if (a.json) std::printf("%s\n", modelInfoJson(scene.model.file, m, skeleton, lods).dump(2).c_str());
+    else printModelTable(scene.model.file, m, skeleton, lods);
     return kExitOk;
 }
 
@@ -174,16 +178,19 @@ int run(const InfoArgs& a) {
 Command addInfoCommand(CLI::App& root) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* app = root.add_subcommand(
-        "info", "Show what frond makes of a glTF model: parts, kinds and why, segments, attachments");
+        "info", "Show what frond makes of a glTF model or a grammar: parts, kinds and why, segments, attachments");
     app->footer(
         "Each part is a stem, a leaf or static (docs/scene-format.md, \"model\", gives the rules);\n"
         "'why this kind' names the rule that decided. A stem or leaf is cut into the given number\n"
         "of segments along its axis and hangs from the plant's anchor or from a segment of\n"
-        "another part (counted from that part's root).");
-    app->add_option("file", args->file, "The model (.gltf or .glb); default: the scene's model.file")
+        "another part (counted from that part's root). For a grammar (.lsys) it also prints the\n"
+        "derivation: steps, modules and the milliseconds to derive, to mesh and to cut; --string\n"
+        "prints the derived module string instead (docs/lsystem-format.md).");
+    app->add_option("file", args->file, "The model (.gltf, .glb or .lsys); default: the scene's model.file")
         ->option_text("FILE");
-    app::addSceneFlags(*app, args->flags, app::kSceneFlag | app::kSegmentsFlag);
+    app::addSceneFlags(*app, args->flags, app::kSceneFlag | app::kSegmentsFlag | app::kSeedFlag);
     app->add_flag("--json", args->json, "Print the same as JSON");
+    app->add_flag("--string", args->string, "A grammar's derived module string, one line (with --json: as JSON)");
     return {app, [args] { return run(*args); }};
 }
 

@@ -120,9 +120,9 @@ void applyChanges(ViewerState& st) {
         Stage& stage = st.player.stage;
         if (c.plants) {
             st.scene.field.plants = c.plants;
-            // A model is read once: the new field shares it.
-            std::shared_ptr<const ModelMesh> model = stage.variants[0].model;
-            stage = model ? createModelStage(st.scene, std::move(model)) : createStage(st.scene);
+            // A model is read once: the new field shares it (a grammar's variants, as grown).
+            const StageModel model = stageModelOf(stage);
+            stage = model ? createModelStage(st.scene, model) : createStage(st.scene);
             reframe(st);
         }
         if (c.segments) {

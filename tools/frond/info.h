@@ -1,0 +1,34 @@
+// frond info's two halves: a model's parts table (info.cpp) and a grammar's derivation
+// (info_grammar.cpp), which prints the grown plant's table after its own figures.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/app/flags.h"
+#include "engine/model/model.h"
+#include "engine/plant/lod.h"
+#include "engine/scene/scene.h"
+
+namespace frond::cli {
+
+struct InfoArgs {
+    app::SceneFlags flags;
+    std::string file;
+    bool json = false;
+    bool string = false;  // --string: a grammar's derived string
+};
+
+// The parts, bounds, levels of detail, materials and warnings of `m` cut as `skeleton`.
+void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
+                     const std::vector<MeshLod>& lods);
+nlohmann::json modelInfoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
+                             const std::vector<MeshLod>& lods);
+
+// frond info FILE.lsys: derives with scene.plant.seed, grows, cuts, and prints the figures and
+// the parts (or the string with --string); returns the exit code.
+int runGrammarInfo(const Scene& scene, const InfoArgs& args);
+
+}  // namespace frond::cli
