@@ -101,7 +101,8 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
         app.add_option("--scene", f.scene, "Scene file (JSON; docs/scene-format.md)")->option_text("FILE");
     if (groups & kModelFlag)
         app.add_option("--model", f.model,
-                       "Plant from a glTF 2.0 file (.gltf or .glb) instead of the generated one; "
+                       "Plant from a glTF 2.0 file (.gltf or .glb) or an L-system grammar (.lsys, "
+                       "docs/lsystem-format.md; plants/ has examples) instead of the generated one; "
                        "`frond info FILE` shows how it is cut into parts")
             ->option_text("FILE");
     if (groups & kFramesFlag)
@@ -120,7 +121,8 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
         app.add_option("--plants", f.plants, "Plants in the field (default: the scene's, 1)")
             ->check(CLI::Range(1, kMaxPlants))->option_text("N");
     if (groups & kSeedFlag)
-        app.add_option("--seed", f.seed, "Seed of the generated plant's leaf arrangement (default 1)")
+        app.add_option("--seed", f.seed, "Seed of the generated plant's leaf arrangement, or of a grammar's stochastic rules and "
+                       "rand(); plant v of a field takes S + v (default 1)")
             ->check(CLI::Range(int64_t(0), int64_t(2147483647)))->option_text("S");
     if (groups & kSamplesFlag)
         app.add_option("--samples", f.samples,

@@ -201,3 +201,29 @@ endforeach()
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${cli_tests} PROPERTIES LABELS cli ENVIRONMENT FROND_VALIDATION=1)
+
+# Grammar plants (issue 19): a .lsys file goes everywhere a glTF model goes; its bad input is one
+# line naming the file and line:column or the step, exit 2, nothing written.
+set(GRAMMAR_DIR ${CLI_DIR}/data/grammar)
+add_test(NAME cli.grammar_plants_go_everywhere
+         COMMAND ${CLI_DIR}/grammar_ok.sh ${FROND_BIN} ${PROJECT_SOURCE_DIR}/tools/gltf-validate.mjs
+                 ${GRAMMAR_DIR} ${PROJECT_SOURCE_DIR}/plants)
+frond_bad_input(grammar_missing 2 "no-such.lsys" render --model @WORK@/no-such.lsys)
+frond_bad_input(grammar_syntax 2 "syntax.lsys:3:14" render --model ${GRAMMAR_DIR}/syntax.lsys)
+frond_bad_input(grammar_no_arrow 2 "missing_arrow.lsys:3:" render --model ${GRAMMAR_DIR}/missing_arrow.lsys)
+frond_bad_input(grammar_unknown_surface 2 "unknown_surface.lsys:3:12: unknown surface" render --model ${GRAMMAR_DIR}/unknown_surface.lsys)
+frond_bad_input(grammar_probability_sum 2 "add up to 0.9, not 1" render --model ${GRAMMAR_DIR}/probability.lsys)
+frond_bad_input(grammar_division_by_zero 2 "divide.lsys: step 2: rule at line 3: division by zero" render --model ${GRAMMAR_DIR}/divide.lsys)
+frond_bad_input(grammar_parameter_count 2 "params.lsys:3:15" render --model ${GRAMMAR_DIR}/params.lsys)
+frond_bad_input(grammar_grows_past_limit 2 "step 25: the string grows to" render --model ${GRAMMAR_DIR}/grows.lsys)
+frond_bad_input(grammar_too_many_segments 2 "more than the limit of 200000" render --model ${GRAMMAR_DIR}/segments.lsys)
+function(frond_grammar_bad_input name code text)
+  add_test(NAME cli.grammar_bad_input.${name}
+           COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} ${code} ${text} -- ${ARGN})
+endfunction()
+frond_grammar_bad_input(info_syntax 2 "syntax.lsys:3:14" info ${GRAMMAR_DIR}/syntax.lsys)
+frond_grammar_bad_input(export_syntax 2 "syntax.lsys:3:14" export --model ${GRAMMAR_DIR}/syntax.lsys --out @OUT@/plant.glb)
+frond_grammar_bad_input(trace_division 2 "division by zero" trace --model ${GRAMMAR_DIR}/divide.lsys --csv @OUT@/t.csv)
+frond_grammar_bad_input(string_of_gltf 2 "--string" info --string ${CLI_DIR}/data/textured_leaf.gltf)
+frond_grammar_bad_input(bench_grow_gltf 2 "--paths grow" bench --paths grow --model ${CLI_DIR}/data/textured_leaf.gltf --json @OUT@/b.json)
+frond_grammar_bad_input(bench_grow_mixed 2 "give it alone" bench --paths grow,gpu --model ${GRAMMAR_DIR}/bush.lsys --json @OUT@/b.json)

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "bench_grow.h"
 #include "command.h"
 #include "engine/app/bench.h"
 #include "engine/base/file.h"
@@ -70,10 +70,8 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
                           {"device_type", gpu::deviceTypeName(ctx.properties.deviceType)},
                           {"size", {scene.render.width, scene.render.height}},
                           {"commit", kCommit},
-                          {"frames", a.frames},
-                          {"warmup", a.warmup},
-                          {"repeats", a.repeats},
-                          {"cpu_threads", threads},
+                          {"frames", a.frames}, {"warmup", a.warmup},
+                          {"repeats", a.repeats}, {"cpu_threads", threads},
                           {"sim", simPathName(scene.sim)},
                           {"simd_target", batchTargetName()},
                           {"runs", nlohmann::json::array()}};
@@ -101,8 +99,8 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
         run.vertices = stageVertexCount(stage);
         run.segments = stage.matrices.size();
     }
-    std::printf("plants %d: %zu vertices, %zu segments\n", plants, run.vertices, run.segments);
-    std::printf("  %-7s %7s %8s %8s %8s %9s %8s %9s %8s %8s %8s %6s %10s\n", "path", "samples", "fps min", "median",
+    std::printf("plants %d: %zu vertices, %zu segments\n  ", plants, run.vertices, run.segments);
+    std::printf("%-7s %7s %8s %8s %8s %9s %8s %9s %8s %8s %8s %6s %10s\n", "path", "samples", "fps min", "median",
                 "max", "frame ms", "sim ms", "ns/seg-st", "skin ms", "app cpu", "gpu ms", "drawn", "triangles");
     std::fflush(stdout);
     auto measure = [&](const char* name, gpu::Skinning skinning, app::PathSpread& out, bool& has) {
@@ -133,10 +131,8 @@ int runBench(const BenchArgs& a) {
     const std::vector<int> counts = app::parsePlantCounts(a.plants, error);
     if (!error.empty()) return fail(kCmd, error, kExitUsage);
     if (error = checkOutputFlag("--json", a.json); !error.empty()) return fail(kCmd, error, kExitFailure);
-    std::stringstream paths(a.paths);
-    for (std::string path; std::getline(paths, path, ',');)
-        if (path != "gpu" && path != "cpu" && path != "static" && path != "motion")
-            return fail(kCmd, "--paths " + a.paths + ": '" + path + "' is not one of gpu, cpu, static, motion", kExitUsage);
+    if (error = checkBenchPaths(a.paths); !error.empty()) return fail(kCmd, error, kExitUsage);
+    if (a.paths == "grow") return runGrowBench(*scene, counts, a.repeats, a.json);
     StageModel model;
     if (!scene->model.file.empty()) {
         scene->field.plants = *std::max_element(counts.begin(), counts.end());  // a grammar grows this many variants
@@ -184,8 +180,9 @@ Command addBenchCommand(CLI::App& root) {
     app::addSceneFlags(*app, args->flags,
                        app::kSceneFlag | app::kModelFlag | app::kSizeFlag | app::kSegmentsFlag |
                            app::kSeedFlag | app::kWindFlags | app::kSimFlag | app::kDeviceFlags | app::kSamplesFlag | app::kDrawFlags);
-    app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: these three) and motion "
-                                           "(the motion model alone, no drawing: its ns per segment-step)")
+    app->add_option("--paths", args->paths, "Which paths to time, of gpu, cpu, static (default: these three), motion "
+                                           "(the motion model alone, no drawing: its ns per segment-step) and grow (alone, "
+                                           "with --model FILE.lsys: derive, mesh and cut one plant, build the field; no device)")
         ->option_text("P,P,...");
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
