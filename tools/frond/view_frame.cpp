@@ -121,7 +121,10 @@ void applyChanges(ViewerState& st) {
         if (c.plants) {
             st.scene.field.plants = c.plants;
             // A model is read once: the new field shares it (a grammar's variants, as grown).
-            const StageModel model = stageModelOf(stage);
+            StageModel model = stageModelOf(stage);
+            // A grammar field grown past its variants derives them again, as many as it now takes.
+            if (model && isGrammarFile(st.scene.model.file) && int(model.variants.size()) < fieldVariants(st.scene.field, true))
+                if (Result<StageModel> grown = loadStageModel(st.scene)) model = std::move(*grown);
             stage = model ? createModelStage(st.scene, model) : createStage(st.scene);
             reframe(st);
         }
