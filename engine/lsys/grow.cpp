@@ -65,7 +65,7 @@ struct Counts {
 
 Result<Counts> countPlant(const Drawing& d, const Grammar& g, int segmentsPerPart, const GrowLimits& limits) {
     Counts c;
-    c.parts = d.axes.size() + d.surfaces.size() + d.polygons.size();
+    c.parts = d.parts;
     if (c.parts == 0) return Error{g.file + ": the derived string draws nothing (no F, surface or polygon)"};
     uint64_t perPart = static_cast<uint64_t>(std::max(segmentsPerPart, 1));
     if (c.parts * perPart > limits.maxSegments) {
@@ -74,6 +74,13 @@ Result<Counts> countPlant(const Drawing& d, const Grammar& g, int segmentsPerPar
                      " per part, more than the limit of " + std::to_string(limits.maxSegments) +
                      " (fewer derivation steps, or --segments)"};
     }
+    uint64_t maxVertices = std::min<uint64_t>(limits.maxVertices, std::numeric_limits<uint32_t>::max());
+    auto tooMany = [&](const std::string& count) {
+        return Error{g.file + ": the plant has " + count + " vertices, more than the limit of " +
+                     std::to_string(maxVertices) + " (fewer derivation steps)"};
+    };
+    // Every point the turtle counted is at least one vertex (a polygon's) or a ring of them.
+    if (!d.complete) return tooMany("at least " + std::to_string(d.points));
     int sides = std::clamp(g.look.sides, 3, 16);
     std::vector<glm::vec3> points;
     std::vector<float> widths;
@@ -90,10 +97,8 @@ Result<Counts> countPlant(const Drawing& d, const Grammar& g, int segmentsPerPar
         c.vertices += p.points.size();
         c.indices += (p.points.size() - 2) * 3;
     }
-    uint64_t maxVertices = std::min<uint64_t>(limits.maxVertices, std::numeric_limits<uint32_t>::max());
     if (c.vertices > maxVertices || c.indices > std::numeric_limits<uint32_t>::max()) {
-        return Error{g.file + ": the plant has " + std::to_string(c.vertices) + " vertices, more than the limit of " +
-                     std::to_string(maxVertices) + " (fewer derivation steps)"};
+        return tooMany(std::to_string(c.vertices));
     }
     return c;
 }
@@ -217,6 +222,10 @@ Result<GrownPlant> meshDrawing(const Drawing& d, const Grammar& g, int segmentsP
     addLeaves(plant, d, g, materials);
     model.uvs.assign(model.plant.positions.size(), glm::vec2(0.0f));
     scaleToHeight(model, g.turtle.height);
+    if (!std::isfinite(model.boundsMin.x + model.boundsMin.y + model.boundsMin.z + model.boundsMax.x +
+                       model.boundsMax.y + model.boundsMax.z)) {
+        return Error{g.file + ": the plant's size is not a finite number (a step, width or surface too large)"};
+    }
     return plant;
 }
 
@@ -235,7 +244,11 @@ Result<GrownPlant> growPlant(const Grammar& grammar, uint32_t seed, int segments
 Result<GrownPlant> growPlant(const Grammar& grammar, const ModuleString& string, int segmentsPerPart,
                              const GrowLimits& limits) {
     auto start = std::chrono::steady_clock::now();
-    Result<Drawing> drawing = walkTurtle(string, grammar.turtle, grammar.file);
+    // Past these counts the mesh limits refuse the plant anyway; the turtle stops recording.
+    TurtleLimits turtleLimits;
+    turtleLimits.maxParts = limits.maxSegments / static_cast<uint64_t>(std::max(segmentsPerPart, 1));
+    turtleLimits.maxPoints = limits.maxVertices;
+    Result<Drawing> drawing = walkTurtle(string, grammar.turtle, grammar.file, turtleLimits);
     if (!drawing) return Error{drawing.error()};
     Result<GrownPlant> plant = meshDrawing(*drawing, grammar, segmentsPerPart, limits);
     if (!plant) return plant;

@@ -77,9 +77,9 @@ glm::vec3 carryFrame(glm::vec3 r, glm::vec3 x0, glm::vec3 t0, glm::vec3 x1, glm:
 
 // Rings within the path's segment from points[i] to points[i+1].
 uint32_t segmentRings(float length, float spacing) {
-    if (!(spacing > 0.0f)) return 1;
     float k = std::ceil(length / spacing - 1e-3f);
-    return static_cast<uint32_t>(std::clamp(k, 1.0f, 1e6f));
+    if (!(k > 1.0f)) return 1;  // also a zero or non-finite spacing
+    return static_cast<uint32_t>(std::min(k, static_cast<float>(kRingsPerAxis)));
 }
 
 float arcLength(const std::vector<glm::vec3>& points) {

@@ -45,17 +45,40 @@ struct Saved {
     int enclosing = -1;  // the parent for a new axis at that level
 };
 
+// A polygon begun and not yet closed; `vertices` counts its '.' even when the turtle is only
+// counting (points then stays empty).
+struct OpenPolygon {
+    DrawnPolygon polygon;
+    size_t vertices = 0;
+};
+
+// An axis the turtle counted but did not record (past TurtleLimits): F's continue it.
+constexpr int kUnrecorded = -2;
+
 struct Walk {
     const ModuleString& string;
     const TurtleDef& def;
     const std::string& file;
+    const TurtleLimits& limits;
     Drawing drawing;
     State state;
     std::vector<Saved> stack;
-    std::vector<DrawnPolygon> open;  // polygons begun and not yet closed, innermost last
+    std::vector<OpenPolygon> open;  // innermost last
     int axis = -1, enclosing = -1;
     glm::dvec3 tropism{0.0};
     double elasticity = 0.0;
+
+    // Counts a new part or point; false once past a limit (nothing more is recorded).
+    bool countPart() {
+        ++drawing.parts;
+        drawing.complete = drawing.complete && drawing.parts <= limits.maxParts;
+        return drawing.complete;
+    }
+    bool countPoint() {
+        ++drawing.points;
+        drawing.complete = drawing.complete && drawing.points <= limits.maxPoints;
+        return drawing.complete;
+    }
 };
 
 Error moduleError(const Walk& w, size_t index, const std::string& what) {
@@ -90,7 +113,11 @@ void drawForward(Walk& w, double length) {
         return;
     }
     float width = static_cast<float>(w.state.width);
-    if (w.axis < 0) {
+    if (w.axis == -1) {
+        if (!w.countPart() || !w.countPoint()) {
+            w.axis = kUnrecorded;
+            return;
+        }
         DrawnAxis a;
         a.parent = w.enclosing;
         a.depth = a.parent < 0 ? 0 : w.drawing.axes[static_cast<size_t>(a.parent)].depth + 1;
@@ -100,6 +127,7 @@ void drawForward(Walk& w, double length) {
         w.axis = static_cast<int>(w.drawing.axes.size());
         w.drawing.axes.push_back(std::move(a));
     }
+    if (!w.countPoint() || w.axis < 0) return;
     DrawnAxis& a = w.drawing.axes[static_cast<size_t>(w.axis)];
     a.points.push_back(glm::vec3(w.state.position));
     a.widths.push_back(width);
@@ -148,20 +176,21 @@ Result<bool> addSurface(Walk& w, size_t index, const Module& m) {
     s.up = glm::vec3(w.state.up());
     s.color = w.state.color;
     s.axis = growingFrom(w);
-    w.drawing.surfaces.push_back(s);
+    if (w.countPart()) w.drawing.surfaces.push_back(s);
     return true;
 }
 
 Result<bool> closePolygon(Walk& w, size_t index) {
     if (w.open.empty()) return moduleError(w, index, "a '}' without its '{'");
-    DrawnPolygon polygon = std::move(w.open.back());
+    OpenPolygon closed = std::move(w.open.back());
     w.open.pop_back();
-    if (polygon.points.size() < 3) {
-        return moduleError(w, index, "a polygon of " + std::to_string(polygon.points.size()) +
-                                         " vertices (at least 3)");
+    if (closed.vertices < 3) {
+        return moduleError(w, index, "a polygon of " + std::to_string(closed.vertices) + " vertices (at least 3)");
     }
-    polygon.up = glm::vec3(w.state.up());
-    w.drawing.polygons.push_back(std::move(polygon));
+    closed.polygon.up = glm::vec3(w.state.up());
+    if (w.countPart() && closed.polygon.points.size() == closed.vertices) {
+        w.drawing.polygons.push_back(std::move(closed.polygon));
+    }
     return true;
 }
 
@@ -201,6 +230,7 @@ Result<bool> step(Walk& w, size_t index) {
         case '!': s.width = std::max(0.0, given ? p : s.width * w.def.widthRatio); break;
         case '\'': s.color = given ? static_cast<int>(std::floor(std::clamp(p, 0.0, kMaxColor))) : s.color + 1; break;
         case '[':
+            if (w.stack.size() >= kMaxNesting) return moduleError(w, index, "brackets nested deeper than " + std::to_string(kMaxNesting));
             w.stack.push_back({s, w.axis, w.enclosing});
             w.enclosing = growingFrom(w);
             w.axis = -1;
@@ -213,15 +243,17 @@ Result<bool> step(Walk& w, size_t index) {
             w.stack.pop_back();
             break;
         case '{': {
-            DrawnPolygon polygon;
-            polygon.color = s.color;
-            polygon.axis = growingFrom(w);
+            if (w.open.size() >= kMaxNesting) return moduleError(w, index, "polygons nested deeper than " + std::to_string(kMaxNesting));
+            OpenPolygon polygon;
+            polygon.polygon.color = s.color;
+            polygon.polygon.axis = growingFrom(w);
             w.open.push_back(std::move(polygon));
             break;
         }
         case '.':
             if (w.open.empty()) return moduleError(w, index, "a '.' outside a polygon");
-            w.open.back().points.push_back(glm::vec3(s.position));
+            if (w.countPoint()) w.open.back().polygon.points.push_back(glm::vec3(s.position));
+            ++w.open.back().vertices;
             break;
         case '}': return closePolygon(w, index);
         case '~': return addSurface(w, index, m);
@@ -241,8 +273,9 @@ const char* surfaceKindName(SurfaceKind kind) {
     return "surface";
 }
 
-Result<Drawing> walkTurtle(const ModuleString& string, const TurtleDef& def, const std::string& file) {
-    Walk w{string, def, file, {}, {}, {}, {}, -1, -1, glm::dvec3(0.0), 0.0};
+Result<Drawing> walkTurtle(const ModuleString& string, const TurtleDef& def, const std::string& file,
+                           const TurtleLimits& limits) {
+    Walk w{string, def, file, limits, {}, {}, {}, {}, -1, -1, glm::dvec3(0.0), 0.0};
     w.state.width = def.width;
     double tropismLength = glm::length(glm::dvec3(def.tropism));
     if (tropismLength > 0.0 && std::isfinite(tropismLength) && std::isfinite(def.elasticity)) {

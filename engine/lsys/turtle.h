@@ -65,14 +65,29 @@ struct Drawing {
     std::vector<DrawnSurface> surfaces;
     std::vector<DrawnPolygon> polygons;
     TurtleEnd end;
+    uint64_t parts = 0;   // axes + surfaces + polygons the string draws, recorded or not
+    uint64_t points = 0;  // axis and polygon points, likewise
+    bool complete = true; // false: past a TurtleLimits the turtle only counted (the lists are
+                          // partial and only good for an error naming the counts)
 };
+
+// Past these the turtle stops recording geometry and only counts, so that a string that makes a
+// plant too large for the mesh limits costs no more memory than the limits allow.
+struct TurtleLimits {
+    uint64_t maxParts = UINT64_MAX;
+    uint64_t maxPoints = UINT64_MAX;
+};
+// '[' or '{' nested deeper than this is an error (each level saves a turtle state).
+inline constexpr size_t kMaxNesting = 100'000;
 
 // Walks `string` with the turtle set by `def` (delta, length, width, width-ratio, tropism:
 // after each F the heading turns toward the tropism direction by elasticity * |H x T| radians,
 // ABOP 2.2). An Error is one line naming `file`, the module's index in the string and what is
 // wrong: a ']' without '[', a '}' without '{', a '{' never closed, a '.' outside a polygon, a
 // polygon of fewer than 3 vertices, a parameter count the symbol does not take, a non-finite
-// parameter, an unknown surface name. Symbols the turtle does not know are skipped.
-Result<Drawing> walkTurtle(const ModuleString& string, const TurtleDef& def, const std::string& file);
+// parameter, an unknown surface name, nesting past kMaxNesting. Symbols the turtle does not
+// know are skipped.
+Result<Drawing> walkTurtle(const ModuleString& string, const TurtleDef& def, const std::string& file,
+                           const TurtleLimits& limits = {});
 
 }  // namespace frond::lsys

@@ -242,6 +242,21 @@ TEST(LsysGrow, TooManyVerticesIsAnErrorBeforeTheMeshIsBuilt) {
     EXPECT_NE(plant.error().find("vertices, more than the limit of 1000"), std::string::npos) << plant.error();
 }
 
+TEST(LsysGrow, AStringPastTheVertexLimitIsRefusedWhileTheTurtleCounts) {
+    GrowLimits limits;
+    limits.maxVertices = 10;
+    Result<GrownPlant> plant = growPlant(grammar(), modules(test::repeated("F", 20)), kSegments, limits);
+    ASSERT_FALSE(plant);
+    EXPECT_EQ(plant.error(),
+              "test.lsys: the plant has at least 21 vertices, more than the limit of 10 (fewer derivation steps)");
+}
+
+TEST(LsysGrow, APlantOfNonFiniteSizeIsAnError) {
+    Result<GrownPlant> plant = growPlant(grammar(), modules("F(3e38)F(3e38)"), kSegments);
+    ASSERT_FALSE(plant);
+    EXPECT_EQ(plant.error(), "test.lsys: the plant's size is not a finite number (a step, width or surface too large)");
+}
+
 TEST(LsysGrow, AStringThatDrawsNothingIsAnError) {
     Result<GrownPlant> plant = growPlant(grammar(), modules("A+f[B]"), kSegments);
     ASSERT_FALSE(plant);

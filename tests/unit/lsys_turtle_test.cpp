@@ -289,5 +289,25 @@ TEST(LsysTurtle, MalformedStringsAreOneLineErrorsNamingTheFileAndModule) {
     }
 }
 
+TEST(LsysTurtle, PastItsLimitsTheTurtleOnlyCounts) {
+    TurtleLimits limits;
+    limits.maxParts = 2;
+    Result<Drawing> d = walkTurtle(modules("[F][F~leaf][FF][{.F.F.}]"), rightAngles(), "test.lsys", limits);
+    ASSERT_TRUE(d) << d.error();
+    EXPECT_FALSE(d->complete);
+    EXPECT_EQ(d->parts, 5u);
+    EXPECT_EQ(d->axes.size(), 2u);
+    EXPECT_TRUE(d->surfaces.empty());
+    EXPECT_TRUE(d->polygons.empty());
+    EXPECT_TRUE(walk("[F][F~leaf][FF][{.F.F.}]").complete);
+}
+
+TEST(LsysTurtle, BracketsNestedPastTheLimitAreAnError) {
+    std::string deep(kMaxNesting + 1, '[');
+    Result<Drawing> d = walkTurtle(modules(deep), rightAngles(), "deep.lsys");
+    ASSERT_FALSE(d);
+    EXPECT_EQ(d.error(), "deep.lsys: module 100000 of the derived string ('['): brackets nested deeper than 100000");
+}
+
 }  // namespace
 }  // namespace frond::lsys
