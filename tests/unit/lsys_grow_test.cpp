@@ -83,6 +83,41 @@ TEST(LsysGrow, ATubeHasRadiusHalfTheWidthAndEnoughRingsToBend) {
     expectVec(mesh.positions[stem.firstVertex + stem.vertexCount - 1], {0, 2, 0});
 }
 
+TEST(LsysGrow, ATubeDoesNotTwistWhereTheTurtleRollsOnAStraightPath) {
+    Grammar g = grammar();
+    g.look.sides = 4;
+    GrownPlant plant = grow("F/(90)F/(45)F\\(70)F", g);
+    const PlantMesh& mesh = plant.model.plant;
+    const Part& stem = mesh.parts[0];
+    const uint32_t rings = (stem.vertexCount - 1) / 4;
+    for (uint32_t ring = 1; ring < rings; ++ring) {
+        for (uint32_t j = 0; j < 4; ++j) {
+            glm::vec3 first = mesh.positions[stem.firstVertex + j];
+            glm::vec3 here = mesh.positions[stem.firstVertex + ring * 4 + j];
+            EXPECT_NEAR(here.x, first.x, kExact);
+            EXPECT_NEAR(here.z, first.z, kExact);
+        }
+    }
+}
+
+TEST(LsysGrow, ATubeAlongAPlaneCurveKeepsItsFrameInThePlane) {
+    Grammar g = grammar();
+    g.look.sides = 4;
+    GrownPlant plant = grow("F+(30)F+(30)F+(30)F", g);
+    const PlantMesh& mesh = plant.model.plant;
+    const Part& stem = mesh.parts[0];
+    // Rotation-minimising frames on a curve in the XY plane: two vertices of every ring stay in
+    // the plane and two stand off it by the radius (or more at a mitred turn).
+    const uint32_t rings = (stem.vertexCount - 1) / 4;
+    for (uint32_t ring = 0; ring < rings; ++ring) {
+        const glm::vec3* v = &mesh.positions[stem.firstVertex + ring * 4];
+        EXPECT_NEAR(v[0].z, 0.0f, kExact);
+        EXPECT_NEAR(v[2].z, 0.0f, kExact);
+        EXPECT_GE(std::fabs(v[1].z), 0.05f - kExact);
+        EXPECT_NEAR(v[1].z, -v[3].z, kExact);
+    }
+}
+
 TEST(LsysGrow, SurfacesAndPolygonsBecomeLeafPartsOfTheAxisTheyGrowFrom) {
     GrownPlant plant = grow("F[+F~leaf]F[{.+F.+F.}]~blade");
     const std::vector<Part>& parts = plant.model.plant.parts;
