@@ -93,13 +93,18 @@ PlantDef defaultPlantDef();
 // Deterministic in def.seed.
 PlantMesh generatePlant(const PlantDef& def);
 
-// Cuts every stem and leaf part into segmentsPerPart equal-length segments along its axis.
-// A leaf's first segment hangs from the stem segment nearest its attachment. segmentsPerPart >= 1.
+// Cuts every stem and leaf part into segmentsPerPart equal-length segments along its axis: the
+// chord axisStart..axisEnd, or the arc length of Part::curve when it has two points or more
+// (segment i's origin at arc i L, its z along the chord of its span, a leaf's blade frame
+// carried along by parallel transport). A part's first segment hangs from the parent segment
+// whose span holds its attachment (projected on the parent's curve or chord). segmentsPerPart >= 1.
 Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart);
 
 // Tags every vertex with the segment that moves it: the segment of its part whose span along the
-// part's axis contains the vertex's projection (clamped to the first and last); static parts'
-// vertices are tagged 0, the anchor. tags is resized to mesh.positions.size().
+// part's axis contains the vertex's projection (clamped to the first and last); for a curved
+// part, the arc length of the curve's point nearest the vertex. Static parts' vertices are
+// tagged 0, the anchor. tags is resized to mesh.positions.size(). Cost: each part's vertices
+// times its own curve's points.
 void tagVertices(const PlantMesh& mesh, const Skeleton& skeleton, std::vector<uint32_t>& tags);
 
 }  // namespace frond

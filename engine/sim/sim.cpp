@@ -266,7 +266,9 @@ void copySkeleton(SimState& st, const Skeleton& skeleton, std::span<const Part> 
         // 6.5% further at 10 segments than at 20. Departs from the paper, which fixes 20.
         float u = seg.length > 0.0f ? (seg.distanceInPart / seg.length) / partLength : 1.0f;
         float share = seg.indexInPart == 0 ? 0.5f : 1.0f;
-        st.inverseRigidity[s] = share / rigidityAt(leaf ? def.leaf : def.stem, u);
+        // A part's stiffness scales its rigidity under the same law (a thick grammar branch).
+        float stiffness = parts[static_cast<size_t>(seg.part)].stiffness;
+        st.inverseRigidity[s] = share / (stiffness * rigidityAt(leaf ? def.leaf : def.stem, u));
         bool last = seg.indexInPart == skeleton.segmentsPerPart - 1;
         PartKind kind = parts[static_cast<size_t>(seg.part)].kind;
         if (last && kind == PartKind::Stem && st.stemTip < 0) st.stemTip = static_cast<int>(s);
@@ -286,6 +288,12 @@ std::optional<Error> validateSkeleton(const Skeleton& skeleton, std::span<const 
             return fieldError("skeleton.segment.part", "an index into the part list", seg.part);
         if (!(std::isfinite(seg.length) && seg.length >= 0.0f))
             return fieldError("skeleton.segment.length", "a finite number >= 0", seg.length);
+    }
+    for (size_t p = 0; p < parts.size(); ++p) {
+        if (parts[p].kind == PartKind::Static || positiveFinite(parts[p].stiffness)) continue;
+        char field[48];
+        std::snprintf(field, sizeof field, "parts[%zu].stiffness", p);
+        return fieldError(field, "a finite number > 0", parts[p].stiffness);
     }
     return std::nullopt;
 }
