@@ -1,10 +1,13 @@
 // From classified pieces to the parts segmentPlant cuts: each stem's and leaf's rest axis and
-// parent (model.h), its surface normal and colour, and the final vertex and index arrays with
-// every part contiguous.
+// parent (model.h), its rest curve when it bends, its surface normal and colour, and the final
+// vertex and index arrays with every part contiguous.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
+#include <queue>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/model/model_internal.h"
@@ -152,15 +155,17 @@ glm::vec3 anyPerpendicular(glm::vec3 d) {
     return glm::normalize(helper - glm::dot(helper, d) * d);
 }
 
-// The area-weighted face normal made perpendicular to the axis. A closed or two-sided piece
-// sums to nothing; its thinnest principal direction stands in.
-glm::vec3 restNormal(const SourcePart& source, const Piece& piece, glm::vec3 start, glm::vec3 end) {
+// The area-weighted face normal of `triangles` (into the source's index list) made
+// perpendicular to the axis start..end. A closed or two-sided piece sums to nothing; its
+// thinnest principal direction stands in.
+glm::vec3 restNormal(const SourcePart& source, const Piece& piece, const std::vector<uint32_t>& triangles,
+                     glm::vec3 start, glm::vec3 end) {
     glm::vec3 axis = end - start;
     float length = glm::length(axis);
     glm::vec3 d = length > 0.0f ? axis / length : glm::vec3(0, 1, 0);
     glm::dvec3 sum(0.0);
     double area = 0.0;
-    for (uint32_t t : piece.triangles) {
+    for (uint32_t t : triangles) {
         const uint32_t* tri = &source.indices[size_t(t) * 3];
         glm::vec3 a = source.positions[tri[0]], b = source.positions[tri[1]], c = source.positions[tri[2]];
         glm::vec3 n = glm::cross(b - a, c - a);
@@ -173,6 +178,165 @@ glm::vec3 restNormal(const SourcePart& source, const Piece& piece, glm::vec3 sta
     n -= glm::dot(n, d) * d;
     float len = glm::length(n);
     return len > 1e-6f && std::isfinite(len) ? n / len : anyPerpendicular(d);
+}
+
+// ---- The rest curve of a bent piece ----
+
+constexpr int kCurveBins = 16;             // curve points between the ends
+constexpr float kCurveDeparture = 0.03f;   // of the axis length: a curve nearer the chord is dropped
+constexpr float kCurveSpread = 0.15f;      // of the surface distance to the tip: a bin's RMS radius
+constexpr float kRootShare = 0.125f;       // of the surface distance to the tip: a bent piece's root
+constexpr float kRootTie = 0.1f;           // relative: nodes as near the start as the nearest one
+
+// The piece's vertices with equal positions joined (an exporter splits them at UV and normal
+// seams, which would cut the surface's edge graph in two), as one node index per vertex.
+std::vector<uint32_t> weldedNodes(const std::vector<glm::vec3>& positions, uint32_t& nodeCount) {
+    std::vector<uint32_t> order(positions.size());
+    std::iota(order.begin(), order.end(), 0u);
+    auto less = [&](uint32_t a, uint32_t b) {
+        const glm::vec3 &p = positions[a], &q = positions[b];
+        return p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z < q.z;
+    };
+    std::sort(order.begin(), order.end(), less);
+    std::vector<uint32_t> node(positions.size());
+    nodeCount = 0;
+    for (size_t k = 0; k < order.size(); ++k) {
+        if (k > 0 && positions[order[k]] != positions[order[k - 1]]) ++nodeCount;
+        node[order[k]] = nodeCount;
+    }
+    if (!order.empty()) ++nodeCount;
+    return node;
+}
+
+// Distance along the surface's edges from the nearest of `sources` to every node (Dijkstra;
+// INFINITY where unreachable). Edges as a compressed adjacency list built from the triangles.
+std::vector<float> edgeDistances(const std::vector<glm::vec3>& at, const std::vector<uint32_t>& indices,
+                                 const std::vector<uint32_t>& sources) {
+    size_t n = at.size();
+    std::vector<uint32_t> first(n + 1, 0);
+    for (size_t t = 0; t + 2 < indices.size(); t += 3)
+        for (size_t k = 0; k < 3; ++k) first[indices[t + k] + 1] += 2;
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    std::vector<uint32_t> fill(first.begin(), first.end() - 1), next(first.back());
+    for (size_t t = 0; t + 2 < indices.size(); t += 3)
+        for (size_t k = 0; k < 3; ++k) {
+            uint32_t a = indices[t + k];
+            next[fill[a]++] = indices[t + (k + 1) % 3];
+            next[fill[a]++] = indices[t + (k + 2) % 3];
+        }
+    std::vector<float> distance(n, INFINITY);
+    using Entry = std::pair<float, uint32_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    for (uint32_t source : sources) {
+        distance[source] = 0.0f;
+        open.push({0.0f, source});
+    }
+    while (!open.empty()) {
+        auto [d, a] = open.top();
+        open.pop();
+        if (d > distance[a]) continue;  // an older, longer entry
+        for (uint32_t e = first[a]; e < first[a + 1]; ++e) {
+            uint32_t b = next[e];
+            float through = d + glm::distance(at[a], at[b]);
+            if (through < distance[b]) {
+                distance[b] = through;
+                open.push({through, b});
+            }
+        }
+    }
+    return distance;
+}
+
+// The nodes of a piece's root cross-section: those as near `start` as the nearest one, within
+// kRootTie (the two corners of a blade's cut base, the ring round a stalk's cap centre).
+std::vector<uint32_t> rootNodes(const std::vector<glm::vec3>& at, glm::vec3 start, float length) {
+    float nearest = INFINITY;
+    for (const glm::vec3& p : at) nearest = std::min(nearest, glm::distance(p, start));
+    float reach = nearest * (1.0f + kRootTie) + kRootTie * kCurveDeparture * length;
+    std::vector<uint32_t> nodes;
+    for (uint32_t a = 0; a < at.size(); ++a)
+        if (glm::distance(at[a], start) <= reach) nodes.push_back(a);
+    return nodes;
+}
+
+uint32_t nearestIndex(const std::vector<glm::vec3>& points, glm::vec3 to) {
+    uint32_t best = 0;
+    float bestSquared = INFINITY;
+    for (uint32_t i = 0; i < points.size(); ++i) {
+        float d = glm::dot(points[i] - to, points[i] - to);
+        if (d < bestSquared) {
+            bestSquared = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
+float distanceToSegment(glm::vec3 p, glm::vec3 a, glm::vec3 b) {
+    glm::vec3 d = b - a;
+    float d2 = glm::dot(d, d);
+    float t = d2 > 0.0f ? std::clamp(glm::dot(p - a, d) / d2, 0.0f, 1.0f) : 0.0f;
+    return glm::length(p - (a + t * d));
+}
+
+struct RestCurve {
+    std::vector<glm::vec3> points;        // empty: the chord
+    std::vector<uint32_t> rootTriangles;  // the piece's triangles (source indices) near the start
+};
+
+// The centreline of a bent stem or leaf from its attachment `start` to its tip `end`: the
+// piece's (welded) vertices binned by their distance along the surface from its root cross-
+// section (rootNodes), up to that of the vertex nearest `end`, each bin's centroid a curve
+// point. Measured from the whole cross-section, a row across a blade or a ring round a stalk
+// falls in one bin; from one corner of a blade's base the far corner of each row would fall a
+// bin later, and a low-poly blade's curve would zig-zag between its edges. Binning
+// by surface distance follows a stalk or blade round a bend, where the straight distance from
+// the start would mix its two sides. Empty, so that the part keeps its chord as before, when
+// the curve stays within kCurveDeparture of the chord, or when a bin is not a narrow cross-
+// section (a branched trunk, a head of petals, a round blade: its centroid is off the surface).
+RestCurve restCurve(const Piece& piece, glm::vec3 start, glm::vec3 end) {
+    float length = glm::length(end - start);
+    if (!(length > 0.0f) || piece.positions.size() < 3) return {};
+    uint32_t nodes = 0;
+    std::vector<uint32_t> node = weldedNodes(piece.positions, nodes);
+    std::vector<glm::vec3> at(nodes);
+    for (size_t v = 0; v < node.size(); ++v) at[node[v]] = piece.positions[v];
+    std::vector<uint32_t> indices(piece.indices.size());
+    for (size_t k = 0; k < indices.size(); ++k) indices[k] = node[piece.indices[k]];
+    std::vector<float> distance = edgeDistances(at, indices, rootNodes(at, start, length));
+    float tip = distance[nearestIndex(at, end)];
+    if (!(tip > 0.0f) || !std::isfinite(tip)) return {};
+
+    std::vector<glm::dvec3> sum(kCurveBins, glm::dvec3(0.0));
+    std::vector<double> squares(kCurveBins, 0.0);
+    std::vector<size_t> count(kCurveBins, 0);
+    for (uint32_t a = 0; a < nodes; ++a) {
+        if (!(distance[a] <= tip)) continue;  // past the tip (a branch) or unreachable
+        int bin = std::min(static_cast<int>(distance[a] / tip * kCurveBins), kCurveBins - 1);
+        glm::dvec3 p(at[a] - start);  // about the start, so the squares keep their precision
+        sum[size_t(bin)] += p;
+        squares[size_t(bin)] += glm::dot(p, p);
+        ++count[size_t(bin)];
+    }
+    std::vector<glm::vec3> curve{start};
+    float departure = 0.0f;
+    for (size_t b = 0; b < size_t(kCurveBins); ++b) {
+        if (count[b] == 0) continue;
+        glm::dvec3 centre = sum[b] / double(count[b]);
+        double spread = std::sqrt(std::max(0.0, squares[b] / double(count[b]) - glm::dot(centre, centre)));
+        if (spread > double(kCurveSpread * tip)) return {};
+        curve.push_back(start + glm::vec3(centre));
+        departure = std::max(departure, distanceToSegment(curve.back(), start, end));
+    }
+    curve.push_back(end);
+    if (!(departure > kCurveDeparture * length)) return {};
+    // A curled blade's faces turn through the bend and their summed normal with them (half a
+    // turn cancels it), so the normal that starts the blade's frame comes from its root.
+    RestCurve out;
+    out.points = std::move(curve);
+    for (size_t t = 0; t < piece.triangles.size(); ++t)
+        if (distance[indices[3 * t]] <= kRootShare * tip) out.rootTriangles.push_back(piece.triangles[t]);
+    return out;
 }
 
 glm::vec3 srgbToLinear(glm::vec3 c) {
@@ -245,7 +409,13 @@ ModelMesh assembleModel(SourceModel&& model, const std::vector<Piece>& pieces) {
             part.parent = placed[i].parent;
             part.axisStart = placed[i].start;
             part.axisEnd = placed[i].end;
-            part.normal = restNormal(source, piece, part.axisStart, part.axisEnd);
+            RestCurve curve = restCurve(piece, part.axisStart, part.axisEnd);
+            if (curve.points.empty()) {
+                part.normal = restNormal(source, piece, piece.triangles, part.axisStart, part.axisEnd);
+            } else {
+                part.normal = restNormal(source, piece, curve.rootTriangles, part.axisStart, curve.points[1]);
+                part.curve = std::move(curve.points);
+            }
         }
         appendPiece(model, piece, out, part);
         std::string reason = piece.reason;
