@@ -10,7 +10,7 @@
 namespace frond::lsys {
 namespace {
 
-constexpr uint32_t kNoPartner = UINT32_MAX;
+constexpr uint32_t kNone = UINT32_MAX;
 
 bool same(const Pattern& p, const Module& m) {
     return p.symbol == m.symbol && p.count == m.count && (p.symbol != '~' || p.name == m.name);
@@ -26,14 +26,19 @@ void makeRoom(std::vector<T>& v, size_t extra, uint64_t cap) {
 }
 
 struct Deriver {
+    Deriver(const Grammar& g, const CompiledRules& r, const DeriveLimits& l, uint64_t seed)
+        : grammar(g), rules(r), limits(l), rng(seed) {}
+
     const Grammar& grammar;
     const CompiledRules& rules;
     const DeriveLimits& limits;
     uint64_t rng;
     std::vector<float> stack;
     float bound[kMaxSlots] = {};
-    std::vector<uint32_t> partner;  // per module of the current string: its matching bracket
-    std::vector<uint32_t> opens;
+    // Per module of the current string (derive.cpp's findNeighbours): where context matching
+    // goes next. Only those the rules need are made.
+    std::vector<uint32_t> before, after, afterAny, closing;
+    std::vector<uint32_t> levels, closes;  // scratch of findNeighbours
     std::vector<int> candidates;    // matching rules of a stochastic group
     std::string error;
     int step = 0;
@@ -47,7 +52,7 @@ struct Deriver {
     void bind(const Pattern& p, const ModuleString& s, const Module& m) {
         for (int q = 0; q < p.count; ++q) bound[p.first + q] = s.params[m.first + uint32_t(q)];
     }
-    void findPartners(const ModuleString& s);
+    void findNeighbours(const ModuleString& s);
     bool leftMatches(const Rule& r, const ModuleString& s, size_t i);
     bool rightMatches(const Rule& r, const ModuleString& s, size_t i);
     bool conditionHolds(const Rule& r, bool& holds);
@@ -57,37 +62,70 @@ struct Deriver {
     bool rewrite(const ModuleString& cur, ModuleString& next);
 };
 
-void Deriver::findPartners(const ModuleString& s) {
-    partner.assign(s.size(), kNoPartner);
-    opens.clear();
-    for (size_t i = 0; i < s.size(); ++i) {
-        const char c = s.modules[i].symbol;
-        if (c == '[') {
-            opens.push_back(uint32_t(i));
-        } else if (c == ']' && !opens.empty()) {
-            partner[i] = opens.back();
-            partner[opens.back()] = uint32_t(i);
-            opens.pop_back();
+// The neighbours context matching follows, found for the whole string in one pass each so that
+// a context costs its own length and not the runs of ignored symbols and branches it skips
+// (a hostile grammar would otherwise make each step quadratic in the string).
+void Deriver::findNeighbours(const ModuleString& s) {
+    const size_t n = s.size();
+    auto ignored = [&](char c) { return c != '[' && c != ']' && rules.ignored[static_cast<unsigned char>(c)]; };
+    if (rules.leftContexts) {
+        // The left neighbour toward the root: a branch ends, its '[' gives back the neighbour
+        // from before it; stepping into a branch keeps the neighbour of its '['.
+        before.resize(n);
+        levels.clear();
+        uint32_t last = kNone;
+        for (size_t i = 0; i < n; ++i) {
+            before[i] = last;
+            const char c = s.modules[i].symbol;
+            if (c == '[') {
+                levels.push_back(last);
+            } else if (c == ']') {
+                last = levels.empty() ? kNone : levels.back();
+                if (!levels.empty()) levels.pop_back();
+            } else if (!ignored(c)) {
+                last = uint32_t(i);
+            }
         }
+    }
+    if (!rules.rightContexts) return;
+    // Right to left: the next module at the same level (branches and ignored symbols
+    // skipped, kNone at the branch's end), the next symbol of any kind but ignored ones, and
+    // the ']' that closes the branch each position is in.
+    after.resize(n + 1);
+    afterAny.resize(n + 1);
+    closing.resize(n + 1);
+    after[n] = afterAny[n] = closing[n] = kNone;
+    levels.clear();
+    closes.clear();
+    for (size_t p = n; p-- > 0;) {
+        const char c = s.modules[p].symbol;
+        afterAny[p] = ignored(c) ? afterAny[p + 1] : uint32_t(p);
+        if (c == ']') {
+            levels.push_back(after[p + 1]);
+            closes.push_back(uint32_t(p));
+            after[p] = kNone;
+            closing[p] = uint32_t(p);
+            continue;
+        }
+        if (c == '[') {
+            after[p] = levels.empty() ? kNone : levels.back();
+            if (!levels.empty()) levels.pop_back(), closes.pop_back();
+        } else {
+            after[p] = ignored(c) ? after[p + 1] : uint32_t(p);
+        }
+        closing[p] = closes.empty() ? kNone : closes.back();
     }
 }
 
 // ABOP 1.8: the left context is searched toward the root, skipping ignored symbols and whole
 // branches (a ']' to its '['), stepping out of the branch the module is in over its '['.
 bool Deriver::leftMatches(const Rule& r, const ModuleString& s, size_t i) {
-    size_t j = i;
-    for (size_t k = r.left.size(); k > 0;) {
-        if (j == 0) return false;
-        const Module& m = s.modules[--j];
-        if (m.symbol == ']') {
-            if (partner[j] == kNoPartner) return false;
-            j = partner[j];
-            continue;
-        }
-        if (m.symbol == '[' || rules.ignored[static_cast<unsigned char>(m.symbol)]) continue;
+    uint32_t j = uint32_t(i);
+    for (size_t k = r.left.size(); k > 0; --k) {
+        if ((j = before[j]) == kNone) return false;
+        const Module& m = s.modules[j];
         if (!same(r.left[k - 1], m)) return false;
         bind(r.left[k - 1], s, m);
-        --k;
     }
     return true;
 }
@@ -96,38 +134,16 @@ bool Deriver::leftMatches(const Rule& r, const ModuleString& s, size_t i) {
 // enters the string's branch there; its ']' skips the rest of that branch; other branches of
 // the string and ignored symbols are skipped; the end of the module's own branch ends it.
 bool Deriver::rightMatches(const Rule& r, const ModuleString& s, size_t i) {
-    const size_t n = s.size();
-    size_t j = i + 1;
-    for (size_t k = 0; k < r.right.size();) {
-        const Pattern& p = r.right[k];
-        if (p.symbol == ']') {
-            while (j < n && s.modules[j].symbol != ']') {
-                if (s.modules[j].symbol == '[' && (j = partner[j]) == kNoPartner) return false;
-                ++j;
-            }
-            if (j >= n) return false;
-            ++j, ++k;
-            continue;
+    uint32_t j = uint32_t(i + 1);
+    for (const Pattern& p : r.right) {
+        const uint32_t at = p.symbol == ']' ? closing[j] : p.symbol == '[' ? afterAny[j] : after[j];
+        if (at == kNone) return false;
+        const Module& m = s.modules[at];
+        if (p.symbol != ']') {
+            if (!same(p, m)) return false;
+            bind(p, s, m);
         }
-        if (j >= n) return false;
-        const Module& m = s.modules[j];
-        if (m.symbol == '[') {
-            if (p.symbol == '[') {
-                ++j, ++k;
-            } else {
-                if (partner[j] == kNoPartner) return false;
-                j = partner[j] + 1;
-            }
-            continue;
-        }
-        if (m.symbol == ']') return false;
-        if (rules.ignored[static_cast<unsigned char>(m.symbol)]) {
-            ++j;
-            continue;
-        }
-        if (!same(p, m)) return false;
-        bind(p, s, m);
-        ++j, ++k;
+        j = at + 1;
     }
     return true;
 }
@@ -211,7 +227,7 @@ std::string over(int step, const std::string& file, uint64_t count, uint64_t lim
 bool Deriver::rewrite(const ModuleString& cur, ModuleString& next) {
     next.modules.clear();
     next.params.clear();
-    if (rules.contexts) findPartners(cur);
+    if (rules.leftContexts || rules.rightContexts) findNeighbours(cur);
     uint64_t modules = 0, params = 0;
     bool counting = false;
     for (size_t i = 0; i < cur.size(); ++i) {
@@ -220,11 +236,7 @@ bool Deriver::rewrite(const ModuleString& cur, ModuleString& next) {
         const Rule* r = rules.bySymbol[static_cast<unsigned char>(m.symbol)].empty() ? nullptr : choose(cur, i, ok);
         if (!ok) return false;
         const uint64_t addModules = r ? r->successor.size() : 1;
-        uint64_t addParams = m.count;
-        if (r) {
-            addParams = 0;
-            for (const Product& p : r->successor) addParams += p.count;
-        }
+        const uint64_t addParams = r ? r->successorParams : m.count;
         modules += addModules, params += addParams;
         counting = counting || modules > limits.maxModules || params > limits.maxParams;
         if (counting) continue;
@@ -234,8 +246,7 @@ bool Deriver::rewrite(const ModuleString& cur, ModuleString& next) {
             if (!produce(r->successor, r->line, next)) return false;
         } else {
             next.modules.push_back({m.symbol, m.count, m.name, uint32_t(next.params.size())});
-            next.params.insert(next.params.end(), cur.params.begin() + m.first,
-                               cur.params.begin() + m.first + m.count);
+            for (uint32_t q = 0; q < m.count; ++q) next.params.push_back(cur.params[m.first + q]);
         }
     }
     if (modules > limits.maxModules) return error = over(step, grammar.file, modules, limits.maxModules, "modules"), false;
@@ -248,7 +259,7 @@ bool Deriver::rewrite(const ModuleString& cur, ModuleString& next) {
 Result<ModuleString> derive(const Grammar& grammar, uint32_t seed, const DeriveLimits& limits) {
     if (!grammar.compiled) return Error{grammar.file + ": no rules (the grammar was not read)"};
     const CompiledRules& rules = *grammar.compiled;
-    Deriver d{grammar, rules, limits, seed};
+    Deriver d(grammar, rules, limits, seed);
     d.stack.resize(size_t(rules.maxStack) + 1);
     ModuleString cur, next;
     cur.names = surfaceNames();

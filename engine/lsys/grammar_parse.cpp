@@ -64,6 +64,8 @@ std::string formatNumber(float v) {
 float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 struct Reader {
+    Reader(const std::string& name, Grammar& g, CompiledRules& r) : file(name), grammar(g), rules(r) {}
+
     const std::string& file;
     Grammar& grammar;
     CompiledRules& rules;
@@ -127,6 +129,13 @@ struct Reader {
         return true;
     }
 
+    bool unknownSurface() {
+        size_t end = pos;
+        while (end < text.size() && isNameChar(text[end])) ++end;
+        if (end == pos) return fail(pos, "expected a surface name after '~' (~leaf, ~petal, ~blade)");
+        return fail(pos, "unknown surface '~" + shownPrefix(std::string_view(text).substr(pos, end - pos), kShown) +
+                             "' (known: ~leaf, ~petal, ~blade)");
+    }
     bool define();
     bool header();
     bool headerValue(const std::string& key, size_t keyAt);
@@ -310,7 +319,7 @@ bool Reader::products(const std::vector<std::string>* params, bool stopAtColon, 
         m.col = int(pos + 1);
         ++pos;
         if (c == '~' && !surfaceName(text, pos, m.name))
-            return fail(pos, "unknown surface " + shown(pos) + " (known: ~leaf, ~petal, ~blade)");
+            return unknownSurface();
         if (!parameters(params, m)) return false;
         out.push_back(m);
     }
@@ -330,7 +339,7 @@ bool Reader::patterns(std::vector<std::string>& params, bool brackets, std::vect
         p.first = uint8_t(params.size());
         ++pos;
         if (c == '~' && !surfaceName(text, pos, p.name))
-            return fail(pos, "unknown surface " + shown(pos) + " (known: ~leaf, ~petal, ~blade)");
+            return unknownSurface();
         skipSpace();
         if (pos < text.size() && text[pos] == '(') {
             do {
@@ -427,6 +436,7 @@ bool Reader::ruleTail(Rule& r, std::vector<std::string>& params) {
     }
     if (!atEnd()) return fail(pos, "unexpected " + shown(pos) + " after the successor");
     r.slots = int(params.size());
+    for (const Product& m : r.successor) r.successorParams += m.count;
     rules.rules.push_back(std::move(r));
     return true;
 }
@@ -516,7 +526,7 @@ Result<Grammar> parseGrammar(const std::string& text, const std::string& name) {
     Grammar grammar;
     grammar.file = name;
     auto rules = std::make_shared<CompiledRules>();
-    Reader reader{name, grammar, *rules};
+    Reader reader(name, grammar, *rules);
     for (size_t start = 0; start <= text.size();) {
         size_t end = text.find('\n', start);
         if (end == std::string::npos) end = text.size();
@@ -529,7 +539,10 @@ Result<Grammar> parseGrammar(const std::string& text, const std::string& name) {
     for (size_t i = 0; i < rules->rules.size(); ++i) {
         const Rule& r = rules->rules[i];
         rules->bySymbol[static_cast<unsigned char>(r.pred.symbol)].push_back(int(i));
-        if (!r.left.empty() || !r.right.empty()) rules->contexts = true;
+        rules->leftContexts = rules->leftContexts || !r.left.empty();
+        rules->rightContexts = rules->rightContexts || !r.right.empty();
+        for (const Pattern& p : r.right)
+            if (p.symbol == '[' || p.symbol == ']') rules->bracketContexts = true;
     }
     grammar.rules = int(rules->rules.size());
     grammar.compiled = std::move(rules);

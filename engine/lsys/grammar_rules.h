@@ -60,6 +60,7 @@ struct Rule {
     float probability = 1.0f;
     int group = -1;  // stochastic group (rules of one predecessor with probabilities); -1: none
     int slots = 0;   // formal parameters of left, pred and right together
+    uint32_t successorParams = 0;  // parameters of the successor's modules together
 };
 
 inline constexpr int kMaxSlots = 64;  // formal parameters of one rule, contexts included
@@ -71,7 +72,9 @@ struct CompiledRules {
     std::vector<Rule> rules;                   // in file order
     std::array<std::vector<int>, 256> bySymbol;  // rules of each predecessor symbol, file order
     std::array<bool, 256> ignored{};           // ignore: symbols
-    bool contexts = false;                     // some rule has a left or right context
+    bool leftContexts = false;                 // some rule has a left context
+    bool rightContexts = false;                // ... a right context
+    bool bracketContexts = false;              // ... a right context with '[' or ']'
     int maxStack = 1;                          // deepest stack of any expression
 };
 

@@ -171,7 +171,7 @@ TEST(LsysGrammar, WrongArgumentCountIsAnError) {
 }
 
 TEST(LsysGrammar, UnknownSurfaceIsAnError) {
-    EXPECT_EQ(parseError("axiom: F ~flower(1)\n"), "bad.lsys:1:11: unknown surface 'flower(1)' (known: ~leaf, ~petal, ~blade)");
+    EXPECT_EQ(parseError("axiom: F ~flower(1)\n"), "bad.lsys:1:11: unknown surface '~flower' (known: ~leaf, ~petal, ~blade)");
 }
 
 TEST(LsysGrammar, ProbabilitiesNotAddingToOneAreAnError) {
@@ -319,6 +319,16 @@ TEST(LsysDerive, LeftContextDoesNotLookIntoASiblingBranch) {
 TEST(LsysDerive, RightContextDoesNotLeaveTheModulesBranch) {
     EXPECT_EQ(derived("n: 1\naxiom: [A]B\nA > B -> X\n"), "[A]B");
     EXPECT_EQ(derived("n: 1\naxiom: A[C]B\nA > B -> X\n"), "X[C]B");
+}
+
+TEST(LsysDerive, RightContextBracketSkipsTheRestOfTheBranch) {
+    EXPECT_EQ(derived("n: 1\naxiom: A[BC]D\nA > [B]D -> X\n"), "X[BC]D");
+    EXPECT_EQ(derived("n: 1\naxiom: A[CB]D\nA > [B]D -> X\n"), "A[CB]D");
+}
+
+TEST(LsysDerive, AnUnmatchedBracketEndsTheContextSearch) {
+    EXPECT_EQ(derived("n: 1\naxiom: A]B\nA < B -> X\n"), "A]B");
+    EXPECT_EQ(derived("n: 1\naxiom: B[A\nB > A -> X\n"), "B[A");
 }
 
 TEST(LsysDerive, IgnoredSymbolsAreSkippedByContexts) {
