@@ -27,11 +27,14 @@ void makeRoom(std::vector<T>& v, size_t extra, uint64_t cap) {
 
 struct Deriver {
     Deriver(const Grammar& g, const CompiledRules& r, const DeriveLimits& l, uint64_t seed)
-        : grammar(g), rules(r), limits(l), rng(seed) {}
+        : grammar(g), rules(r), limits(l), rng(seed) {
+        // Module::first is 32 bits: no caller's limit may let the parameters outgrow it.
+        limits.maxParams = std::min<uint64_t>(limits.maxParams, UINT32_MAX);
+    }
 
     const Grammar& grammar;
     const CompiledRules& rules;
-    const DeriveLimits& limits;
+    DeriveLimits limits;
     uint64_t rng;
     std::vector<float> stack;
     float bound[kMaxSlots] = {};
@@ -249,8 +252,9 @@ bool Deriver::rewrite(const ModuleString& cur, ModuleString& next) {
             for (uint32_t q = 0; q < m.count; ++q) next.params.push_back(cur.params[m.first + q]);
         }
     }
-    if (modules > limits.maxModules) return error = over(step, grammar.file, modules, limits.maxModules, "modules"), false;
-    if (params > limits.maxParams) return error = over(step, grammar.file, params, limits.maxParams, "parameters"), false;
+    if (modules > limits.maxModules) error = over(step, grammar.file, modules, limits.maxModules, "modules");
+    else if (params > limits.maxParams) error = over(step, grammar.file, params, limits.maxParams, "parameters");
+    return error.empty();
     return true;
 }
 

@@ -125,7 +125,8 @@ struct Reader {
         const size_t at = pos;
         if (!constant(out)) return false;
         if (!(out >= low && out <= high))
-            return fail(at, std::string(what) + " must be in [" + formatNumber(low) + ", " + formatNumber(high) + "], not " + shown(at));
+            return fail(at, std::string(what) + " must be in [" + formatNumber(low) + ", " + formatNumber(high) +
+                                "], not " + shown(at));
         return true;
     }
 
@@ -143,6 +144,7 @@ struct Reader {
     bool ignore();
     bool products(const std::vector<std::string>* params, bool stopAtColon, std::vector<Product>& out);
     bool parameters(const std::vector<std::string>* params, Product& m);
+    bool formalParameters(std::vector<std::string>& params, Pattern& p);
     bool patterns(std::vector<std::string>& params, bool brackets, std::vector<Pattern>& out);
     bool rule();
     bool ruleTail(Rule& r, std::vector<std::string>& params);
@@ -326,6 +328,34 @@ bool Reader::products(const std::vector<std::string>* params, bool stopAtColon, 
     return true;
 }
 
+// The parenthesised parameter names of a predecessor or context module at pos, if any.
+bool Reader::formalParameters(std::vector<std::string>& params, Pattern& p) {
+    skipSpace();
+    if (pos >= text.size() || text[pos] != '(') return true;
+    do {
+        ++pos;
+        skipSpace();
+        const size_t at = pos;
+        while (pos < text.size() && isNameChar(text[pos])) ++pos;
+        const std::string id = text.substr(at, pos - at);
+        const std::string shownId = "'" + shownPrefix(id, kShown) + "'";
+        if (id.empty() || !isNameStart(id[0])) return fail(at, "expected a parameter name, not " + shown(at));
+        if (std::find(params.begin(), params.end(), id) != params.end())
+            return fail(at, "parameter " + shownId + " named twice in one rule");
+        for (const auto& k : constants)
+            if (k.first == id) return fail(at, "parameter " + shownId + " is also a constant");
+        if (p.count == kMaxParameters || params.size() == kMaxSlots)
+            return fail(at, "too many parameters (a module takes at most " + std::to_string(kMaxParameters) +
+                                ", a rule " + std::to_string(kMaxSlots) + ")");
+        params.push_back(id);
+        ++p.count;
+        skipSpace();
+    } while (pos < text.size() && text[pos] == ',');
+    if (pos >= text.size() || text[pos] != ')') return fail(pos, "expected ',' or ')' after a parameter name");
+    ++pos;
+    return true;
+}
+
 // Modules with formal parameters (a predecessor or a context) up to '<', '>', ':' or the arrow.
 bool Reader::patterns(std::vector<std::string>& params, bool brackets, std::vector<Pattern>& out) {
     for (skipSpace(); pos < text.size() && !arrowAt(pos); skipSpace()) {
@@ -340,29 +370,7 @@ bool Reader::patterns(std::vector<std::string>& params, bool brackets, std::vect
         ++pos;
         if (c == '~' && !surfaceName(text, pos, p.name))
             return unknownSurface();
-        skipSpace();
-        if (pos < text.size() && text[pos] == '(') {
-            do {
-                ++pos;
-                skipSpace();
-                const size_t at = pos;
-                while (pos < text.size() && isNameChar(text[pos])) ++pos;
-                const std::string id = text.substr(at, pos - at);
-                if (id.empty() || !isNameStart(id[0])) return fail(at, "expected a parameter name, not " + shown(at));
-                if (std::find(params.begin(), params.end(), id) != params.end())
-                    return fail(at, "parameter '" + shownPrefix(id, kShown) + "' named twice in one rule");
-                for (const auto& k : constants)
-                    if (k.first == id) return fail(at, "parameter '" + shownPrefix(id, kShown) + "' is also a constant");
-                if (p.count == kMaxParameters || params.size() == kMaxSlots)
-                    return fail(at, "too many parameters (a module takes at most " + std::to_string(kMaxParameters) +
-                                        ", a rule " + std::to_string(kMaxSlots) + ")");
-                params.push_back(id);
-                ++p.count;
-                skipSpace();
-            } while (pos < text.size() && text[pos] == ',');
-            if (pos >= text.size() || text[pos] != ')') return fail(pos, "expected ',' or ')' after a parameter name");
-            ++pos;
-        }
+        if (!formalParameters(params, p)) return false;
         out.push_back(p);
     }
     return true;

@@ -140,7 +140,8 @@ TEST(LsysGrammar, LoadGrammarRefusesWhatIsNotARegularFile) {
 // ---- errors at parse time: each names file:line:col ----------------------------------------
 
 TEST(LsysGrammar, SyntaxErrorNamesLineAndColumn) {
-    EXPECT_EQ(parseError("axiom: F\nF -> F(1\n"), "bad.lsys:2:9: expected ',' or ')' in the parameters of 'F', not the end of the line");
+    EXPECT_EQ(parseError("axiom: F\nF -> F(1\n"),
+              "bad.lsys:2:9: expected ',' or ')' in the parameters of 'F', not the end of the line");
 }
 
 TEST(LsysGrammar, UnknownKeyIsNamed) {
@@ -156,7 +157,9 @@ TEST(LsysGrammar, StepsPastTheLimitAreAnError) {
     EXPECT_EQ(parseError("axiom: F\nn: 2.5\n"), "bad.lsys:2:4: n must be a whole number, not '2.5'");
 }
 
-TEST(LsysGrammar, MissingAxiomIsAnError) { EXPECT_EQ(parseError("n: 2\n"), "bad.lsys:1:1: no axiom (a line 'axiom: MODULES')"); }
+TEST(LsysGrammar, MissingAxiomIsAnError) {
+    EXPECT_EQ(parseError("n: 2\n"), "bad.lsys:1:1: no axiom (a line 'axiom: MODULES')");
+}
 
 TEST(LsysGrammar, UnknownNameInAnExpressionIsAnError) {
     EXPECT_EQ(parseError("axiom: A(1)\nA(x) -> A(x + y)\n"), "bad.lsys:2:15: unknown name 'y'");
@@ -171,7 +174,8 @@ TEST(LsysGrammar, WrongArgumentCountIsAnError) {
 }
 
 TEST(LsysGrammar, UnknownSurfaceIsAnError) {
-    EXPECT_EQ(parseError("axiom: F ~flower(1)\n"), "bad.lsys:1:11: unknown surface '~flower' (known: ~leaf, ~petal, ~blade)");
+    EXPECT_EQ(parseError("axiom: F ~flower(1)\n"),
+              "bad.lsys:1:11: unknown surface '~flower' (known: ~leaf, ~petal, ~blade)");
 }
 
 TEST(LsysGrammar, ProbabilitiesNotAddingToOneAreAnError) {
@@ -192,6 +196,10 @@ TEST(LsysGrammar, TurtleModuleWithTooManyParametersIsAnError) {
 
 TEST(LsysGrammar, ARuleMayGiveATurtleSymbolMoreParameters) {
     EXPECT_EQ(derived("axiom: F(1,2)\nn: 1\nF(a,b) -> F(a+b)\n"), "F(3)");
+}
+
+TEST(LsysGrammar, AParameterNamedTwiceInARuleIsAnError) {
+    EXPECT_EQ(parseError("axiom: A(1)B(2)\nA(x) < B(x) -> C\n"), "bad.lsys:2:10: parameter 'x' named twice in one rule");
 }
 
 TEST(LsysGrammar, RandInAConstantIsAnError) {
@@ -361,8 +369,10 @@ TEST(LsysDerive, ModulesWithoutARuleAreCopiedWithTheirParameters) {
 // ---- errors at derive time: each names the step ----------------------------------------------
 
 TEST(LsysDerive, DivisionByZeroNamesTheStepAndTheRulesLine) {
-    EXPECT_EQ(derived("n: 5\naxiom: A(3)\nA(x) -> A(x-1) B(1/x)\n"), "ERROR: test.lsys: step 4: rule at line 3: division by zero");
-    EXPECT_EQ(derived("n: 1\naxiom: A(0)\nA(x) : 1 % x > 0 -> B\n"), "ERROR: test.lsys: step 1: rule at line 3: % by zero");
+    EXPECT_EQ(derived("n: 5\naxiom: A(3)\nA(x) -> A(x-1) B(1/x)\n"),
+              "ERROR: test.lsys: step 4: rule at line 3: division by zero");
+    EXPECT_EQ(derived("n: 1\naxiom: A(0)\nA(x) : 1 % x > 0 -> B\n"),
+              "ERROR: test.lsys: step 1: rule at line 3: % by zero");
 }
 
 TEST(LsysDerive, NonFiniteResultIsAnError) {
