@@ -135,6 +135,9 @@ void addStem(PlantMesh& mesh, const PlantDef& def, const StemShape& shape) {
     part.parent = -1;
     part.axisStart = shape.base;
     part.axisEnd = shape.tip;
+    // The bowed centreline, so that the run-time cut follows its arc (segment.cpp).
+    for (int i = 0; i < rings; ++i) part.curve.push_back(shape.centre(toFloat(i) / toFloat(rings - 1)));
+    part.curve.back() = shape.tip;  // exactly the axis's end, whatever sin(pi) rounds to
     // A stem's frame follows the model axes (segment.cpp): y is model -Z made perpendicular to
     // the axis, so that its rigidity x and y act along model X and Z. The normal says the same.
     glm::vec3 axis = glm::normalize(shape.tip - shape.base);
@@ -227,6 +230,8 @@ void addLeaf(PlantMesh& mesh, const PlantDef& def, const LeafShape& leaf, int in
     part.parent = stemPart;
     part.axisStart = leaf.attachment;
     part.axisEnd = leafPoint(leaf, 1.0f, 0.0f);
+    // The arched midrib, so that the run-time cut follows its arc (segment.cpp).
+    for (int i = 0; i < rows; ++i) part.curve.push_back(leafPoint(leaf, toFloat(i) / toFloat(rows - 1), 0.0f));
     part.normal = leaf.n;
     finishPart(mesh, std::move(part));
 }

@@ -24,6 +24,17 @@ const PlantMesh& defaultPlant() {
     return mesh;
 }
 
+// The default plant with its rest curves dropped: the chord cut, which a part without a curve
+// still gets (the arc cut is tested in arc_cut_test.cpp and below).
+const PlantMesh& chordPlant() {
+    static const PlantMesh mesh = [] {
+        PlantMesh m = generatePlant(defaultPlantDef());
+        for (Part& part : m.parts) part.curve.clear();
+        return m;
+    }();
+    return mesh;
+}
+
 int countParts(const PlantMesh& mesh, PartKind kind) {
     return static_cast<int>(std::count_if(mesh.parts.begin(), mesh.parts.end(),
                                           [&](const Part& p) { return p.kind == kind; }));
@@ -234,8 +245,8 @@ TEST(Segment, StaticPartsHaveNoSegments) {
     }
 }
 
-TEST(Segment, LengthsWithinAPartAreEqualAndSumToTheAxis) {
-    const PlantMesh& mesh = defaultPlant();
+TEST(Segment, ChordLengthsWithinAPartAreEqualAndSumToTheAxis) {
+    const PlantMesh& mesh = chordPlant();
     Skeleton skeleton = segmentPlant(mesh, 20);
     for (size_t p = 0; p < mesh.parts.size(); ++p) {
         int first = skeleton.partFirstSegment[p];
@@ -249,6 +260,25 @@ TEST(Segment, LengthsWithinAPartAreEqualAndSumToTheAxis) {
             EXPECT_NEAR(s.distanceInPart, length * static_cast<float>(i), kLengthTolerance);
         }
         EXPECT_NEAR(length * 20.0f, axisLength(mesh.parts[p]), kLengthTolerance);
+    }
+}
+
+// The generated plant's stem bows and its leaves' midribs arch: each part carries its rest
+// curve, and its segments share the curve's arc length, a little longer than the chord.
+TEST(Segment, GeneratedPartsAreCutAlongTheirCurves) {
+    const PlantMesh& mesh = defaultPlant();
+    Skeleton skeleton = segmentPlant(mesh, 20);
+    for (size_t p = 0; p < mesh.parts.size(); ++p) {
+        const Part& part = mesh.parts[p];
+        if (part.kind == PartKind::Static) continue;
+        ASSERT_GE(part.curve.size(), 2u) << part.name;
+        EXPECT_EQ(part.curve.front(), part.axisStart) << part.name;
+        EXPECT_EQ(part.curve.back(), part.axisEnd) << part.name;
+        float arc = 0.0f;
+        for (size_t i = 1; i < part.curve.size(); ++i) arc += glm::distance(part.curve[i - 1], part.curve[i]);
+        EXPECT_GT(arc, axisLength(part)) << part.name;
+        const Segment& first = skeleton.segments[static_cast<size_t>(skeleton.partFirstSegment[p])];
+        EXPECT_NEAR(first.length * 20.0f, arc, kLengthTolerance) << part.name;
     }
 }
 
@@ -269,8 +299,8 @@ TEST(Segment, StemHangsFromTheAnchorAndChainsUpward) {
     }
 }
 
-TEST(Segment, LeafHangsFromTheStemSegmentHoldingItsAttachment) {
-    const PlantMesh& mesh = defaultPlant();
+TEST(Segment, ChordLeafHangsFromTheStemSegmentHoldingItsAttachment) {
+    const PlantMesh& mesh = chordPlant();
     Skeleton skeleton = segmentPlant(mesh, 20);
     const Part& stem = mesh.parts[0];
     for (size_t p = 0; p < mesh.parts.size(); ++p) {
@@ -286,8 +316,8 @@ TEST(Segment, LeafHangsFromTheStemSegmentHoldingItsAttachment) {
     }
 }
 
-TEST(Segment, FramesPointZAlongTheAxisAndYAlongTheNormal) {
-    const PlantMesh& mesh = defaultPlant();
+TEST(Segment, ChordFramesPointZAlongTheAxisAndYAlongTheNormal) {
+    const PlantMesh& mesh = chordPlant();
     Skeleton skeleton = segmentPlant(mesh, 20);
     for (size_t s = 1; s < skeleton.segments.size(); ++s) {
         const Segment& seg = skeleton.segments[s];
@@ -355,8 +385,8 @@ TEST(SegmentTag, EveryVertexIsTaggedToItsOwnPartOrTheAnchor) {
     }
 }
 
-TEST(SegmentTag, VertexProjectionLiesInItsSegmentSpan) {
-    const PlantMesh& mesh = defaultPlant();
+TEST(SegmentTag, ChordVertexProjectionLiesInItsSegmentSpan) {
+    const PlantMesh& mesh = chordPlant();
     Skeleton skeleton = segmentPlant(mesh, 20);
     std::vector<uint32_t> tags;
     tagVertices(mesh, skeleton, tags);
