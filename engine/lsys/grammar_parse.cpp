@@ -236,6 +236,9 @@ bool Reader::headerValue(const std::string& key, size_t keyAt) {
     }
     if (key == "ignore") return ignore();
     if (key == "colors") return colors();
+    // A rule's label without its arrow reads as a key: say what is missing instead.
+    if (key.size() > 1 && key[0] == 'p' && key.find_first_not_of("0123456789", 1) == std::string::npos)
+        return fail(keyAt, "rule " + key + " has no '->' (or '-->') between its predecessor and its successor");
     return fail(keyAt, "unknown key '" + shownPrefix(key, kShown) + "'");
 }
 

@@ -288,6 +288,10 @@ Result<Drawing> walkTurtle(const ModuleString& string, const TurtleDef& def, con
     if (!w.open.empty()) {
         return Error{file + ": the derived string ends inside a polygon (a '{' without its '}')"};
     }
+    if (!w.stack.empty()) {
+        return Error{file + ": the derived string ends inside " + std::to_string(w.stack.size()) +
+                     " branch(es) (a '[' without its ']')"};
+    }
     w.drawing.end = {glm::vec3(w.state.position), glm::vec3(w.state.heading()), glm::vec3(w.state.left()),
                      glm::vec3(w.state.up()),     static_cast<float>(w.state.width), w.state.color};
     return std::move(w.drawing);
