@@ -79,7 +79,7 @@ assert d["simd_target"] and len(d["runs"]) == 2, d
 one, field = d["runs"]
 assert one["variants"] == 1 and field["variants"] == 16, (one["variants"], field["variants"])
 for run in d["runs"]:
-    for key in ("derive_ms", "mesh_ms", "cut_ms", "field_ms"):
+    for key in ("derive_ms", "mesh_ms", "cut_ms", "field_ms", "motion_start_ms"):
         lo, mid, hi = run[key]
         assert 0 <= lo <= mid <= hi, (key, run[key])
 assert field["field_segments"] > one["plant_segments"] * 10, field

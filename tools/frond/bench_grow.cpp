@@ -28,7 +28,7 @@ double msSince(Clock::time_point start) {
 }
 
 struct GrowFigures {
-    std::vector<double> derive, mesh, cut, field;  // ms per repeat
+    std::vector<double> derive, mesh, cut, field, motion;  // ms per repeat
     size_t segments = 0, vertices = 0, variants = 0, fieldSegments = 0;
 };
 
@@ -48,13 +48,16 @@ Result<bool> measurePlant(const Scene& scene, const lsys::Grammar& grammar, Grow
     return true;
 }
 
-// The field as render builds it: the variants grown, laid out and cut, the motion started.
+// The field as render builds it: the variants grown, laid out and cut (buildStage), then the
+// motion started (every plant's drooped rest shape and state, the batches), timed apart.
 Result<bool> measureField(const Scene& scene, GrowFigures& out) {
     const auto start = Clock::now();
     Result<Stage> stage = buildStage(scene);
     if (!stage) return Error{stage.error()};
-    if (Result<bool> ok = startMotion(*stage, scene); !ok) return ok;
     out.field.push_back(msSince(start));
+    const auto motion = Clock::now();
+    if (Result<bool> ok = startMotion(*stage, scene); !ok) return ok;
+    out.motion.push_back(msSince(motion));
     out.variants = stage->variants.size();
     out.fieldSegments = stage->matrices.size();
     return true;
@@ -67,7 +70,7 @@ nlohmann::json spreadJson(const std::vector<double>& v) {
 
 void printSpread(const char* name, const std::vector<double>& v) {
     const app::Spread s = app::spreadOf(v);
-    std::printf("  %-28s %9.2f %9.2f %9.2f\n", name, s.min, s.median, s.max);
+    std::printf("  %-36s %9.2f %9.2f %9.2f\n", name, s.min, s.median, s.max);
 }
 
 }  // namespace
@@ -93,7 +96,7 @@ int runGrowBench(Scene scene, const std::vector<int>& counts, int repeats, const
                 "simd %s, commit %s\n", scene.model.file.c_str(), scene.plant.seed, scene.segments, repeats,
                 std::max(1u, std::thread::hardware_concurrency()), batchTargetName(), kCommit);
     std::printf("  one plant: derive, mesh (turtle and tubes) and cut (segmentPlant + tagVertices) on one thread; "
-                "field: buildStage + startMotion, the variants grown in parallel\n");
+                "field: buildStage (the variants grown in parallel, laid out, cut), then startMotion\n");
     nlohmann::json runs = nlohmann::json::array();
     for (int plants : counts) {
         scene.field.plants = plants;
@@ -105,16 +108,18 @@ int runGrowBench(Scene scene, const std::vector<int>& counts, int repeats, const
         }
         std::printf("plants %d: %zu variants; one plant %zu segments, %zu vertices; field %zu segments\n", plants,
                     f.variants, f.segments, f.vertices, f.fieldSegments);
-        std::printf("  %-28s %9s %9s %9s\n", "ms", "min", "median", "max");
+        std::printf("  %-36s %9s %9s %9s\n", "ms", "min", "median", "max");
         printSpread("derive (one plant)", f.derive);
         printSpread("mesh (one plant)", f.mesh);
         printSpread("cut (one plant)", f.cut);
-        printSpread("field built, motion started", f.field);
+        printSpread("field built (grown, cut, laid out)", f.field);
+        printSpread("motion started (rest shapes, state)", f.motion);
         std::fflush(stdout);
         runs.push_back({{"plants", plants}, {"variants", f.variants}, {"plant_segments", f.segments},
                         {"plant_vertices", f.vertices}, {"field_segments", f.fieldSegments},
                         {"derive_ms", spreadJson(f.derive)}, {"mesh_ms", spreadJson(f.mesh)},
-                        {"cut_ms", spreadJson(f.cut)}, {"field_ms", spreadJson(f.field)}});
+                        {"cut_ms", spreadJson(f.cut)}, {"field_ms", spreadJson(f.field)},
+                        {"motion_start_ms", spreadJson(f.motion)}});
     }
     if (json.empty()) return kExitOk;
     const nlohmann::json doc = {{"model", scene.model.file}, {"seed", scene.plant.seed}, {"segments", scene.segments},

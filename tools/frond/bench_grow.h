@@ -12,8 +12,8 @@ namespace frond::cli {
 std::string checkBenchPaths(const std::string& paths);
 
 // For each plant count: a single plant's derive, mesh and cut (one thread, from growPlant and
-// segmentPlant + tagVertices), and the whole field built as render builds it (the model's
-// variants grown in parallel, laid out, cut, and the motion started), `repeats` times each,
+// segmentPlant + tagVertices), the whole field built as render builds it (the model's
+// variants grown in parallel, laid out, cut) and its motion started, apart, `repeats` times each,
 // printed as min, median and max; written as JSON to `json` when set. Returns the exit code.
 int runGrowBench(Scene scene, const std::vector<int>& counts, int repeats, const std::string& json);
 
