@@ -303,25 +303,34 @@ float segmentDistance(vec3 c, vec3 origin, vec3 dir, float len) {
     return length(c - (origin + along * dir));
 }
 
-bool turnOut(vec3 origin, inout vec3 dir, float len, vec3 c, float r, vec3 sideways) {
+// forces.cpp's turnOut and turnPointOut, line for line: continuous where a child's origin
+// lands on the contact radius, and the least angle as its cosine and sine, with no asin, acos
+// or atan, whose device versions may be much coarser than float.
+bool turnOut(vec3 origin, inout vec3 dir, float len, vec3 c, float r, float surface, vec3 sideways) {
     vec3 toCentre = c - origin;
     float d = length(toCentre);
     if (!(d > 0.0) || len <= 0.0) return false;
     vec3 u = toCentre / d;
-    if (d <= r) {
+    if (d <= surface) {
         if (dot(dir, -u) > 0.9999) return false;
         dir = -u;
         return true;
     }
-    float least = len * len >= d * d - r * r ? asin(r / d)
-                                             : acos(clamp((d * d + len * len - r * r) / (2.0 * d * len), -1.0, 1.0));
+    float cosLeast = 0.0, sinLeast = 1.0;
+    if (d > r && len * len >= d * d - r * r) {
+        sinLeast = r / d;
+        cosLeast = sqrt((d - r) * (d + r)) / d;
+    } else if (d > r) {
+        cosLeast = clamp((d * d + len * len - r * r) / (2.0 * d * len), -1.0, 1.0);
+        sinLeast = sqrt(max(0.0, 1.0 - cosLeast * cosLeast));
+    }
     float along = clamp(dot(dir, u), -1.0, 1.0);
-    if (acos(along) >= least) return false;
+    if (along <= cosLeast) return false;
     vec3 e = dir - along * u;
     if (dot(e, e) < 1e-12) e = sideways - dot(sideways, u) * u;
     if (dot(e, e) < 1e-12) e = abs(u.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
     e = normalize(e - dot(e, u) * u);
-    dir = cos(least) * u + sin(least) * e;
+    dir = cosLeast * u + sinLeast * e;
     return true;
 }
 
@@ -331,17 +340,16 @@ bool turnPointOut(vec3 origin, vec3 arm, vec3 c, float r, out vec4 turn) {
     float d = length(toCentre), rho = length(arm);
     if (!(d > r) || !(rho > 1e-7) || length(origin + arm - c) >= r) return false;
     vec3 u = toCentre / d, a = arm / rho;
-    float least = acos(clamp((d * d + rho * rho - r * r) / (2.0 * d * rho), -1.0, 1.0));
+    float cosLeast = clamp((d * d + rho * rho - r * r) / (2.0 * d * rho), -1.0, 1.0);
+    float sinLeast = sqrt(max(0.0, 1.0 - cosLeast * cosLeast));
     float along = clamp(dot(a, u), -1.0, 1.0);
     vec3 e = a - along * u;
     if (dot(e, e) < 1e-12) e = abs(u.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0);
     e = normalize(e - dot(e, u) * u);
-    vec3 target = cos(least) * u + sin(least) * e;
+    vec3 target = cosLeast * u + sinLeast * e;
     vec3 axis = cross(a, target);
-    float sinAngle = length(axis);
-    if (!(sinAngle > 1e-9)) return false;
-    float angle = atan(sinAngle, dot(a, target));
-    turn = vec4(axis / sinAngle * sin(0.5 * angle), cos(0.5 * angle));  // glm::angleAxis
+    if (!(length(axis) > 1e-9)) return false;
+    turn = quatNormalize(vec4(axis, 1.0 + dot(a, target)));  // the half-way quaternion
     return true;
 }
 
@@ -381,7 +389,8 @@ float resolveColliders(uint first, uint count, uint constantBase, uint firstReco
                 float margin = uintBitsToFloat(records[r].info.z), radius = records[r].force.w + margin;
                 if (length(centre - origin) > radius + extent) continue;
                 vec3 dir = quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0));
-                if (turnOut(origin, dir, len, centre, radius, quatRotate(state[g].worldFrame, vec3(1.0, 0.0, 0.0)))) {
+                vec3 sideways = quatRotate(state[g].worldFrame, vec3(1.0, 0.0, 0.0));
+                if (turnOut(origin, dir, len, centre, radius, records[r].force.w, sideways)) {
                     setDirection(g, c, first, dir);
                     turned = true;
                 }

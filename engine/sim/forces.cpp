@@ -178,50 +178,60 @@ float segmentDistance(glm::vec3 c, glm::vec3 origin, glm::vec3 dir, float length
 }
 
 // The least turn of unit `dir` about `origin` that keeps the segment of `length` outside the
-// sphere (c, r); false (dir unchanged) when it is already outside or its origin is inside.
-bool turnOut(glm::vec3 origin, glm::vec3& dir, float length, glm::vec3 c, float r, glm::vec3 sideways) {
+// sphere (c, r), r the sphere's radius `surface` plus the contact margin; false (dir unchanged)
+// when it is already outside. A turned segment's end, where its child hangs, lands on r, so
+// the rule is continuous there: an origin in the margin (surface < d <= r) turns to the tangent
+// plane, the limit of the tangent cone as d comes down to r, and only an origin inside the
+// sphere itself is pointed straight out (the most that a turn can do). The angle is carried as
+// its cosine and sine from square roots and quotients, never asin or acos: the compute shader
+// runs these lines, and a device's asin and acos may be much coarser than float (Mesa's are
+// polynomials good to about 1e-4 rad).
+bool turnOut(glm::vec3 origin, glm::vec3& dir, float length, glm::vec3 c, float r, float surface, glm::vec3 sideways) {
     const glm::vec3 toCentre = c - origin;
     const float d = glm::length(toCentre);
     if (!(d > 0.0f) || length <= 0.0f) return false;
     const glm::vec3 u = toCentre / d;
-    if (d <= r) {  // the origin is inside: point straight out, the most that a turn can do
+    if (d <= surface) {
         if (glm::dot(dir, -u) > 0.9999f) return false;
         dir = -u;
         return true;
     }
-    float least = 0.0f;  // the smallest angle from u that clears the sphere
-    if (length * length >= d * d - r * r) {
-        least = std::asin(r / d);  // the tangent: every ray closer to u meets the sphere within length
-    } else {
-        least = std::acos(std::clamp((d * d + length * length - r * r) / (2.0f * d * length), -1.0f, 1.0f));
+    float cosLeast = 0.0f, sinLeast = 1.0f;  // the smallest angle from u that clears the sphere
+    if (d > r && length * length >= d * d - r * r) {
+        sinLeast = r / d;  // the tangent: every ray closer to u meets the sphere within length
+        cosLeast = std::sqrt((d - r) * (d + r)) / d;
+    } else if (d > r) {
+        cosLeast = std::clamp((d * d + length * length - r * r) / (2.0f * d * length), -1.0f, 1.0f);
+        sinLeast = std::sqrt(std::max(0.0f, 1.0f - cosLeast * cosLeast));
     }
     const float along = std::clamp(glm::dot(dir, u), -1.0f, 1.0f);
-    if (std::acos(along) >= least) return false;
+    if (along <= cosLeast) return false;
     glm::vec3 e = dir - along * u;
     if (glm::dot(e, e) < 1e-12f) e = sideways - glm::dot(sideways, u) * u;
     if (glm::dot(e, e) < 1e-12f) e = glm::abs(u.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     e = glm::normalize(e - glm::dot(e, u) * u);
-    dir = std::cos(least) * u + std::sin(least) * e;
+    dir = cosLeast * u + sinLeast * e;
     return true;
 }
 
 // The least turn about `origin` that takes the point origin + arm out of the sphere (c, r), or
-// false when it is outside already (or the origin is inside, where no turn can help).
+// false when it is outside already (or the origin is inside, where no turn can help). As
+// turnOut, no inverse trigonometry: the turn is the half-way quaternion from arm to its target.
 bool turnPointOut(glm::vec3 origin, glm::vec3 arm, glm::vec3 c, float r, glm::quat& turn) {
     const glm::vec3 toCentre = c - origin;
     const float d = glm::length(toCentre), rho = glm::length(arm);
     if (!(d > r) || !(rho > 1e-7f) || glm::length(origin + arm - c) >= r) return false;
     const glm::vec3 u = toCentre / d, a = arm / rho;
-    const float least = std::acos(std::clamp((d * d + rho * rho - r * r) / (2.0f * d * rho), -1.0f, 1.0f));
+    const float cosLeast = std::clamp((d * d + rho * rho - r * r) / (2.0f * d * rho), -1.0f, 1.0f);
+    const float sinLeast = std::sqrt(std::max(0.0f, 1.0f - cosLeast * cosLeast));
     const float along = std::clamp(glm::dot(a, u), -1.0f, 1.0f);
     glm::vec3 e = a - along * u;
     if (glm::dot(e, e) < 1e-12f) e = glm::abs(u.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
     e = glm::normalize(e - glm::dot(e, u) * u);
-    const glm::vec3 target = std::cos(least) * u + std::sin(least) * e;
+    const glm::vec3 target = cosLeast * u + sinLeast * e;
     const glm::vec3 axis = glm::cross(a, target);
-    const float s = glm::length(axis);
-    if (!(s > 1e-9f)) return false;
-    turn = glm::angleAxis(std::atan2(s, glm::dot(a, target)), axis / s);
+    if (!(glm::length(axis) > 1e-9f)) return false;
+    turn = glm::normalize(glm::quat(1.0f + glm::dot(a, target), axis.x, axis.y, axis.z));
     return true;
 }
 
@@ -529,7 +539,7 @@ bool resolveColliders(Forces& f, size_t plant, SimState& st, double t) {
                 const float r = sphere.w + margin;
                 if (glm::length(centre - origin) > r + pf.extent[s]) continue;
                 glm::vec3 dir = st.worldFrame[s] * glm::vec3(0, 0, 1);
-                if (turnOut(origin, dir, st.length[s], centre, r, st.worldFrame[s] * glm::vec3(1, 0, 0))) {
+                if (turnOut(origin, dir, st.length[s], centre, r, sphere.w, st.worldFrame[s] * glm::vec3(1, 0, 0))) {
                     setDirection(st, s, dir);
                     turned = true;
                 }
