@@ -158,7 +158,9 @@ void addStems(GrownPlant& plant, const Drawing& d, const Grammar& g, Materials& 
 }
 
 std::string grownFrom(int axis) { return axis < 0 ? "the anchor" : "axis " + std::to_string(axis); }
-int depthOf(const Drawing& d, int axis) { return axis < 0 ? 0 : d.axes[static_cast<size_t>(axis)].depth; }
+// A leaf is one level past the stem it grows from (a fern's pinnules are its third level), a
+// leaf on the anchor (a grass blade) at the root's level 0.
+int depthOf(const Drawing& d, int axis) { return axis < 0 ? 0 : d.axes[static_cast<size_t>(axis)].depth + 1; }
 
 void addLeaves(GrownPlant& plant, const Drawing& d, const Grammar& g, Materials& materials) {
     float stiffness = g.look.stiffness * g.look.leafStiffness;
@@ -169,8 +171,8 @@ void addLeaves(GrownPlant& plant, const Drawing& d, const Grammar& g, Materials&
         Part part = newPart(PartKind::Leaf, kind + " " + std::to_string(i), s.axis, materials.rgb(slot));
         addSheet(plant.model.plant, part, s);
         part.stiffness = stiffness;
-        pushPart(plant, std::move(part), materials.material(slot), "grammar: ~" + kind + " on " + grownFrom(s.axis),
-                 depthOf(d, s.axis));
+        pushPart(plant, std::move(part), materials.material(slot), "grammar: ~" + kind + " on " + grownFrom(s.axis) +
+                 ", depth " + std::to_string(depthOf(d, s.axis)), depthOf(d, s.axis));
     }
     for (size_t i = 0; i < d.polygons.size(); ++i) {
         const DrawnPolygon& p = d.polygons[i];
@@ -178,8 +180,8 @@ void addLeaves(GrownPlant& plant, const Drawing& d, const Grammar& g, Materials&
         Part part = newPart(PartKind::Leaf, "polygon " + std::to_string(i), p.axis, materials.rgb(slot));
         addPolygon(plant.model.plant, part, p);
         part.stiffness = stiffness;
-        pushPart(plant, std::move(part), materials.material(slot), "grammar: polygon on " + grownFrom(p.axis),
-                 depthOf(d, p.axis));
+        pushPart(plant, std::move(part), materials.material(slot), "grammar: polygon on " + grownFrom(p.axis) +
+                 ", depth " + std::to_string(depthOf(d, p.axis)), depthOf(d, p.axis));
     }
 }
 

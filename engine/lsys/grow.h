@@ -26,8 +26,8 @@ struct GrowLimits {
 struct GrownPlant {
     ModelMesh model;         // parts, one material per colour index, per-vertex colours, no
                              // images; uvs all zero
-    std::vector<int> depth;  // per part: 0 the main axis (and what grows from the root), 1 its
-                             // branches and their leaves, ...
+    std::vector<int> depth;  // per part: a stem's branch depth (0 the main axis, 1 its branches,
+                             // ...); a leaf one past the stem it grows from, 0 on the anchor
     uint64_t modules = 0;    // of the derived string
     double deriveMs = 0.0, meshMs = 0.0;  // wall time of derive() and of turtle plus meshing
 };

@@ -125,14 +125,14 @@ TEST(LsysGrow, SurfacesAndPolygonsBecomeLeafPartsOfTheAxisTheyGrowFrom) {
     EXPECT_EQ(parts[2].kind, PartKind::Leaf);
     EXPECT_EQ(parts[2].parent, 1);
     expectVec(parts[2].axisStart, {-1, 1, 0});
-    EXPECT_EQ(plant.model.partInfo[2].reason, "grammar: ~leaf on axis 1");
+    EXPECT_EQ(plant.model.partInfo[2].reason, "grammar: ~leaf on axis 1, depth 2");
     EXPECT_EQ(parts[3].parent, 0);
-    EXPECT_EQ(plant.model.partInfo[3].reason, "grammar: ~blade on axis 0");
+    EXPECT_EQ(plant.model.partInfo[3].reason, "grammar: ~blade on axis 0, depth 1");
     EXPECT_EQ(parts[4].kind, PartKind::Leaf);
     EXPECT_EQ(parts[4].parent, 0);
     EXPECT_TRUE(parts[4].curve.empty());
-    EXPECT_EQ(plant.model.partInfo[4].reason, "grammar: polygon on axis 0");
-    EXPECT_EQ(plant.depth, (std::vector<int>{0, 1, 1, 0, 0}));
+    EXPECT_EQ(plant.model.partInfo[4].reason, "grammar: polygon on axis 0, depth 1");
+    EXPECT_EQ(plant.depth, (std::vector<int>{0, 1, 2, 1, 1}));
 }
 
 TEST(LsysGrow, ALeafsMidribCurlsTowardMinusUpAsACircularArc) {
