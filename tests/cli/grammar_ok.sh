@@ -30,6 +30,9 @@ assert moving and all(p["segments"] == d["segments_per_part"] for p in moving), 
 assert g["segments"] == len(moving) * d["segments_per_part"], (g["segments"], len(moving))
 assert all(isinstance(p["depth"], int) and p["depth"] >= 0 for p in d["parts"])
 assert any(p["depth"] == 0 for p in d["parts"])
+# Levels of detail like every plant's: four, level 0 the mesh as grown, each no larger than the last.
+t = [l["triangles"] for l in d["lod"]]
+assert len(t) == 4 and t[0] == d["triangles"] and t == sorted(t, reverse=True) and t[3] < t[0], t
 EOF
 }
 
