@@ -6,8 +6,6 @@
 #include <cstdio>
 #include <memory>
 
-#include <nlohmann/json.hpp>
-
 #include "command.h"
 #include "info.h"
 #include "engine/model/model.h"
@@ -20,11 +18,13 @@ namespace frond::cli {
 
 namespace {
 
-// Where a part hangs from: the plant's anchor, or segment `segment` (1-based) of part `part`.
-struct Attachment {
-    int part = -1;
-    int segment = 0;
-};
+std::string hangsFrom(const Attachment& at, int segmentsPerPart) {
+    if (at.part < 0) return "anchor";
+    return "part " + std::to_string(at.part) + " seg " + std::to_string(at.segment) + "/" +
+           std::to_string(segmentsPerPart);
+}
+
+}  // namespace
 
 Attachment attachmentOf(const Skeleton& skeleton, size_t part) {
     const int first = skeleton.partFirstSegment[part];
@@ -44,12 +44,6 @@ const char* alphaName(AlphaMode mode) {
     return "?";
 }
 
-std::string hangsFrom(const Attachment& at, int segmentsPerPart) {
-    if (at.part < 0) return "anchor";
-    return "part " + std::to_string(at.part) + " seg " + std::to_string(at.segment) + "/" +
-           std::to_string(segmentsPerPart);
-}
-
 std::string textureText(const ModelMesh& m, const ModelMaterial& mat) {
     if (mat.baseColorImage < 0) return "no texture";
     const ModelImage& image = m.images[size_t(mat.baseColorImage)];
@@ -57,7 +51,11 @@ std::string textureText(const ModelMesh& m, const ModelMaterial& mat) {
            std::to_string(image.height) + ")";
 }
 
-}  // namespace
+double restLength(const Skeleton& skeleton, const Part& p, size_t i) {
+    const int first = skeleton.partFirstSegment[i];
+    if (first < 0) return double(glm::length(p.axisEnd - p.axisStart));
+    return double(skeleton.segments[size_t(first)].length) * skeleton.segmentsPerPart;
+}
 
 void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton, const std::vector<MeshLod>& lods) {
     const std::vector<Part>& parts = m.plant.parts;
@@ -78,7 +76,7 @@ void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton
     int nameWidth = 4;
     for (const Part& p : parts) nameWidth = std::max(nameWidth, int(std::min<size_t>(p.name.size(), 40)));
     std::printf("\n%4s  %-6s  %-*s  %8s  %9s  %8s  %-18s  %9s  %-8s  %s\n", "part", "kind", nameWidth,
-                "name", "vertices", "triangles", "segments", "hangs from", "axis (m)", "material",
+                "name", "vertices", "triangles", "segments", "hangs from", "len (m)", "material",
                 "why this kind");
     for (size_t i = 0; i < parts.size(); ++i) {
         const Part& p = parts[i];
@@ -88,7 +86,7 @@ void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton
                     partKindName(p.kind), nameWidth, nameWidth, p.name.c_str(), p.vertexCount,
                     p.indexCount / 3, segments,
                     p.kind == PartKind::Static ? "-" : hangsFrom(attachmentOf(skeleton, i), skeleton.segmentsPerPart).c_str(),
-                    double(glm::length(p.axisEnd - p.axisStart)), info.material, info.reason.c_str());
+                    restLength(skeleton, p, i), info.material, info.reason.c_str());
     }
     std::printf("\n%s\nHere N = %d (frond trace --probe SEGMENT).\n", kSegmentNumbering, skeleton.segmentsPerPart);
     std::printf("\n%8s  %-24s  %-30s  %-22s  %-12s  %s\n", "material", "name", "base colour (linear RGBA)",
@@ -107,48 +105,6 @@ void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton
     }
     std::printf("\n%zu warning(s)\n", m.warnings.size());
     for (const std::string& w : m.warnings) std::printf("  %s\n", w.c_str());
-}
-
-namespace {
-nlohmann::json vec3Json(glm::vec3 v) { return {v.x, v.y, v.z}; }
-}  // namespace
-
-nlohmann::json modelInfoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
-                        const std::vector<MeshLod>& lods) {
-    nlohmann::json doc = {{"file", file},
-                          {"vertices", m.plant.positions.size()},
-                          {"triangles", m.plant.indices.size() / 3},
-                          {"segments_per_part", skeleton.segmentsPerPart},
-                          {"bounds", {{"min", vec3Json(m.boundsMin)}, {"max", vec3Json(m.boundsMax)}}},
-                          {"parts", nlohmann::json::array()},
-                          {"materials", nlohmann::json::array()},
-                          {"warnings", m.warnings},
-                          {"lod", nlohmann::json::array()}};
-    for (const MeshLod& lod : lods)
-        doc["lod"].push_back({{"triangles", lod.indices.size() / 3}, {"error_m", lod.error}});
-    for (size_t i = 0; i < m.plant.parts.size(); ++i) {
-        const Part& p = m.plant.parts[i];
-        const Attachment at = attachmentOf(skeleton, i);
-        nlohmann::json j = {{"kind", partKindName(p.kind)}, {"name", p.name},
-                            {"reason", m.partInfo[i].reason}, {"vertices", p.vertexCount},
-                            {"triangles", p.indexCount / 3},
-                            {"segments", skeleton.partFirstSegment[i] < 0 ? 0 : skeleton.segmentsPerPart},
-                            {"material", m.partInfo[i].material},
-                            {"axis_start", vec3Json(p.axisStart)}, {"axis_end", vec3Json(p.axisEnd)},
-                            {"axis_length", glm::length(p.axisEnd - p.axisStart)}};
-        j["parent_part"] = p.kind == PartKind::Static || at.part < 0 ? nlohmann::json(nullptr) : nlohmann::json(at.part);
-        j["parent_segment"] = p.kind == PartKind::Static || at.part < 0 ? nlohmann::json(nullptr) : nlohmann::json(at.segment);
-        doc["parts"].push_back(j);
-    }
-    for (const ModelMaterial& mat : m.materials) {
-        const glm::vec4 c = mat.baseColorFactor;
-        nlohmann::json j = {{"name", mat.name}, {"base_color_factor", {c.r, c.g, c.b, c.a}},
-                            {"alpha_mode", alphaName(mat.alphaMode)}, {"alpha_cutoff", mat.alphaCutoff},
-                            {"double_sided", mat.doubleSided}, {"unlit", mat.unlit}};
-        j["texture"] = mat.baseColorImage < 0 ? nlohmann::json(nullptr) : nlohmann::json(textureText(m, mat));
-        doc["materials"].push_back(j);
-    }
-    return doc;
 }
 
 namespace {

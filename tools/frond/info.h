@@ -21,6 +21,19 @@ struct InfoArgs {
     bool string = false;  // --string: a grammar's derived string
 };
 
+// Where a part hangs from: the plant's anchor (part -1), or segment `segment` (1-based) of part
+// `part`.
+struct Attachment {
+    int part = -1;
+    int segment = 0;
+};
+Attachment attachmentOf(const Skeleton& skeleton, size_t part);
+const char* alphaName(AlphaMode mode);
+// "no texture" or "image I (WxH)".
+std::string textureText(const ModelMesh& m, const ModelMaterial& mat);
+// The length the cut divides part i into segments: its rest curve's arc, or its axis.
+double restLength(const Skeleton& skeleton, const Part& p, size_t i);
+
 // The parts, bounds, levels of detail, materials and warnings of `m` cut as `skeleton`.
 void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
                      const std::vector<MeshLod>& lods);
