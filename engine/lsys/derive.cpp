@@ -279,7 +279,16 @@ Result<ModuleString> derive(const Grammar& grammar, uint32_t seed, const DeriveL
     d.where = "axiom";
     if (!d.produce(rules.axiom, axiomLine, cur)) return Error{d.error};
     d.where = "rule";
+    // The work of a derivation is the modules it rewrites over all its steps: bounded too, so
+    // that a string held just under maxModules for a thousand steps is refused, not run for
+    // minutes.
+    uint64_t rewritten = 0;
     for (d.step = 1; d.step <= grammar.steps; ++d.step) {
+        rewritten += cur.modules.size();
+        if (rewritten > limits.maxRewrites)
+            return Error{grammar.file + ": step " + std::to_string(d.step) + ": the derivation rewrites " +
+                         std::to_string(rewritten) + " modules in all, more than the limit of " +
+                         std::to_string(limits.maxRewrites) + " (fewer steps, or a string that grows less)"};
         if (!d.rewrite(cur, next)) return Error{d.error};
         std::swap(cur, next);
     }

@@ -78,6 +78,8 @@ struct Grammar {
 struct DeriveLimits {
     uint64_t maxModules = 20'000'000;    // modules of the string after any step
     uint64_t maxParams = 100'000'000;    // parameters of the string after any step
+    uint64_t maxRewrites = 200'000'000;  // modules rewritten over all steps (the work: a few
+                                         // seconds at most)
 };
 inline constexpr int kMaxSteps = 1000;  // n: larger is a syntax error
 

@@ -397,5 +397,20 @@ TEST(LsysDerive, AStringPastTheParameterLimitStopsAtItsStep) {
               "ERROR: test.lsys: step 7: the string grows to 128 parameters, more than the limit of 100");
 }
 
+// A string held at 64 modules for 1000 steps never passes the module limit, but its work does:
+// the derivation stops at the step whose rewrites pass maxRewrites.
+TEST(LsysDerive, ADerivationPastTheRewriteLimitStopsAtItsStep) {
+    DeriveLimits limits;
+    limits.maxRewrites = 1000;
+    const std::string grammar = "n: 1000\naxiom: A(0)\nA(i) : i < 6 -> A(i+1)A(i+1)\nA(i) : i >= 6 -> A(i)\n";
+    // Steps 1..6 rewrite 1+2+...+32 = 63 modules, then 64 a step: step 21 brings the sum to 1023.
+    EXPECT_EQ(derived(grammar, 1, limits),
+              "ERROR: test.lsys: step 21: the derivation rewrites 1023 modules in all, more than the limit of 1000 "
+              "(fewer steps, or a string that grows less)");
+    limits.maxRewrites = 1023;
+    EXPECT_EQ(derived("n: 21\naxiom: A(0)\nA(i) : i < 6 -> A(i+1)A(i+1)\nA(i) : i >= 6 -> A(i)\n", 1, limits).substr(0, 5),
+              "A(6)A");
+}
+
 }  // namespace
 }  // namespace frond::lsys
