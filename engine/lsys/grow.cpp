@@ -207,7 +207,29 @@ void scaleToHeight(ModelMesh& model, float height) {
     }
 }
 
+// Everything the turtle drew lies within this many turtle units of the root, so that no length
+// the mesher and the cut square overflows a float (the turtle steps in double; a float holds
+// 3.4e38, its square not).
+constexpr float kMaxExtent = 1e15f;
+
+bool within(glm::vec3 p) { return glm::all(glm::lessThanEqual(glm::abs(p), glm::vec3(kMaxExtent))); }
+bool within(float v) { return std::abs(v) <= kMaxExtent; }  // false for a NaN too
+
+bool drawingWithinReach(const Drawing& d) {
+    for (const DrawnAxis& a : d.axes) {
+        for (glm::vec3 p : a.points) if (!within(p)) return false;
+        for (float w : a.widths) if (!within(w)) return false;
+    }
+    for (const DrawnSurface& s : d.surfaces)
+        if (!within(s.position) || !within(s.length) || !within(s.length * s.width)) return false;
+    for (const DrawnPolygon& p : d.polygons)
+        for (glm::vec3 q : p.points) if (!within(q)) return false;
+    return true;
+}
+
 Result<GrownPlant> meshDrawing(const Drawing& d, const Grammar& g, int segmentsPerPart, const GrowLimits& limits) {
+    if (!drawingWithinReach(d))
+        return Error{g.file + ": the plant's size is not a finite number (a step, width or surface too large)"};
     Result<Counts> counts = countPlant(d, g, segmentsPerPart, limits);
     if (!counts) return Error{counts.error()};
     GrownPlant plant;

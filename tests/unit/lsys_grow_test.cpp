@@ -292,6 +292,14 @@ TEST(LsysGrow, APlantOfNonFiniteSizeIsAnError) {
     EXPECT_EQ(plant.error(), "test.lsys: the plant's size is not a finite number (a step, width or surface too large)");
 }
 
+// A plant whose size is finite but whose squared lengths are not (1e20 squared overflows a
+// float) is refused too, before the mesher or the cut divide by an infinite length.
+TEST(LsysGrow, APlantTooLargeToMeasureIsAnError) {
+    Result<GrownPlant> plant = growPlant(grammar(), modules("F(1e20)"), kSegments);
+    ASSERT_FALSE(plant);
+    EXPECT_EQ(plant.error(), "test.lsys: the plant's size is not a finite number (a step, width or surface too large)");
+}
+
 TEST(LsysGrow, AStringThatDrawsNothingIsAnError) {
     Result<GrownPlant> plant = growPlant(grammar(), modules("A+f[B]"), kSegments);
     ASSERT_FALSE(plant);
