@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/clock.h"
 #include "engine/lsys/mesh_parts.h"
 #include "engine/lsys/turtle.h"
 
@@ -27,10 +28,6 @@ constexpr float kMaxWidthStiffness = 16.0f;
 // green-brown, leaves and polygons green, petals a pale cream (linear RGB).
 enum Role { kStemRole = 0, kLeafRole = 1, kPetalRole = 2 };
 const glm::vec3 kDefaultColors[3] = {{0.20f, 0.26f, 0.07f}, {0.09f, 0.32f, 0.05f}, {0.85f, 0.80f, 0.62f}};
-
-double millisecondsSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 // One material per colour slot used: the palette index (clamped to the palette), or the role
 // when there is no palette.

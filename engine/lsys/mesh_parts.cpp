@@ -8,6 +8,8 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include "engine/plant/mesh_build.h"
+
 namespace frond::lsys {
 
 namespace {
@@ -23,38 +25,6 @@ void addVertex(PlantMesh& mesh, glm::vec3 position, glm::vec3 normal) {
     mesh.positions.push_back(position);
     float len = glm::length(normal);
     mesh.normals.push_back(len > 1e-20f ? normal / len : glm::vec3(0, 1, 0));
-}
-
-void startRange(const PlantMesh& mesh, Part& part) {
-    part.firstVertex = toIndex(mesh.positions.size());
-    part.firstIndex = toIndex(mesh.indices.size());
-}
-
-void finishRange(const PlantMesh& mesh, Part& part) {
-    part.vertexCount = toIndex(mesh.positions.size()) - part.firstVertex;
-    part.indexCount = toIndex(mesh.indices.size()) - part.firstIndex;
-}
-
-// As generate.cpp's: two triangles per quad of a rows x cols grid, row-major from `first`; the
-// front face is cross(along a row, to the next row). wrap joins the last column to the first.
-void addGridIndices(PlantMesh& mesh, uint32_t first, int rows, int cols, bool wrap) {
-    int quadCols = wrap ? cols : cols - 1;
-    for (int i = 0; i + 1 < rows; ++i) {
-        for (int j = 0; j < quadCols; ++j) {
-            uint32_t jNext = static_cast<uint32_t>((j + 1) % cols);
-            uint32_t row = first + static_cast<uint32_t>(i * cols), next = row + static_cast<uint32_t>(cols);
-            uint32_t a = row + static_cast<uint32_t>(j), b = row + jNext, c = next + jNext, d = next + static_cast<uint32_t>(j);
-            mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
-        }
-    }
-}
-
-glm::vec3 anyPerpendicular(glm::vec3 t) {
-    glm::vec3 a = glm::abs(t);
-    glm::vec3 helper = (a.x <= a.y && a.x <= a.z) ? glm::vec3(1, 0, 0)
-                     : (a.y <= a.z)               ? glm::vec3(0, 1, 0)
-                                                  : glm::vec3(0, 0, 1);
-    return glm::normalize(helper - glm::dot(helper, t) * t);
 }
 
 // The double-reflection rotation-minimising frame (Wang, Juettler, Zheng and Liu 2008): carries

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/model/model_internal.h"
+#include "engine/plant/mesh_build.h"
 
 namespace frond {
 
@@ -145,14 +146,6 @@ void placeLeaf(const std::vector<Piece>& pieces, const ModelFrame& frame, const 
         p.attachment = "anchored at its lowest point";
     }
     p.end = farthestFrom(piece.positions, p.start);
-}
-
-glm::vec3 anyPerpendicular(glm::vec3 d) {
-    glm::vec3 a = glm::abs(d);
-    glm::vec3 helper = a.x <= a.y && a.x <= a.z ? glm::vec3(1, 0, 0)
-                       : a.y <= a.z             ? glm::vec3(0, 1, 0)
-                                                : glm::vec3(0, 0, 1);
-    return glm::normalize(helper - glm::dot(helper, d) * d);
 }
 
 // The area-weighted face normal of `triangles` (into the source's index list) made

@@ -14,6 +14,7 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include "engine/plant/mesh_build.h"
 #include "engine/plant/random.h"
 
 namespace frond {
@@ -34,39 +35,19 @@ Part startPart(const PlantMesh& mesh, PartKind kind, std::string name, glm::vec3
     Part part;
     part.kind = kind;
     part.name = std::move(name);
-    part.firstVertex = toIndex(mesh.positions.size());
-    part.firstIndex = toIndex(mesh.indices.size());
+    startRange(mesh, part);
     part.color = color;
     return part;
 }
 
 void finishPart(PlantMesh& mesh, Part part) {
-    part.vertexCount = toIndex(mesh.positions.size()) - part.firstVertex;
-    part.indexCount = toIndex(mesh.indices.size()) - part.firstIndex;
+    finishRange(mesh, part);
     mesh.parts.push_back(std::move(part));
 }
 
 void addVertex(PlantMesh& mesh, glm::vec3 position, glm::vec3 normal) {
     mesh.positions.push_back(position);
     mesh.normals.push_back(glm::normalize(normal));
-}
-
-// Two triangles per quad of a rows x cols vertex grid starting at vertex first, row-major.
-// With (i, j) -> (i, j+1) along the first tangent and (i, j) -> (i+1, j) along the second, the
-// front face is the side cross(first tangent, second tangent) points to. wrap closes the grid
-// into a tube by joining the last column to the first.
-void addGridIndices(PlantMesh& mesh, uint32_t first, int rows, int cols, bool wrap) {
-    int quadCols = wrap ? cols : cols - 1;
-    for (int i = 0; i + 1 < rows; ++i) {
-        for (int j = 0; j < quadCols; ++j) {
-            int jNext = (j + 1) % cols;
-            uint32_t a = first + static_cast<uint32_t>(i * cols + j);
-            uint32_t b = first + static_cast<uint32_t>(i * cols + jNext);
-            uint32_t c = first + static_cast<uint32_t>((i + 1) * cols + jNext);
-            uint32_t d = first + static_cast<uint32_t>((i + 1) * cols + j);
-            mesh.indices.insert(mesh.indices.end(), {a, b, c, a, c, d});
-        }
-    }
 }
 
 // The stem's centreline: the straight chord from base to tip plus a sideways bow that vanishes at

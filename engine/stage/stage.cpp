@@ -98,7 +98,7 @@ void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
 
 Stage createStage(const Scene& scene, const FieldCheck& check) {
     Stage s;
-    const int variants = std::min(scene.field.plants, fieldVariants(scene.field, false));
+    const int variants = fieldVariants(scene.field, false);  // at most field.plants
     for (int v = 0; v < variants; ++v) {
         PlantDef def = scene.plant;
         def.seed = scene.plant.seed + uint32_t(v);

@@ -11,6 +11,7 @@
 
 #include "command.h"
 #include "engine/app/bench.h"
+#include "engine/base/clock.h"
 #include "engine/base/file.h"
 #include "engine/lsys/grow.h"
 #include "engine/sim/batch.h"
@@ -22,10 +23,6 @@ namespace {
 const std::string kCmd = "bench";
 
 using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 struct GrowFigures {
     std::vector<double> derive, mesh, cut, field, motion;  // ms per repeat
@@ -40,7 +37,7 @@ Result<bool> measurePlant(const Scene& scene, const lsys::Grammar& grammar, Grow
     const Skeleton skeleton = segmentPlant(grown->model.plant, scene.segments);
     std::vector<uint32_t> tags;
     tagVertices(grown->model.plant, skeleton, tags);
-    out.cut.push_back(msSince(start));
+    out.cut.push_back(millisecondsSince(start));
     out.derive.push_back(grown->deriveMs);
     out.mesh.push_back(grown->meshMs);
     out.segments = skeleton.segments.size() - 1;
@@ -54,10 +51,10 @@ Result<bool> measureField(const Scene& scene, GrowFigures& out) {
     const auto start = Clock::now();
     Result<Stage> stage = buildStage(scene);
     if (!stage) return Error{stage.error()};
-    out.field.push_back(msSince(start));
+    out.field.push_back(millisecondsSince(start));
     const auto motion = Clock::now();
     if (Result<bool> ok = startMotion(*stage, scene); !ok) return ok;
-    out.motion.push_back(msSince(motion));
+    out.motion.push_back(millisecondsSince(motion));
     out.variants = stage->variants.size();
     out.fieldSegments = stage->matrices.size();
     return true;

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "command.h"
+#include "engine/base/clock.h"
 #include "engine/lsys/grow.h"
 #include "info.h"
 
@@ -15,10 +16,6 @@ namespace frond::cli {
 namespace {
 
 const std::string kCmd = "info";
-
-double millisecondsSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Parts counted by depth and kind: depth -> {stems, leaves}.
 std::map<int, std::pair<int, int>> partsByDepth(const lsys::GrownPlant& plant) {
