@@ -16,9 +16,10 @@ file(GLOB PLANT CONFIGURE_DEPENDS plant/*.cpp)
 frond_room(plant SOURCES ${PLANT} PUBLIC frond_base frond::glm PRIVATE frond::meshoptimizer)
 file(GLOB SIM CONFIGURE_DEPENDS sim/*.cpp)
 frond_room(sim SOURCES ${SIM} PUBLIC frond_plant PRIVATE frond::hwy)
-# The batched step mirrors stepSim operation for operation; fused multiply-adds (which GCC
-# would form from Highway's separate Mul and Add on AVX2 and AVX-512) would round differently.
-set_source_files_properties(sim/batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# The step's kernels (sim/step.cpp over sim/step-inl.h) run one code for stepSim's one lane and
+# the batch's many; fused multiply-adds, which GCC would form from Highway's separate Mul and Add
+# where it chose to (per target, per loop), would round the two differently.
+set_source_files_properties(sim/step.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 file(GLOB SKIN CONFIGURE_DEPENDS skin/*.cpp)
 frond_room(skin SOURCES ${SKIN} PUBLIC frond_plant)
 file(GLOB MODEL CONFIGURE_DEPENDS model/*.cpp)

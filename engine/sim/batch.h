@@ -2,15 +2,13 @@
 // share a skeleton, so up to kBatchLanes of them are stepped together, one SIMD lane a plant.
 // The variant's constants (relative frames, rigidities, rest shape, timings) are stored once in
 // a BatchVariant; a SimBatch holds only what differs per plant, structure-of-arrays, so that
-// one vector instruction advances the same segment-axis of every plant. The three axes' modes
-// (following, restoration, oscillation) are chosen per lane with masks and selects, and the
-// oscillation's sin and cos are vectorised. Highway picks the widest instruction set the CPU
-// has at run time (AVX-512, AVX2, SSE4, ...); no -march is needed.
+// one vector instruction advances the same segment-axis of every plant. Highway picks the
+// widest instruction set the CPU has at run time (AVX-512, AVX2, SSE4, ...); no -march is needed.
 //
-// The scalar stepSim (sim.h) is the reference: the batched step performs the same operations
-// in the same order (FMA contraction is off for this code), so lanes match it to float
-// rounding; only sin and cos come from Highway's polynomials instead of the C library. The
-// tests pin the difference (tests/unit/sim_paths_test.cpp). docs/motion-model.md has the layout.
+// The step is stepSim's own code (engine/sim/step-inl.h, written once over a Highway lane type):
+// stepSim runs it with one lane on a SimState, stepBatch with a lane a plant, on the same
+// instruction set, so a lane equals the plant stepped by stepSim bit for bit
+// (tests/unit/sim_batch_test.cpp). docs/motion-model.md has the layout.
 #pragma once
 
 #include <cstddef>
@@ -23,6 +21,7 @@
 
 #include "engine/plant/plant.h"
 #include "engine/sim/sim.h"
+#include "engine/sim/step.h"
 
 namespace frond {
 
@@ -34,10 +33,9 @@ struct BatchVariant {
     size_t segments = 0;
     std::vector<int32_t> parent;
     std::vector<uint8_t> isLeaf;
-    std::vector<float> constants;  // kVariantFloats per segment (batch.cpp names them)
-    float timing[2][4][3] = {};    // [stem, leaf][growth, restoreTime, speed, totalTime][axis]
-    float segmentFraction = 1.0f, gravity = 0.0f, windResponseTime = 0.1f;
-    float restorationThreshold = 0.0f, restorationStart = 0.0f, restorationWindDrop = 0.1f;
+    std::vector<float> constants;  // kVariantFloats per segment (step.h's sim_layout names them)
+    StepConstants law;
+    float windResponseTime = 0.1f;
 };
 
 // `prototype` is createSim's state for `skeleton` (its constants are copied, its state is not).
@@ -46,26 +44,31 @@ struct BatchVariant {
 BatchVariant createBatchVariant(const SimState& prototype, const Skeleton* skeleton = nullptr);
 
 // Up to kBatchLanes plants of one variant. State per segment is [field][lane]: deflection,
-// shown, timer, force and mode per axis, and the segment's frame W_s (sim.h), for every lane.
+// shown, timer, force and mode per axis, and the segment's frame W_s (sim.h), `width` floats a
+// field. A batch of one plant is one lane wide, so its 19 fields lie in 76 contiguous bytes (as
+// a SimState's do) and its step pays for one lane, not kBatchLanes; any other is kBatchLanes wide.
 struct SimBatch {
     std::shared_ptr<const BatchVariant> variant;  // shared by the variant's batches
-    uint32_t lanes = 0;              // lanes in use, 1 .. kBatchLanes; the rest step at rest
-    std::vector<float> state;        // [segment][kStateFloats][kBatchLanes]
-    std::vector<float> scratch;      // [segment][7][kBatchLanes]: previous frames, posed origins
-    std::vector<float> placement;    // [12][kBatchLanes]: rows 0-2 of each lane's placement
-    std::vector<float> forces;       // [segment][6][kBatchLanes]: SimState's external, ride,
-                                     // contact and heldExternal; empty until a lane has forces
+    uint32_t lanes = 0;              // lanes in use, 1 .. width; the rest step at rest
+    uint32_t width = kBatchLanes;    // lanes stored per field: 1 or kBatchLanes
+    std::vector<float> state;        // [segment][kStateFloats][width]
+    std::vector<float> scratch;      // [segment][7][width]: previous frames, posed origins
+    std::vector<float> placement;    // [12][width]: rows 0-2 of each lane's placement
+    std::vector<float> forces;       // [segment][6][width]: SimState's external, ride, contact
+                                     // and heldExternal; empty until a lane has forces
     float heldWind[kBatchLanes] = {};
 };
 
 // A batch of `lanes` plants of `variant`, each in `prototype`'s state (createSim's: at rest)
-// and placed by the identity until setLanePlacement.
+// and placed by the identity until setLanePlacement. One lane wide for lanes == 1.
 SimBatch createBatch(std::shared_ptr<const BatchVariant> variant, const SimState& prototype, uint32_t lanes);
+// Lane may lie beyond a one-lane batch's width: the batch then widens to kBatchLanes (allocates).
 void setLanePlacement(SimBatch& batch, uint32_t lane, const glm::mat4& placement);
 
 // Copies a plant's state into a lane, or a lane's state out into a SimState made by createSim
 // for the same variant (its local rotations recomputed from the shown deflections, chainRotation
-// from those). Neither allocates.
+// from those, by stepSim's code). Neither allocates, except loadLane into a lane beyond a
+// one-lane batch's width, which widens it to kBatchLanes first.
 // A state with forces (SimState::forced) carries them into and out of the lane as well; from
 // then on every step of the batch reads the forces of every lane (zero in the others).
 void loadLane(SimBatch& batch, uint32_t lane, const SimState& state);
