@@ -17,12 +17,9 @@ layout(std430, binding = FROND_CULL_BINDING_COMMANDS) buffer Commands { uint com
 layout(std430, binding = FROND_CULL_BINDING_INSTANCES) writeonly buffer Instances { uint instances[]; };
 layout(std430, binding = FROND_CULL_BINDING_LEVELS) buffer Levels { uint levels[]; };
 
-layout(push_constant) uniform CullConstants {
-    mat4 viewProj;
-    vec4 params;   // x the target's height in pixels, y threshold in pixels,
-                   // z forced level (negative: chosen per plant), w 1 to cull
-    uvec4 counts;  // x plants
-} pc;
+layout(push_constant) uniform CullPush {
+    CullConstants pc;
+};
 
 vec4 row(int r) { return vec4(pc.viewProj[0][r], pc.viewProj[1][r], pc.viewProj[2][r], pc.viewProj[3][r]); }
 
@@ -37,7 +34,7 @@ bool sphereVisible(vec3 c, float radius) {
 // The coarsest level whose deviation projects to at most the threshold; with hysteresis
 // (FROND_LOD_HYSTERESIS) once the plant has a level.
 uint chooseLevel(vec4 error, float pixelsPerMetre, uint previous) {
-    const float t = pc.params.y;
+    const float t = pc.lodPixels;
     uint level = previous;
     if (level == FROND_LOD_NONE) {
         level = 0;
@@ -52,22 +49,21 @@ uint chooseLevel(vec4 error, float pixelsPerMetre, uint previous) {
 
 void main() {
     const uint i = gl_GlobalInvocationID.x;
-    if (i >= pc.counts.x) return;
+    if (i >= pc.plants) return;
     const CullPlant p = plants[i];
-    const CullMesh m = meshes[p.info.x];
+    const CullMesh m = meshes[p.mesh];
     uint level;
-    if (pc.params.z >= 0.0) {
-        level = uint(pc.params.z);
+    if (pc.forcedLevel >= 0) {
+        level = uint(pc.forcedLevel);
     } else {
         // Projected size at the sphere's near side: clip w is the distance along the view axis.
         const float w = max(dot(row(3).xyz, p.sphere.xyz) + row(3).w - p.sphere.w, 1e-3);
-        const float scale = uintBitsToFloat(p.info.z);
-        level = chooseLevel(m.error, length(row(1).xyz) * 0.5 * pc.params.x * scale / w, levels[i]);
+        level = chooseLevel(m.error, length(row(1).xyz) * 0.5 * pc.targetHeight * p.scale / w, levels[i]);
         levels[i] = level;
     }
-    if (pc.params.w > 0.0 && !sphereVisible(p.sphere.xyz, p.sphere.w)) return;
+    if (pc.cull != 0u && !sphereVisible(p.sphere.xyz, p.sphere.w)) return;
     const uint first = m.firstCommand[level];
     const uint at = atomicAdd(commands[first * 5 + 1], 1u);
     for (uint k = 1; k < m.commandCount[level]; ++k) atomicAdd(commands[(first + k) * 5 + 1], 1u);
-    instances[m.firstInstance[level] + at] = p.info.y;
+    instances[m.firstInstance[level] + at] = p.segmentBase;
 }

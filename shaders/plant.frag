@@ -21,12 +21,12 @@ layout(location = 0) out vec4 outColor;
 
 void main() {
     vec4 base = inColor * texture(baseColorTexture, inUv);
-    if (base.a < pc.material.x) discard;
+    if (base.a < material.alphaCutoff) discard;
     vec3 n = normalize(inNormal);
     if (!gl_FrontFacing) n = -n;
     float hemi = 0.5 + 0.5 * n.y;
     vec3 lit;
-    if (pc.material.y == FROND_MATERIAL_UNLIT) {
+    if (material.unlit == FROND_MATERIAL_UNLIT) {
         lit = base.rgb * mix(0.8, 1.0, hemi);
     } else {
         vec3 l = pc.sunDir.xyz;

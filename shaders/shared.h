@@ -1,6 +1,10 @@
-// Included by both C++ (engine/gpu) and GLSL (shaders/*.vert, *.frag): binding indices, limits
-// and the layouts of every GPU-visible struct. C++ mirrors are pinned with static_assert in
-// engine/gpu/renderer.cpp.
+// Included by both C++ (engine/gpu) and GLSL (shaders/*): binding indices, limits, the values of
+// the enums the shaders read, and every GPU-visible struct, declared once. In C++ the structs
+// are frond::gpu's, with GLM's types under GLSL's names; each member has its own name and only
+// scalars, vec4, uvec4, ivec4 and mat4 appear, whose std430 layout matches C++'s when every
+// vec4 starts on 16 bytes (explicit `unused` members keep it so). tools/gpu-layout checks at
+// build time that glslang's std430 offsets equal C++'s offsetof for every member and fails the
+// build naming the struct and member; engine/gpu pins the same with static_assert.
 #ifndef FROND_SHADERS_SHARED_H
 #define FROND_SHADERS_SHARED_H
 
@@ -20,15 +24,25 @@
 
 // The compute pass (shaders/sim.comp, engine/gpu/sim_pass.h): one set, per frame in flight.
 #define FROND_SIM_BINDING_SEGMENTS 0  // SegmentMatrix[]: the frame's matrices, what skin.vert reads
-#define FROND_SIM_BINDING_WINDS 1     // vec4[]: the frame's winds, plant p's step k at p * steps + k
+#define FROND_SIM_BINDING_STEPS 1     // SimStep[]: the frame's winds and records, plant p's step k at p * steps + k
 #define FROND_SIM_BINDING_STATE 2     // SimSegmentState[]: every plant's segments, read and written
 #define FROND_SIM_BINDING_PLANTS 3    // SimPlant[]: per plant, heldWind read and written
 #define FROND_SIM_BINDING_CONSTANTS 4 // SimSegmentConstants[]: every variant's segments
 #define FROND_SIM_BINDING_VARIANTS 5  // SimVariant[]
-#define FROND_SIM_BINDING_FORCES 6    // SimForceRecord[]: the frame's pushes and drops (forces.h
-                                      // ForceRecord); a wind's w holds its step's first | count << 16
+#define FROND_SIM_BINDING_FORCES 6    // SimForceRecord[]: the frame's pushes and drops (forces.h ForceRecord)
+#define FROND_SIM_BINDINGS 7
 #define FROND_SIM_FORCE_RECORDS 65536u // per frame in flight
 #define FROND_SIM_GROUP_SIZE 64       // plants per workgroup
+
+// engine/sim/sim.h AxisMode, per axis of SimSegmentState::mode (static_assert in sim_pass.cpp).
+#define FROND_AXIS_FOLLOWING 0u       // AxisMode::None: the target axis followed
+#define FROND_AXIS_RESTORATION 1u
+#define FROND_AXIS_OSCILLATION 2u
+// engine/sim/forces.h ForceKind, SimForceRecord::kind (static_assert in sim_pass.cpp).
+#define FROND_FORCE_CHAIN 0u          // the chain from the segment to the anchor
+#define FROND_FORCE_LEAF_CHAIN 1u     // the chain within the segment's leaf
+#define FROND_FORCE_RIDERS 2u         // the segments above it ride the push
+#define FROND_FORCE_SPHERE 3u         // a collider: force.xyz its centre, force.w its radius
 
 // The culling pass (shaders/cull.comp, engine/gpu/draw_list.h): one set, per frame in flight.
 #define FROND_CULL_BINDING_PLANTS 0    // CullPlant[]: every instance, written once at load
@@ -36,97 +50,147 @@
 #define FROND_CULL_BINDING_COMMANDS 2  // uint[]: the frame's VkDrawIndexedIndirectCommands, 5 each
 #define FROND_CULL_BINDING_INSTANCES 3 // uint[]: the frame's instance lists (segment bases)
 #define FROND_CULL_BINDING_LEVELS 4    // uint[]: per instance, the level it was drawn at last
+#define FROND_CULL_BINDINGS 5
 #define FROND_CULL_GROUP_SIZE 64       // instances per workgroup
 #define FROND_LOD_LEVELS 4u            // engine/plant/lod.h kLodLevels
 #define FROND_LOD_NONE 0xffffffffu     // a level state before the first frame
 // A plant moves to a coarser level only once that level's error is below this share of the
 // threshold, and back to a finer one once its own error exceeds the threshold: between the two
 // it keeps its level, so a camera drifting across a threshold does not flip it frame by frame.
-#define FROND_LOD_HYSTERESIS 0.7
+// engine/camera/view_choice.h kLodHysteresis, the CPU's choice (static_assert in draw_list.cpp).
+#define FROND_LOD_HYSTERESIS 0.7f
 
-// PushConstants::material.y flags.
+// MaterialConstants::unlit.
 #define FROND_MATERIAL_UNLIT 1.0
 
 #ifdef __cplusplus
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
 namespace frond::gpu {
-// The frame's constants, pushed once per draw list at offset 0.
-struct PushConstants {
-    float viewProj[16];   // column-major, clip = viewProj * vec4(world, 1)
-    float sunDir[4];      // xyz: unit vector toward the sun, world space
-    float sunColor[4];    // rgb
-    float ambient[4];     // rgb sky ambient; w: ground ambient factor
-};
-// The material of a draw, pushed before it at kMaterialConstantsOffset.
-struct MaterialConstants {
-    float alphaCutoff = 0.0f;  // fragments with alpha below are discarded; 0: opaque
-    float unlit = 0.0f;        // FROND_MATERIAL_UNLIT: base colour with a mild sky gradient only
-    float pad[2] = {0.0f, 0.0f};
-};
-inline constexpr unsigned kMaterialConstantsOffset = sizeof(PushConstants);
-static_assert(sizeof(PushConstants) + sizeof(MaterialConstants) == 128,
-              "push constants must stay within lavapipe's 128 bytes");
-}  // namespace frond::gpu
+using uint = uint32_t;
+using vec4 = glm::vec4;
+using ivec4 = glm::ivec4;
+using uvec4 = glm::uvec4;
+using mat4 = glm::mat4;
 #else
+// The C++ mirror is engine/skin/skin.h's (the skinning's output, Vulkan-free), pinned in
+// engine/gpu/renderer.cpp and by tools/gpu-layout.
 struct SegmentMatrix {
     vec4 rows[3];         // the first three rows of an affine 4x4, row-major
 };
+#endif
 
-// The compute pass's structs; C++ mirrors in engine/gpu/sim_pass.cpp. Quaternions are vec4
-// (x, y, z, w); modes are AxisMode's values (0 following, 1 restoration, 2 oscillation).
+// The frame's constants, pushed once per draw list at offset 0.
+struct PushConstants {
+    mat4 viewProj;        // clip = viewProj * vec4(world, 1)
+    vec4 sunDir;          // xyz: unit vector toward the sun, world space
+    vec4 sunColor;        // rgb
+    vec4 ambient;         // rgb sky ambient; w: ground ambient factor
+};
+// The material of a draw, pushed before it at kMaterialConstantsOffset.
+struct MaterialConstants {
+    float alphaCutoff;    // fragments with alpha below are discarded; 0: opaque
+    float unlit;          // FROND_MATERIAL_UNLIT: base colour with a mild sky gradient only
+};
+
+// The compute pass's structs (engine/gpu/sim_pass.cpp fills them). Quaternions are vec4
+// (x, y, z, w); a vec4 of per-axis values holds x pitch, y yaw, z roll (leaves only), w unused.
 struct SimSegmentConstants {
-    ivec4 info;             // x parent (-1 for the anchor), y 1 for a leaf segment
+    int parent;             // -1 for the anchor
+    uint isLeaf;            // 1: three axes and the leaves' timing; 0: two axes, the stems'
+    float segmentLength;    // SimState::length, model m
+    float extent;           // forces.h PlantForces::extent: how far the segment and what hangs
+                            // from it reach past its origin (0 without forces)
     vec4 relativeFrame;     // SimState::relativeFrame, C_s
-    vec4 relativeOffset;    // xyz SimState::relativeOffset, w length
+    vec4 relativeOffset;    // xyz SimState::relativeOffset
     vec4 inverseRigidity;   // xyz
     vec4 restDeflection;    // xyz
     vec4 frame;             // Segment::frame, F_s (skin.h)
     vec4 origin;            // xyz Segment::origin, o_s
-    vec4 restGravity;       // xyz SimState::restGravity, w forces.h PlantForces::extent
+    vec4 restGravity;       // xyz SimState::restGravity
 };
 
+// A variant's constants: SimState's scalars, and its AxisTiming per kind ([0] stems, [1] leaves).
 struct SimVariant {
-    vec4 scalars0;          // segmentFraction, gravity, restorationThreshold, restorationStart
-    vec4 scalars1;          // x restorationWindDrop
-    vec4 growth[2];         // AxisTiming per kind: [0] stems, [1] leaves
+    float segmentFraction;
+    float gravity;
+    float restorationThreshold;
+    float restorationStart;
+    float restorationWindDrop;
+    float unused[3];
+    vec4 growth[2];
     vec4 restoreTime[2];
     vec4 speed[2];
     vec4 totalTime[2];
 };
 
 struct SimPlant {
-    uvec4 info;             // x first segment in the state and matrices, y segment count,
-                            // z first of its variant's constants, w its variant
+    uint firstSegment;      // in the state and the matrices
+    uint segmentCount;
+    uint firstConstant;     // its variant's first SimSegmentConstants
+    uint variant;
     mat4 placement;         // PlantInstance::placement
-    vec4 held;              // x SimState::heldWind, y 1 when the plant takes forces (SimState::forced),
-                            // z the deepest point inside a sphere after the last step (model m)
+    float heldWind;         // SimState::heldWind, read and written
+    uint forced;            // 1 when the plant takes forces (SimState::forced)
+    float deepest;          // the deepest point inside a sphere after the last step, model m
+    uint unused;
 };
 
+// One plant's input to one step: its model-frame wind and its records in SimForceRecord[].
+struct SimStep {
+    vec4 wind;              // xyz, wind units; w unused
+    uint firstRecord;
+    uint recordCount;
+    uint unused[2];
+};
+
+// forces.h ForceRecord as the shader reads it (static_assert in sim_pass.cpp).
 struct SimForceRecord {
-    vec4 force;             // xyz model-space force
-    uvec4 info;             // x segment, y kind: 0 the chain to the anchor, 1 the chain within
-                            // the leaf, 2 the riders above the segment, 3 a sphere (force.xyz
-                            // its centre, w its radius, info.z the contact margin's float bits)
+    vec4 force;             // xyz model-space force; FROND_FORCE_SPHERE: xyz its centre, w its radius
+    uint segment;
+    uint kind;              // FROND_FORCE_*
+    float contactMargin;    // FROND_FORCE_SPHERE: the contact margin, model m
+    uint unused;
 };
 
 struct SimSegmentState {
-    vec4 deflection;
+    vec4 deflection;        // SimState::deflection, per axis
     vec4 shown;
     vec4 timer;
     vec4 force;
-    uvec4 mode;
+    uvec4 mode;             // FROND_AXIS_* per axis
     vec4 local;             // q_s
     vec4 worldFrame;        // W_s
     vec4 rotation;          // D_s of skin.h: scratch of the matrices' forward pass
     vec4 posedOrigin;       // p_s, likewise
-    vec4 outside;           // xyz SimState::external this step, w SimState::heldExternal
-    uvec4 flags;            // x SimState::ride, y SimState::contact, z scratch of the colliders
+    vec4 externalForce;     // xyz SimState::external this step (GLSL reserves "external")
+    float heldExternal;     // SimState::heldExternal
+    uint ride;              // SimState::ride
+    uint contact;           // SimState::contact
+    uint turned;            // scratch of the colliders: its parent, or it, was turned
+};
+
+// sim.comp's push constants: one dispatch per step, then one for the matrices.
+struct SimConstants {
+    uint steps;             // fixed steps this frame: the SimSteps' stride
+    uint step;              // the step this dispatch takes
+    uint plants;
+    uint matrices;          // 1: no step, the matrices from the last step's rotations
+    float dt;               // s
+    float alpha;            // 1 - exp(-dt / windResponseTime), as stepSim computes it
 };
 
 struct CullPlant {
     vec4 sphere;            // xyz world centre, w radius: holds every pose (poseReach)
-    uvec4 info;             // x mesh, y segment base, z floatBitsToUint(placement scale)
+    uint mesh;
+    uint segmentBase;
+    float scale;            // the placement's scale: model metres to world
+    uint unused;
 };
 
+// One value per level of detail in each uvec4.
 struct CullMesh {
     vec4 error;             // per level: its largest deviation, model metres
     uvec4 firstCommand;     // per level: its first draw command (one per section)
@@ -134,15 +198,26 @@ struct CullMesh {
     uvec4 firstInstance;    // per level: where its instance list starts
 };
 
-#if !defined(FROND_SIM_COMPUTE) && !defined(FROND_CULL_COMPUTE)  // compute passes push their own
-layout(push_constant) uniform PushConstants {
+// cull.comp's push constants.
+struct CullConstants {
     mat4 viewProj;
-    vec4 sunDir;
-    vec4 sunColor;
-    vec4 ambient;
-    vec4 material;        // MaterialConstants: x alpha cutoff, y unlit flag
-} pc;
-#endif
+    float targetHeight;     // pixels
+    float lodPixels;        // the screen-space error a level may make, pixels
+    int forcedLevel;        // every plant at this level; negative: chosen per plant
+    uint cull;              // 1: skip plants outside the frustum
+    uint plants;
+};
+
+#ifdef __cplusplus
+inline constexpr unsigned kMaterialConstantsOffset = sizeof(PushConstants);
+static_assert(sizeof(PushConstants) + sizeof(MaterialConstants) <= 128,
+              "push constants must stay within lavapipe's 128 bytes");
+}  // namespace frond::gpu
+#elif !defined(FROND_SIM_COMPUTE) && !defined(FROND_CULL_COMPUTE)  // compute passes push their own
+layout(push_constant) uniform Push {
+    PushConstants pc;
+    MaterialConstants material;
+};
 #endif
 
 #endif

@@ -18,20 +18,15 @@ layout(local_size_x = FROND_SIM_GROUP_SIZE) in;
 // `matrices` set, writes the matrices: llvmpipe (lavapipe) ends a shader's loops after 65,535
 // iterations in one invocation, which a frame of many steps over a plant of a few hundred
 // segments passes (79 steps of the default plant's 420 segments), so the steps are not a loop.
-layout(push_constant) uniform SimConstants {
-    uint steps;     // fixed steps this frame: the winds' stride
-    uint step;      // the step this dispatch takes
-    uint plants;
-    uint matrices;  // 1: no step, the matrices from the last step's rotations
-    float dt;       // s
-    float alpha;    // 1 - exp(-dt / windResponseTime), as stepSim computes it
-} sc;
+layout(push_constant) uniform SimPush {
+    SimConstants sc;
+};
 
 layout(std430, set = 0, binding = FROND_SIM_BINDING_SEGMENTS) writeonly buffer Segments {
     SegmentMatrix segments[];
 };
-layout(std430, set = 0, binding = FROND_SIM_BINDING_WINDS) readonly buffer Winds {
-    vec4 winds[];
+layout(std430, set = 0, binding = FROND_SIM_BINDING_STEPS) readonly buffer Steps {
+    SimStep steps[];
 };
 layout(std430, set = 0, binding = FROND_SIM_BINDING_STATE) buffer State {
     SimSegmentState state[];
@@ -48,8 +43,6 @@ layout(std430, set = 0, binding = FROND_SIM_BINDING_VARIANTS) readonly buffer Va
 layout(std430, set = 0, binding = FROND_SIM_BINDING_FORCES) readonly buffer Forces {
     SimForceRecord records[];
 };
-
-const uint kFollowing = 0u, kRestoration = 1u, kOscillation = 2u;
 
 // glm's quaternion product p * q, term for term.
 vec4 quatMul(vec4 p, vec4 q) {
@@ -129,14 +122,14 @@ vec4 rotationFromDeflection(vec3 c) {
 vec3 computeTargets(uint c, uint v, vec4 tracker, vec3 wind, bool ride) {
     mat3 r = quatMatrix(tracker);
     vec3 invRigidity = constants[c].inverseRigidity.xyz;
-    float gravity = variants[v].scalars0.y;
+    float gravity = variants[v].gravity;
     vec3 effectiveWind = vec3(dot(r[0], wind), dot(r[1], wind), dot(r[2], wind)) * invRigidity;
     vec3 effectiveGravity = vec3(r[0].y, r[1].y, r[2].y) * (-gravity) * invRigidity;
     if (ride) effectiveGravity = constants[c].restGravity.xyz;
-    float f = variants[v].scalars0.x;
+    float f = variants[v].segmentFraction;
     vec3 rotatedTarget = vec3(0.0, 0.0, 1.0) + f * (effectiveWind + effectiveGravity);
     vec2 swing = pitchYawTarget(rotatedTarget);
-    float roll = constants[c].info.y != 0 ? rollTarget(f * effectiveWind) : 0.0;
+    float roll = constants[c].isLeaf != 0u ? rollTarget(f * effectiveWind) : 0.0;
     return vec3(swing, roll);
 }
 
@@ -162,7 +155,7 @@ float restoreAxis(inout Axis a, float target, AxisConstants k, float dt) {
     float speed = k.start + k.growth * a.timer;
     if (remaining <= 0.0) {
         a.force = sign_ * d0 * speed;
-        a.mode = kOscillation;
+        a.mode = FROND_AXIS_OSCILLATION;
         a.timer = 0.0;
         return a.base;
     }
@@ -182,30 +175,30 @@ float restoreAxis(inout Axis a, float target, AxisConstants k, float dt) {
         a.base += sign_ * move;
     }
     a.force = sign_ * d0 * (speed + k.growth * tc);
-    a.mode = kOscillation;
+    a.mode = FROND_AXIS_OSCILLATION;
     a.timer = max(dt - tc, 0.0);
     return a.base + oscillationOffset(a.force, a.timer, k.speed, k.totalTime);
 }
 
 // Following, the start of restoration and oscillation (sim.cpp's updateAxis).
 float updateAxis(inout Axis a, float target, float rest, AxisConstants k, float dt, bool windDropped) {
-    if (a.mode != kRestoration) {
+    if (a.mode != FROND_AXIS_RESTORATION) {
         float gap = target - a.base;
         if (windDropped && abs(gap) > k.threshold && gap * (a.base - rest) < 0.0) {
-            float shown = a.mode == kOscillation ? a.base + oscillationOffset(a.force, a.timer, k.speed, k.totalTime)
+            float shown = a.mode == FROND_AXIS_OSCILLATION ? a.base + oscillationOffset(a.force, a.timer, k.speed, k.totalTime)
                                                  : a.base;
             float d0 = target - shown;
             a.base = shown;
             a.force = d0 < 0.0 ? -max(-d0, k.threshold) : max(d0, k.threshold);
             a.timer = 0.0;
-            a.mode = kRestoration;
+            a.mode = FROND_AXIS_RESTORATION;
             return restoreAxis(a, target, k, dt);
         }
         a.base += gap * k.alpha;
-        if (a.mode == kFollowing) return a.base;
+        if (a.mode == FROND_AXIS_FOLLOWING) return a.base;
         a.timer += dt;
         if (a.timer >= k.totalTime) {
-            a.mode = kFollowing;
+            a.mode = FROND_AXIS_FOLLOWING;
             a.timer = 0.0;
             a.force = 0.0;
             return a.base;
@@ -217,40 +210,41 @@ float updateAxis(inout Axis a, float target, float rest, AxisConstants k, float 
 
 // sim.cpp's detectWindDrop.
 bool detectWindDrop(uint p, float windMagnitude, float dropThreshold) {
-    float heldWind = plantInfo[p].held.x;
+    float heldWind = plantInfo[p].heldWind;
     float held = heldWind + (windMagnitude - heldWind) * sc.alpha;
     held = max(held, windMagnitude);
     bool dropped = held - windMagnitude > dropThreshold;
-    plantInfo[p].held.x = dropped ? windMagnitude : held;
+    plantInfo[p].heldWind = dropped ? windMagnitude : held;
     return dropped;
 }
 
 // Pass 1 of stepSim for segment s (state index g, constants index c); with forces, sim.cpp's
 // stepSegments<true>: the segment's own force added to the wind, its drop, its contact.
 void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropped, bool forced) {
-    int parent = constants[c].info.x;
+    int parent = constants[c].parent;
     vec4 tracker = quatMul(state[first + uint(parent)].worldFrame, constants[c].relativeFrame);
     bool dropped = windDropped;
     bool ride = false;
     vec3 segmentWind = wind;
     if (forced) {
-        vec4 outside = state[g].outside;
-        float magnitude = length(outside.xyz);
-        float held = max(outside.w + (magnitude - outside.w) * sc.alpha, magnitude);
-        bool externalDropped = held - magnitude > variants[v].scalars1.x;
-        state[g].outside.w = externalDropped ? magnitude : held;
-        dropped = dropped || externalDropped || state[g].flags.y != 0u;
-        state[g].flags.y = 0u;
-        segmentWind += outside.xyz;
-        ride = state[g].flags.x != 0u;
+        vec3 pushed = state[g].externalForce.xyz;
+        float heldExternal = state[g].heldExternal;
+        float magnitude = length(pushed);
+        float held = max(heldExternal + (magnitude - heldExternal) * sc.alpha, magnitude);
+        bool externalDropped = held - magnitude > variants[v].restorationWindDrop;
+        state[g].heldExternal = externalDropped ? magnitude : held;
+        dropped = dropped || externalDropped || state[g].contact != 0u;
+        state[g].contact = 0u;
+        segmentWind += pushed;
+        ride = state[g].ride != 0u;
     }
     vec3 target = computeTargets(c, v, tracker, segmentWind, ride);
-    uint kind = uint(constants[c].info.y);
+    uint kind = constants[c].isLeaf;
     int axes = kind != 0u ? 3 : 2;
     vec3 shown = vec3(0.0);
     SimSegmentState st = state[g];
     for (int i = 0; i < axes; ++i) {
-        AxisConstants k = AxisConstants(variants[v].scalars0.z, variants[v].scalars0.w,
+        AxisConstants k = AxisConstants(variants[v].restorationThreshold, variants[v].restorationStart,
                                         variants[v].growth[kind][i], variants[v].restoreTime[kind][i],
                                         variants[v].speed[kind][i], variants[v].totalTime[kind][i], sc.alpha);
         Axis a = Axis(st.mode[i], st.deflection[i], st.timer[i], st.force[i]);
@@ -271,33 +265,32 @@ void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropp
 }
 
 // forces.cpp's applyRecords: the step's records spread over the plant's segments.
-void applyRecords(uint first, uint count, uint constantBase, uint packed) {
+void applyRecords(uint first, uint count, uint constantBase, uint firstRecord, uint recordCount) {
     for (uint s = 1u; s < count; ++s) {
-        state[first + s].outside.xyz = vec3(0.0);
-        state[first + s].flags.x = 0u;
+        state[first + s].externalForce.xyz = vec3(0.0);
+        state[first + s].ride = 0u;
     }
-    uint firstRecord = packed & 0xffffu, records_ = packed >> 16u;
-    for (uint r = firstRecord; r < firstRecord + records_; ++r) {
-        int segment = int(records[r].info.x);
-        uint kind = records[r].info.y;
+    for (uint r = firstRecord; r < firstRecord + recordCount; ++r) {
+        int segment = int(records[r].segment);
+        uint kind = records[r].kind;
         vec3 force = records[r].force.xyz;
-        if (kind == 3u) continue;  // a sphere: after the step
-        if (kind == 2u) {  // riders: parents come before children
+        if (kind == FROND_FORCE_SPHERE) continue;  // after the step
+        if (kind == FROND_FORCE_RIDERS) {  // parents come before children
             for (uint s = uint(segment) + 1u; s < count; ++s) {
-                int up = constants[constantBase + s].info.x;
-                if (up == segment || (up > segment && state[first + uint(up)].flags.x != 0u)) state[first + s].flags.x = 1u;
+                int up = constants[constantBase + s].parent;
+                if (up == segment || (up > segment && state[first + uint(up)].ride != 0u)) state[first + s].ride = 1u;
             }
             continue;
         }
-        for (int k = segment; k > 0; k = constants[constantBase + uint(k)].info.x) {
-            if (kind == 1u && constants[constantBase + uint(k)].info.y == 0) break;
-            state[first + uint(k)].outside.xyz += force;
+        for (int k = segment; k > 0; k = constants[constantBase + uint(k)].parent) {
+            if (kind == FROND_FORCE_LEAF_CHAIN && constants[constantBase + uint(k)].isLeaf == 0u) break;
+            state[first + uint(k)].externalForce.xyz += force;
         }
     }
 }
 
 // forces.cpp's resolveColliders, with the spheres of the step's records (kind 3: force.xyz the
-// centre, force.w the radius, info.z the contact margin's bits, all in model units).
+// centre, force.w the radius, contactMargin the margin, all in model units).
 float segmentDistance(vec3 c, vec3 origin, vec3 dir, float len) {
     float along = clamp(dot(c - origin, dir), 0.0, len);
     return length(c - (origin + along * dir));
@@ -354,39 +347,39 @@ bool turnPointOut(vec3 origin, vec3 arm, vec3 c, float r, out vec4 turn) {
 }
 
 void setDirection(uint g, uint c, uint first, vec3 dir) {
-    vec4 parentFrame = state[first + uint(constants[c].info.x)].worldFrame;
+    vec4 parentFrame = state[first + uint(constants[c].parent)].worldFrame;
     vec4 tracker = quatMul(parentFrame, constants[c].relativeFrame);
     vec2 swing = pitchYawTarget(quatRotate(quatConjugate(tracker), dir));
     state[g].shown.xy = swing;
     state[g].deflection.xy = swing;
-    state[g].mode.xy = uvec2(kFollowing);
+    state[g].mode.xy = uvec2(FROND_AXIS_FOLLOWING);
     state[g].timer.xy = vec2(0.0);
     state[g].force.xy = vec2(0.0);
     vec4 local = rotationFromDeflection(state[g].shown.xyz);
     state[g].local = local;
     state[g].worldFrame = quatNormalize(quatMul(parentFrame, quatMul(constants[c].relativeFrame, local)));
-    state[g].flags.y = 1u;
+    state[g].contact = 1u;
 }
 
 float resolveColliders(uint first, uint count, uint constantBase, uint firstRecord, uint recordCount) {
     float deepest = 0.0;
     state[first].posedOrigin = vec4(0.0);  // scratch until writeMatrices: the origins p_s
-    state[first].flags.z = 0u;             // scratch: a parent was turned
+    state[first].turned = 0u;
     for (uint s = 1u; s < count; ++s) {
         uint c = constantBase + s, g = first + s;
-        uint gp = first + uint(constants[c].info.x);
+        uint gp = first + uint(constants[c].parent);
         vec3 origin = state[gp].posedOrigin.xyz + quatRotate(state[gp].worldFrame, constants[c].relativeOffset.xyz);
         state[g].posedOrigin = vec4(origin, 0.0);
-        uint moved = state[gp].flags.z;
+        uint moved = state[gp].turned;
         if (moved != 0u)
             state[g].worldFrame = quatNormalize(quatMul(state[gp].worldFrame, quatMul(constants[c].relativeFrame, state[g].local)));
-        float len = constants[c].relativeOffset.w, extent = constants[c].restGravity.w;
+        float len = constants[c].segmentLength, extent = constants[c].extent;
         for (int round = 0; round < 4; ++round) {
             bool turned = false;
             for (uint r = firstRecord; r < firstRecord + recordCount; ++r) {
-                if (records[r].info.y != 3u) continue;
+                if (records[r].kind != FROND_FORCE_SPHERE) continue;
                 vec3 centre = records[r].force.xyz;
-                float margin = uintBitsToFloat(records[r].info.z), radius = records[r].force.w + margin;
+                float radius = records[r].force.w + records[r].contactMargin;
                 if (length(centre - origin) > radius + extent) continue;
                 vec3 dir = quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0));
                 vec3 sideways = quatRotate(state[g].worldFrame, vec3(1.0, 0.0, 0.0));
@@ -395,7 +388,7 @@ float resolveColliders(uint first, uint count, uint constantBase, uint firstReco
                     turned = true;
                 }
                 for (uint k = s + 1u; k < count; ++k) {  // the points the children hang from
-                    if (constants[constantBase + k].info.x != int(s)) continue;
+                    if (constants[constantBase + k].parent != int(s)) continue;
                     vec3 arm = quatRotate(state[g].worldFrame, constants[constantBase + k].relativeOffset.xyz);
                     vec4 turn;
                     if (!turnPointOut(origin, arm, centre, radius, turn)) continue;
@@ -406,10 +399,10 @@ float resolveColliders(uint first, uint count, uint constantBase, uint firstReco
             if (!turned) break;
             moved = 1u;
         }
-        state[g].flags.z = moved;
+        state[g].turned = moved;
         vec3 dir = quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0));
         for (uint r = firstRecord; r < firstRecord + recordCount; ++r) {
-            if (records[r].info.y != 3u) continue;
+            if (records[r].kind != FROND_FORCE_SPHERE) continue;
             deepest = max(deepest, records[r].force.w - segmentDistance(records[r].force.xyz, origin, dir, len));
         }
     }
@@ -417,23 +410,23 @@ float resolveColliders(uint first, uint count, uint constantBase, uint firstReco
 }
 
 void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint step) {
-    vec4 w = winds[p * sc.steps + step];
-    vec3 wind = w.xyz;
-    bool forced = plantInfo[p].held.y != 0.0;
-    if (forced) applyRecords(first, count, constantBase, floatBitsToUint(w.w));
-    bool windDropped = detectWindDrop(p, length(wind), variants[v].scalars1.x);
+    SimStep stepInput = steps[p * sc.steps + step];
+    vec3 wind = stepInput.wind.xyz;
+    uint firstRecord = stepInput.firstRecord, recordCount = stepInput.recordCount;
+    bool forced = plantInfo[p].forced != 0u;
+    if (forced) applyRecords(first, count, constantBase, firstRecord, recordCount);
+    bool windDropped = detectWindDrop(p, length(wind), variants[v].restorationWindDrop);
     for (uint s = 1u; s < count; ++s) updateSegment(first + s, constantBase + s, first, v, wind, windDropped, forced);
     for (uint s = 1u; s < count; ++s) {
         uint c = constantBase + s;
         vec4 chainRotation = quatMul(constants[c].relativeFrame, state[first + s].local);
-        uint parent = uint(constants[c].info.x);
+        uint parent = uint(constants[c].parent);
         state[first + s].worldFrame = renormalise(quatMul(state[first + parent].worldFrame, chainRotation));
     }
     if (!forced) return;
-    uint packed = floatBitsToUint(w.w);
     bool spheres = false;
-    for (uint r = packed & 0xffffu; r < (packed & 0xffffu) + (packed >> 16u); ++r) spheres = spheres || records[r].info.y == 3u;
-    plantInfo[p].held.z = spheres ? resolveColliders(first, count, constantBase, packed & 0xffffu, packed >> 16u) : 0.0;
+    for (uint r = firstRecord; r < firstRecord + recordCount; ++r) spheres = spheres || records[r].kind == FROND_FORCE_SPHERE;
+    plantInfo[p].deepest = spheres ? resolveColliders(first, count, constantBase, firstRecord, recordCount) : 0.0;
 }
 
 // computeSegmentMatrices for one plant, from the local rotations of its last step.
@@ -441,7 +434,7 @@ void writeMatrices(uint p, uint first, uint count, uint constantBase) {
     mat4 placement = plantInfo[p].placement;
     for (uint s = 0u; s < count; ++s) {
         uint c = constantBase + s;
-        int parent = constants[c].info.x;
+        int parent = constants[c].parent;
         vec4 frame = constants[c].frame;
         vec3 origin = constants[c].origin.xyz;
         vec4 d = vec4(0.0, 0.0, 0.0, 1.0);
@@ -468,7 +461,7 @@ void writeMatrices(uint p, uint first, uint count, uint constantBase) {
 void main() {
     uint p = gl_GlobalInvocationID.x;
     if (p >= sc.plants) return;
-    uvec4 info = plantInfo[p].info;
-    if (sc.matrices != 0u) writeMatrices(p, info.x, info.y, info.z);
-    else stepPlant(p, info.x, info.y, info.z, info.w, sc.step);
+    SimPlant plant = plantInfo[p];
+    if (sc.matrices != 0u) writeMatrices(p, plant.firstSegment, plant.segmentCount, plant.firstConstant);
+    else stepPlant(p, plant.firstSegment, plant.segmentCount, plant.firstConstant, plant.variant, sc.step);
 }

@@ -12,27 +12,19 @@ namespace frond::gpu {
 
 namespace {
 
-// Mirrors of shaders/shared.h.
-struct CullPlant {
-    glm::vec4 sphere;
-    glm::uvec4 info;
-};
-struct CullMesh {
-    glm::vec4 error;
-    glm::uvec4 firstCommand, commandCount, firstInstance;
-};
-struct CullConstants {
-    glm::mat4 viewProj;
-    glm::vec4 params;
-    glm::uvec4 counts;
-};
-static_assert(sizeof(CullPlant) == 32 && sizeof(CullMesh) == 64 && offsetof(CullMesh, firstInstance) == 48,
-              "CullPlant and CullMesh must match shaders/shared.h");
-static_assert(sizeof(CullConstants) == 96);
+// The structs are shaders/shared.h's; tools/gpu-layout checks them against glslang's layout at
+// build time, and these pin what this file relies on.
+static_assert(sizeof(CullPlant) == 32 && offsetof(CullPlant, mesh) == 16 && offsetof(CullPlant, scale) == 24,
+              "CullPlant must keep its std430 layout (shaders/shared.h)");
+static_assert(sizeof(CullMesh) == 64 && offsetof(CullMesh, firstInstance) == 48,
+              "CullMesh must keep its std430 layout (shaders/shared.h)");
+static_assert(sizeof(CullConstants) == 84 && offsetof(CullConstants, plants) == 80);
+static_assert(kLodHysteresis == FROND_LOD_HYSTERESIS,
+              "engine/camera/view_choice.h's choice must use cull.comp's hysteresis");
 static_assert(FROND_LOD_LEVELS == kViewLevels && FROND_LOD_NONE == kNoLevel);
 static_assert(sizeof(VkDrawIndexedIndirectCommand) == 5 * sizeof(uint32_t), "cull.comp counts in fives");
 
-constexpr uint32_t kBindings = 5;
+constexpr uint32_t kBindings = FROND_CULL_BINDINGS;
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 
 void writeDescriptors(const Context& ctx, const DrawLists& d, DrawListSlot& slot) {
@@ -90,9 +82,7 @@ void createDrawLists(const Context& ctx, Renderer& r) {
     std::vector<CullPlant> records(std::max<size_t>(plants, 1), CullPlant{});
     for (size_t i = 0; i < plants; ++i) {
         const Instance& inst = r.geometry.instances[i];
-        uint32_t scale;
-        std::memcpy(&scale, &inst.scale, sizeof(scale));
-        records[i] = {inst.sphere, {inst.mesh, inst.segmentBase, scale, 0}};
+        records[i] = {inst.sphere, inst.mesh, inst.segmentBase, inst.scale, 0};
     }
     const VkBufferUsageFlags upload = kStorage | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     d.plants = createBuffer(ctx, records.size() * sizeof(CullPlant), upload, MemoryUse::Device);
@@ -155,10 +145,9 @@ void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const glm::m
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, d.layout, 0, 1, &slot.descriptors, 0, nullptr);
     const uint32_t plants = uint32_t(r.geometry.instances.size());
     const CullConstants constants = {
-        viewProj,
-        {float(height), r.options.draw.lodPixels, r.options.draw.lod == kLodAuto ? -1.0f : float(std::clamp(r.options.draw.lod, 0, kViewLevels - 1)),
-         r.options.draw.cull ? 1.0f : 0.0f},
-        {plants, 0, 0, 0}};
+        viewProj, float(height), r.options.draw.lodPixels,
+        r.options.draw.lod == kLodAuto ? -1 : std::clamp(r.options.draw.lod, 0, kViewLevels - 1),
+        r.options.draw.cull ? 1u : 0u, plants};
     vkCmdPushConstants(cmd, d.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
     vkCmdDispatch(cmd, (plants + FROND_CULL_GROUP_SIZE - 1) / FROND_CULL_GROUP_SIZE, 1, 1);
 
@@ -210,8 +199,7 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const glm::ma
 
 void prepareDraws(VkCommandBuffer cmd, Renderer& r, FrameSlot& slot, Skinning skinning,
                   const PushConstants& constants, uint32_t height) {
-    glm::mat4 viewProj;
-    std::memcpy(&viewProj[0][0], constants.viewProj, sizeof(constants.viewProj));
+    const glm::mat4& viewProj = constants.viewProj;
     if (skinning == Skinning::Gpu && r.options.draw.gpuLists)
         recordCull(cmd, r, slot, viewProj, height);
     else

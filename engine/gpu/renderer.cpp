@@ -16,14 +16,16 @@
 
 namespace frond::gpu {
 
+// PushConstants and MaterialConstants are shaders/shared.h's, SegmentMatrix engine/skin's;
+// tools/gpu-layout checks all three against glslang's layout at build time.
 static_assert(sizeof(SegmentMatrix) == 48 && offsetof(SegmentMatrix, rows) == 0,
-              "SegmentMatrix must match shaders/shared.h");
-static_assert(offsetof(PushConstants, sunDir) == 64 && offsetof(PushConstants, ambient) == 96,
-              "PushConstants must match shaders/shared.h");
-static_assert(kMaterialConstantsOffset == 112 && sizeof(MaterialConstants) == 16 &&
-                  offsetof(MaterialConstants, alphaCutoff) == 0 &&
-                  offsetof(MaterialConstants, unlit) == 4,
-              "MaterialConstants must match PushConstants.material in shaders/shared.h");
+              "SegmentMatrix (engine/skin/skin.h) must match shaders/shared.h");
+static_assert(sizeof(PushConstants) == 112 && offsetof(PushConstants, sunDir) == 64 &&
+                  offsetof(PushConstants, ambient) == 96,
+              "PushConstants must keep its layout (shaders/shared.h)");
+static_assert(kMaterialConstantsOffset == 112 && sizeof(MaterialConstants) == 8 &&
+                  offsetof(MaterialConstants, alphaCutoff) == 0 && offsetof(MaterialConstants, unlit) == 4,
+              "MaterialConstants must follow PushConstants in shaders/shared.h's push block");
 
 namespace {
 
@@ -751,16 +753,8 @@ double gpuMilliseconds(const Context& ctx, const Renderer& r, uint32_t index) {
 }
 
 PushConstants makePushConstants(const glm::mat4& viewProj, const Lighting& l) {
-    PushConstants pc = {};
-    std::memcpy(pc.viewProj, &viewProj[0][0], sizeof(pc.viewProj));
-    const glm::vec3 sun = glm::normalize(l.sunDirection);
-    const float sunDir[4] = {sun.x, sun.y, sun.z, 0.0f};
-    const float sunColor[4] = {l.sunColor.r, l.sunColor.g, l.sunColor.b, 0.0f};
-    const float ambient[4] = {l.skyAmbient.r, l.skyAmbient.g, l.skyAmbient.b, l.groundAmbient};
-    std::memcpy(pc.sunDir, sunDir, sizeof(sunDir));
-    std::memcpy(pc.sunColor, sunColor, sizeof(sunColor));
-    std::memcpy(pc.ambient, ambient, sizeof(ambient));
-    return pc;
+    return {viewProj, glm::vec4(glm::normalize(l.sunDirection), 0.0f), glm::vec4(l.sunColor, 0.0f),
+            glm::vec4(l.skyAmbient, l.groundAmbient)};
 }
 
 std::span<const uint8_t> readbackPixels(const FrameSlot& slot) {

@@ -1,6 +1,7 @@
 #include "engine/gpu/sim_pass.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -13,50 +14,40 @@ namespace frond::gpu {
 
 namespace {
 
-// C++ mirrors of shaders/shared.h's compute structs.
-struct SimSegmentConstants {
-    int32_t info[4];
-    glm::vec4 relativeFrame, relativeOffset, inverseRigidity, restDeflection, frame, origin, restGravity;
-};
-struct SimVariant {
-    glm::vec4 scalars0, scalars1;
-    glm::vec4 growth[2], restoreTime[2], speed[2], totalTime[2];
-};
-struct SimPlant {
-    uint32_t info[4];
-    glm::mat4 placement;
-    glm::vec4 held;
-};
-struct SimSegmentState {
-    glm::vec4 deflection, shown, timer, force;
-    uint32_t mode[4];
-    glm::vec4 local, worldFrame, rotation, posedOrigin, outside;  // outside: GLSL reserves "external"
-    uint32_t flags[4];
-};
-struct SimConstants {
-    uint32_t steps, step, plants, matrices;
-    float dt, alpha;
-};
+// The compute structs are shaders/shared.h's; tools/gpu-layout checks them against glslang's
+// layout at build time, and these pin what this file and forces.h rely on.
 static_assert(sizeof(SimSegmentConstants) == 128 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
-                  offsetof(SimSegmentConstants, origin) == 96 && offsetof(SimSegmentConstants, restGravity) == 112,
-              "SimSegmentConstants must match shaders/shared.h");
-static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 &&
-                  offsetof(SimVariant, totalTime) == 128,
-              "SimVariant must match shaders/shared.h");
-static_assert(sizeof(SimPlant) == 96 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, held) == 80,
-              "SimPlant must match shaders/shared.h");
+                  offsetof(SimSegmentConstants, restGravity) == 112,
+              "SimSegmentConstants must keep its std430 layout (shaders/shared.h)");
+static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 && offsetof(SimVariant, totalTime) == 128,
+              "SimVariant must keep its std430 layout (shaders/shared.h)");
+static_assert(sizeof(SimPlant) == 96 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, heldWind) == 80,
+              "SimPlant must keep its std430 layout (shaders/shared.h)");
+static_assert(sizeof(SimStep) == 32 && offsetof(SimStep, firstRecord) == 16, "SimStep: std430 (shaders/shared.h)");
 static_assert(sizeof(SimSegmentState) == 176 && offsetof(SimSegmentState, mode) == 64 &&
-                  offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, posedOrigin) == 128 &&
-                  offsetof(SimSegmentState, outside) == 144 && offsetof(SimSegmentState, flags) == 160,
-              "SimSegmentState must match shaders/shared.h");
+                  offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, externalForce) == 144 &&
+                  offsetof(SimSegmentState, heldExternal) == 160 && offsetof(SimSegmentState, turned) == 172,
+              "SimSegmentState must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimConstants) == 24);
-static_assert(sizeof(ForceRecord) == 32 && offsetof(ForceRecord, info) == 16,
+// writePlantForces writes forces.h's ForceRecords into the buffer the shader reads as
+// SimForceRecords: info[0] the segment, info[1] the kind, info[2] a sphere's margin's bits.
+static_assert(sizeof(ForceRecord) == sizeof(SimForceRecord) && offsetof(ForceRecord, force) == offsetof(SimForceRecord, force) &&
+                  offsetof(ForceRecord, info) == offsetof(SimForceRecord, segment) &&
+                  offsetof(ForceRecord, info) + sizeof(uint32_t) == offsetof(SimForceRecord, kind) &&
+                  offsetof(ForceRecord, info) + 2 * sizeof(uint32_t) == offsetof(SimForceRecord, contactMargin),
               "ForceRecord (engine/sim/forces.h) must match SimForceRecord in shaders/shared.h");
+static_assert(uint32_t(ForceKind::Chain) == FROND_FORCE_CHAIN && uint32_t(ForceKind::LeafChain) == FROND_FORCE_LEAF_CHAIN &&
+                  uint32_t(ForceKind::Riders) == FROND_FORCE_RIDERS && uint32_t(ForceKind::Sphere) == FROND_FORCE_SPHERE,
+              "ForceKind (engine/sim/forces.h) must match FROND_FORCE_* in shaders/shared.h");
+static_assert(uint32_t(AxisMode::None) == FROND_AXIS_FOLLOWING && uint32_t(AxisMode::Restoration) == FROND_AXIS_RESTORATION &&
+                  uint32_t(AxisMode::Oscillation) == FROND_AXIS_OSCILLATION,
+              "AxisMode (engine/sim/sim.h) must match FROND_AXIS_* in shaders/shared.h");
+static_assert(FROND_SIM_FORCE_RECORDS <= 0x10000u, "writePlantForces counts a step's first record in 16 bits");
 
 glm::vec4 toVec4(const glm::quat& q) { return {q.x, q.y, q.z, q.w}; }
 glm::quat toQuat(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); }
 
-constexpr uint32_t kBindings = 7;
+constexpr uint32_t kBindings = FROND_SIM_BINDINGS;
 constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 constexpr VkBufferUsageFlags kTransfer = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
 
@@ -75,21 +66,25 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
         for (size_t s = 0; s < st.parent.size(); ++s) {
             const Segment& seg = skeleton.segments[s];
             SimSegmentConstants c = {};
-            c.info[0] = st.parent[s];
-            c.info[1] = st.isLeaf[s];
+            c.parent = st.parent[s];
+            c.isLeaf = st.isLeaf[s];
+            c.segmentLength = st.length[s];
+            c.extent = stage.motion.forces.active ? stage.motion.forces.plants[i].extent[s] : 0.0f;
             c.relativeFrame = toVec4(st.relativeFrame[s]);
-            c.relativeOffset = glm::vec4(st.relativeOffset[s], st.length[s]);
+            c.relativeOffset = glm::vec4(st.relativeOffset[s], 0.0f);
             c.inverseRigidity = glm::vec4(st.inverseRigidity[s], 0.0f);
             c.restDeflection = glm::vec4(st.restDeflection[s], 0.0f);
             c.frame = toVec4(seg.frame);
             c.origin = glm::vec4(seg.origin, 0.0f);
-            c.restGravity = glm::vec4(st.restGravity[s],
-                                      stage.motion.forces.active ? stage.motion.forces.plants[i].extent[s] : 0.0f);
+            c.restGravity = glm::vec4(st.restGravity[s], 0.0f);
             constants.push_back(c);
         }
         SimVariant& out = variants[v];
-        out.scalars0 = {st.segmentFraction, st.gravity, st.restorationThreshold, st.restorationStart};
-        out.scalars1 = {st.restorationWindDrop, 0.0f, 0.0f, 0.0f};
+        out.segmentFraction = st.segmentFraction;
+        out.gravity = st.gravity;
+        out.restorationThreshold = st.restorationThreshold;
+        out.restorationStart = st.restorationStart;
+        out.restorationWindDrop = st.restorationWindDrop;
         for (int k = 0; k < 2; ++k) {
             out.growth[k] = glm::vec4(st.timing[k].growth, 0.0f);
             out.restoreTime[k] = glm::vec4(st.timing[k].restoreTime, 0.0f);
@@ -110,20 +105,32 @@ std::vector<SimPlant> plantRecords(const Stage& stage, const std::vector<uint32_
     std::vector<SimPlant> plants(std::max<size_t>(stage.plants.size(), 1), SimPlant{});
     for (size_t i = 0; i < stage.plants.size(); ++i) {
         const PlantInstance& p = stage.plants[i];
-        plants[i].info[0] = p.segmentBase;
-        plants[i].info[1] = uint32_t(stage.variants[p.variant].skeleton.segments.size());
-        plants[i].info[2] = constantBase[p.variant];
-        plants[i].info[3] = p.variant;
+        plants[i].firstSegment = p.segmentBase;
+        plants[i].segmentCount = uint32_t(stage.variants[p.variant].skeleton.segments.size());
+        plants[i].firstConstant = constantBase[p.variant];
+        plants[i].variant = p.variant;
         plants[i].placement = p.placement;
     }
     return plants;
 }
 
+// The slot's SimSteps from the winds the caller wrote: writePlantForces (engine/stage) gives a
+// step's records as first | count << 16 in the float bits of its wind's w; the shader reads
+// them as fields. No allocation.
+void writeSteps(const SimPass& pass, SimSlot& slot) {
+    auto* out = static_cast<SimStep*>(slot.stepInputs.mapped);
+    const size_t n = size_t(pass.plantCount) * slot.steps;
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t records = std::bit_cast<uint32_t>(slot.winds[i].w);
+        out[i] = SimStep{glm::vec4(glm::vec3(slot.winds[i]), 0.0f), records & 0xffffu, records >> 16, {0, 0}};
+    }
+}
+
 void writeSlotDescriptors(const Context& ctx, SimPass& pass, SimSlot& slot, const Buffer& output) {
-    static_assert(FROND_SIM_BINDING_SEGMENTS == 0 && FROND_SIM_BINDING_WINDS == 1 && FROND_SIM_BINDING_STATE == 2 &&
+    static_assert(FROND_SIM_BINDING_SEGMENTS == 0 && FROND_SIM_BINDING_STEPS == 1 && FROND_SIM_BINDING_STATE == 2 &&
                   FROND_SIM_BINDING_PLANTS == 3 && FROND_SIM_BINDING_CONSTANTS == 4 &&
                   FROND_SIM_BINDING_VARIANTS == 5 && FROND_SIM_BINDING_FORCES == 6);
-    const VkBuffer buffers[kBindings] = {output.buffer,          slot.winds.buffer,     pass.state.buffer,
+    const VkBuffer buffers[kBindings] = {output.buffer,          slot.stepInputs.buffer,     pass.state.buffer,
                                          pass.plants.buffer,     pass.constants.buffer, pass.variants.buffer,
                                          slot.forces.buffer};
     slot.descriptors = allocateStorageSet(ctx, pass.descriptorPool, pass.setLayout, buffers);
@@ -159,7 +166,8 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
 
     const VkDeviceSize stateBytes = VkDeviceSize(std::max(pass.segmentCount, 1u)) * sizeof(SimSegmentState);
     const VkDeviceSize plantBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * sizeof(SimPlant);
-    const VkDeviceSize windBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps * sizeof(glm::vec4);
+    const VkDeviceSize stepCount = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps;
+    const VkDeviceSize windBytes = stepCount * (sizeof(SimStep) + sizeof(glm::vec4));
     // The state, the plants and their readback, and each slot's winds, before any is allocated
     // (the constants are per segment of the few variants, not of the field).
     requireStorageRange(ctx, stateBytes,
@@ -177,7 +185,8 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     pass.descriptorPool = createStoragePool(ctx, slots, kBindings);
     pass.slots.resize(slots);
     for (uint32_t i = 0; i < slots; ++i) {
-        pass.slots[i].winds = createBuffer(ctx, windBytes, kStorage, MemoryUse::Upload);
+        pass.slots[i].stepInputs = createBuffer(ctx, stepCount * sizeof(SimStep), kStorage, MemoryUse::Upload);
+        pass.slots[i].winds.assign(size_t(stepCount), glm::vec4(0.0f));
         // Only a stage with forces writes records; the others bind one unread record.
         const VkDeviceSize records = stage.motion.forces.active ? FROND_SIM_FORCE_RECORDS : 1;
         pass.slots[i].forces = createBuffer(ctx, records * sizeof(ForceRecord), kStorage, MemoryUse::Upload);
@@ -191,7 +200,7 @@ void destroySimPass(const Context& ctx, SimPass& pass) {
     if (!pass.pipeline) return;
     VK_CHECK(vkDeviceWaitIdle(ctx.device));
     for (SimSlot& slot : pass.slots) {
-        destroyBuffer(ctx, slot.winds);
+        destroyBuffer(ctx, slot.stepInputs);
         destroyBuffer(ctx, slot.forces);
     }
     for (Buffer* b : {&pass.state, &pass.plants, &pass.constants, &pass.variants, &pass.readback})
@@ -217,16 +226,17 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
             out[s].local = toVec4(st.local[s]);
             out[s].worldFrame = toVec4(st.worldFrame[s]);
             if (!st.forced) continue;
-            out[s].outside = glm::vec4(st.external[s], st.heldExternal[s]);
-            out[s].flags[0] = st.ride[s];
-            out[s].flags[1] = st.contact[s];
+            out[s].externalForce = glm::vec4(st.external[s], 0.0f);
+            out[s].heldExternal = st.heldExternal[s];
+            out[s].ride = st.ride[s];
+            out[s].contact = st.contact[s];
         }
     }
     uploadBuffer(ctx, pass.commandPool, pass.state, state.data(), pass.state.size);
     std::vector<SimPlant> plants = plantRecords(stage, pass.constantBase);
     for (size_t i = 0; i < stage.plants.size(); ++i) {
-        plants[i].held.x = stage.motion.sims[i].heldWind;
-        plants[i].held.y = stage.motion.sims[i].forced ? 1.0f : 0.0f;
+        plants[i].heldWind = stage.motion.sims[i].heldWind;
+        plants[i].forced = stage.motion.sims[i].forced ? 1u : 0u;
     }
     uploadBuffer(ctx, pass.commandPool, pass.plants, plants.data(), pass.plants.size);
 }
@@ -240,7 +250,7 @@ std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slotIndex, uint32_t
     SimSlot& slot = pass.slots[slotIndex % pass.slots.size()];
     slot.steps = std::min(steps, pass.maxSteps);
     slot.prepared = true;
-    return {static_cast<glm::vec4*>(slot.winds.mapped), size_t(pass.plantCount) * slot.steps};
+    return {slot.winds.data(), size_t(pass.plantCount) * slot.steps};
 }
 
 bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slotIndex) {
@@ -248,6 +258,7 @@ bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slotIndex) {
     SimSlot& slot = pass.slots[slotIndex % pass.slots.size()];
     if (!slot.prepared) return false;
     slot.prepared = false;
+    writeSteps(pass, slot);
     // Before: the previous dispatch's writes of the state (and of this slot's matrices, two
     // frames ago) and the copies of the state must be done and visible; the vertex shader's
     // reads of this slot's matrices by its previous frame must be done (write after read).
@@ -345,14 +356,14 @@ void readSimState(const Context& ctx, SimPass& pass, Stage& stage) {
             st.chainRotation[s] = st.relativeFrame[s] * st.local[s];
             st.worldFrame[s] = toQuat(in[s].worldFrame);
             if (!st.forced) continue;
-            st.heldExternal[s] = in[s].outside.w;
-            st.contact[s] = uint8_t(in[s].flags[1]);
+            st.heldExternal[s] = in[s].heldExternal;
+            st.contact[s] = uint8_t(in[s].contact);
         }
-        st.heldWind = plants[i].held.x;
+        st.heldWind = plants[i].heldWind;
         st.time = stage.motion.time;
         if (stage.motion.forces.active) {
             PlantForces& pf = stage.motion.forces.plants[i];
-            pf.maxPenetration = plants[i].held.z * pf.scale;
+            pf.maxPenetration = plants[i].deepest * pf.scale;
         }
     }
 }

@@ -18,7 +18,8 @@
 namespace frond::gpu {
 
 struct SimSlot {
-    Buffer winds;                  // mapped: vec4 per plant per step, plant p's step k at p * steps + k
+    std::vector<glm::vec4> winds;  // what prepareSimFrame hands out, plant p's step k at p * steps + k
+    Buffer stepInputs;             // mapped: SimStep[] (shaders/shared.h) from the winds, at record
     Buffer forces;                 // mapped: the frame's ForceRecords (a stage with forces)
     VkDescriptorSet descriptors = VK_NULL_HANDLE;
     uint32_t steps = 0;            // what the next record dispatches
@@ -41,7 +42,8 @@ struct SimPass {
 };
 
 // Steps per frame the pass is sized for when the caller has no better figure: 2 s at the
-// default dt. The winds of `plants` plants for that many steps take plants * 4 KiB per slot.
+// default dt. Each slot holds 48 bytes per plant and step (the host winds and the SimSteps):
+// plants * 11.25 KiB at that many.
 inline constexpr uint32_t kDefaultSimMaxSteps = 240;
 
 // An empty string when the context's queue can run the pass, else why not (one line).
@@ -60,8 +62,9 @@ void destroySimPass(const Context& ctx, SimPass& pass);
 void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage);
 
 // The winds of slot `slot`'s next dispatch: `steps` (at most pass.maxSteps) per plant, to be
-// written by the caller (plant p's step k at p * steps + k, w unused) before the slot is
-// recorded. The slot must be acquired (its fence waited). No allocation.
+// written by the caller (plant p's step k at p * steps + k; w: writePlantForces's record range,
+// else 0) before the slot is recorded, which copies them into the slot's SimSteps. The slot
+// must be acquired (its fence waited). No allocation.
 std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slot, uint32_t steps);
 
 // The slot's force records (FROND_SIM_FORCE_RECORDS for a stage with forces, else one), for
