@@ -373,21 +373,36 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
 
     const int kind = leaf ? 1 : 0;
     const int axes = leaf ? 3 : 2;  // stems do not roll
-    const glm::vec3 rest = st.rest(s);
     Vec<D> shown[3] = {hn::Zero(d), hn::Zero(d), hn::Zero(d)};
-    for (int i = 0; i < axes; ++i) {
-        const size_t o = size_t(i);
-        const AxisK<D> k{hn::Set(d, law.restorationThreshold), hn::Set(d, law.restorationStart),
-                         hn::Set(d, law.growth[kind][i]),      hn::Set(d, law.restoreTime[kind][i]),
-                         hn::Set(d, law.speed[kind][i]),       hn::Set(d, law.totalTime[kind][i]),
-                         hn::Set(d, alpha),                    hn::Set(d, dt)};
-        Axis<D> axis{st.load(d, s, kMode + o), st.load(d, s, kDeflection + o), st.load(d, s, kTimer + o),
-                     st.load(d, s, kForce + o)};
-        shown[i] = updateAxis(d, axis, target[i], hn::Set(d, rest[i]), k, dropped);
-        st.store(d, s, kMode + o, axis.mode);
-        st.store(d, s, kDeflection + o, axis.base);
-        st.store(d, s, kTimer + o, axis.timer);
-        st.store(d, s, kForce + o, axis.force);
+    // When every lane follows on every axis and none dropped (in a steady breeze, always), each
+    // axis only follows: updateAxis's selects would pick exactly this, so skipping the modes'
+    // bookkeeping changes no bit.
+    Vec<D> busy = hn::Max(st.load(d, s, kMode), st.load(d, s, kMode + 1));
+    if (leaf) busy = hn::Max(busy, st.load(d, s, kMode + 2));
+    if (hn::AllFalse(d, dropped) && hn::AllFalse(d, hn::Gt(busy, hn::Zero(d)))) {
+        const Vec<D> follow = hn::Set(d, alpha);
+        for (int i = 0; i < axes; ++i) {
+            const size_t o = size_t(i);
+            const Vec<D> base = st.load(d, s, kDeflection + o);
+            shown[i] = hn::Add(base, hn::Mul(hn::Sub(target[i], base), follow));
+            st.store(d, s, kDeflection + o, shown[i]);
+        }
+    } else {
+        const glm::vec3 rest = st.rest(s);
+        for (int i = 0; i < axes; ++i) {
+            const size_t o = size_t(i);
+            const AxisK<D> k{hn::Set(d, law.restorationThreshold), hn::Set(d, law.restorationStart),
+                             hn::Set(d, law.growth[kind][i]),      hn::Set(d, law.restoreTime[kind][i]),
+                             hn::Set(d, law.speed[kind][i]),       hn::Set(d, law.totalTime[kind][i]),
+                             hn::Set(d, alpha),                    hn::Set(d, dt)};
+            Axis<D> axis{st.load(d, s, kMode + o), st.load(d, s, kDeflection + o), st.load(d, s, kTimer + o),
+                         st.load(d, s, kForce + o)};
+            shown[i] = updateAxis(d, axis, target[i], hn::Set(d, rest[i]), k, dropped);
+            st.store(d, s, kMode + o, axis.mode);
+            st.store(d, s, kDeflection + o, axis.base);
+            st.store(d, s, kTimer + o, axis.timer);
+            st.store(d, s, kForce + o, axis.force);
+        }
     }
     for (size_t i = 0; i < 3; ++i) st.store(d, s, kShown + i, shown[i]);
     const Quat<D> q = rotationFromDeflection(d, shown[0], shown[1], shown[2]);
