@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -34,27 +35,29 @@ void putQuat(float* c, const glm::quat& q) {
     c[3] = q.z;
 }
 
-// Every array of `b` `width` lanes wide, lane 0's values in every lane (a state at rest in the
-// lanes not in use, as createBatch leaves them).
-void relayout(SimBatch& b, uint32_t width) {
-    auto widen = [&](std::vector<float>& rows) {
-        if (rows.empty()) return;
-        std::vector<float> wide(rows.size() / b.width * width);
-        for (size_t r = 0; r < rows.size() / b.width; ++r)
-            std::fill_n(wide.begin() + std::ptrdiff_t(r * width), width, rows[r * b.width]);
+// A one-lane batch made kBatchLanes wide: the new lanes hold lane 0's state (a valid one to
+// step, as createBatch fills its lanes with the prototype's), no forces and the identity
+// placement, so that a plant loaded into one of them is exactly what loadLane copied.
+void widen(SimBatch& b) {
+    assert(b.width == 1);
+    auto spread = [&](std::vector<float>& rows, bool copy) {
+        std::vector<float> wide(rows.size() * kBatchLanes, 0.0f);
+        for (size_t r = 0; r < rows.size(); ++r)
+            std::fill_n(wide.begin() + std::ptrdiff_t(r * kBatchLanes), copy ? kBatchLanes : 1, rows[r]);
         rows = std::move(wide);
     };
-    widen(b.state);
-    widen(b.scratch);
-    widen(b.placement);
-    widen(b.forces);
+    spread(b.state, true);
+    spread(b.scratch, true);
+    spread(b.placement, false);
+    spread(b.forces, false);
     std::fill(b.heldWind + 1, b.heldWind + kBatchLanes, b.heldWind[0]);
-    b.width = width;
+    b.width = kBatchLanes;
+    for (uint32_t l = 1; l < kBatchLanes; ++l) setLanePlacement(b, l, glm::mat4(1.0f));
 }
 
 void fitLane(SimBatch& b, uint32_t lane) {
     assert(lane < kBatchLanes);
-    if (lane >= b.width) relayout(b, kBatchLanes);
+    if (lane >= b.width) widen(b);
 }
 
 }  // namespace

@@ -58,10 +58,11 @@ float settleTime(const SimDef& def);
 enum class AxisMode : uint8_t { None, Restoration, Oscillation };
 
 // Which implementation steps the motion model (--sim, scene key motion.sim). All three compute
-// the same motion (tests/unit/sim_paths_test.cpp and tests/gpu/sim_compute_test.cpp pin how
-// closely): Scalar is stepSim, the reference, one plant and one segment at a time; Batched steps
-// plants of one variant together in SIMD lanes (engine/sim/batch.h); Compute runs the step in a
-// compute shader on the device (engine/gpu/sim_pass.h).
+// the same motion: Scalar is stepSim, one plant and one segment at a time; Batched steps plants
+// of one variant together in SIMD lanes (engine/sim/batch.h). Both run the one CPU kernel
+// (engine/sim/step-inl.h), with one lane and with a lane a plant, so they agree bit for bit
+// (tests/unit/sim_batch_test.cpp). Compute runs the step in a compute shader on the device
+// (engine/gpu/sim_pass.h); tests/gpu/sim_compute_test.cpp pins how closely it follows.
 enum class SimPath : uint8_t { Scalar, Batched, Compute };
 const char* simPathName(SimPath path);  // "scalar", "cpu", "gpu": the names --sim takes
 bool parseSimPath(const std::string& name, SimPath& out);
@@ -125,8 +126,9 @@ struct SimState {
 // computes the rest shape from gravity and rigidity alone. The pose starts at rest.
 Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts, const SimDef& def);
 
-// Advances by dt seconds under `wind` (model space). Returns false and leaves the state untouched
-// when wind is not finite or dt is outside (0, kMaxDt]. No allocation.
+// Advances by dt seconds under `wind` (model space): the CPU kernel with one lane, on the
+// instruction set Highway picks. Returns false and leaves the state untouched when wind is not
+// finite or dt is outside (0, kMaxDt]. No allocation.
 bool stepSim(SimState& state, glm::vec3 wind, float dt);
 
 // The motion model's one clock, used by traceSim and the stage alike: step k (k = 0, 1, ...)
@@ -137,9 +139,11 @@ inline double stepStartTime(int64_t step, float dt) { return static_cast<double>
 // Turns on reading SimState's external, ride and contact arrays in stepSim (and clears them).
 void enableForces(SimState& state);
 
-// The local rotation of chord deflection c, as stepSim builds it (pitch/yaw times roll).
+// The local rotation of chord deflection c (pitch/yaw times roll): stepSim's own function, so
+// the result equals the step's bit for bit.
 glm::quat deflectionRotation(glm::vec3 c);
-// The pitch/yaw chord deflection that turns local +z onto `direction` (any length > 0).
+// The pitch/yaw chord deflection that turns local +z onto `direction` (any length > 0):
+// Algorithm 2's target, as the step computes it.
 glm::vec2 deflectionToward(glm::vec3 direction);
 
 // Current positions and normals (model space) computed from worldFrame by walking up the

@@ -147,24 +147,40 @@ TEST(SimBatch, APartlyFilledBatchAndAOneLaneBatchAreEqualToo) {
     }
 }
 
+// As the stage fills a batch: made for one plant (here a pushed one), then a second plant
+// loaded into a lane beyond its width. Widening moves no bit of lane 0, and the new lane takes
+// none of lane 0's forces: it steps as its own plant does under stepSim.
 TEST(SimBatch, AOneLaneBatchIsOneLaneWideAndWidensWhenASecondPlantIsLoaded) {
     const auto& plant = test::defaultPlant();
+    const float dt = 1.0f / 120.0f;
     const SimState state = *createSim(plant.skeleton, plant.mesh.parts, defaultSimDef());
+    SimState pushed = state;
+    enableForces(pushed);
+    pushed.external[size_t(pushed.stemTip)] = glm::vec3(2.0f, 0.0f, 0.0f);
     const auto variant = std::make_shared<const BatchVariant>(createBatchVariant(state, &plant.skeleton));
-    SimBatch batch = createBatch(variant, state, 1);
+    SimBatch batch = createBatch(variant, pushed, 1);
     EXPECT_EQ(batch.width, 1u);
     EXPECT_EQ(batch.state.size(), state.parent.size() * 19);  // sim_layout::kStateFloats a segment
-    const std::vector<glm::vec3> wind(1, glm::vec3(1.0f, 0.0f, 0.2f));
-    for (int k = 0; k < 60; ++k) ASSERT_EQ(stepBatch(batch, wind, 1.0f / 120.0f), -1);
-    SimState before = state, after = state;
+    std::vector<glm::vec3> wind(4, glm::vec3(1.0f, 0.0f, 0.2f));
+    for (int k = 0; k < 60; ++k) ASSERT_EQ(stepBatch(batch, std::span(wind).first(1), dt), -1);
+    SimState before = pushed, after = pushed;
     storeLane(batch, 0, before);
-    loadLane(batch, 3, state);  // as the stage fills a batch: a lane beyond the width
+    loadLane(batch, 3, state);
     batch.lanes = 4;
     EXPECT_EQ(batch.width, kBatchLanes);
     storeLane(batch, 0, after);
     Comparison c;
     compareState(after, before, 60, 0, c);
     EXPECT_EQ(c.differing, 0) << "widening moved lane 0: " << c.first;
+    SimState scalar = state, lane = state;
+    for (int k = 0; k < 60; ++k) {
+        ASSERT_EQ(stepBatch(batch, wind, dt), -1);
+        ASSERT_TRUE(stepSim(scalar, wind[3], dt));
+    }
+    storeLane(batch, 3, lane);
+    compareState(lane, scalar, 120, 3, c);
+    EXPECT_EQ(c.differing, 0) << "the loaded lane: " << c.first;
+    EXPECT_GT(glm::length(segmentTipPosition(lane, lane.stemTip) - segmentTipPosition(state, state.stemTip)), 0.01f);
 }
 
 TEST(SimBatch, AGltfModelOfMoreThan2048SegmentsIsEqual) {
