@@ -57,7 +57,7 @@ Result<SceneTrace> traceSceneOnDevice(const gpu::Context& ctx, const Scene& scen
         advanceClock(stage, 1);
         gpu::readSimState(ctx, pass, stage);
         TraceRow row = traceRow(sim, wind, out.probe);
-        traceForces(row, stage.motion.forces, stepStartTime(k, one.motion.dt));
+        traceForces(row, stage.motion.forces, stepStartTime(k, one.motion.dt), one.motion.dt);
         out.rows.push_back(row);
     }
     gpu::destroySimPass(ctx, pass);

@@ -12,7 +12,7 @@ namespace frond::app {
 const char* const kTraceCsvHeader =
     "t,wind_x,wind_y,wind_z,stem_tip_x,stem_tip_y,stem_tip_z,leaf_tip_x,leaf_tip_y,leaf_tip_z,"
     "leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating,push_fx,push_fy,push_fz,max_penetration,"
-    "rain_hits\n";
+    "max_penetration_after,rain_hits\n";
 
 std::string checkTraceLength(const Scene& scene, double seconds) {
     const double steps = std::ceil(seconds / double(scene.motion.dt) * (1.0 - 1e-7) - 1e-9);  // as traceSim
@@ -87,12 +87,13 @@ std::string traceCsv(const std::vector<TraceRow>& rows, bool probe) {
         // %.9g: every float column reads back to the same float; t is step * dt.
         const int n = std::snprintf(
             line, sizeof line,
-            "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%.9g,%.9g,%.9g,%.9g,%lld\n",
+            "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%lld\n",
             r.t, double(r.wind.x), double(r.wind.y), double(r.wind.z), double(r.stemTip.x),
             double(r.stemTip.y), double(r.stemTip.z), double(r.leafTip.x), double(r.leafTip.y),
             double(r.leafTip.z), double(r.leafNormal.x), double(r.leafNormal.y),
             double(r.leafNormal.z), r.restoring, r.oscillating, double(r.push.x), double(r.push.y),
-            double(r.push.z), double(r.maxPenetration), static_cast<long long>(r.rainHits));
+            double(r.push.z), double(r.maxPenetration), double(r.maxPenetrationAfter),
+            static_cast<long long>(r.rainHits));
         text.append(line, size_t(n) - 1);  // the probe's columns go before the newline
         if (probe) text.append(line, size_t(formatProbeCsv(line, sizeof line, r)));
         text += '\n';

@@ -59,6 +59,9 @@ struct Segment {
     float distance = 0.0f;        // distance along the chain from the plant's root to this
                                   // segment's origin, metres (rigidity falls off with it)
     float distanceInPart = 0.0f;  // distance from the part's root to this segment's origin
+    float radius = 0.0f;          // metres: the farthest of the vertices tagged to it from its
+                                  // rest centre line (a stem's radius, a leaf blade's half-width),
+                                  // the capsule that colliders meet; 0 without vertices
 };
 
 struct Skeleton {
@@ -97,7 +100,8 @@ PlantMesh generatePlant(const PlantDef& def);
 // chord axisStart..axisEnd, or the arc length of Part::curve when it has two points or more
 // (segment i's origin at arc i L, its z along the chord of its span, a leaf's blade frame
 // carried along by parallel transport). A part's first segment hangs from the parent segment
-// whose span holds its attachment (projected on the parent's curve or chord). segmentsPerPart >= 1.
+// whose span holds its attachment (projected on the parent's curve or chord). Each segment's
+// radius is measured from the vertices tagVertices tags to it. segmentsPerPart >= 1.
 Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart);
 
 // Tags every vertex with the segment that moves it: the segment of its part whose span along the

@@ -307,6 +307,23 @@ void appendCurvedPart(Skeleton& skeleton, const Part& part, const Path& path, Se
     }
 }
 
+// Each segment's capsule radius (Segment::radius): the farthest of its tagged vertices from its
+// rest centre line, origin to origin + length along its z. A stem's tube gives its radius, a
+// blade its half-width (its edge vertices lie that far from the midrib), so that a collider
+// meets the mesh rather than the line inside it.
+void measureRadii(const PlantMesh& mesh, Skeleton& skeleton) {
+    std::vector<uint32_t> tags;
+    tagVertices(mesh, skeleton, tags);
+    for (size_t v = 0; v < tags.size(); ++v) {
+        Segment& s = skeleton.segments[tags[v]];
+        if (tags[v] == 0 || !std::isfinite(mesh.positions[v].x)) continue;
+        const glm::vec3 z = s.frame * glm::vec3(0.0f, 0.0f, 1.0f), off = mesh.positions[v] - s.origin;
+        const float along = std::clamp(glm::dot(off, z), 0.0f, s.length);
+        const float d = glm::length(off - along * z);
+        if (std::isfinite(d)) s.radius = std::max(s.radius, d);
+    }
+}
+
 }  // namespace
 
 Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart) {
@@ -336,6 +353,7 @@ Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart) {
         if (path.curved()) appendCurvedPart(skeleton, part, path, segment, at);
         else appendStraightPart(skeleton, part, segment, at);
     }
+    measureRadii(mesh, skeleton);
     return skeleton;
 }
 

@@ -84,16 +84,37 @@ uint32_t poisson(Rng& rng, double mean) {
     return k;
 }
 
-// The leaf segment a drop falling at model (x, z) lands on: the highest one whose centre line
-// passes within `catchRadius` in the ground plane; -1 when the drop misses the plant.
+// Step k's drop generator and count on a plant: they depend on the seed, the plant and k only,
+// the same on every path, for any grouping of steps into frames, in any thread order.
+uint32_t dropCount(const PlantForces& pf, const RainDef& rain, int64_t step, float dt, Rng& rng) {
+    const glm::vec2 extent = pf.rainMax - pf.rainMin;
+    const double area = double(extent.x) * double(extent.y) * double(pf.scale) * double(pf.scale);
+    rng = Rng(uint64_t(step), (uint64_t(rain.seed) << 32) | pf.index);
+    return area > 0.0 ? poisson(rng, double(rain.rate) * area * double(dt)) : 0u;
+}
+
+// Every segment's origin as `st` poses it (model space), into pf.origins.
+void poseOrigins(PlantForces& pf, const SimState& st) {
+    pf.origins[0] = glm::vec3(0.0f);
+    for (size_t s = 1; s < st.parent.size(); ++s) {
+        const size_t p = size_t(st.parent[s]);
+        pf.origins[s] = pf.origins[p] + st.worldFrame[p] * st.relativeOffset[s];
+    }
+}
+
+// The leaf segment a drop falling at model (x, z) lands on: the highest one whose centre line,
+// as the leaf stands now (pf.origins and the state's frames), passes within `catchRadius` in
+// the ground plane; -1 when the drop misses the plant.
 int32_t catchDrop(const PlantForces& pf, const SimState& st, glm::vec2 q, float catchRadius) {
     int32_t best = -1;
     float bestHeight = -1e30f;
-    for (size_t s = 1; s < pf.restCentres.size(); ++s) {
+    for (size_t s = 1; s < st.parent.size(); ++s) {
         if (!st.isLeaf[s]) continue;
+        const glm::vec3 half = st.worldFrame[s] * glm::vec3(0.0f, 0.0f, 0.5f * st.length[s]);
+        const glm::vec3 centre = pf.origins[s] + half;
         float along = 0.0f;
-        if (groundDistance(q, pf.restCentres[s], pf.restHalf[s], along) > catchRadius) continue;
-        const float height = pf.restCentres[s].y + along * pf.restHalf[s].y;
+        if (groundDistance(q, centre, half, along) > catchRadius) continue;
+        const float height = centre.y + along * half.y;
         if (height > bestHeight) {
             bestHeight = height;
             best = int32_t(s);
@@ -107,13 +128,10 @@ void rainStep(PlantForces& pf, const RainDef& rain, const SimState& st, int64_t 
     for (const RainHit& h : pf.hits)
         if (h.until > t) pf.hits[kept++] = h;
     pf.hits.resize(kept);
-    const glm::vec2 extent = pf.rainMax - pf.rainMin;
-    const double area = double(extent.x) * double(extent.y) * double(pf.scale) * double(pf.scale);
-    if (area <= 0.0) return;
-    // The drops of step k depend on the seed, the plant and k only: the same on every path, for
-    // any grouping of steps into frames, in any thread order.
-    Rng rng(uint64_t(step), (uint64_t(rain.seed) << 32) | pf.index);
-    const uint32_t count = poisson(rng, double(rain.rate) * area * double(dt));
+    Rng rng(0);
+    const uint32_t count = dropCount(pf, rain, step, dt, rng);
+    if (count == 0) return;
+    poseOrigins(pf, st);
     for (uint32_t i = 0; i < count; ++i) {
         const glm::vec2 q(rng.uniform(pf.rainMin.x, pf.rainMax.x), rng.uniform(pf.rainMin.y, pf.rainMax.y));
         const int32_t s = catchDrop(pf, st, q, kRainCatch / pf.scale);
@@ -123,9 +141,9 @@ void rainStep(PlantForces& pf, const RainDef& rain, const SimState& st, int64_t 
     }
 }
 
-// The rest geometry that pushes find their segment on and drops fall on: every segment's
-// midpoint and half vector in the rest pose (rebuilt from the rest deflections, so that a plant
-// already in motion gives the same), and the leaves' ground footprint.
+// The rest geometry that pushes find their segment on: every segment's midpoint and half vector
+// in the rest pose (rebuilt from the rest deflections, so that a plant already in motion gives
+// the same).
 void restGeometry(PlantForces& pf, const SimState& st) {
     const size_t n = st.parent.size();
     std::vector<glm::quat> frames(n, glm::quat(1, 0, 0, 0));
@@ -137,22 +155,36 @@ void restGeometry(PlantForces& pf, const SimState& st) {
     }
     pf.restCentres.assign(n, glm::vec3(0.0f));
     pf.restHalf.assign(n, glm::vec3(0.0f));
-    glm::vec2 lo(1e30f), hi(-1e30f);
     for (size_t s = 1; s < n; ++s) {
         const glm::vec3 half = frames[s] * glm::vec3(0.0f, 0.0f, 0.5f * st.length[s]);
         pf.restCentres[s] = pf.origins[s] + half;
         pf.restHalf[s] = half;
-        if (!st.isLeaf[s]) continue;
-        for (glm::vec3 p : {pf.origins[s], pf.origins[s] + 2.0f * half}) {
-            lo = glm::min(lo, glm::vec2(p.x, p.z));
-            hi = glm::max(hi, glm::vec2(p.x, p.z));
+    }
+}
+
+// Each segment's capsule radius, compliance and part root, from its skeleton when there is one.
+void segmentShapes(PlantForces& pf, const SimState& st, const Skeleton* skeleton) {
+    const size_t n = st.parent.size();
+    const bool known = skeleton && skeleton->segments.size() == n;
+    pf.radius.assign(n, 0.0f);
+    pf.compliance.assign(n, 0.0f);
+    pf.partRoot.assign(n, 0);
+    pf.maxRadius = 0.0f;
+    pf.minRadius = 1e30f;
+    for (size_t s = 1; s < n; ++s) {
+        pf.partRoot[s] = int32_t(s);
+        if (known) {
+            const Segment& seg = skeleton->segments[s];
+            pf.radius[s] = seg.radius;
+            const size_t part = size_t(seg.part);
+            if (part < skeleton->partFirstSegment.size() && skeleton->partFirstSegment[part] > 0)
+                pf.partRoot[s] = skeleton->partFirstSegment[part];
         }
+        pf.compliance[s] = 0.5f * (st.inverseRigidity[s].x + st.inverseRigidity[s].y);
+        pf.maxRadius = std::max(pf.maxRadius, pf.radius[s]);
+        pf.minRadius = std::min(pf.minRadius, pf.radius[s]);
     }
-    const float margin = kRainCatch / pf.scale;
-    if (hi.x >= lo.x) {
-        pf.rainMin = lo - margin;
-        pf.rainMax = hi + margin;
-    }
+    if (n < 2) pf.minRadius = 0.0f;
 }
 
 // Every segment's children (where they hang from it) and how far from its origin they reach.
@@ -235,25 +267,6 @@ bool turnPointOut(glm::vec3 origin, glm::vec3 arm, glm::vec3 c, float r, glm::qu
     return true;
 }
 
-// Writes the new direction of segment s into its state: the pitch/yaw deflection that points it
-// there (roll kept), shown and followed alike, its pitch and yaw back to following mode.
-void setDirection(SimState& st, size_t s, glm::vec3 dir) {
-    const size_t p = size_t(st.parent[s]);
-    const glm::quat tracker = st.worldFrame[p] * st.relativeFrame[s];
-    const glm::vec2 swing = deflectionToward(glm::conjugate(tracker) * dir);
-    for (int a = 0; a < 2; ++a) {
-        st.shown[s][a] = swing[a];
-        st.deflection[s][a] = swing[a];
-        st.mode[s][size_t(a)] = AxisMode::None;
-        st.timer[s][a] = 0.0f;
-        st.force[s][a] = 0.0f;
-    }
-    st.local[s] = deflectionRotation(st.shown[s]);
-    st.chainRotation[s] = st.relativeFrame[s] * st.local[s];
-    st.worldFrame[s] = glm::normalize(st.worldFrame[p] * st.chainRotation[s]);
-    st.contact[s] = 1;
-}
-
 void resolvePush(Forces& f, size_t j);
 
 // A plant's drops and records as the definitions need them: nothing for rain until it falls,
@@ -299,15 +312,15 @@ glm::vec3 colliderCentre(const ColliderDef& c, double t) {
     return a.centre + (b.centre - a.centre) * u;
 }
 
-glm::vec3 pushSum(const ForcesDef& def, double t) {
+glm::vec3 pushSum(const ForcesDef& def, double t, float dt) {
     glm::vec3 sum(0.0f);
     for (const PushDef& p : def.pushes)
-        if (t >= p.t0 && t < p.t1) sum += p.force;
+        if (stepCovered(t, dt, p.t0, p.t1)) sum += p.force;
     return sum;
 }
 
 Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<const glm::mat4> placements,
-                    const SimDef& simDef, bool always) {
+                    const SimDef& simDef, bool always, std::span<const Skeleton* const> skeletons) {
     Forces f;
     f.def = def;
     f.active = always || !def.empty();
@@ -323,16 +336,32 @@ Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<co
         pf.toModel = glm::inverse(placements[i]);
         pf.directionToModel = glm::mat3(pf.toModel) * pf.scale;
         restGeometry(pf, st);
+        segmentShapes(pf, st, i < skeletons.size() ? skeletons[i] : nullptr);
         // Every segment stays within the sum of the offsets and lengths down its chain.
         std::vector<float> chain(st.parent.size(), 0.0f);
         for (size_t s = 1; s < st.parent.size(); ++s) {
             chain[s] = chain[size_t(st.parent[s])] + glm::length(st.relativeOffset[s]);
             pf.reach = std::max(pf.reach, chain[s] + st.length[s]);
         }
+        // Drops fall on the ground the leaves can reach in any pose, so that a leaf blown or
+        // pushed aside catches them where it is (they are caught by the current pose).
+        bool leaves = false;
+        for (size_t s = 1; s < st.parent.size(); ++s) leaves = leaves || st.isLeaf[s] != 0;
+        if (leaves) {
+            pf.rainMin = glm::vec2(-pf.reach - kRainCatch / pf.scale);
+            pf.rainMax = -pf.rainMin;
+        }
         sizeScratch(f, pf);
         pf.pushSegment.assign(def.pushes.size(), -1);
         pf.spheres.assign(def.colliders.size(), glm::vec4(0.0f));
-        pf.moved.assign(st.parent.size(), 0);
+        pf.sphereStart.assign(def.colliders.size(), glm::vec3(0.0f));
+        pf.sweepSpheres.assign(def.colliders.size(), glm::vec4(0.0f));
+        const size_t n = st.parent.size();
+        pf.moved.assign(n, 0);
+        pf.touched.assign(n, 0);
+        pf.sweepShown.assign(n, glm::vec3(0.0f));
+        pf.sweepFrame.assign(n, glm::quat(1, 0, 0, 0));
+        pf.beforeShown.assign(n, glm::vec3(0.0f));
         childLists(pf, st);
     }
     for (size_t j = 0; j < def.pushes.size(); ++j) resolvePush(f, j);
@@ -375,7 +404,11 @@ size_t addPush(Forces& f, const PushDef& push) {
 
 size_t addCollider(Forces& f, const ColliderDef& collider) {
     f.def.colliders.push_back(collider);
-    for (PlantForces& pf : f.plants) pf.spheres.resize(f.def.colliders.size(), glm::vec4(0.0f));
+    for (PlantForces& pf : f.plants) {
+        pf.spheres.resize(f.def.colliders.size(), glm::vec4(0.0f));
+        pf.sphereStart.resize(f.def.colliders.size(), glm::vec3(0.0f));
+        pf.sweepSpheres.resize(f.def.colliders.size(), glm::vec4(0.0f));
+    }
     return f.def.colliders.size() - 1;
 }
 
@@ -383,14 +416,17 @@ void removeCollider(Forces& f, size_t index) {
     f.def.colliders.erase(f.def.colliders.begin() + std::ptrdiff_t(index));
     for (PlantForces& pf : f.plants) {
         pf.spheres.resize(f.def.colliders.size());
-        if (f.def.colliders.empty()) pf.maxPenetration = 0.0f;
+        pf.sphereStart.resize(f.def.colliders.size());
+        pf.sweepSpheres.resize(f.def.colliders.size());
+        if (f.def.colliders.empty()) pf.maxPenetration = pf.maxPenetrationAfter = 0.0f;
     }
 }
 
 ForceTotals forceTotals(const Forces& f) {
     ForceTotals t;
     for (const PlantForces& pf : f.plants) {
-        t.deepest = std::max(t.deepest, pf.maxPenetration);
+        t.deepest = std::max(t.deepest, pf.maxPenetrationAfter);
+        t.deepestBefore = std::max(t.deepestBefore, pf.maxPenetration);
         t.drops += pf.rainHits;
     }
     return t;
@@ -439,14 +475,17 @@ uint32_t forceRecords(Forces& f, size_t plant, const SimState& st, int64_t step,
     for (size_t j = 0; j < f.def.pushes.size() && j < pf.pushSegment.size(); ++j) {
         const int32_t pushed = pf.pushSegment[j];
         const PushDef& p = f.def.pushes[j];
-        if (pushed < 0 || t < p.t0 || t >= p.t1 + f.settle) continue;
-        if (t < p.t1) add(pushed, ForceKind::Chain, pf.directionToModel * p.force);
+        if (pushed < 0 || !stepCovered(t, dt, p.t0, p.t1 + f.settle)) continue;
+        if (stepCovered(t, dt, p.t0, p.t1)) add(pushed, ForceKind::Chain, pf.directionToModel * p.force);
         add(pushed, ForceKind::Riders, glm::vec3(0.0f));
     }
     if (f.def.rain.rate > 0.0f) {
         rainStep(pf, f.def.rain, st, step, dt, t);
         const glm::vec3 down = pf.directionToModel * glm::vec3(0.0f, -f.def.rain.impulse / kRainPulse, 0.0f);
-        for (const RainHit& h : pf.hits) add(h.segment, ForceKind::LeafChain, down);
+        // The pulse's last step pushes for the share of it the pulse covers: the same impulse
+        // at every dt.
+        for (const RainHit& h : pf.hits)
+            add(h.segment, ForceKind::LeafChain, down * stepShare(t, dt, h.until - double(kRainPulse), h.until));
     }
     return n;
 }
@@ -478,6 +517,12 @@ void applyRecords(SimState& st, std::span<const ForceRecord> records) {
     }
 }
 
+bool rainFalls(const Forces& f, size_t plant, int64_t step, float dt) {
+    if (!f.active || !(f.def.rain.rate > 0.0f)) return false;
+    Rng rng(0);
+    return dropCount(f.plants[plant], f.def.rain, step, dt, rng) > 0;
+}
+
 void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) {
     if (!f.active) return;
     PlantForces& pf = f.plants[plant];
@@ -486,8 +531,8 @@ void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) 
     applyRecords(st, std::span<const ForceRecord>(pf.records.data(), n));
 }
 
-uint32_t sphereRecords(Forces& f, size_t plant, double t, std::span<ForceRecord> out) {
-    if (!collidersNear(f, plant, t)) return 0;
+uint32_t sphereRecords(Forces& f, size_t plant, double t, float dt, std::span<ForceRecord> out) {
+    if (!collidersNear(f, plant, t, dt)) return 0;
     const PlantForces& pf = f.plants[plant];
     const uint32_t margin = std::bit_cast<uint32_t>(kContactMargin / pf.scale);
     uint32_t n = 0;
@@ -498,68 +543,257 @@ uint32_t sphereRecords(Forces& f, size_t plant, double t, std::span<ForceRecord>
     return n;
 }
 
-bool collidersNear(Forces& f, size_t plant, double t) {
+namespace {
+
+// Distance from the anchor (the model origin) to the segment a..b.
+float distanceFromAnchor(glm::vec3 a, glm::vec3 b) {
+    const glm::vec3 ab = b - a;
+    const float ab2 = glm::dot(ab, ab);
+    const float u = ab2 > 0.0f ? std::clamp(-glm::dot(a, ab) / ab2, 0.0f, 1.0f) : 0.0f;
+    return glm::length(a + u * ab);
+}
+
+}  // namespace
+
+bool collidersNear(Forces& f, size_t plant, double t, float dt) {
     if (!f.active || f.def.colliders.empty()) return false;
     PlantForces& pf = f.plants[plant];
     bool near = false;
     for (size_t i = 0; i < f.def.colliders.size(); ++i) {
         const ColliderDef& c = f.def.colliders[i];
         const glm::vec3 centre = glm::vec3(pf.toModel * glm::vec4(colliderCentre(c, t), 1.0f));
+        const glm::vec3 start = glm::vec3(pf.toModel * glm::vec4(colliderCentre(c, t - double(dt)), 1.0f));
         pf.spheres[i] = glm::vec4(centre, c.radius / pf.scale);
-        near = near || glm::length(centre) < pf.reach + pf.spheres[i].w;
+        pf.sphereStart[i] = start;
+        near = near || distanceFromAnchor(start, centre) < pf.reach + pf.maxRadius + pf.spheres[i].w;
     }
-    if (!near) pf.maxPenetration = 0.0f;
+    if (!near) pf.maxPenetration = pf.maxPenetrationAfter = 0.0f;
     return near;
 }
 
-bool resolveColliders(Forces& f, size_t plant, SimState& st, double t) {
-    if (!collidersNear(f, plant, t)) return false;
-    PlantForces& pf = f.plants[plant];
-    pf.maxPenetration = 0.0f;
-    bool changed = false;
-    float deepest = 0.0f;
-    const float margin = kContactMargin / pf.scale;
-    const size_t n = st.parent.size();
-    pf.origins[0] = glm::vec3(0.0f);
-    pf.moved[0] = 0;
-    for (size_t s = 1; s < n; ++s) {
+namespace {
+
+// One step's swept contact on one plant (resolveColliders): the pose at sub-step u of the step
+// is the step's start pose (`before`) moved toward its end pose (the state as stepped) by u,
+// plus every turn that contacts gave in the sub-steps before; at each sub-step the spheres
+// stand at their place at that time and every segment is cleared of them, parents first.
+struct Sweep {
+    PlantForces& pf;
+    SimState& st;
+    const std::span<const glm::vec3> before;  // per segment: shown at the step's start
+    float margin = 0.0f;
+    float u = 1.0f;                            // the sub-step's time, as a fraction of the step
+    std::span<glm::vec4> spheres;              // at the sub-step: model centre and radius
+    float deepest = 0.0f;                      // before the resolve, over the sub-steps
+
+    // What the step alone gives segment s at u: the end pose for u = 1 exactly.
+    glm::vec3 free(size_t s) const { return st.shown[s] - (1.0f - u) * (st.shown[s] - before[s]); }
+
+    // Segment s's origin and frame at the sub-step from its parent's (computed already) and its
+    // shown deflection there: the step's own motion, or where a contact turned it in this step
+    // (it stays there unless turned again). At u = 1 a segment that no contact moved keeps the
+    // state's own frame.
+    void place(size_t s) {
         const size_t p = size_t(st.parent[s]);
-        const glm::vec3 origin = pf.origins[p] + st.worldFrame[p] * st.relativeOffset[s];
-        pf.origins[s] = origin;
-        // A parent turned out of a sphere carries this segment with it (stepSim's pass 2 again).
-        pf.moved[s] = pf.moved[p];
-        if (pf.moved[s]) st.worldFrame[s] = glm::normalize(st.worldFrame[p] * st.chainRotation[s]);
-        // The segment's centre line and the points its children hang from are one rigid body:
-        // a few rounds of least turns clear them all (each round at most one turn per sphere
-        // and point; in practice one or two rounds).
+        pf.origins[s] = pf.origins[p] + pf.sweepFrame[p] * st.relativeOffset[s];
+        pf.moved[s] = uint8_t(pf.moved[p] | pf.touched[s]);
+        if (!pf.touched[s]) pf.sweepShown[s] = free(s);
+        if (u == 1.0f && !pf.moved[s]) {
+            pf.sweepFrame[s] = st.worldFrame[s];
+            return;
+        }
+        const glm::quat chain = pf.touched[s] || u != 1.0f
+                                    ? st.relativeFrame[s] * deflectionRotation(pf.sweepShown[s])
+                                    : st.chainRotation[s];
+        pf.sweepFrame[s] = glm::normalize(pf.sweepFrame[p] * chain);
+    }
+
+    // Points segment s along `dir`: the pitch/yaw deflection that does it (roll kept), as
+    // setDirection writes it into the state at the end.
+    void point(size_t s, glm::vec3 dir) {
+        const size_t p = size_t(st.parent[s]);
+        const glm::quat tracker = pf.sweepFrame[p] * st.relativeFrame[s];
+        const glm::vec2 swing = deflectionToward(glm::conjugate(tracker) * dir);
+        pf.sweepShown[s].x = swing.x;
+        pf.sweepShown[s].y = swing.y;
+        pf.touched[s] = 1;
+        pf.moved[s] = 1;
+        pf.sweepFrame[s] = glm::normalize(pf.sweepFrame[p] * (st.relativeFrame[s] * deflectionRotation(pf.sweepShown[s])));
+    }
+
+    // The chain below s on its part yields: segment a turns about its own origin by the share
+    // kContactYield c_a / sum(c) of the turn `turn` that s needs (c the compliance, the sum over
+    // the chain and s itself, as a push at s bends them), taken as the normalised blend of no
+    // turn and `turn` (no inverse trigonometry). Then s is placed again on the moved chain.
+    bool yieldBelow(size_t s, glm::quat turn) {
+        const auto root = size_t(pf.partRoot[s]);
+        if (root >= s || kContactYield <= 0.0f) return false;
+        float sum = pf.compliance[s];
+        for (size_t a = root; a < s; ++a) sum += pf.compliance[a];
+        if (!(sum > 0.0f)) return false;
+        for (size_t a = root; a < s; ++a) {  // a part's segments are contiguous, root first
+            place(a);
+            const float share = kContactYield * pf.compliance[a] / sum;
+            const glm::quat q = glm::normalize(glm::quat(1.0f - share + share * turn.w, share * turn.x,
+                                                         share * turn.y, share * turn.z));
+            point(a, q * (pf.sweepFrame[a] * glm::vec3(0, 0, 1)));
+        }
+        place(s);
+        return true;
+    }
+
+    // Turns segment s from its direction to `dir`; the first turn in a sub-step yields below.
+    void turn(size_t s, glm::vec3 dir, bool& yielded) {
+        if (!yielded) {
+            yielded = true;
+            const glm::vec3 from = pf.sweepFrame[s] * glm::vec3(0, 0, 1);
+            const glm::vec3 axis = glm::cross(from, dir);
+            if (glm::dot(axis, axis) > 1e-18f &&
+                yieldBelow(s, glm::normalize(glm::quat(1.0f + glm::dot(from, dir), axis.x, axis.y, axis.z))))
+                return;  // the rounds resolve s for the rest from where the chain put it
+        }
+        point(s, dir);
+    }
+
+    // Clears segment s (its capsule and the points its children hang from) of every sphere: a
+    // few rounds of least turns (each round at most one turn per sphere and point; in practice
+    // one or two rounds).
+    void clear(size_t s) {
+        bool yielded = false;
         for (int round = 0; round < 4; ++round) {
             bool turned = false;
-            for (const glm::vec4& sphere : pf.spheres) {
+            for (const glm::vec4& sphere : spheres) {
                 const glm::vec3 centre(sphere);
-                const float r = sphere.w + margin;
-                if (glm::length(centre - origin) > r + pf.extent[s]) continue;
-                glm::vec3 dir = st.worldFrame[s] * glm::vec3(0, 0, 1);
-                if (turnOut(origin, dir, st.length[s], centre, r, sphere.w, st.worldFrame[s] * glm::vec3(1, 0, 0))) {
-                    setDirection(st, s, dir);
+                const glm::vec3 origin = pf.origins[s];
+                if (glm::length(centre - origin) > sphere.w + pf.maxRadius + margin + pf.extent[s]) continue;
+                const float surface = sphere.w + pf.radius[s];
+                glm::vec3 dir = pf.sweepFrame[s] * glm::vec3(0, 0, 1);
+                if (turnOut(origin, dir, st.length[s], centre, surface + margin, surface,
+                            pf.sweepFrame[s] * glm::vec3(1, 0, 0))) {
+                    turn(s, dir, yielded);
                     turned = true;
                 }
                 for (uint32_t k = pf.childFirst[s]; k < pf.childFirst[s + 1]; ++k) {
-                    const glm::vec3 arm = st.worldFrame[s] * st.relativeOffset[pf.children[k]];
-                    glm::quat turn;
-                    if (!turnPointOut(origin, arm, centre, r, turn)) continue;
-                    setDirection(st, s, turn * (st.worldFrame[s] * glm::vec3(0, 0, 1)));
+                    const uint32_t child = pf.children[k];
+                    const glm::vec3 arm = pf.sweepFrame[s] * st.relativeOffset[child];
+                    glm::quat q;
+                    if (!turnPointOut(pf.origins[s], arm, centre, sphere.w + pf.radius[child] + margin, q)) continue;
+                    turn(s, q * (pf.sweepFrame[s] * glm::vec3(0, 0, 1)), yielded);
                     turned = true;
                 }
             }
             if (!turned) break;
-            changed = true;
-            pf.moved[s] = 1;
         }
+    }
+
+    // The deepest point of any capsule inside a sphere at the sub-step, before any is cleared.
+    void measure() {
+        for (size_t s = 1; s < st.parent.size(); ++s) {
+            place(s);
+            const glm::vec3 dir = pf.sweepFrame[s] * glm::vec3(0, 0, 1);
+            for (const glm::vec4& sphere : spheres)
+                deepest = std::max(deepest, sphere.w + pf.radius[s] -
+                                                segmentDistance(glm::vec3(sphere), pf.origins[s], dir, st.length[s]));
+        }
+    }
+
+    void pass() {
+        pf.origins[0] = glm::vec3(0.0f);
+        pf.sweepFrame[0] = st.worldFrame[0];
+        pf.moved[0] = 0;
+        measure();
+        for (size_t s = 1; s < st.parent.size(); ++s) {
+            place(s);
+            clear(s);
+        }
+    }
+};
+
+// How many sub-steps the sweep takes: the spheres' travel over the step plus the farthest any
+// segment's tip moves over it, over kSweepSpacing of the smallest sphere's and segment's radii.
+int sweepSteps(PlantForces& pf, const SimState& st, std::span<const glm::vec3> before, float margin) {
+    float travel = 0.0f, smallest = 1e30f;
+    for (size_t i = 0; i < pf.spheres.size(); ++i) {
+        travel = std::max(travel, glm::length(glm::vec3(pf.spheres[i]) - pf.sphereStart[i]));
+        smallest = std::min(smallest, pf.spheres[i].w);
+    }
+    float moved = 0.0f;
+    if (before.data() != st.shown.data()) {  // the start pose's tips against the end pose's
+        pf.origins[0] = glm::vec3(0.0f);
+        pf.sweepFrame[0] = st.worldFrame[0];
+        for (size_t s = 1; s < st.parent.size(); ++s) {
+            const size_t p = size_t(st.parent[s]);
+            pf.origins[s] = pf.origins[p] + pf.sweepFrame[p] * st.relativeOffset[s];
+            pf.sweepFrame[s] = glm::normalize(pf.sweepFrame[p] * (st.relativeFrame[s] * deflectionRotation(before[s])));
+            pf.sweepShown[s] = pf.origins[s] + pf.sweepFrame[s] * glm::vec3(0, 0, st.length[s]);  // scratch: tips
+        }
+        poseOrigins(pf, st);
+        for (size_t s = 1; s < st.parent.size(); ++s) {
+            const glm::vec3 tip = pf.origins[s] + st.worldFrame[s] * glm::vec3(0, 0, st.length[s]);
+            moved = std::max(moved, glm::length(tip - pf.sweepShown[s]));
+        }
+    }
+    const float spacing = kSweepSpacing * (smallest + std::max(pf.minRadius, margin));
+    const float steps = std::ceil((travel + moved) / spacing);
+    return steps > 1.0f ? int(std::min(steps, float(kMaxSweepSteps))) : 1;
+}
+
+}  // namespace
+
+bool resolveColliders(Forces& f, size_t plant, SimState& st, double t, float dt) {
+    if (!collidersNear(f, plant, t, dt)) return false;
+    PlantForces& pf = f.plants[plant];
+    const float margin = kContactMargin / pf.scale;
+    const size_t n = st.parent.size();
+    // The step began from the pose the last resolve left when that resolve ended it; otherwise
+    // (the sphere just came near) the segments' motion over the step is not swept.
+    const bool swept = std::fabs(pf.beforeTime - (t - double(dt))) <= 1e-9 * std::max(1.0, t);
+    const std::span<const glm::vec3> before = swept ? std::span<const glm::vec3>(pf.beforeShown)
+                                                    : std::span<const glm::vec3>(st.shown);
+    const int steps = sweepSteps(pf, st, before, margin);
+    std::fill(pf.touched.begin(), pf.touched.end(), uint8_t(0));
+    // The spheres at each sub-step (pf.spheres keeps their places at the step's end).
+    const std::span<glm::vec4> at(pf.sweepSpheres);
+    Sweep sweep{pf, st, before, margin, 1.0f, at};
+    for (int j = 1; j <= steps; ++j) {
+        sweep.u = j == steps ? 1.0f : float(j) / float(steps);
+        for (size_t i = 0; i < pf.spheres.size(); ++i) {
+            const ColliderDef& c = f.def.colliders[i];
+            const double when = t - double(dt) * double(1.0f - sweep.u);
+            at[i] = j == steps ? pf.spheres[i]
+                               : glm::vec4(glm::vec3(pf.toModel * glm::vec4(colliderCentre(c, when), 1.0f)), pf.spheres[i].w);
+        }
+        sweep.pass();
+    }
+    // The end pose into the state: each turned segment's deflection, shown and followed alike,
+    // its pitch and yaw back to following mode, and the frames of what it carries.
+    bool changed = false;
+    for (size_t s = 1; s < n; ++s) {
+        if (pf.touched[s]) {
+            for (int a = 0; a < 2; ++a) {
+                st.shown[s][a] = pf.sweepShown[s][a];
+                st.deflection[s][a] = pf.sweepShown[s][a];
+                st.mode[s][size_t(a)] = AxisMode::None;
+                st.timer[s][a] = 0.0f;
+                st.force[s][a] = 0.0f;
+            }
+            st.local[s] = deflectionRotation(st.shown[s]);
+            st.chainRotation[s] = st.relativeFrame[s] * st.local[s];
+            st.contact[s] = 1;
+            changed = true;
+        }
+        if (pf.moved[s]) st.worldFrame[s] = pf.sweepFrame[s];
+    }
+    float after = 0.0f;
+    for (size_t s = 1; s < n; ++s) {
         const glm::vec3 dir = st.worldFrame[s] * glm::vec3(0, 0, 1);
         for (const glm::vec4& sphere : pf.spheres)
-            deepest = std::max(deepest, sphere.w - segmentDistance(glm::vec3(sphere), origin, dir, st.length[s]));
+            after = std::max(after, sphere.w + pf.radius[s] - segmentDistance(glm::vec3(sphere), pf.origins[s], dir, st.length[s]));
     }
-    pf.maxPenetration = deepest * pf.scale;
+    std::copy(st.shown.begin(), st.shown.end(), pf.beforeShown.begin());
+    pf.beforeTime = t;
+    pf.maxPenetration = std::max(0.0f, sweep.deepest) * pf.scale;
+    pf.maxPenetrationAfter = std::max(0.0f, after) * pf.scale;
     return changed;
 }
 

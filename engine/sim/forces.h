@@ -8,14 +8,22 @@
 //     restoration and oscillation (section 4) on that chain alone. The segments above it ride
 //     along at their rest angle to their parent (gravity through their rest tracker) from the
 //     push's start until the chain has settled after it (docs/motion-model.md says why);
-//   - a collider is a sphere on a keyframed path. After each step every segment that reaches
-//     into it is turned about its origin, parents first, by the least rotation that takes it out
-//     (plus kContactMargin): a kinematic contact, not a force, so that a fast sphere cannot pass
-//     through. That rotation is written into the segment's deflection, and the step after the
-//     sphere lets go it restores and oscillates as after a cut wind;
+//   - a collider is a sphere on a keyframed path. After each step the sphere's path over the
+//     step is swept against the segments' motion over it, in sub-steps no farther apart than
+//     kSweepSpacing of the combined radius: at each, every segment (a capsule of its own
+//     radius, Segment::radius) that reaches into the sphere is turned about its origin, parents
+//     first, by the least rotation that takes it out (plus kContactMargin), part of that turn
+//     given to the segments below it on its part by their compliance (kContactYield): a
+//     kinematic contact, not a force, so that a fast sphere cannot pass through. The turns are
+//     written into the segments' deflections, and the step after the sphere lets go they
+//     restore and oscillate as after a cut wind;
 //   - rain is seeded drops per plant at a rate per square metre of ground; a drop caught by a
-//     leaf segment pushes it and the leaf's segments below it down for kRainPulse seconds, a
-//     small push whose end the leaf takes up through restoration and oscillation.
+//     leaf segment (as the leaf stands at the step) pushes it and the leaf's segments below it
+//     down for kRainPulse seconds, a small push whose end the leaf takes up through restoration
+//     and oscillation.
+// A push's start and end take effect at the step edge nearest their time (stepCovered, wind.h),
+// and a drop's pulse acts for the share of a step it covers (stepShare), so that its impulse
+// does not depend on dt.
 // Positions are world metres; each plant takes them into its model frame by its placement.
 #pragma once
 
@@ -29,11 +37,12 @@
 
 #include "engine/base/result.h"
 #include "engine/sim/sim.h"
+#include "engine/sim/wind.h"
 
 namespace frond {
 
 struct PushDef {
-    double t0 = 0.0, t1 = 0.0;   // s: acts for t0 <= t < t1 (step start times)
+    double t0 = 0.0, t1 = 0.0;   // s: acts from t0 to t1, each moved to the nearest step edge
     glm::vec3 point{0.0f};       // world metres: the nearest segment of any plant (at rest) takes it
     glm::vec3 force{0.0f};       // wind units, world directions
 };
@@ -69,6 +78,15 @@ inline constexpr float kRainCatch = 0.012f;      // m: a drop lands on a leaf se
                                                  // line it falls within this of (about half the
                                                  // default leaf's width)
 inline constexpr float kContactMargin = 0.0005f; // m outside a sphere that a turned segment ends
+inline constexpr float kSweepSpacing = 0.5f;     // sub-steps of a swept contact at most this
+                                                 // fraction of sphere radius + segment radius apart
+inline constexpr int kMaxSweepSteps = 128;       // sub-steps a step at most (a sphere under
+                                                 // about 1 mm at 5 m/s and dt 1/30 goes coarser)
+inline constexpr float kContactYield = 1.0f;     // share of a contact's turn that the segments
+                                                 // below the touched one on its part take, by
+                                                 // compliance (1 / rigidity): 1 bends them as a
+                                                 // push at the touch does, 0 kinks the touched
+                                                 // segment alone (docs/motion-model.md)
 inline constexpr uint32_t kMaxRainHits = 256;    // drops pushing one plant at once (more are dropped)
 inline constexpr float kMaxForce = 1000.0f;      // wind units, the most a push may give
 inline constexpr float kMaxRainRate = 100000.0f; // drops / s / m^2
@@ -83,8 +101,8 @@ std::optional<Error> validateForcesDef(const ForcesDef& def);
 // Where the collider is at time t.
 glm::vec3 colliderCentre(const ColliderDef& def, double t);
 
-// The sum of the pushes acting at t (world, wind units).
-glm::vec3 pushSum(const ForcesDef& def, double t);
+// The sum of the pushes acting in the step [t, t + dt) (stepCovered; world, wind units).
+glm::vec3 pushSum(const ForcesDef& def, double t, float dt);
 
 // What acts on one plant in one step, as records that applyRecords (or the compute shader)
 // spreads over its segments: the force on a segment and every segment below it to the anchor
@@ -112,17 +130,35 @@ struct PlantForces {
     std::vector<int32_t> pushSegment;  // per push: the segment of this plant that takes it, or -1
     std::vector<RainHit> hits;   // capacity kMaxRainHits
     std::vector<ForceRecord> records;  // applyForces' scratch: two a push, kMaxRainHits in rain
-    std::vector<glm::vec3> origins;        // per segment: scratch of resolveColliders
-    std::vector<uint8_t> moved;            // per segment: scratch of resolveColliders
+    std::vector<float> radius;             // per segment: its capsule's radius (model metres,
+                                           // Segment::radius; 0: its centre line)
+    std::vector<float> compliance;         // per segment: 1 / rigidity, pitch and yaw averaged
+    std::vector<int32_t> partRoot;         // per segment: the first segment of its part, down to
+                                           // which a contact's turn yields
+    float maxRadius = 0.0f, minRadius = 0.0f;  // over the segments (model metres)
+    // The pose at the end of the last resolve (stepping starts from it) and when that was:
+    // the start of the next step's sweep, valid when that step starts then.
+    std::vector<glm::vec3> beforeShown;
+    double beforeTime = -1.0;
+    // resolveColliders' scratch, per segment: origins, frames and shown deflections at a
+    // sub-step, whether a contact turned the segment in this step (or carried it, moved).
+    std::vector<glm::vec3> origins, sweepShown;
+    std::vector<glm::quat> sweepFrame;
+    std::vector<uint8_t> moved, touched;
     std::vector<uint32_t> childFirst, children;  // per segment: its children, children[first[s]
                                                  // .. first[s + 1])
     std::vector<float> extent;             // per segment: how far from its origin it and the
                                            // points its children hang from reach
     std::vector<glm::vec4> spheres;        // per collider: its centre and radius in model space
+                                           // at the end of the step that collidersNear was asked
+    std::vector<glm::vec3> sphereStart;    // per collider: its centre at that step's start
+    std::vector<glm::vec4> sweepSpheres;   // per collider: resolveColliders' scratch
     std::vector<glm::vec3> restCentres, restHalf;  // leaf segments' rest midpoints and half
                                                    // vectors (model), for the drops
     glm::vec2 rainMin{0.0f}, rainMax{0.0f};        // model x-z square the plant's drops fall on
-    float maxPenetration = 0.0f; // m (world) after the last step: deepest point inside a sphere
+    float maxPenetration = 0.0f; // m (world) in the last step: the deepest point of a segment's
+                                 // capsule inside a sphere before the resolve (over its sweep)
+    float maxPenetrationAfter = 0.0f;  // m (world): the same after the resolve
     int64_t rainHits = 0;        // drops landed so far
     uint32_t index = 0;          // the plant's number (its rain stream)
 };
@@ -138,9 +174,11 @@ struct Forces {
 // shapes are used, whatever their pose) and placements `placements` (model to world, uniform
 // scale): each push goes to the segment nearest its point over all plants at rest. Inactive
 // (nothing to do) when `def` is empty, unless `always` (the viewer adds forces as it runs).
+// `skeletons`, one per plant (or empty), give each segment's capsule radius and part; without
+// them segments meet spheres by their centre lines and a contact does not yield below.
 // `def` must pass validateForcesDef.
 Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<const glm::mat4> placements,
-                    const SimDef& simDef, bool always = false);
+                    const SimDef& simDef, bool always = false, std::span<const Skeleton* const> skeletons = {});
 
 // Forces added and removed while the motion runs (the viewer); they allocate. addPush resolves
 // its segment as createForces does and returns its index in def.pushes (end it by setting its
@@ -149,10 +187,10 @@ size_t addPush(Forces& forces, const PushDef& push);
 size_t addCollider(Forces& forces, const ColliderDef& collider);
 void removeCollider(Forces& forces, size_t index);
 
-// Over every plant: the deepest point inside a sphere after the last step (m) and the drops
-// landed so far.
+// Over every plant: the deepest point inside a sphere in the last step (m) after the resolve
+// and before it, and the drops landed so far.
 struct ForceTotals {
-    float deepest = 0.0f;
+    float deepest = 0.0f, deepestBefore = 0.0f;
     int64_t drops = 0;
 };
 ForceTotals forceTotals(const Forces& forces);
@@ -166,12 +204,17 @@ struct SegmentPick {
 SegmentPick pickSegment(const Forces& forces, glm::vec3 origin, glm::vec3 direction, float radius);
 
 // Before plant `plant`'s step k (starting at t = stepStartTime(k, dt)): its external forces and
-// riders for that step, with step k's drops (which depend only on the seed, the plant and k).
-// No allocation.
+// riders for that step, with step k's drops (which depend only on the seed, the plant and k),
+// caught by the leaves as `state` poses them. No allocation.
 void applyForces(Forces& forces, size_t plant, SimState& state, int64_t step, float dt);
 
-// Whether a collider at time t comes within reach of plant `plant` (resolveColliders has work).
-bool collidersNear(Forces& forces, size_t plant, double t);
+// Whether drops fall on plant `plant` in step k (then applyForces reads the state's pose: a
+// path whose state lags must bring it up first). No allocation.
+bool rainFalls(const Forces& forces, size_t plant, int64_t step, float dt);
+
+// Whether a collider over the step ending at t comes within reach of plant `plant`
+// (resolveColliders has work); records its centres at the step's start and end.
+bool collidersNear(Forces& forces, size_t plant, double t, float dt);
 
 // The same as records: step k's on plant `plant`, into `out` (at most out.size() of them, in
 // the order applyRecords sums them); returns how many. Advances the plant's rain to step k, so
@@ -183,11 +226,12 @@ void applyRecords(SimState& state, std::span<const ForceRecord> records);
 // The compute shader's sphere records for the step ending at t (ForceKind::Sphere: centre and
 // radius in the plant's model frame, the contact margin's float bits in info[2]), none when no
 // sphere comes near the plant; at most out.size(). No allocation.
-uint32_t sphereRecords(Forces& forces, size_t plant, double t, std::span<ForceRecord> out);
+uint32_t sphereRecords(Forces& forces, size_t plant, double t, float dt, std::span<ForceRecord> out);
 
-// After that step (ending at `t`): turns the segments out of the colliders and records the
-// deepest point left inside any. Returns true when it turned a segment (the state changed).
-// No allocation.
-bool resolveColliders(Forces& forces, size_t plant, SimState& state, double t);
+// After that step (of dt, ending at `t`): sweeps the colliders' paths over the step against the
+// segments' motion over it (from the pose the last resolve left, when it ended the step before)
+// and turns the segments out; records the deepest point inside any before and after. Returns
+// true when it turned a segment (the state changed). No allocation.
+bool resolveColliders(Forces& forces, size_t plant, SimState& state, double t, float dt);
 
 }  // namespace frond

@@ -66,10 +66,11 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe) {
     return row;
 }
 
-void traceForces(TraceRow& row, const Forces& forces, double stepStart) {
+void traceForces(TraceRow& row, const Forces& forces, double stepStart, float dt) {
     if (!forces.active) return;
-    row.push = pushSum(forces.def, stepStart);
+    row.push = pushSum(forces.def, stepStart, dt);
     row.maxPenetration = forces.plants[0].maxPenetration;
+    row.maxPenetrationAfter = forces.plants[0].maxPenetrationAfter;
     row.rainHits = forces.plants[0].rainHits;
 }
 
@@ -91,7 +92,9 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     if (!created) return Error{created.error()};
     SimState& state = *created;
     const glm::mat4 placement(1.0f);
-    Forces forces = createForces(forcesDef, std::span<SimState>(&state, 1), std::span<const glm::mat4>(&placement, 1), def);
+    const Skeleton* shape = &skeleton;
+    Forces forces = createForces(forcesDef, std::span<SimState>(&state, 1), std::span<const glm::mat4>(&placement, 1), def,
+                                 false, std::span<const Skeleton* const>(&shape, 1));
     PlantStepper stepper(state, path);
     Wind wind = createWind(windDef);
 
@@ -103,15 +106,15 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     rows.reserve(static_cast<size_t>(steps) + 1);
     rows.push_back(traceRow(state, sampleWind(wind, 0.0), probe));
     for (int64_t k = 0; k < steps && interruptSignal() == 0; ++k) {
-        // Step k blows with the wind at its start (the one clock, sim.h): a cut at a multiple
-        // of dt then takes effect at the same instant for every dt.
-        glm::vec3 w = sampleWind(wind, stepStartTime(k, def.dt));
+        // Step k blows with the wind at its start (the one clock, sim.h), for the share of it
+        // before a cut (stepWind): a cut takes effect at its time for every dt.
+        glm::vec3 w = stepWind(wind, stepStartTime(k, def.dt), def.dt);
         applyForces(forces, 0, state, k, def.dt);
         stepper.step(w, def.dt);  // cannot fail: the wind and dt were validated
         state.time = stepStartTime(k + 1, def.dt);
-        if (resolveColliders(forces, 0, state, state.time)) stepper.reload();
+        if (resolveColliders(forces, 0, state, state.time, def.dt)) stepper.reload();
         TraceRow row = traceRow(state, w, probe);
-        traceForces(row, forces, stepStartTime(k, def.dt));
+        traceForces(row, forces, stepStartTime(k, def.dt), def.dt);
         rows.push_back(row);
     }
     return rows;

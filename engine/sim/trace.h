@@ -34,8 +34,12 @@ struct TraceRow {
     glm::vec3 probe{0.0f};
     std::array<AxisMode, 3> probeMode{AxisMode::None, AxisMode::None, AxisMode::None};
     // Forces (engine/sim/forces.h), zero without them.
-    glm::vec3 push{0.0f};           // the sum of the pushes acting in the step that ended at t
-    float maxPenetration = 0.0f;    // m: the deepest point of any segment inside any collider
+    glm::vec3 push{0.0f};           // the sum of the pushes acting in the step that ended at t,
+                                    // each weighted by the share of the step it covers
+    float maxPenetration = 0.0f;    // m: the deepest point of any segment's capsule inside any
+                                    // collider in that step before the contact resolved it (over
+                                    // the sphere's sweep)
+    float maxPenetrationAfter = 0.0f;  // m: the same after the resolve
     int64_t rainHits = 0;           // drops landed so far
 };
 
@@ -54,14 +58,14 @@ Result<int> resolveProbe(const Skeleton& skeleton, std::span<const Part> parts, 
 
 // The row for the state as it is now; `probe` a segment index, or -1 for none.
 TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe = -1);
-// Its force columns from plant 0 of `forces` after the step that started at `stepStart`
+// Its force columns from plant 0 of `forces` after the step of dt that started at `stepStart`
 // (nothing when the forces are inactive).
-void traceForces(TraceRow& row, const Forces& forces, double stepStart);
+void traceForces(TraceRow& row, const Forces& forces, double stepStart, float dt);
 
 // Creates a sim and a wind from the definitions and steps it for `seconds` at def.dt,
 // ceil(seconds / dt) steps (with a relative slack of 1e-7, so that a dt rounded to float adds
 // no step); rows receives steps + 1 rows. Step k blows with the wind at stepStartTime(k, dt)
-// (sim.h), as the stage does. `probe` is a segment index from resolveProbe, or -1. An invalid
+// (sim.h), weighted by its share before a cut (stepWind), as the stage does. `probe` is a segment index from resolveProbe, or -1. An invalid
 // definition, a probe out of range, or a negative or non-finite `seconds` is an error naming
 // the field.
 // `path` is the CPU implementation that steps it (SimPath::Compute is engine/gpu's: refused).

@@ -100,4 +100,31 @@ glm::vec3 sampleWind(Wind& wind, double t) {
     return ramped ? walked + (rampedBase(def, t) - def.vector) : walked;
 }
 
+namespace {
+
+// The part of the step [t, t + step) before `edge`, an edge within `snap` of the step's ends
+// moved onto them.
+double partBefore(double t, double step, double edge, double snap) {
+    const double d = edge - t;
+    return d <= snap ? 0.0 : d >= step - snap ? step : d;
+}
+
+}  // namespace
+
+float stepShare(double t, float dt, double from, double to) {
+    const double step = static_cast<double>(dt), snap = 1e-3 * step;
+    return static_cast<float>(std::fmax(0.0, partBefore(t, step, to, snap) - partBefore(t, step, from, snap)) / step);
+}
+
+bool stepCovered(double t, float dt, double from, double to) {
+    const double step = static_cast<double>(dt), half = 0.5 * step;
+    return partBefore(t, step, to, half) - partBefore(t, step, from, half) > 0.0;
+}
+
+glm::vec3 stepWind(Wind& wind, double t, float dt) {
+    const glm::vec3 w = sampleWind(wind, t);
+    if (wind.def.cutAt < 0.0 || stepCovered(t, dt, -INFINITY, wind.def.cutAt)) return w;
+    return glm::vec3(0.0f);
+}
+
 }  // namespace frond

@@ -56,4 +56,21 @@ Wind createWindAt(const WindDef& def, double start);
 // `vector`, or zero from cutAt on. Calls must come with non-decreasing t; no allocation.
 glm::vec3 sampleWind(Wind& wind, double t);
 
+// The share of the step [t, t + dt) that lies in [from, to) (0..1): how much of a step a drop's
+// pulse covers, so that its impulse is the same at every dt. An edge within a thousandth of a
+// step of the step's edge falls on it (times on the nominal grid, k / 120, drift from the float
+// dt's grid by about that much over a long run). No allocation.
+float stepShare(double t, float dt, double from, double to);
+
+// Whether the step [t, t + dt) lies in [from, to) once both edges are moved to the nearest step
+// edge: a wind's cut or a push's start and end between two steps takes effect at the step
+// edge nearest its time, at most half a step off, rather than at the next step (up to a whole
+// step late). Not weighted by the share: a step of part of the force is a second drop to the
+// drop detector (sim.h), which restarts restoration (docs/motion-model.md has the figures).
+bool stepCovered(double t, float dt, double from, double to);
+
+// The wind that the step [t, t + dt) blows with: sampled at its start, or zero once the cut
+// has taken effect (stepCovered). Calls as sampleWind.
+glm::vec3 stepWind(Wind& wind, double t, float dt);
+
 }  // namespace frond

@@ -375,8 +375,12 @@ void buildBatches(Stage& s) {
 // when there are none yet).
 Forces stageForces(Stage& s, bool always) {
     std::vector<glm::mat4> placements;
-    for (const PlantInstance& p : s.plants) placements.push_back(p.placement);
-    return createForces(s.motion.forces.def, s.motion.sims, placements, s.motion.def, always);
+    std::vector<const Skeleton*> skeletons;  // each segment's capsule radius and part
+    for (const PlantInstance& p : s.plants) {
+        placements.push_back(p.placement);
+        skeletons.push_back(&s.variants[p.variant].skeleton);
+    }
+    return createForces(s.motion.forces.def, s.motion.sims, placements, s.motion.def, always, skeletons);
 }
 
 // One state per plant from the skeletons as they are now: each plant's drooped rest shape,
@@ -449,7 +453,7 @@ double plantTime(const Stage& s, size_t i, int64_t step) {
 glm::vec3 plantWind(Stage& s, size_t i, int64_t step) {
     StageMotion& m = s.motion;
     const double local = plantTime(s, i, step);
-    glm::vec3 wind = sampleWind(m.winds[i], local);
+    glm::vec3 wind = stepWind(m.winds[i], local, m.def.dt);  // a cut at the step edge nearest it
     if (s.plants.size() > 1 && m.gust.strength > 0.0f)
         wind *= 1.0f + m.gust.strength * float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
     return m.toModel[i] * wind;
@@ -470,7 +474,7 @@ void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstSte
                 break;
             }
             m.sims[i].time = stepStartTime(firstStep + k + 1, m.def.dt);
-            resolveColliders(m.forces, i, m.sims[i], m.sims[i].time);
+            resolveColliders(m.forces, i, m.sims[i], m.sims[i].time, m.def.dt);
         }
     }
 }
@@ -483,9 +487,11 @@ void stepBatchPlants(Stage& s, PlantBatch& b, int steps, int64_t firstStep, std:
     for (int k = 0; k < steps; ++k) {
         for (uint32_t l = 0; l < b.sim.lanes; ++l) winds[l] = plantWind(s, b.plants[l], firstStep + k);
         // Forces reach a lane through its plant's SimState, which carries their arrays (the rest
-        // of it lags the lane on this path, and applyForces reads none of that).
+        // of it lags the lane on this path; applyForces reads the pose only when drops fall,
+        // which are caught by the leaves where they are: the lane goes out first).
         if (m.forces.active) {
             for (uint32_t l = 0; l < b.sim.lanes; ++l) {
+                if (rainFalls(m.forces, b.plants[l], firstStep + k, m.def.dt)) storeLane(b.sim, l, m.sims[b.plants[l]]);
                 applyForces(m.forces, b.plants[l], m.sims[b.plants[l]], firstStep + k, m.def.dt);
                 loadLaneForces(b.sim, l, m.sims[b.plants[l]]);
             }
@@ -500,10 +506,10 @@ void stepBatchPlants(Stage& s, PlantBatch& b, int steps, int64_t firstStep, std:
         // plant's state and, if a segment was turned, back.
         const double end = stepStartTime(firstStep + k + 1, m.def.dt);
         for (uint32_t l = 0; m.forces.active && l < b.sim.lanes; ++l) {
-            if (!collidersNear(m.forces, b.plants[l], end)) continue;
+            if (!collidersNear(m.forces, b.plants[l], end, m.def.dt)) continue;
             SimState& st = m.sims[b.plants[l]];
             storeLane(b.sim, l, st);
-            if (resolveColliders(m.forces, b.plants[l], st, end)) loadLane(b.sim, l, st);
+            if (resolveColliders(m.forces, b.plants[l], st, end, m.def.dt)) loadLane(b.sim, l, st);
         }
     }
     if (!out.empty()) writeBatchMatrices(s, b, out);
@@ -611,7 +617,7 @@ void writePlantForces(Stage& s, int steps, std::span<glm::vec4> winds, std::span
             const size_t room = std::min<size_t>(records.size() - used, 0xffff);
             const std::span<ForceRecord> open = records.subspan(used, room);
             uint32_t n = forceRecords(m.forces, i, m.sims[i], m.steps + k, m.def.dt, open);
-            n += sphereRecords(m.forces, i, stepStartTime(m.steps + k + 1, m.def.dt), open.subspan(n));
+            n += sphereRecords(m.forces, i, stepStartTime(m.steps + k + 1, m.def.dt), m.def.dt, open.subspan(n));
             winds[i * size_t(steps) + size_t(k)].w = std::bit_cast<float>(uint32_t(used) | (n << 16));
             used += n;
         }

@@ -184,7 +184,8 @@ int takeFixedSteps(Stage& stage, double frameSeconds, int maxSteps = 16);
 void advanceClock(Stage& stage, int steps);
 
 // The wind plant `plant` blows with in step `step` of the one clock, in its model frame: its
-// own wind sampled at its gust delay, scaled by the gust front. Calls for one plant must come
+// own wind sampled at its gust delay (cut at the step edge nearest the cut: stepWind), scaled
+// by the gust front. Calls for one plant must come
 // with non-decreasing steps (the random walk only moves forward). No allocation.
 glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step);
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# trace_csv_ok.sh FROND: frond trace writes the documented header, 20 columns on every row (the
-# 15 of the motion, then push_fx,push_fy,push_fz,max_penetration,rain_hits, zero here), and
+# trace_csv_ok.sh FROND: frond trace writes the documented header, 21 columns on every row (the
+# 15 of the motion, then push_fx,push_fy,push_fz,max_penetration,max_penetration_after,rain_hits,
+# zero here), and
 # ceil(seconds / dt) + 1 rows (the rest pose at t = 0, then one per step), for a dt that divides
 # the time and one that does not; t runs from 0 in steps of dt.
 set -eu
@@ -8,16 +9,16 @@ frond=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
-header='t,wind_x,wind_y,wind_z,stem_tip_x,stem_tip_y,stem_tip_z,leaf_tip_x,leaf_tip_y,leaf_tip_z,leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating,push_fx,push_fy,push_fz,max_penetration,rain_hits'
+header='t,wind_x,wind_y,wind_z,stem_tip_x,stem_tip_y,stem_tip_z,leaf_tip_x,leaf_tip_y,leaf_tip_z,leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating,push_fx,push_fy,push_fz,max_penetration,max_penetration_after,rain_hits'
 check() {  # seconds dt expected_rows
   "$frond" trace --seconds "$1" --dt "$2" --wind 0.8,0,0 --cut-at 0.5 --csv "$work/t.csv" >"$work/stdout"
   cat "$work/stdout"
   [ "$(head -1 "$work/t.csv")" = "$header" ] || fail "header: $(head -1 "$work/t.csv")"
   rows=$(($(wc -l <"$work/t.csv") - 1))
   [ "$rows" -eq "$3" ] || fail "--seconds $1 --dt $2: $rows rows, expected $3"
-  bad=$(awk -F, 'NF != 20' "$work/t.csv" | wc -l)
-  [ "$bad" -eq 0 ] || fail "$bad lines without 20 columns"
-  nonzero=$(awk -F, 'NR > 1 && ($16 != 0 || $17 != 0 || $18 != 0 || $19 != 0 || $20 != 0)' "$work/t.csv" | wc -l)
+  bad=$(awk -F, 'NF != 21' "$work/t.csv" | wc -l)
+  [ "$bad" -eq 0 ] || fail "$bad lines without 21 columns"
+  nonzero=$(awk -F, 'NR > 1 && ($16 != 0 || $17 != 0 || $18 != 0 || $19 != 0 || $20 != 0 || $21 != 0)' "$work/t.csv" | wc -l)
   [ "$nonzero" -eq 0 ] || fail "$nonzero rows with a push, a collider or rain that was not asked for"
   awk -F, -v dt="$2" 'NR > 1 { d = $1 - (NR - 2) * dt; if (d > 1e-6 || d < -1e-6) { print "t " $1 " at row " NR - 1; exit 1 } }' \
     "$work/t.csv" || fail "t is not step * dt"

@@ -1,10 +1,11 @@
 // Pushes, colliders and rain (engine/sim/forces.h) as behaviour, on every CPU path: a push bends
 // the chain below its point along the force while the segments above keep their rest angle to
 // their parent, and on release the tip crosses rest with shrinking swings and settles; a sphere
-// passing through the plant at 0.5 and 2 m/s leaves no point of a segment more than 5 mm inside
-// it after the step that met it, and the plant settles after it; rain bobs still leaves, more
-// when heavier, the same seed the same bytes, and a long downpour stays finite. The field test
-// is in tests/unit/stage_forces_test.cpp.
+// passing through the plant at 0.5 and 2 m/s leaves no point of a segment's capsule more than
+// 5 mm inside it after the step that met it, and the plant settles after it; rain bobs still
+// leaves, more when heavier, the same seed the same bytes, and a long downpour stays finite.
+// The contact of issue 18 is in tests/unit/sim_contact_test.cpp, the field test in
+// tests/unit/stage_forces_test.cpp.
 #include <cmath>
 #include <vector>
 
@@ -23,6 +24,8 @@ using test::defaultPlant;
 
 constexpr double kPushStart = 0.5, kPushEnd = 2.5;
 constexpr float kContactBound = 0.005f;  // m, the issue's bound on any point inside a sphere
+constexpr float kAfterBound = 1e-4f;     // m: after the resolve only rounding and what the
+                                         // chain's yield moves back in are left (0 measured)
 
 WindDef still() {
     WindDef w = defaultWindDef();
@@ -63,14 +66,15 @@ SimState runTo(const ForcesDef& forces, double t) {
     const SimDef def = defaultSimDef();
     SimState st = *createSim(plant.skeleton, plant.mesh.parts, def);
     const glm::mat4 placement(1.0f);
-    Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def);
+    const Skeleton* shape = &plant.skeleton;
+    Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def, false, {&shape, 1});
     PlantStepper stepper(st, test::currentPath());
     const auto steps = int64_t(std::llround(t / double(def.dt)));
     for (int64_t k = 0; k < steps; ++k) {
         applyForces(f, 0, st, k, def.dt);
         EXPECT_TRUE(stepper.step(glm::vec3(0.0f), def.dt));
         st.time = stepStartTime(k + 1, def.dt);
-        if (resolveColliders(f, 0, st, st.time)) stepper.reload();
+        if (resolveColliders(f, 0, st, st.time, def.dt)) stepper.reload();
     }
     return st;
 }
@@ -145,11 +149,13 @@ TEST_P(SimForces, ReleaseCrossesRestWithShrinkingPeaksAndSettles) {
     EXPECT_EQ(last.oscillating, 0);
 }
 
+// From 0.2 m before the stem to 0.3 m past it: the sphere rests at its last key, and there the
+// leaves' blades (capsules of their half-width, 17 mm) would still reach it at 0.2 m.
 ForcesDef sphereThroughStem(float speed) {
     const StemMid mid = stemMid();
     ColliderDef c;
     c.radius = 0.04f;
-    const glm::vec3 from = mid.point + glm::vec3(-0.2f, 0, 0), to = mid.point + glm::vec3(0.2f, 0, 0);
+    const glm::vec3 from = mid.point + glm::vec3(-0.2f, 0, 0), to = mid.point + glm::vec3(0.3f, 0, 0);
     c.path = {{0.5, from}, {0.5 + double(glm::length(to - from) / speed), to}};
     ForcesDef f;
     f.colliders.push_back(c);
@@ -162,12 +168,17 @@ TEST_P(SimForces, SpheresLeaveNoSegmentMoreThan5mmInsideAndThePlantSettlesAfter)
         const ForcesDef forces = sphereThroughStem(speed);
         const double end = forces.colliders[0].path.back().t;
         const std::vector<TraceRow> rows = trace(forces, end + settle);
-        float deepest = 0.0f, moved = 0.0f;
+        float deepest = 0.0f, before = 0.0f, moved = 0.0f;
         for (size_t i = 1; i < rows.size(); ++i) {
-            deepest = std::max(deepest, rows[i].maxPenetration);
+            deepest = std::max(deepest, rows[i].maxPenetrationAfter);
+            before = std::max(before, rows[i].maxPenetration);
             moved = std::max(moved, glm::length(rows[i].stemTip - rows[0].stemTip));
         }
         EXPECT_LE(deepest, kContactBound) << speed << " m/s";
+        // The stepped pose reaches into the sphere before the resolve (a millimetre and more at
+        // these speeds) and the resolve takes it out: the columns measure different things.
+        EXPECT_GT(before, 1e-3f) << speed << " m/s";
+        EXPECT_LE(deepest, kAfterBound) << speed << " m/s";
         EXPECT_GT(moved, 0.05f) << speed << " m/s: the sphere must push the stem aside";
         const TraceRow& last = rows.back();
         EXPECT_LT(glm::length(last.stemTip - rows[0].stemTip), 1e-3f) << speed << " m/s";
@@ -182,8 +193,8 @@ TEST_P(SimForces, WithoutContactTheSphereWouldPassThroughTheStem) {
     const StemMid mid = stemMid();
     const SimState rest = *createSim(defaultPlant().skeleton, defaultPlant().mesh.parts, defaultSimDef());
     const glm::vec3 tip = segmentTipPosition(rest, mid.segment);
-    const double halfway = 0.5 * (forces.colliders[0].path.front().t + forces.colliders[0].path.back().t);
-    EXPECT_GT(forces.colliders[0].radius - glm::length(colliderCentre(forces.colliders[0], halfway) - tip), 0.03f);
+    const double across = forces.colliders[0].path.front().t + 0.2 / 2.0;  // 0.2 m at 2 m/s
+    EXPECT_GT(forces.colliders[0].radius - glm::length(colliderCentre(forces.colliders[0], across) - tip), 0.03f);
 }
 
 // Every leaf's tip segment: the last segment of each leaf part.
@@ -207,7 +218,8 @@ double leafBob(float rate, uint32_t seed, double seconds) {
     ForcesDef forces;
     forces.rain = {rate, 0.1f, seed};
     const glm::mat4 placement(1.0f);
-    Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def);
+    const Skeleton* shape = &plant.skeleton;
+    Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def, false, {&shape, 1});
     PlantStepper stepper(st, test::currentPath());
     double sum = 0.0;
     int count = 0;

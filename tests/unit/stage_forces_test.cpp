@@ -51,7 +51,7 @@ FieldRun run(SimPath path, double seconds) {
     const auto steps = int(seconds / double(scene.motion.dt));
     for (int k = 0; k < steps; ++k) {
         EXPECT_TRUE(stepStage(stage));
-        for (const PlantForces& pf : stage.motion.forces.plants) out.deepest = std::max(out.deepest, pf.maxPenetration);
+        for (const PlantForces& pf : stage.motion.forces.plants) out.deepest = std::max(out.deepest, pf.maxPenetrationAfter);
         if (k % 6 != 5) continue;  // the tips every twentieth of a second
         syncPlantStates(stage);
         for (size_t i = 0; i < rest.size(); ++i) {
@@ -137,7 +137,8 @@ TEST(StageForces, LivePushFromAPickedPointAndALiveSphere) {
     sphere.path = {{0.0, pick.point + glm::vec3(0.0f, 0.0f, 0.03f)}};  // on the picked leaf
     addCollider(*forces, sphere);
     ASSERT_TRUE(stepStage(stage));
-    EXPECT_LE(forces->plants[0].maxPenetration, 0.005f);
+    EXPECT_LE(forces->plants[0].maxPenetrationAfter, 0.005f);
+    EXPECT_GT(forces->plants[0].maxPenetration, 0.005f);  // it was placed 1 cm into the leaf
     syncPlantStates(stage);
     EXPECT_GT(glm::length(segmentTipPosition(stage.motion.sims[0], seg) - rest), 0.01f);
 }

@@ -1,0 +1,248 @@
+// The contact of issue 18 as behaviour, on every CPU path: a sphere at up to 5 m/s neither
+// passes through the stem nor throws it to the far side at dt 1/30; segments are capsules (a
+// stem's radius, a blade's half-width), so a sphere at a blade's edge turns the blade; a touch
+// bends the chain below it too; max_penetration is measured before the resolve and
+// max_penetration_after after it. And the timing of forces between steps: drops are caught by
+// the leaves where they are, a drop's pulse gives the same impulse at every dt, and a cut or a
+// push's end off the step grid takes effect at the nearest step edge.
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/sim/forces.h"
+#include "engine/sim/sim.h"
+#include "engine/sim/trace.h"
+#include "tests/unit/sim_test_util.h"
+
+namespace frond {
+namespace {
+
+using test::defaultPlant;
+
+constexpr float kSideBound = 0.001f;  // m a stem tip may stand behind rest while a sphere
+                                      // pushes it forward (the old far-side throw: 25 mm)
+
+WindDef still() {
+    WindDef w = defaultWindDef();
+    w.vector = glm::vec3(0.0f);
+    w.randomised = false;
+    return w;
+}
+
+glm::vec3 stemMidTip() {
+    const auto& plant = defaultPlant();
+    const int segment = *resolveProbe(plant.skeleton, plant.mesh.parts, "stem-mid");
+    const SimState rest = *createSim(plant.skeleton, plant.mesh.parts, defaultSimDef());
+    return segmentTipPosition(rest, segment);
+}
+
+std::vector<TraceRow> trace(const ForcesDef& forces, double seconds, float dt, const WindDef& wind = still()) {
+    const auto& plant = defaultPlant();
+    SimDef def = defaultSimDef();
+    def.dt = dt;
+    return *traceSim(plant.skeleton, plant.mesh.parts, def, wind, seconds, -1, test::currentPath(), forces);
+}
+
+// One still step of the default plant's state `st` against a sphere resting at `centre`, which
+// must turn a segment; returns the forces (their penetration figures).
+Forces stepAgainst(SimState& st, glm::vec3 centre, float radius) {
+    const auto& plant = defaultPlant();
+    const SimDef def = defaultSimDef();
+    ForcesDef forces;
+    forces.colliders = {{{{0.0, centre}}, radius}};
+    const glm::mat4 placement(1.0f);
+    const Skeleton* shape = &plant.skeleton;
+    Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def, false, {&shape, 1});
+    PlantStepper stepper(st, test::currentPath());
+    applyForces(f, 0, st, 0, def.dt);
+    EXPECT_TRUE(stepper.step(glm::vec3(0.0f), def.dt));
+    st.time = stepStartTime(1, def.dt);
+    EXPECT_TRUE(resolveColliders(f, 0, st, st.time, def.dt));
+    return f;
+}
+
+class SimContact : public test::OnEveryCpuPath {};
+
+TEST(SegmentRadius, StemsHaveTheirTubesRadiusAndBladesTheirHalfWidth) {
+    const auto& plant = defaultPlant();
+    const PlantDef def = defaultPlantDef();
+    const int stem = plant.skeleton.partFirstSegment[0];
+    ASSERT_EQ(plant.mesh.parts[0].kind, PartKind::Stem);
+    // The tube tapers from stemRadius to a third of it; 15%: the rings' sides lie off the chord.
+    EXPECT_NEAR(plant.skeleton.segments[size_t(stem)].radius, def.stemRadius, 0.15f * def.stemRadius);
+    EXPECT_LT(plant.skeleton.segments[size_t(stem + 19)].radius, 0.5f * def.stemRadius);
+    float widest = 0.0f;
+    for (const Segment& s : plant.skeleton.segments)
+        if (s.part >= 0 && plant.mesh.parts[size_t(s.part)].kind == PartKind::Leaf) widest = std::max(widest, s.radius);
+    EXPECT_NEAR(widest, 0.5f * def.leafWidth, 0.15f * def.leafWidth);
+}
+
+// A sphere along +x through the middle of the stem (1 cm and 2 cm across) at 4 and 5 m/s at
+// dt 1/120 and 1/30, and at 2 m/s at dt 1/30: the stem tip is pushed forward by at least the
+// sphere's radius, never stands behind rest while the sphere goes by, and no capsule is left
+// inside it after any step. Before the swept contact the 1 cm sphere at 4 m/s and dt 1/30 went
+// through untouched, the 2 cm one at 2 m/s and dt 1/30 threw the tip 25 mm back.
+TEST_P(SimContact, FastSpheresNeitherPassThroughNorThrowTheStemToTheFarSide) {
+    struct Case { float speed, dt, radius; };
+    for (Case c : {Case{4.0f, 1.0f / 120.0f, 0.005f}, Case{4.0f, 1.0f / 30.0f, 0.005f}, Case{5.0f, 1.0f / 30.0f, 0.005f},
+                   Case{2.0f, 1.0f / 30.0f, 0.01f}, Case{4.0f, 1.0f / 120.0f, 0.01f}}) {
+        const glm::vec3 mid = stemMidTip();
+        ColliderDef sphere;
+        sphere.radius = c.radius;
+        const double across = 0.5 + 0.2 / double(c.speed);
+        sphere.path = {{0.5, mid - glm::vec3(0.2f, 0, 0)}, {0.5 + 0.4 / double(c.speed), mid + glm::vec3(0.2f, 0, 0)}};
+        ForcesDef forces;
+        forces.colliders = {sphere};
+        const std::vector<TraceRow> rows = trace(forces, across + 0.05, c.dt);
+        float forward = 0.0f, back = 0.0f, after = 0.0f;
+        for (const TraceRow& r : rows) {
+            const float dx = r.stemTip.x - rows.front().stemTip.x;
+            forward = std::max(forward, dx);
+            back = std::min(back, dx);
+            after = std::max(after, r.maxPenetrationAfter);
+        }
+        const std::string at = std::to_string(c.speed) + " m/s, dt " + std::to_string(c.dt) + ", r " + std::to_string(c.radius);
+        EXPECT_GT(forward, c.radius) << at;
+        EXPECT_GT(back, -kSideBound) << at;
+        EXPECT_LE(after, 1e-4f) << at;  // m: rounding only
+    }
+}
+
+// A sphere beside a leaf blade, off its midrib by less than the blade's half-width but more
+// than its own radius: the centre line alone would not meet it; the blade's capsule does, and
+// the blade turns away until its edge clears the sphere.
+TEST_P(SimContact, ASphereAtABladesEdgeTurnsTheBlade) {
+    const auto& plant = defaultPlant();
+    const SimDef def = defaultSimDef();
+    SimState st = *createSim(plant.skeleton, plant.mesh.parts, def);
+    const int leaf = st.leafTip - 10;  // the middle of leaf 0's blade
+    const float half = plant.skeleton.segments[size_t(leaf)].radius;
+    ASSERT_GT(half, 0.01f);
+    const glm::vec3 root = segmentTipPosition(st, int(st.parent[size_t(leaf)]));
+    const glm::vec3 tip = segmentTipPosition(st, leaf);
+    const glm::vec3 side = st.worldFrame[size_t(leaf)] * glm::vec3(1, 0, 0);  // across the blade
+    const float r = 0.01f;
+    const glm::vec3 centre = 0.5f * (root + tip) + side * (r + 0.5f * half);
+    Forces f = stepAgainst(st, centre, r);
+    EXPECT_GT(f.plants[0].maxPenetration, 0.25f * half);  // the edge reached into it
+    EXPECT_LE(f.plants[0].maxPenetrationAfter, 1e-4f);
+    EXPECT_GT(glm::length(segmentTipPosition(st, leaf) - tip), 0.2f * half);
+}
+
+// A sphere standing against the middle of the stem: the segments below the touched one, down to
+// the root, turn too (each by its compliance's share), not only the touched one.
+TEST_P(SimContact, ATouchBendsTheChainBelowItDownToTheRoot) {
+    const auto& plant = defaultPlant();
+    const SimDef def = defaultSimDef();
+    SimState st = *createSim(plant.skeleton, plant.mesh.parts, def);
+    const int mid = *resolveProbe(plant.skeleton, plant.mesh.parts, "stem-mid");
+    const float r = 0.02f;
+    Forces f = stepAgainst(st, stemMidTip() + glm::vec3(r, 0, 0), r);  // its surface at the tip
+    // One still step moves no segment by 1e-6 (rounding); the yield moves the stiff root's by
+    // about 1e-4 and the rest more (the touched one itself may ride out on them).
+    for (int s = plant.skeleton.partFirstSegment[0]; s < mid; ++s)
+        EXPECT_GT(glm::length(st.shown[size_t(s)] - st.restDeflection[size_t(s)]), 1e-5f) << "segment " << s;
+    EXPECT_GT(glm::length(segmentTipPosition(st, mid) - stemMidTip()), 0.5f * plant.skeleton.segments[size_t(mid)].radius);
+    EXPECT_LE(f.plants[0].maxPenetrationAfter, 1e-4f);
+}
+
+// A leaf standing straight up covers almost no ground: it catches far fewer drops than the same
+// leaf lying flat, although its rest pose is flat (drops are caught by the pose, not the rest).
+TEST(RainCatch, DropsAreCaughtByTheLeafWhereItIs) {
+    test::Chain chain = test::makeChain(PartKind::Leaf, glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), 10, 0.2f);
+    const SimDef def = defaultSimDef();
+    SimState flat = *createSim(chain.skeleton, chain.parts, def);
+    SimState up = flat;
+    // Posed straight, along +x and along +y (z along the segment, y the blade's normal).
+    const glm::quat along = glm::quat_cast(glm::mat3(glm::vec3(0, 0, -1), glm::vec3(0, 1, 0), glm::vec3(1, 0, 0)));
+    const glm::quat upright = glm::quat_cast(glm::mat3(glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)));
+    for (size_t s = 1; s < up.worldFrame.size(); ++s) {
+        flat.worldFrame[s] = along;
+        up.worldFrame[s] = upright;
+    }
+    ForcesDef forces;
+    forces.rain = {2000.0f, 0.1f, 4};
+    int64_t hits[2] = {};
+    const SimState* states[2] = {&flat, &up};
+    for (int i = 0; i < 2; ++i) {
+        SimState st = *states[i];
+        const glm::mat4 placement(1.0f);
+        Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def);
+        st.worldFrame = states[i]->worldFrame;  // createForces reads the rest; the pose is this
+        for (int64_t k = 0; k < 1200; ++k) applyForces(f, 0, st, k, def.dt);
+        hits[i] = f.plants[0].rainHits;
+    }
+    EXPECT_GT(hits[0], 50);
+    EXPECT_LT(hits[1], hits[0] / 4);  // a 12 mm disc against a 0.2 m strip 24 mm wide
+}
+
+// Every drop's pulse, summed over the steps it pushes in, gives impulse / kRainPulse times
+// kRainPulse whatever dt: at dt 1/30 (0.05 s is a step and a half) it gave 4/3 of it.
+TEST(RainPulse, ADropGivesTheSameImpulseAtEveryDt) {
+    const auto& plant = defaultPlant();
+    for (float dt : {1.0f / 30.0f, 1.0f / 50.0f, 1.0f / 120.0f}) {
+        SimDef def = defaultSimDef();
+        def.dt = dt;
+        SimState st = *createSim(plant.skeleton, plant.mesh.parts, def);
+        ForcesDef forces;
+        forces.rain = {300.0f, 0.1f, 6};
+        const glm::mat4 placement(1.0f);
+        Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def);
+        std::vector<ForceRecord> records(kMaxForceRecords);
+        // Per drop (its segment and its pulse's end; drops alike in both are counted together):
+        // the impulse summed, and how many drops share the key.
+        std::map<std::pair<int32_t, double>, std::pair<double, int>> impulse;
+        const auto steps = int64_t(2.0 / double(dt));
+        for (int64_t k = 0; k < steps; ++k) {
+            const uint32_t n = forceRecords(f, 0, st, k, dt, records);
+            const std::vector<RainHit>& hits = f.plants[0].hits;
+            ASSERT_EQ(n, hits.size());
+            std::map<std::pair<int32_t, double>, int> now;
+            for (uint32_t i = 0; i < n; ++i) {
+                auto& [sum, count] = impulse[{hits[i].segment, hits[i].until}];
+                sum -= double(records[i].force.y) * double(dt);
+                count = std::max(count, ++now[{hits[i].segment, hits[i].until}]);
+            }
+        }
+        int complete = 0;
+        for (const auto& [drop, total] : impulse) {
+            if (drop.second > stepStartTime(steps - 1, dt)) continue;  // its pulse runs past the end
+            EXPECT_NEAR(total.first / total.second, 0.1, 1e-5) << "dt " << dt;  // float force times dt, summed
+            ++complete;
+        }
+        EXPECT_GT(complete, 5) << "dt " << dt;
+    }
+}
+
+// A wind cut and a push's end between two steps take effect at the nearest step edge. At dt 1/30
+// a cut at 1 s (30 steps of the nominal 1/30, a microsecond past the float dt's 30th step) landed
+// a step late; one at 1.0125 s landed at 1.0333 s instead of 1 s.
+TEST(StepEdges, ACutAndAPushEndOffTheGridTakeEffectAtTheNearestStepEdge) {
+    const float dt = 1.0f / 30.0f;
+    for (double cut : {1.0, 1.0125, 1.025}) {
+        WindDef w = still();
+        w.vector = glm::vec3(1, 0, 0);
+        w.cutAt = cut;
+        Wind wind = createWind(w);
+        const double nearest = std::round(cut / double(dt)) * double(dt);
+        for (int64_t k = 0; k < 40; ++k) {
+            const double t = stepStartTime(k, dt);
+            const bool blows = t < nearest - 0.5 * double(dt);
+            EXPECT_EQ(stepWind(wind, t, dt).x, blows ? 1.0f : 0.0f) << "cut " << cut << ", step at " << t;
+        }
+        ForcesDef forces;
+        forces.pushes = {{0.5, cut, glm::vec3(0.0f), glm::vec3(1, 0, 0)}};
+        for (int64_t k = 0; k < 40; ++k) {
+            const double t = stepStartTime(k, dt);
+            const bool pushes = t > 0.5 - 0.5 * double(dt) && t < nearest - 0.5 * double(dt);
+            EXPECT_EQ(pushSum(forces, t, dt).x, pushes ? 1.0f : 0.0f) << "push end " << cut << ", step at " << t;
+        }
+    }
+}
+
+FROND_ON_EVERY_CPU_PATH(SimContact);
+
+}  // namespace
+}  // namespace frond
