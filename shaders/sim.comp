@@ -153,11 +153,11 @@ float restoreAxis(inout Axis a, float target, AxisConstants k, float dt) {
     float sign_ = a.force >= 0.0 ? 1.0 : -1.0;
     float remaining = (target - a.base) * sign_;
     float speed = k.start + k.growth * a.timer;
-    if (remaining <= 0.0) {
+    if (remaining <= 0.0) {  // reached at the step's start (tc = 0): the whole step oscillates
         a.force = sign_ * d0 * speed;
         a.mode = FROND_AXIS_OSCILLATION;
-        a.timer = 0.0;
-        return a.base;
+        a.timer = dt;
+        return a.base + oscillationOffset(a.force, a.timer, k.speed, k.totalTime);
     }
     float span = clamp(k.restoreTime - a.timer, 0.0, dt);
     float move = d0 * span * (speed + 0.5 * k.growth * span);

@@ -246,7 +246,11 @@ struct Axis {
 // deflection reaches the target is split at the crossing time tc, the root of
 //   (growth / 2) tc^2 + (start + growth t) tc = remaining / |d0|,
 // and the rest of the step is spent in oscillation mode with rF = the speed at tc (4.2).
-// A target that moved past the segment has been reached (tc = 0). A still target is reached at
+// A target that moved past the segment was reached at the step's start (tc = 0), so the whole
+// step oscillates, as the limit of an arrival with tc -> 0 does: were it to oscillate from the
+// next step instead, a rounding that moves the crossing across a step's start would delay the
+// whole oscillation by one dt (the compute path's leaf 9 lagged 0.034 rad for 2.7 s in
+// sphere_through_plant from exactly this). A still target is reached at
 // restoreTime. A target that the parents' motion carries away is not chased for longer: at
 // restoreTime the axis oscillates anyway and its followed deflection closes the rest of the
 // gap, which bounds the settle time.
@@ -275,9 +279,7 @@ HWY_INLINE void restoreAxis(D d, Axis<D>& a, Vec<D> target, const AxisK<D>& k, M
     const Mask<D> continues = hn::And(hn::AndNot(reached, goesOn), restoring);
     a.base = IfThenElse(continues, moved, IfThenElse(switches, base, a.base));
     a.force = IfThenElse(switches, Mul(Mul(sign, d0), Add(speed, Mul(k.growth, tc))), a.force);
-    a.timer = IfThenElse(continues, Add(a.timer, k.dt),
-                         IfThenElse(hn::And(reached, restoring), zero,
-                                    IfThenElse(switches, hn::Max(Sub(k.dt, tc), zero), a.timer)));
+    a.timer = IfThenElse(continues, Add(a.timer, k.dt), IfThenElse(switches, hn::Max(Sub(k.dt, tc), zero), a.timer));
     a.mode = IfThenElse(switches, two, a.mode);
 }
 

@@ -3,6 +3,8 @@
 // read back, the stem's and leaf's tips compared. The fixture fails on any validation message,
 // synchronization validation included (engine/gpu/context.cpp turns it on).
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -344,6 +346,79 @@ INSTANTIATE_TEST_SUITE_P(Scenes, FigureScenesOnDevice,
                                            "figure12_y_wind.json", "figure13_restoration.json",
                                            "figure14_random_wind.json", "push_mid_stem.json", "rain.json",
                                            "sphere_through_plant.json"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                             std::string name = p.param;
+                             name = name.substr(0, name.find('.'));
+                             name.erase(std::remove(name.begin(), name.end(), '_'), name.end());
+                             return name;
+                         });
+
+// Every segment of every plant on the compute path against the scalar reference, through each
+// figure and force scene for its whole length at the scene's frame rate, read back every frame:
+// not only the two tips the trace shows. The tips' bound holds for every segment's tip
+// (kTipTolerance, a tenth of a millimetre: under a pixel for a plant that fills a 4K frame),
+// and every segment's frame points within kFrameTolerance of the reference's (docs/
+// motion-model.md, "The compute path", says where both come from).
+constexpr float kFrameTolerance = 1e-4f;  // rad
+
+// The angle between two unit quaternions' rotations, accurate for small angles.
+float rotationAngle(const glm::quat& a, const glm::quat& b) {
+    const glm::vec4 u(a.x, a.y, a.z, a.w), v(b.x, b.y, b.z, b.w);
+    const float sign = glm::dot(u, v) < 0.0f ? -1.0f : 1.0f;
+    return 4.0f * std::asin(std::min(1.0f, 0.5f * glm::length(u - sign * v)));
+}
+
+class EverySegmentOnDevice : public SimCompute, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(EverySegmentOnDevice, EverySegmentMatchesTheScalarPath) {
+    const std::filesystem::path file = std::filesystem::path(__FILE__).parent_path() / "../../scenes" / GetParam();
+    Result<Scene> loaded = loadScene(file.string());
+    ASSERT_TRUE(loaded) << loaded.error();
+    Scene scene = *loaded;
+    scene.pose.kind = PoseKind::Sim;
+    start(scene);
+    float worstTip = 0.0f, worstFrame = 0.0f, moved = 0.0f;
+    int worstSegment = -1;
+    double worstTime = 0.0;
+    std::vector<std::vector<glm::vec3>> rest;
+    for (const SimState& st : reference.motion.sims) {
+        rest.emplace_back();
+        for (size_t s = 0; s < st.worldFrame.size(); ++s) rest.back().push_back(segmentTipPosition(st, int(s)));
+    }
+    for (int f = 0; f < std::max(scene.render.frames, 2); ++f) {
+        frame(1.0 / double(scene.render.fps), 1 << 20);
+        gpu::readSimState(ctx, renderer.sim, player.stage);
+        for (size_t i = 0; i < reference.motion.sims.size(); ++i) {
+            const SimState& a = reference.motion.sims[i];
+            const SimState& b = player.stage.motion.sims[i];
+            for (size_t s = 1; s < a.worldFrame.size(); ++s) {
+                const glm::vec3 tip = segmentTipPosition(a, int(s));
+                const float off = glm::length(tip - segmentTipPosition(b, int(s)));
+                const float turn = rotationAngle(a.worldFrame[s], b.worldFrame[s]);
+                moved = std::max(moved, glm::length(tip - rest[i][s]));
+                if (off > worstTip || turn > worstFrame) {
+                    worstSegment = int(s);
+                    worstTime = reference.motion.time;
+                }
+                worstTip = std::max(worstTip, off);
+                worstFrame = std::max(worstFrame, turn);
+            }
+        }
+    }
+    EXPECT_LE(worstTip, kTipTolerance) << GetParam() << ": segment " << worstSegment << " at " << worstTime << " s";
+    EXPECT_LE(worstFrame, kFrameTolerance) << GetParam() << ": segment " << worstSegment << " at " << worstTime << " s";
+    std::printf("%s: worst segment tip %.3g m, frame %.3g rad (segment %d at %.3f s), moved %.3g m\n", GetParam(),
+                worstTip, worstFrame, worstSegment, worstTime, moved);
+    if (glm::length(scene.wind.vector) > 0.0f || scene.wind.randomised || !scene.forces.empty()) {
+        EXPECT_GT(moved, 1e-3f) << "nothing moved, so nothing was compared";
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, EverySegmentOnDevice,
+                         ::testing::Values("default.json", "figure02_droop.json", "figure11_x_wind.json",
+                                           "figure12_y_wind.json", "figure13_restoration.json",
+                                           "figure14_random_wind.json", "push_mid_stem.json", "rain.json",
+                                           "sphere_through_plant.json", "sphere_through_field.json"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                              std::string name = p.param;
                              name = name.substr(0, name.find('.'));
