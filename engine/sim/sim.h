@@ -32,11 +32,15 @@ struct SimDef {
     RigidityDef leaf = defaultRigidityDef(PartKind::Leaf);
     float gravity = 1.0f;               // wind units, along model -Y on every segment (2.3)
     float windResponseTime = 0.1f;      // s: time constant with which a segment follows its target
-    float restorationWindDrop = 0.1f;   // wind units: a wind falling faster than the plant
-                                        // follows (windResponseTime), by more than this, is cut
-    float restorationThreshold = 0.05f; // rad over a whole part: on a drop, the axes whose target
+    float restorationWindDrop = 0.01f;  // wind units: a wind falling faster than the plant
+                                        // follows (windResponseTime), by more than this, is cut;
+                                        // small, so that restoration grows from near zero with
+                                        // the drop rather than switching on (docs/motion-model.md)
+    float restorationThreshold = 1e-4f; // rad over a whole part: on a drop, the axes whose target
                                         // moved toward rest by more than this (per segment:
-                                        // times 1 / segmentsPerPart) enter restoration mode
+                                        // times 1 / segmentsPerPart) enter restoration mode; a
+                                        // numerical floor only (it also floors |d0|, which the
+                                        // crossing time divides by)
     float restorationStart = 1.0f;      // 1/s: initial restoration speed per unit of deflection
     float restorationGrowth = 20.0f;    // 1/s^2 per unit rigidity: linear growth of that speed
     float oscillationSpeed = 0.078f;    // s * sqrt(rigidity): `speed` = this / sqrt(rigidity)

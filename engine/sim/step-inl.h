@@ -287,6 +287,9 @@ HWY_INLINE void restoreAxis(D d, Axis<D>& a, Vec<D> target, const AxisK<D>& k, M
 // approaches the target exponentially, base += (target - base) alpha with alpha = followFactor.
 // Restoration starts in the step where the wind dropped for the axes whose target now lies
 // toward rest by more than the threshold, from what is shown, so the motion stays continuous.
+// The threshold is a numerical floor (1e-4 rad over a part by default), not a switch: it also
+// floors the start force |d0| only so that the crossing time's remaining / |d0| stays finite,
+// so a small drop restores and oscillates in proportion to its size (issue 18).
 // Targets that move because the parents move are only followed: a parent's swing must not
 // restart its children, or restoration would cascade down the chain without end.
 template <class D>
