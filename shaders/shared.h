@@ -110,6 +110,8 @@ struct SimSegmentConstants {
     vec4 frame;             // Segment::frame, F_s (skin.h)
     vec4 origin;            // xyz Segment::origin, o_s
     vec4 restGravity;       // xyz SimState::restGravity
+    float windGain;         // SimState::windGain: 1 + the leaf load a stem segment carries, 1 on leaves
+    float gainUnused[3];
 };
 
 // A variant's constants: SimState's scalars, and its AxisTiming per kind ([0] stems, [1] leaves).

@@ -225,7 +225,7 @@ void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropp
     vec4 tracker = quatMul(state[first + uint(parent)].worldFrame, constants[c].relativeFrame);
     bool dropped = windDropped;
     bool ride = false;
-    vec3 segmentWind = wind;
+    vec3 segmentWind = wind * constants[c].windGain;  // the leaf load it carries (stepSegment)
     if (forced) {
         vec3 pushed = state[g].externalForce.xyz;
         float heldExternal = state[g].heldExternal;

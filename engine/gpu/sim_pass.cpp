@@ -16,7 +16,7 @@ namespace {
 
 // The compute structs are shaders/shared.h's; tools/gpu-layout checks them against glslang's
 // layout at build time, and these pin what this file and forces.h rely on.
-static_assert(sizeof(SimSegmentConstants) == 128 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
+static_assert(sizeof(SimSegmentConstants) == 144 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
                   offsetof(SimSegmentConstants, restGravity) == 112,
               "SimSegmentConstants must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 && offsetof(SimVariant, totalTime) == 128,
@@ -77,6 +77,7 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
             c.frame = toVec4(seg.frame);
             c.origin = glm::vec4(seg.origin, 0.0f);
             c.restGravity = glm::vec4(st.restGravity[s], 0.0f);
+            c.windGain = st.windGain[s];
             constants.push_back(c);
         }
         SimVariant& out = variants[v];

@@ -95,6 +95,7 @@ BatchVariant createBatchVariant(const SimState& proto, const Skeleton* skeleton)
             c[kOrigin + size_t(i)] = origin[s][i];
             c[kRestGravity + size_t(i)] = proto.restGravity[s][i];
         }
+        c[kWindGain] = proto.windGain[s];
     }
     v.law = stepConstants(proto);
     v.windResponseTime = proto.windResponseTime;

@@ -98,6 +98,19 @@ void copySkeleton(SimState& st, const Skeleton& skeleton, std::span<const Part> 
         if (last && kind == PartKind::Stem && st.stemTip < 0) st.stemTip = static_cast<int>(s);
         if (last && kind == PartKind::Leaf && st.leafTip < 0) st.leafTip = static_cast<int>(s);
     }
+    // The leaf a stem segment carries: every leaf segment's length, summed into each segment
+    // below it (parents come before children, so one backward sweep). The paper's wind acts on
+    // each segment alone, so a stem with twenty leaves bent exactly as a bare one; here the
+    // leaves' catch loads the stem that holds them, in proportion to their length (issue 18,
+    // docs/motion-model.md "Leaf load").
+    std::vector<float> carried(n, 0.0f);
+    for (size_t s = n; s-- > 1;) {
+        if (st.isLeaf[s]) carried[s] += st.length[s];
+        carried[static_cast<size_t>(st.parent[s])] += carried[s];
+    }
+    st.windGain.assign(n, 1.0f);
+    for (size_t s = 1; s < n; ++s)
+        if (!st.isLeaf[s] && carried[s] > 0.0f) st.windGain[s] = 1.0f + def.leafLoad * carried[s];
 }
 
 // Skeleton errors are programming errors of the caller (segmentPlant makes valid ones) but are
@@ -160,6 +173,8 @@ std::optional<Error> validateSimDef(const SimDef& def) {
         return fieldError("sim.restorationStart", "a finite number >= 0", def.restorationStart);
     if (!positiveFinite(def.restorationGrowth))
         return fieldError("sim.restorationGrowth", "a finite number > 0", def.restorationGrowth);
+    if (!(std::isfinite(def.leafLoad) && def.leafLoad >= 0.0f && def.leafLoad <= 100.0f))
+        return fieldError("sim.leafLoad", "a finite number in 0..100", def.leafLoad);
     if (!positiveFinite(def.oscillationSpeed))
         return fieldError("sim.oscillationSpeed", "a finite number > 0", def.oscillationSpeed);
     if (def.oscillationCycles < 1 || def.oscillationCycles > 100)

@@ -45,6 +45,10 @@ struct SimDef {
     float restorationGrowth = 20.0f;    // 1/s^2 per unit rigidity: linear growth of that speed
     float oscillationSpeed = 0.078f;    // s * sqrt(rigidity): `speed` = this / sqrt(rigidity)
     int oscillationCycles = 3;          // totalTime = cycles * 2 pi * speed (ends at rest)
+    float leafLoad = 0.1f;              // per metre of leaf carried: a stem segment's effective wind
+                                        // is the wind times 1 + leafLoad * (length of leaf, m,
+                                        // hanging from it or from any segment above it), so the
+                                        // stem takes some of the wind its leaves catch; 0: none
     float dt = 1.0f / 120.0f;           // s, fixed timestep
 };
 
@@ -91,6 +95,7 @@ struct SimState {
     std::vector<float> length;
     std::vector<glm::vec3> inverseRigidity; // 1 / rigidity per local axis (2.2)
     std::vector<glm::vec3> restDeflection;  // the gravity-drooped rest shape (2.3)
+    std::vector<float> windGain;            // 1 + leafLoad * leaf length carried (stems), 1 (leaves)
     // Advanced by stepSim.
     std::vector<glm::vec3> deflection;      // what restoration and following move (no oscillation)
     std::vector<glm::vec3> shown;           // the deflection shown this step: `deflection` plus

@@ -354,7 +354,10 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
     const Mat3<D> r = toMatrix(d, mul(st.previousFrame(d, st.parent(s)), relative));
     const glm::vec3 invRigidity = st.inverseRigidity(s);
     const bool leaf = st.isLeaf(s);
-    Vec<D> wind[3] = {windIn[0], windIn[1], windIn[2]};
+    // The plant's wind times the leaf load the segment carries (1 on leaves and bare stems:
+    // exact), before any force of the segment's own is added.
+    const Vec<D> gain = hn::Set(d, st.windGain(s));
+    Vec<D> wind[3] = {hn::Mul(windIn[0], gain), hn::Mul(windIn[1], gain), hn::Mul(windIn[2], gain)};
     Vec<D> gravity[3];
     effectiveGravity(d, r, law.gravity, invRigidity, gravity);
     if constexpr (kForced) {

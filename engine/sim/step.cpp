@@ -38,6 +38,7 @@ struct PlantStore {
     glm::vec3 inverseRigidity(size_t s) const { return st.inverseRigidity[s]; }
     glm::vec3 rest(size_t s) const { return st.restDeflection[s]; }
     glm::vec3 restGravity(size_t s) const { return st.restGravity[s]; }
+    float windGain(size_t s) const { return st.windGain[s]; }
 
     float* at(size_t s, size_t field) {
         const int a = int(field % 3);
@@ -104,6 +105,7 @@ struct LaneStore {
     glm::vec3 inverseRigidity(size_t s) const { return vec3At(s, kInverseRigidity); }
     glm::vec3 rest(size_t s) const { return vec3At(s, kRest); }
     glm::vec3 restGravity(size_t s) const { return vec3At(s, kRestGravity); }
+    float windGain(size_t s) const { return constants(s)[kWindGain]; }
 
     float* at(size_t s, size_t field) const { return state + (s * kStateFloats + field) * W + lane; }
     float* previousAt(size_t s) const { return scratch + (s * kScratchFloats + kPreviousFrame) * W + lane; }

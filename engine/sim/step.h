@@ -42,7 +42,8 @@ enum : size_t {
     kFrameConjugate = 13,  // F_s^-1, w x y z
     kOrigin = 17,          // o_s
     kRestGravity = 20,     // SimState::restGravity
-    kVariantFloats = 23,
+    kWindGain = 23,        // SimState::windGain
+    kVariantFloats = 24,
 };
 
 // Per segment of a batch, each SimBatch::width floats (SimBatch::state); the field names of the
