@@ -112,6 +112,7 @@ struct SimSegmentConstants {
     vec4 restGravity;       // xyz SimState::restGravity
     float windGain;         // SimState::windGain: 1 + the leaf load a stem segment carries, 1 on leaves
     float gainUnused[3];
+    vec4 flutterPhase;      // SimState::flutterPhase: (cos p1, sin p1, cos p2, sin p2), zero on stems
 };
 
 // A variant's constants: SimState's scalars, and its AxisTiming per kind ([0] stems, [1] leaves).
@@ -121,7 +122,8 @@ struct SimVariant {
     float restorationThreshold;
     float restorationStart;
     float restorationWindDrop;
-    float unused[3];
+    float flutter;          // SimState::flutter
+    float unused[2];
     vec4 growth[2];
     vec4 restoreTime[2];
     vec4 speed[2];
@@ -146,6 +148,7 @@ struct SimStep {
     uint firstRecord;
     uint recordCount;
     uint unused[2];
+    vec4 flutterWave;       // engine/sim flutterWave at the step's start, this plant's clock
 };
 
 // forces.h ForceRecord as the shader reads it (static_assert in sim_pass.cpp).

@@ -116,6 +116,9 @@ vec4 rotationFromDeflection(vec3 c) {
     return renormalise(vec4(x1 * w2 + y1 * z2, y1 * w2 - x1 * z2, w1 * z2, w1 * w2));
 }
 
+// The plant's flutterWave for the step being taken (SimStep::flutterWave), set by stepPlant.
+vec4 stepFlutterWave;
+
 // Algorithm 1 and the targets of Algorithms 2 and 3 (sim.cpp's computeTargets): the target
 // deflection of segment c under `wind` with tracker `tracker`.
 // A segment that rides a push takes gravity through its rest tracker (forces.h).
@@ -130,6 +133,14 @@ vec3 computeTargets(uint c, uint v, vec4 tracker, vec3 wind, bool ride) {
     vec3 rotatedTarget = vec3(0.0, 0.0, 1.0) + f * (effectiveWind + effectiveGravity);
     vec2 swing = pitchYawTarget(rotatedTarget);
     float roll = constants[c].isLeaf != 0u ? rollTarget(f * effectiveWind) : 0.0;
+    if (constants[c].isLeaf != 0u && variants[v].flutter != 0.0) {  // step-inl.h's addFlutter
+        vec4 w = stepFlutterWave, ph = constants[c].flutterPhase;
+        float amplitude = variants[v].flutter * length(f * effectiveWind);
+        float pitch = 0.5 * ((w.x * ph.x + w.y * ph.y) + (w.z * ph.z + w.w * ph.w));
+        float twist = 0.5 * ((w.y * ph.x - w.x * ph.y) + (w.w * ph.z - w.z * ph.w));
+        swing.y += amplitude * pitch;
+        roll += amplitude * twist;
+    }
     return vec3(swing, roll);
 }
 
@@ -412,6 +423,7 @@ float resolveColliders(uint first, uint count, uint constantBase, uint firstReco
 void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint step) {
     SimStep stepInput = steps[p * sc.steps + step];
     vec3 wind = stepInput.wind.xyz;
+    stepFlutterWave = stepInput.flutterWave;
     uint firstRecord = stepInput.firstRecord, recordCount = stepInput.recordCount;
     bool forced = plantInfo[p].forced != 0u;
     if (forced) applyRecords(first, count, constantBase, firstRecord, recordCount);

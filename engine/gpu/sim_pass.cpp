@@ -16,14 +16,14 @@ namespace {
 
 // The compute structs are shaders/shared.h's; tools/gpu-layout checks them against glslang's
 // layout at build time, and these pin what this file and forces.h rely on.
-static_assert(sizeof(SimSegmentConstants) == 144 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
+static_assert(sizeof(SimSegmentConstants) == 160 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
                   offsetof(SimSegmentConstants, restGravity) == 112,
               "SimSegmentConstants must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 && offsetof(SimVariant, totalTime) == 128,
               "SimVariant must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimPlant) == 96 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, heldWind) == 80,
               "SimPlant must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(SimStep) == 32 && offsetof(SimStep, firstRecord) == 16, "SimStep: std430 (shaders/shared.h)");
+static_assert(sizeof(SimStep) == 48 && offsetof(SimStep, firstRecord) == 16, "SimStep: std430 (shaders/shared.h)");
 static_assert(sizeof(SimSegmentState) == 176 && offsetof(SimSegmentState, mode) == 64 &&
                   offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, externalForce) == 144 &&
                   offsetof(SimSegmentState, heldExternal) == 160 && offsetof(SimSegmentState, turned) == 172,
@@ -78,6 +78,7 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
             c.origin = glm::vec4(seg.origin, 0.0f);
             c.restGravity = glm::vec4(st.restGravity[s], 0.0f);
             c.windGain = st.windGain[s];
+            c.flutterPhase = st.flutterPhase[s];
             constants.push_back(c);
         }
         SimVariant& out = variants[v];
@@ -86,6 +87,7 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
         out.restorationThreshold = st.restorationThreshold;
         out.restorationStart = st.restorationStart;
         out.restorationWindDrop = st.restorationWindDrop;
+        out.flutter = st.flutter;
         for (int k = 0; k < 2; ++k) {
             out.growth[k] = glm::vec4(st.timing[k].growth, 0.0f);
             out.restoreTime[k] = glm::vec4(st.timing[k].restoreTime, 0.0f);
@@ -123,7 +125,15 @@ void writeSteps(const SimPass& pass, SimSlot& slot) {
     const size_t n = size_t(pass.plantCount) * slot.steps;
     for (size_t i = 0; i < n; ++i) {
         const uint32_t records = std::bit_cast<uint32_t>(slot.winds[i].w);
-        out[i] = SimStep{glm::vec4(glm::vec3(slot.winds[i]), 0.0f), records & 0xffffu, records >> 16, {0, 0}};
+        out[i] = SimStep{glm::vec4(glm::vec3(slot.winds[i]), 0.0f), records & 0xffffu, records >> 16, {0, 0}, {}};
+    }
+    if (!pass.flutters) return;
+    // Flutter's phase per plant and step, in double on the CPU as stepSim takes it.
+    for (uint32_t p = 0; p < pass.plantCount; ++p) {
+        for (uint32_t k = 0; k < slot.steps; ++k) {
+            const double t = pass.flutterClock + double(pass.flutterSteps + k) * double(pass.dt);
+            out[size_t(p) * slot.steps + k].flutterWave = flutterWave(t, pass.flutterOffset[p]);
+        }
     }
 }
 
@@ -235,6 +245,11 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
     }
     uploadBuffer(ctx, pass.commandPool, pass.state, state.data(), pass.state.size);
     std::vector<SimPlant> plants = plantRecords(stage, pass.constantBase);
+    pass.flutterClock = stage.motion.time;  // the next step's start
+    pass.flutterSteps = 0;
+    pass.flutters = !stage.motion.sims.empty() && stage.motion.sims[0].flutter != 0.0f;
+    pass.flutterOffset.assign(std::max<size_t>(stage.plants.size(), 1), 0.0f);
+    for (size_t i = 0; i < stage.plants.size(); ++i) pass.flutterOffset[i] = stage.motion.sims[i].flutterOffset;
     for (size_t i = 0; i < stage.plants.size(); ++i) {
         plants[i].heldWind = stage.motion.sims[i].heldWind;
         plants[i].forced = stage.motion.sims[i].forced ? 1u : 0u;
@@ -260,6 +275,7 @@ bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slotIndex) {
     if (!slot.prepared) return false;
     slot.prepared = false;
     writeSteps(pass, slot);
+    pass.flutterSteps += slot.steps;
     // Before: the previous dispatch's writes of the state (and of this slot's matrices, two
     // frames ago) and the copies of the state must be done and visible; the vertex shader's
     // reads of this slot's matrices by its previous frame must be done (write after read).

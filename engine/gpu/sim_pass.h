@@ -39,6 +39,12 @@ struct SimPass {
     uint32_t plantCount = 0, segmentCount = 0;
     uint32_t maxSteps = 0;                       // steps one frame can take (the winds' capacity)
     float dt = 0.0f, alpha = 0.0f;
+    // Flutter's clock (engine/sim flutterWave): the time of the next step when uploadSimState
+    // ran, the steps dispatched since, and each plant's SimState::flutterOffset.
+    double flutterClock = 0.0;
+    int64_t flutterSteps = 0;
+    bool flutters = false;
+    std::vector<float> flutterOffset;
 };
 
 // Steps per frame the pass is sized for when the caller has no better figure: 2 s at the

@@ -295,7 +295,7 @@ bool readMotion(Reader& r, const json& j, Scene& scene) {
     const std::string p = "motion";
     SimDef& d = scene.motion;
     if (!r.object(j, p, {"stem", "leaf", "gravity", "dt", "response_time", "oscillation_cycles", "sim",
-                       "leaf_load"}))
+                       "leaf_load", "flutter"}))
         return false;
     if (j.contains("sim")) {
         const json& k = j["sim"];
@@ -308,7 +308,8 @@ bool readMotion(Reader& r, const json& j, Scene& scene) {
            r.number(j, "dt", p, d.dt, 1e-5, double(kMaxDt)) &&
            r.number(j, "response_time", p, d.windResponseTime, 1e-4, 100.0) &&
            r.integer(j, "oscillation_cycles", p, d.oscillationCycles, 1, 100) &&
-           r.number(j, "leaf_load", p, d.leafLoad, 0.0, 100.0);
+           r.number(j, "leaf_load", p, d.leafLoad, 0.0, 100.0) &&
+           r.number(j, "flutter", p, d.flutter, 0.0, 10.0);
 }
 
 bool readWind(Reader& r, const json& j, Scene& scene) {

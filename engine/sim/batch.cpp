@@ -51,6 +51,8 @@ void widen(SimBatch& b) {
     spread(b.placement, false);
     spread(b.forces, false);
     std::fill(b.heldWind + 1, b.heldWind + kBatchLanes, b.heldWind[0]);
+    std::fill(b.time + 1, b.time + kBatchLanes, b.time[0]);
+    std::fill(b.flutterOffset + 1, b.flutterOffset + kBatchLanes, b.flutterOffset[0]);
     b.width = kBatchLanes;
     for (uint32_t l = 1; l < kBatchLanes; ++l) setLanePlacement(b, l, glm::mat4(1.0f));
 }
@@ -96,6 +98,7 @@ BatchVariant createBatchVariant(const SimState& proto, const Skeleton* skeleton)
             c[kRestGravity + size_t(i)] = proto.restGravity[s][i];
         }
         c[kWindGain] = proto.windGain[s];
+        for (int i = 0; i < 4; ++i) c[kFlutterPhase + size_t(i)] = proto.flutterPhase[s][i];
     }
     v.law = stepConstants(proto);
     v.windResponseTime = proto.windResponseTime;
@@ -142,6 +145,8 @@ void loadLane(SimBatch& b, uint32_t lane, const SimState& st) {
         stateAt(b, s, kFrame + 3)[lane] = w.z;
     }
     b.heldWind[lane] = st.heldWind;
+    b.time[lane] = st.time;
+    b.flutterOffset[lane] = st.flutterOffset;
     if (!st.forced) return;
     loadLaneForces(b, lane, st);
     for (size_t s = 0; s < b.variant->segments; ++s) {
@@ -175,6 +180,7 @@ void storeLane(const SimBatch& b, uint32_t lane, SimState& st) {
     // What stepSim would have left in its outputs, from the shown deflection.
     kernel::localRotations(st);
     st.heldWind = b.heldWind[lane];
+    st.time = b.time[lane];
     if (!st.forced || b.forces.empty()) return;
     for (size_t s = 0; s < b.variant->segments; ++s) {
         st.contact[s] = uint8_t(forceAt(b, s, kContact)[lane] > 0.0f);
@@ -190,9 +196,16 @@ int stepBatch(SimBatch& b, std::span<const glm::vec3> winds, float dt) {
         if (!(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z))) return int(l);
     }
     alignas(64) float wind[3 * kBatchLanes] = {};
-    for (uint32_t l = 0; l < b.lanes; ++l)
+    alignas(64) float wave[4 * kBatchLanes] = {};
+    const bool flutters = b.variant->law.flutter != 0.0f;
+    for (uint32_t l = 0; l < b.lanes; ++l) {
         for (int i = 0; i < 3; ++i) wind[size_t(i) * b.width + l] = winds[l][i];
-    const StepArgs args{b.variant.get(), b.state.data(), b.scratch.data(), wind, b.heldWind,
+        if (!flutters) continue;
+        const glm::vec4 w = flutterWave(b.time[l], b.flutterOffset[l]);
+        for (int i = 0; i < 4; ++i) wave[size_t(i) * b.width + l] = w[i];
+    }
+    for (uint32_t l = 0; l < b.lanes; ++l) b.time[l] += double(dt);
+    const StepArgs args{b.variant.get(), b.state.data(), b.scratch.data(), wind, wave, b.heldWind,
                         b.forces.empty() ? nullptr : b.forces.data(), b.lanes, b.width,
                         followFactor(dt, b.variant->windResponseTime), dt};
     kernel::stepLanes(args);
@@ -228,9 +241,9 @@ PlantStepper::PlantStepper(SimState& state, SimPath path) : state_(&state), path
 bool PlantStepper::step(glm::vec3 wind, float dt) {
     if (path_ != SimPath::Batched) return stepSim(*state_, wind, dt);
     if (state_->forced) loadLaneForces(batch_, 0, *state_);
+    batch_.time[0] = state_->time;  // the state's clock, which a trace may have set
     if (stepBatch(batch_, std::span<const glm::vec3>(&wind, 1), dt) >= 0) return false;
-    storeLane(batch_, 0, *state_);
-    state_->time += double(dt);
+    storeLane(batch_, 0, *state_);  // its time advanced by the step, as stepSim's
     return true;
 }
 

@@ -57,6 +57,8 @@ struct SimBatch {
     std::vector<float> forces;       // [segment][6][width]: SimState's external, ride, contact
                                      // and heldExternal; empty until a lane has forces
     float heldWind[kBatchLanes] = {};
+    double time[kBatchLanes] = {};          // each lane's SimState::time, advanced by stepBatch
+    float flutterOffset[kBatchLanes] = {};  // each lane's SimState::flutterOffset
 };
 
 // A batch of `lanes` plants of `variant`, each in `prototype`'s state (createSim's: at rest)

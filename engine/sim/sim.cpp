@@ -15,6 +15,17 @@ namespace frond {
 namespace {
 
 constexpr float kTwoPi = 6.28318530718f;
+constexpr double kTwoPiDouble = 6.283185307179586;
+
+// A 32-bit integer hash (the finaliser of MurmurHash3): flutter's phases and clock offsets.
+uint32_t hashBits(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x85ebca6bu;
+    x ^= x >> 13;
+    x *= 0xc2b2ae35u;
+    x ^= x >> 16;
+    return x;
+}
 
 std::optional<Error> fieldError(const char* field, const char* rule, double value) {
     char buffer[160];
@@ -108,6 +119,15 @@ void copySkeleton(SimState& st, const Skeleton& skeleton, std::span<const Part> 
         if (st.isLeaf[s]) carried[s] += st.length[s];
         carried[static_cast<size_t>(st.parent[s])] += carried[s];
     }
+    // Each leaf's two flutter phases, from a hash of its part: the same plant flutters the same
+    // way every run, and its leaves out of step with each other.
+    st.flutterPhase.assign(n, glm::vec4(0.0f));
+    for (size_t s = 1; s < n; ++s) {
+        if (!st.isLeaf[s]) continue;
+        const uint32_t h = hashBits(0x9e3779b9u ^ static_cast<uint32_t>(skeleton.segments[s].part));
+        const double p1 = kTwoPiDouble * double(h & 0xffffu) / 65536.0, p2 = kTwoPiDouble * double(h >> 16) / 65536.0;
+        st.flutterPhase[s] = glm::vec4(float(std::cos(p1)), float(std::sin(p1)), float(std::cos(p2)), float(std::sin(p2)));
+    }
     st.windGain.assign(n, 1.0f);
     for (size_t s = 1; s < n; ++s)
         if (!st.isLeaf[s] && carried[s] > 0.0f) st.windGain[s] = 1.0f + def.leafLoad * carried[s];
@@ -173,6 +193,8 @@ std::optional<Error> validateSimDef(const SimDef& def) {
         return fieldError("sim.restorationStart", "a finite number >= 0", def.restorationStart);
     if (!positiveFinite(def.restorationGrowth))
         return fieldError("sim.restorationGrowth", "a finite number > 0", def.restorationGrowth);
+    if (!(std::isfinite(def.flutter) && def.flutter >= 0.0f && def.flutter <= 10.0f))
+        return fieldError("sim.flutter", "a finite number in 0..10", def.flutter);
     if (!(std::isfinite(def.leafLoad) && def.leafLoad >= 0.0f && def.leafLoad <= 100.0f))
         return fieldError("sim.leafLoad", "a finite number in 0..100", def.leafLoad);
     if (!positiveFinite(def.oscillationSpeed))
@@ -206,6 +228,8 @@ Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts
     st.restorationThreshold = def.restorationThreshold * st.segmentFraction;
     st.restorationStart = def.restorationStart;
     st.restorationWindDrop = def.restorationWindDrop;
+    st.flutter = def.flutter;
+    setFlutterClock(st, 0);
     st.restDeflection.assign(n, glm::vec3(0.0f));
     st.local.assign(n, glm::quat(1, 0, 0, 0));
     st.mode.assign(n, {AxisMode::None, AxisMode::None, AxisMode::None});
@@ -237,6 +261,7 @@ StepConstants stepConstants(const SimState& st) {
     k.restorationThreshold = st.restorationThreshold;
     k.restorationStart = st.restorationStart;
     k.restorationWindDrop = st.restorationWindDrop;
+    k.flutter = st.flutter;
     return k;
 }
 
@@ -252,6 +277,21 @@ bool stepSim(SimState& st, glm::vec3 wind, float dt) {
     kernel::stepPlant(st, wind, dt, followFactor(dt, st.windResponseTime));
     st.time += static_cast<double>(dt);
     return true;
+}
+
+// A plant's clock offset: up to 60 s, so that its flutter is unrelated to its neighbours'.
+void setFlutterClock(SimState& st, uint32_t plant) {
+    st.flutterOffset = 60.0f * float(hashBits(plant * 0x27d4eb2fu + 0x165667b1u) >> 8) / 16777216.0f;
+}
+
+glm::vec4 flutterWave(double time, float offset) {
+    const double t = time + double(offset);
+    double a[2];
+    for (int k = 0; k < 2; ++k) {
+        const double cycles = t * kFlutterHz[k];
+        a[k] = kTwoPiDouble * (cycles - std::floor(cycles));
+    }
+    return glm::vec4(float(std::sin(a[0])), float(std::cos(a[0])), float(std::sin(a[1])), float(std::cos(a[1])));
 }
 
 void enableForces(SimState& st) {

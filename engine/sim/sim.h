@@ -45,6 +45,10 @@ struct SimDef {
     float restorationGrowth = 20.0f;    // 1/s^2 per unit rigidity: linear growth of that speed
     float oscillationSpeed = 0.078f;    // s * sqrt(rigidity): `speed` = this / sqrt(rigidity)
     int oscillationCycles = 3;          // totalTime = cycles * 2 pi * speed (ends at rest)
+    float flutter = 0.5f;               // leaf flutter in steady wind: a torsion (roll) and pitch
+                                        // jitter on each leaf segment's target of this times the
+                                        // segment's scaled effective wind (docs/motion-model.md,
+                                        // "Flutter"); 0: none, bit for bit
     float leafLoad = 0.1f;              // per metre of leaf carried: a stem segment's effective wind
                                         // is the wind times 1 + leafLoad * (length of leaf, m,
                                         // hanging from it or from any segment above it), so the
@@ -64,6 +68,12 @@ std::optional<Error> validateSimDef(const SimDef& def);
 float settleTime(const SimDef& def);
 
 enum class AxisMode : uint8_t { None, Restoration, Oscillation };
+
+// Flutter's two sinusoids (Hz), incommensurate so that their sum does not repeat within a scene.
+inline constexpr double kFlutterHz[2] = {1.7, 2.9};
+// (sin a1, cos a1, sin a2, cos a2) with a_k = 2 pi kFlutterHz[k] (time + offset), in double
+// before rounding, so that a plant's flutter is a function of simulated time alone.
+glm::vec4 flutterWave(double time, float offset);
 
 // Which implementation steps the motion model (--sim, scene key motion.sim). All three compute
 // the same motion: Scalar is stepSim, one plant and one segment at a time; Batched steps plants
@@ -96,6 +106,8 @@ struct SimState {
     std::vector<glm::vec3> inverseRigidity; // 1 / rigidity per local axis (2.2)
     std::vector<glm::vec3> restDeflection;  // the gravity-drooped rest shape (2.3)
     std::vector<float> windGain;            // 1 + leafLoad * leaf length carried (stems), 1 (leaves)
+    std::vector<glm::vec4> flutterPhase;    // leaves: (cos p1, sin p1, cos p2, sin p2) of the leaf's
+                                            // phases, a hash of its part; zero on stems
     // Advanced by stepSim.
     std::vector<glm::vec3> deflection;      // what restoration and following move (no oscillation)
     std::vector<glm::vec3> shown;           // the deflection shown this step: `deflection` plus
@@ -113,6 +125,8 @@ struct SimState {
     float gravity = 0.0f, windResponseTime = 0.1f, restorationThreshold = 0.0f;
     float restorationStart = 0.0f, restorationWindDrop = 0.1f;
     float heldWind = 0.0f;                  // wind magnitude the plant follows (drop detection)
+    float flutter = 0.0f;                   // SimDef::flutter
+    float flutterOffset = 0.0f;             // s added to `time` for this plant's flutter clock
     double time = 0.0;                      // s simulated
     int stemTip = -1, leafTip = -1;         // probe segments: the first stem's and leaf 0's tips
     // Forces other than wind and gravity (issue 10: pushes, colliders, rain), which
@@ -134,6 +148,10 @@ struct SimState {
 // Builds the state for `skeleton`, whose segments' `part` index `parts` (PlantMesh::parts), and
 // computes the rest shape from gravity and rigidity alone. The pose starts at rest.
 Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts, const SimDef& def);
+
+// Gives plant `plant` of a field its own flutter clock (SimState::flutterOffset, a hash of the
+// index), so that clones of one variant do not flutter in step. createSim's is plant 0's.
+void setFlutterClock(SimState& state, uint32_t plant);
 
 // Advances by dt seconds under `wind` (model space): the CPU kernel with one lane, on the
 // instruction set Highway picks. Returns false and leaves the state untouched when wind is not

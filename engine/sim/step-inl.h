@@ -198,9 +198,10 @@ HWY_INLINE void effectiveGravity(D d, const Mat3<D>& r, float gravity, glm::vec3
 // effective force scaled by (L/2) * f, f = L / part length. frond departs from the paper in the
 // factor f, which keeps the bend of a whole part independent of the segment count
 // (docs/motion-model.md). After dividing by L/2: v = (0, 0, 1) + f * (effectiveWind + gravity).
+// `windSize`, when given, receives |f * effectiveWind| (what flutter scales with).
 template <class D>
 HWY_INLINE void computeTargets(D d, const Mat3<D>& r, const Vec<D> wind[3], const Vec<D> gravity[3], float fraction,
-                               glm::vec3 invRigidity, bool leaf, Vec<D> target[3]) {
+                               glm::vec3 invRigidity, bool leaf, Vec<D> target[3], Vec<D>* windSize = nullptr) {
     using hn::Add, hn::Mul;
     Vec<D> ew[3], rotated[3];
     const Vec<D> f = hn::Set(d, fraction);
@@ -212,6 +213,27 @@ HWY_INLINE void computeTargets(D d, const Mat3<D>& r, const Vec<D> wind[3], cons
     rotated[2] = Add(hn::Set(d, 1.0f), rotated[2]);
     pitchYawTarget(d, rotated, target[0], target[1]);
     target[2] = leaf ? rollTarget(d, Mul(f, ew[0]), Mul(f, ew[1])) : hn::Zero(d);
+    if (windSize) {
+        const Vec<D> scaled[3] = {Mul(f, ew[0]), Mul(f, ew[1]), Mul(f, ew[2])};
+        *windSize = length<D>(scaled);
+    }
+}
+
+// Flutter (frond's, issue 18; the paper's leaves freeze in a steady wind): the leaf segment's
+// pitch (y) and roll (z) targets gain flutter * |f * effectiveWind| times
+//   n_pitch = (sin(a1 + p1) + sin(a2 + p2)) / 2,   n_roll = (cos(a1 + p1) + cos(a2 + p2)) / 2,
+// a_k = 2 pi kFlutterHz[k] (time + the plant's offset), p_k the leaf's phases. `wave` is
+// (sin a1, cos a1, sin a2, cos a2), once per lane and step; `phase` (cos p1, sin p1, cos p2,
+// sin p2), the leaf's constant; so a segment pays a few multiply-adds and no sine.
+template <class D>
+HWY_INLINE void addFlutter(D d, const Vec<D> wave[4], glm::vec4 phase, Vec<D> amplitude, Vec<D> target[3]) {
+    using hn::Add, hn::Mul, hn::Sub;
+    const Vec<D> c1 = hn::Set(d, phase.x), s1 = hn::Set(d, phase.y), c2 = hn::Set(d, phase.z), s2 = hn::Set(d, phase.w);
+    const Vec<D> half = hn::Set(d, 0.5f);
+    const Vec<D> pitch = Mul(half, Add(Add(Mul(wave[0], c1), Mul(wave[1], s1)), Add(Mul(wave[2], c2), Mul(wave[3], s2))));
+    const Vec<D> roll = Mul(half, Add(Sub(Mul(wave[1], c1), Mul(wave[0], s1)), Sub(Mul(wave[3], c2), Mul(wave[2], s2))));
+    target[1] = Add(target[1], Mul(amplitude, pitch));
+    target[2] = Add(target[2], Mul(amplitude, roll));
 }
 
 // The paper's damped cosine oF = (rF - t rF / T) cos(t / speed) read as the axis's angular
@@ -347,7 +369,7 @@ HWY_INLINE Vec<D> updateAxis(D d, Axis<D>& a, Vec<D> target, Vec<D> rest, const 
 // takes a collider's release as a drop too, and a segment riding a push takes gravity at rest.
 template <bool kForced, class D, class Store>
 HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alpha, float dt, size_t s,
-                            const Vec<D> windIn[3], Mask<D> dropped) {
+                            const Vec<D> windIn[3], const Vec<D> wave[4], Mask<D> dropped) {
     using namespace sim_layout;
     const glm::quat relativeFrame = st.relativeFrame(s);
     const Quat<D> relative = broadcast(d, relativeFrame);
@@ -377,7 +399,13 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
         }
     }
     Vec<D> target[3];
-    computeTargets(d, r, wind, gravity, law.segmentFraction, invRigidity, leaf, target);
+    if (leaf && law.flutter != 0.0f) {
+        Vec<D> windSize;
+        computeTargets(d, r, wind, gravity, law.segmentFraction, invRigidity, leaf, target, &windSize);
+        addFlutter(d, wave, st.flutterPhase(s), hn::Mul(hn::Set(d, law.flutter), windSize), target);
+    } else {
+        computeTargets(d, r, wind, gravity, law.segmentFraction, invRigidity, leaf, target);
+    }
 
     const int kind = leaf ? 1 : 0;
     const int axes = leaf ? 3 : 2;  // stems do not roll

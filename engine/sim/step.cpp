@@ -39,6 +39,7 @@ struct PlantStore {
     glm::vec3 rest(size_t s) const { return st.restDeflection[s]; }
     glm::vec3 restGravity(size_t s) const { return st.restGravity[s]; }
     float windGain(size_t s) const { return st.windGain[s]; }
+    glm::vec4 flutterPhase(size_t s) const { return st.flutterPhase[s]; }
 
     float* at(size_t s, size_t field) {
         const int a = int(field % 3);
@@ -106,6 +107,10 @@ struct LaneStore {
     glm::vec3 rest(size_t s) const { return vec3At(s, kRest); }
     glm::vec3 restGravity(size_t s) const { return vec3At(s, kRestGravity); }
     float windGain(size_t s) const { return constants(s)[kWindGain]; }
+    glm::vec4 flutterPhase(size_t s) const {
+        const float* c = constants(s) + kFlutterPhase;
+        return glm::vec4(c[0], c[1], c[2], c[3]);
+    }
 
     float* at(size_t s, size_t field) const { return state + (s * kStateFloats + field) * W + lane; }
     float* previousAt(size_t s) const { return scratch + (s * kScratchFloats + kPreviousFrame) * W + lane; }
@@ -133,8 +138,8 @@ struct LaneStore {
 
 template <bool kForced, class D, class Store>
 HWY_INLINE void stepSegments(D d, Store& st, size_t segments, const StepConstants& law, float alpha, float dt,
-                             const Vec<D> wind[3], Mask<D> dropped) {
-    for (size_t s = 1; s < segments; ++s) stepSegment<kForced>(d, st, law, alpha, dt, s, wind, dropped);
+                             const Vec<D> wind[3], const Vec<D> wave[4], Mask<D> dropped) {
+    for (size_t s = 1; s < segments; ++s) stepSegment<kForced>(d, st, law, alpha, dt, s, wind, wave, dropped);
 }
 
 // stepSim: pass 1 (stepSegment) from the frames of the previous step, then the forward pass,
@@ -148,8 +153,10 @@ void StepPlant(SimState& st, glm::vec3 wind, float dt, float alpha) {
     st.heldWind = hn::GetLane(held);
     PlantStore store{st};
     const size_t n = st.parent.size();
-    if (st.forced) stepSegments<true>(d, store, n, law, alpha, dt, w, dropped);
-    else stepSegments<false>(d, store, n, law, alpha, dt, w, dropped);
+    const glm::vec4 now = law.flutter != 0.0f ? flutterWave(st.time, st.flutterOffset) : glm::vec4(0.0f);
+    const Vec<One> wave[4] = {hn::Set(d, now.x), hn::Set(d, now.y), hn::Set(d, now.z), hn::Set(d, now.w)};
+    if (st.forced) stepSegments<true>(d, store, n, law, alpha, dt, w, wave, dropped);
+    else stepSegments<false>(d, store, n, law, alpha, dt, w, wave, dropped);
     for (size_t s = 1; s < n; ++s) {
         const Quat<One> frame = advanceFrame(d, broadcast(d, st.worldFrame[size_t(st.parent[s])]),
                                              broadcast(d, st.chainRotation[s]));
@@ -220,8 +227,10 @@ void StepLanesOf(const StepArgs& a) {
         Vec<D> held = hn::LoadU(d, a.heldWind + lane);
         const Mask<D> dropped = detectDrop(d, held, length<D>(wind), a.alpha, v.law.restorationWindDrop);
         hn::StoreU(held, d, a.heldWind + lane);
-        if (a.forces) stepSegments<true>(d, st, v.segments, v.law, a.alpha, a.dt, wind, dropped);
-        else stepSegments<false>(d, st, v.segments, v.law, a.alpha, a.dt, wind, dropped);
+        const Vec<D> wave[4] = {hn::LoadU(d, a.wave + lane), hn::LoadU(d, a.wave + W + lane),
+                                hn::LoadU(d, a.wave + 2 * W + lane), hn::LoadU(d, a.wave + 3 * W + lane)};
+        if (a.forces) stepSegments<true>(d, st, v.segments, v.law, a.alpha, a.dt, wind, wave, dropped);
+        else stepSegments<false>(d, st, v.segments, v.law, a.alpha, a.dt, wind, wave, dropped);
     }
 }
 

@@ -24,6 +24,7 @@ struct StepConstants {
     float totalTime[2][3] = {};
     float segmentFraction = 1.0f, gravity = 0.0f;
     float restorationThreshold = 0.0f, restorationStart = 0.0f, restorationWindDrop = 0.1f;
+    float flutter = 0.0f;
 };
 StepConstants stepConstants(const SimState& state);
 
@@ -43,7 +44,8 @@ enum : size_t {
     kOrigin = 17,          // o_s
     kRestGravity = 20,     // SimState::restGravity
     kWindGain = 23,        // SimState::windGain
-    kVariantFloats = 24,
+    kFlutterPhase = 24,    // SimState::flutterPhase
+    kVariantFloats = 28,
 };
 
 // Per segment of a batch, each SimBatch::width floats (SimBatch::state); the field names of the
@@ -72,6 +74,7 @@ struct StepArgs {
     float* state;
     float* scratch;
     const float* wind;  // [3][width]
+    const float* wave;  // [4][width]: each lane's flutterWave for this step
     float* heldWind;    // [kBatchLanes], SimBatch::heldWind
     float* forces;      // SimBatch::forces, or null when no lane has any
     uint32_t lanes, width;
@@ -89,7 +92,7 @@ struct MatrixArgs {
 
 // The best instruction set's kernels (HWY_DYNAMIC_DISPATCH).
 namespace kernel {
-void stepPlant(SimState& state, glm::vec3 wind, float dt, float alpha);  // stepSim after its checks
+void stepPlant(SimState& state, glm::vec3 wind, float dt, float alpha);  // stepSim after its checks (reads state.time)
 void restShape(SimState& state);       // createSim's rest deflections, frames and restGravity
 void localRotations(SimState& state);  // local and chainRotation from shown
 glm::quat deflectionRotation(glm::vec3 c);

@@ -400,6 +400,7 @@ Result<bool> createSims(Stage& s) {
     m.refusedAt.assign(s.plants.size(), -1.0);
     for (const PlantInstance& p : s.plants) {
         m.sims.push_back(perVariant[p.variant]);
+        setFlutterClock(m.sims.back(), uint32_t(m.sims.size() - 1));  // clones do not flutter in step
         // Placement is a turn R about +Y times a uniform scale s: world directions reach the
         // model frame through R^T = transpose(s R) / s.
         const glm::mat3 linear(p.placement);

@@ -35,6 +35,7 @@ constexpr double kFirstShare = 0.5;
 SimDef singleSegmentDef(PartKind kind, glm::vec3 rigidity) {
     SimDef def = defaultSimDef();
     def.gravity = 0.0f;
+    def.flutter = 0.0f;  // the paper's laws: flutter (frond's) is held to its own in sim_alive_test
     RigidityDef& r = kind == PartKind::Stem ? def.stem : def.leaf;
     r.profile = RigidityProfile::Constant;
     r.rigidity = rigidity;

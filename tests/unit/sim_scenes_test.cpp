@@ -72,7 +72,12 @@ TEST_P(FigureScenes, Figure12LeafTipsRiseAsYGrows) {
     const Scene scene = figureScene("figure12_y_wind.json");
     ASSERT_GT(scene.wind.rampTo.y, scene.wind.vector.y);
     ASSERT_EQ(scene.wind.rampTo.x, scene.wind.vector.x);
-    const SceneRun run = traceScene(scene);
+    // Every leaf's mean height rises with the scene as it is, flutter included; leaf 0 alone
+    // rises at every sample under the paper's law, without flutter, whose jitter of a few mm
+    // about that rise (docs/motion-model.md, "Flutter") is larger than one half-second's rise.
+    Scene still = scene;
+    still.motion.flutter = 0.0f;
+    const SceneRun run = traceScene(still);
     // Every leaf: step the same scene and average the leaf tips' heights.
     SimState st = *createSim(run.skeleton, run.mesh.parts, scene.motion);
     PlantStepper stepper = test::stepper(st);
