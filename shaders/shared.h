@@ -30,7 +30,9 @@
 #define FROND_SIM_BINDING_CONSTANTS 4 // SimSegmentConstants[]: every variant's segments
 #define FROND_SIM_BINDING_VARIANTS 5  // SimVariant[]
 #define FROND_SIM_BINDING_FORCES 6    // SimForceRecord[]: the frame's pushes and drops (forces.h ForceRecord)
-#define FROND_SIM_BINDINGS 7
+#define FROND_SIM_BINDING_RAIN 7      // SimRainHit[]: per plant FROND_SIM_RAIN_HITS drops pushing it, read and written
+#define FROND_SIM_BINDINGS 8
+#define FROND_SIM_RAIN_HITS 256u      // forces.h kMaxRainHits (static_assert in sim_pass.cpp)
 #define FROND_SIM_FORCE_RECORDS 65536u // per frame in flight
 #define FROND_SIM_GROUP_SIZE 64       // plants per workgroup
 
@@ -43,6 +45,16 @@
 #define FROND_FORCE_LEAF_CHAIN 1u     // the chain within the segment's leaf
 #define FROND_FORCE_RIDERS 2u         // the segments above it ride the push
 #define FROND_FORCE_SPHERE 3u         // a collider: force.xyz its centre, force.w its radius
+#define FROND_FORCE_DROP 4u           // a drop falling this step: force.xy its model x-z, force.z the catch radius
+#define FROND_FORCE_PULSE 5u          // a drop's pulse at its age: force.x the share of the step it pushes
+// engine/sim/forces.h's contact constants (static_assert in sim_pass.cpp).
+#define FROND_CONTACT_YIELD 1.0f      // kContactYield
+#define FROND_SWEEP_SPACING 0.5f      // kSweepSpacing
+#define FROND_MAX_SWEEP_STEPS 128     // kMaxSweepSteps
+// Sub-steps of a sweep that one dispatch takes (sim.comp says why they are split), and the
+// dispatches a step with spheres takes after its own to finish a sweep of the most sub-steps.
+#define FROND_SWEEP_CHUNK 8
+#define FROND_SWEEP_DISPATCHES ((FROND_MAX_SWEEP_STEPS + FROND_SWEEP_CHUNK - 1) / FROND_SWEEP_CHUNK - 1)
 
 // The culling pass (shaders/cull.comp, engine/gpu/draw_list.h): one set, per frame in flight.
 #define FROND_CULL_BINDING_PLANTS 0    // CullPlant[]: every instance, written once at load
@@ -110,6 +122,12 @@ struct SimSegmentConstants {
     vec4 frame;             // Segment::frame, F_s (skin.h)
     vec4 origin;            // xyz Segment::origin, o_s
     vec4 restGravity;       // xyz SimState::restGravity
+    float radius;           // forces.h PlantForces::radius: the capsule a collider meets, model m
+    float compliance;       // PlantForces::compliance: its share of a contact's yield
+    int partRoot;           // PlantForces::partRoot: the first segment of its part
+    int firstChild;         // its first child (children in index order), -1 without
+    int nextSibling;        // its parent's next child after it, -1 after the last
+    uint contactUnused[3];
     float windGain;         // SimState::windGain: 1 + the leaf load a stem segment carries, 1 on leaves
     float gainUnused[3];
     vec4 flutterPhase;      // SimState::flutterPhase: (cos p1, sin p1, cos p2, sin p2), zero on stems
@@ -138,8 +156,16 @@ struct SimPlant {
     mat4 placement;         // PlantInstance::placement
     float heldWind;         // SimState::heldWind, read and written
     uint forced;            // 1 when the plant takes forces (SimState::forced)
-    float deepest;          // the deepest point inside a sphere after the last step, model m
-    uint unused;
+    float deepest;          // the deepest point inside a sphere after the last step's resolve, model m
+    float deepestBefore;    // the same before the resolve (over its sweep)
+    vec4 rainForce;         // xyz: a drop's push on its leaf, model frame, wind units
+    uint rainHits;          // drops landed so far (PlantForces::rainHits)
+    uint hitCount;          // its SimRainHits pushing now
+    uint swept;             // 1: the last step ended in a resolve, whose pose the next sweep starts from
+    float maxRadius;        // PlantForces::maxRadius, model m
+    float minRadius;        // PlantForces::minRadius
+    uint sweepSteps;        // the sub-steps of the sweep in progress, 0 without
+    uint unused[2];
 };
 
 // One plant's input to one step: its model-frame wind and its records in SimForceRecord[].
@@ -147,7 +173,8 @@ struct SimStep {
     vec4 wind;              // xyz, wind units; w unused
     uint firstRecord;
     uint recordCount;
-    uint unused[2];
+    uint firstPulse;        // the step's FROND_FORCE_PULSE records, one per age a drop's pulse
+    uint pulseCount;        // lasts (shared by every plant); 0 without rain
     vec4 flutterWave;       // engine/sim flutterWave at the step's start, this plant's clock
 };
 
@@ -158,6 +185,14 @@ struct SimForceRecord {
     uint kind;              // FROND_FORCE_*
     float contactMargin;    // FROND_FORCE_SPHERE: the contact margin, model m
     uint unused;
+    vec4 start;             // FROND_FORCE_SPHERE: xyz its centre at the step's start
+};
+
+// A drop pushing a plant's leaf (forces.h RainHit): the leaf segment it landed on and the steps
+// since it landed.
+struct SimRainHit {
+    int segment;
+    uint age;
 };
 
 struct SimSegmentState {
@@ -174,7 +209,10 @@ struct SimSegmentState {
     float heldExternal;     // SimState::heldExternal
     uint ride;              // SimState::ride
     uint contact;           // SimState::contact
-    uint turned;            // scratch of the colliders: its parent, or it, was turned
+    uint turned;            // scratch of the colliders: 1 a contact turned it this step, 2 it
+                            // or a segment below it was (forces.cpp's touched and moved)
+    vec4 sweepShown;        // scratch of the colliders: xyz its shown deflection at a sub-step
+    vec4 startShown;        // xyz shown at the step's start: where a swept step starts from
 };
 
 // sim.comp's push constants: one dispatch per step, then one for the matrices.
@@ -185,6 +223,7 @@ struct SimConstants {
     uint matrices;          // 1: no step, the matrices from the last step's rotations
     float dt;               // s
     float alpha;            // 1 - exp(-dt / windResponseTime), as stepSim computes it
+    uint sweepChunk;        // 0: the step; n > 0: the step's sweep's sub-steps from n FROND_SWEEP_CHUNKs on
 };
 
 struct CullPlant {

@@ -43,6 +43,9 @@ layout(std430, set = 0, binding = FROND_SIM_BINDING_VARIANTS) readonly buffer Va
 layout(std430, set = 0, binding = FROND_SIM_BINDING_FORCES) readonly buffer Forces {
     SimForceRecord records[];
 };
+layout(std430, set = 0, binding = FROND_SIM_BINDING_RAIN) buffer Rain {
+    SimRainHit rainHits[];
+};
 
 // glm's quaternion product p * q, term for term.
 vec4 quatMul(vec4 p, vec4 q) {
@@ -285,7 +288,7 @@ void applyRecords(uint first, uint count, uint constantBase, uint firstRecord, u
         int segment = int(records[r].segment);
         uint kind = records[r].kind;
         vec3 force = records[r].force.xyz;
-        if (kind == FROND_FORCE_SPHERE) continue;  // after the step
+        if (kind == FROND_FORCE_SPHERE || kind == FROND_FORCE_DROP) continue;  // after the step; rainStep
         if (kind == FROND_FORCE_RIDERS) {  // parents come before children
             for (uint s = uint(segment) + 1u; s < count; ++s) {
                 int up = constants[constantBase + s].parent;
@@ -300,8 +303,86 @@ void applyRecords(uint first, uint count, uint constantBase, uint firstRecord, u
     }
 }
 
-// forces.cpp's resolveColliders, with the spheres of the step's records (kind 3: force.xyz the
-// centre, force.w the radius, contactMargin the margin, all in model units).
+// forces.cpp's poseOrigins: every segment's origin as the state's frames pose it (model space),
+// into posedOrigin (scratch until writeMatrices).
+void poseOrigins(uint first, uint count, uint constantBase) {
+    state[first].posedOrigin = vec4(0.0);
+    for (uint s = 1u; s < count; ++s) {
+        uint c = constantBase + s, gp = first + uint(constants[c].parent);
+        state[first + s].posedOrigin =
+            vec4(state[gp].posedOrigin.xyz + quatRotate(state[gp].worldFrame, constants[c].relativeOffset.xyz), 0.0);
+    }
+}
+
+// forces.cpp's groundDistance: from q to the segment centre +- halfArm in the x-z plane.
+float groundDistance(vec2 q, vec3 centre, vec3 halfArm, out float along) {
+    vec2 c = vec2(centre.x, centre.z), h = vec2(halfArm.x, halfArm.z);
+    float h2 = dot(h, h);
+    along = h2 > 0.0 ? clamp(dot(q - c, h) / h2, -1.0, 1.0) : 0.0;
+    return length(q - (c + along * h));
+}
+
+// forces.cpp's catchDrop: the highest leaf segment whose centre line, as the leaf stands now,
+// passes within catchRadius of the drop's model x-z point q; -1 when the drop misses.
+int catchDrop(uint first, uint count, uint constantBase, vec2 q, float catchRadius) {
+    int best = -1;
+    float bestHeight = -1e30;
+    for (uint s = 1u; s < count; ++s) {
+        uint c = constantBase + s;
+        if (constants[c].isLeaf == 0u) continue;
+        vec3 halfArm = quatRotate(state[first + s].worldFrame, vec3(0.0, 0.0, 0.5 * constants[c].segmentLength));
+        vec3 centre = state[first + s].posedOrigin.xyz + halfArm;
+        float along = 0.0;
+        if (groundDistance(q, centre, halfArm, along) > catchRadius) continue;
+        float height = centre.y + along * halfArm.y;
+        if (height > bestHeight) {
+            bestHeight = height;
+            best = int(s);
+        }
+    }
+    return best;
+}
+
+// forces.cpp's rainStep and the records forceRecords makes of its drops, on the device: the
+// drops older than the step's pulse table let go, the step's drops (FROND_FORCE_DROP records,
+// drawn on the CPU from the same seeded stream) caught by the leaves as they stand at the
+// step's start, and every drop still pushing adds its age's share of the plant's rainForce
+// down its leaf, in the CPU's order.
+void rainStep(uint p, uint first, uint count, uint constantBase, SimStep stepInput) {
+    uint hitBase = p * FROND_SIM_RAIN_HITS;
+    uint hitCount = plantInfo[p].hitCount, kept = 0u;
+    for (uint h = 0u; h < hitCount; ++h) {
+        SimRainHit hit = rainHits[hitBase + h];
+        hit.age += 1u;
+        if (hit.age >= stepInput.pulseCount) continue;
+        rainHits[hitBase + kept] = hit;
+        ++kept;
+    }
+    hitCount = kept;
+    bool posed = false;
+    for (uint r = stepInput.firstRecord; r < stepInput.firstRecord + stepInput.recordCount; ++r) {
+        if (records[r].kind != FROND_FORCE_DROP) continue;
+        if (!posed) poseOrigins(first, count, constantBase);
+        posed = true;
+        int s = catchDrop(first, count, constantBase, records[r].force.xy, records[r].force.z);
+        if (s < 0 || hitCount >= FROND_SIM_RAIN_HITS) continue;
+        rainHits[hitBase + hitCount] = SimRainHit(s, 0u);
+        ++hitCount;
+        plantInfo[p].rainHits += 1u;
+    }
+    plantInfo[p].hitCount = hitCount;
+    vec3 down = plantInfo[p].rainForce.xyz;
+    for (uint h = 0u; h < hitCount; ++h) {
+        SimRainHit hit = rainHits[hitBase + h];
+        vec3 force = down * records[stepInput.firstPulse + hit.age].force.x;
+        for (int k = hit.segment; k > 0; k = constants[constantBase + uint(k)].parent) {
+            if (constants[constantBase + uint(k)].isLeaf == 0u) break;
+            state[first + uint(k)].externalForce.xyz += force;
+        }
+    }
+}
+
+// forces.cpp's segmentDistance.
 float segmentDistance(vec3 c, vec3 origin, vec3 dir, float len) {
     float along = clamp(dot(c - origin, dir), 0.0, len);
     return length(c - (origin + along * dir));
@@ -357,67 +438,258 @@ bool turnPointOut(vec3 origin, vec3 arm, vec3 c, float r, out vec4 turn) {
     return true;
 }
 
-void setDirection(uint g, uint c, uint first, vec3 dir) {
-    vec4 parentFrame = state[first + uint(constants[c].parent)].worldFrame;
-    vec4 tracker = quatMul(parentFrame, constants[c].relativeFrame);
-    vec2 swing = pitchYawTarget(quatRotate(quatConjugate(tracker), dir));
-    state[g].shown.xy = swing;
-    state[g].deflection.xy = swing;
-    state[g].mode.xy = uvec2(FROND_AXIS_FOLLOWING);
-    state[g].timer.xy = vec2(0.0);
-    state[g].force.xy = vec2(0.0);
-    vec4 local = rotationFromDeflection(state[g].shown.xyz);
-    state[g].local = local;
-    state[g].worldFrame = quatNormalize(quatMul(parentFrame, quatMul(constants[c].relativeFrame, local)));
-    state[g].contact = 1u;
+// forces.cpp's Sweep, for the plant this invocation steps: the step's swept contact. The pose
+// at sub-step u of the step is the step's start pose (startShown, when the last step ended in
+// a resolve; else the end pose) moved toward its end pose by u, plus every turn that contacts
+// gave in the sub-steps before; at each sub-step the spheres stand on the straight line from
+// their start to their end, and every segment is cleared of them, parents first. Scratch per
+// segment: posedOrigin (forces.cpp's origins), rotation (sweepFrame), sweepShown, turned (1
+// touched, 2 moved).
+uint sweepFirst, sweepBase, sweepCount, sweepRecord, sweepRecords;
+bool sweepFromStart;
+float sweepU, sweepMargin, sweepMaxRadius, sweepDeepest;
+
+// A sphere record at the sub-step: its end place for u = 1 exactly.
+vec4 sphereAt(uint r) {
+    vec3 end = records[r].force.xyz, start = records[r].start.xyz;
+    return sweepU == 1.0 ? records[r].force : vec4(start + (end - start) * sweepU, records[r].force.w);
 }
 
-float resolveColliders(uint first, uint count, uint constantBase, uint firstRecord, uint recordCount) {
-    float deepest = 0.0;
-    state[first].posedOrigin = vec4(0.0);  // scratch until writeMatrices: the origins p_s
-    state[first].turned = 0u;
-    for (uint s = 1u; s < count; ++s) {
-        uint c = constantBase + s, g = first + s;
-        uint gp = first + uint(constants[c].parent);
-        vec3 origin = state[gp].posedOrigin.xyz + quatRotate(state[gp].worldFrame, constants[c].relativeOffset.xyz);
-        state[g].posedOrigin = vec4(origin, 0.0);
-        uint moved = state[gp].turned;
-        if (moved != 0u)
-            state[g].worldFrame = quatNormalize(quatMul(state[gp].worldFrame, quatMul(constants[c].relativeFrame, state[g].local)));
-        float len = constants[c].segmentLength, extent = constants[c].extent;
-        for (int round = 0; round < 4; ++round) {
-            bool turned = false;
-            for (uint r = firstRecord; r < firstRecord + recordCount; ++r) {
-                if (records[r].kind != FROND_FORCE_SPHERE) continue;
-                vec3 centre = records[r].force.xyz;
-                float radius = records[r].force.w + records[r].contactMargin;
-                if (length(centre - origin) > radius + extent) continue;
-                vec3 dir = quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0));
-                vec3 sideways = quatRotate(state[g].worldFrame, vec3(1.0, 0.0, 0.0));
-                if (turnOut(origin, dir, len, centre, radius, records[r].force.w, sideways)) {
-                    setDirection(g, c, first, dir);
-                    turned = true;
-                }
-                for (uint k = s + 1u; k < count; ++k) {  // the points the children hang from
-                    if (constants[constantBase + k].parent != int(s)) continue;
-                    vec3 arm = quatRotate(state[g].worldFrame, constants[constantBase + k].relativeOffset.xyz);
-                    vec4 turn;
-                    if (!turnPointOut(origin, arm, centre, radius, turn)) continue;
-                    setDirection(g, c, first, quatRotate(turn, quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0))));
-                    turned = true;
-                }
+// Sweep::free: what the step alone gives segment g at u.
+vec3 sweepFree(uint g) {
+    vec3 shown = state[g].shown.xyz;
+    vec3 before = sweepFromStart ? state[g].startShown.xyz : shown;
+    return shown - (1.0 - sweepU) * (shown - before);
+}
+
+// Sweep::place.
+void sweepPlace(uint s) {
+    uint g = sweepFirst + s, c = sweepBase + s;
+    uint gp = sweepFirst + uint(constants[c].parent);
+    state[g].posedOrigin = vec4(state[gp].posedOrigin.xyz + quatRotate(state[gp].rotation, constants[c].relativeOffset.xyz), 0.0);
+    uint touched = state[g].turned & 1u;
+    uint moved = ((state[gp].turned & 2u) >> 1u) | touched;
+    state[g].turned = touched | (moved << 1u);
+    if (touched == 0u) state[g].sweepShown = vec4(sweepFree(g), 0.0);
+    if (sweepU == 1.0 && moved == 0u) {
+        state[g].rotation = state[g].worldFrame;
+        return;
+    }
+    vec4 chain = touched != 0u || sweepU != 1.0 ? quatMul(constants[c].relativeFrame, rotationFromDeflection(state[g].sweepShown.xyz))
+                                                : quatMul(constants[c].relativeFrame, state[g].local);
+    state[g].rotation = quatNormalize(quatMul(state[gp].rotation, chain));
+}
+
+// Sweep::point: segment s along `dir` by its pitch/yaw deflection (roll kept).
+void sweepPoint(uint s, vec3 dir) {
+    uint g = sweepFirst + s, c = sweepBase + s;
+    uint gp = sweepFirst + uint(constants[c].parent);
+    vec4 tracker = quatMul(state[gp].rotation, constants[c].relativeFrame);
+    vec2 swing = pitchYawTarget(quatRotate(quatConjugate(tracker), dir));
+    state[g].sweepShown.xy = swing;
+    state[g].turned = 3u;
+    vec4 chain = quatMul(constants[c].relativeFrame, rotationFromDeflection(state[g].sweepShown.xyz));
+    state[g].rotation = quatNormalize(quatMul(state[gp].rotation, chain));
+}
+
+// Sweep::yieldBelow: the chain below s on its part takes its share of `turn` by compliance.
+bool sweepYield(uint s, vec4 turn) {
+    uint root = uint(constants[sweepBase + s].partRoot);
+    if (root >= s || FROND_CONTACT_YIELD <= 0.0) return false;
+    float sum = constants[sweepBase + s].compliance;
+    for (uint a = root; a < s; ++a) sum += constants[sweepBase + a].compliance;
+    if (!(sum > 0.0)) return false;
+    for (uint a = root; a < s; ++a) {
+        sweepPlace(a);
+        float share = FROND_CONTACT_YIELD * constants[sweepBase + a].compliance / sum;
+        vec4 q = quatNormalize(vec4(share * turn.x, share * turn.y, share * turn.z, 1.0 - share + share * turn.w));
+        sweepPoint(a, quatRotate(q, quatRotate(state[sweepFirst + a].rotation, vec3(0.0, 0.0, 1.0))));
+    }
+    sweepPlace(s);
+    return true;
+}
+
+// Sweep::turn: the first turn of s in a sub-step yields below.
+void sweepTurn(uint s, vec3 dir, inout bool yielded) {
+    if (!yielded) {
+        yielded = true;
+        vec3 from = quatRotate(state[sweepFirst + s].rotation, vec3(0.0, 0.0, 1.0));
+        vec3 axis = cross(from, dir);
+        if (dot(axis, axis) > 1e-18 && sweepYield(s, quatNormalize(vec4(axis, 1.0 + dot(from, dir))))) return;
+    }
+    sweepPoint(s, dir);
+}
+
+// Sweep::clear: segment s's capsule and the points its children hang from out of every sphere.
+void sweepClear(uint s) {
+    uint g = sweepFirst + s, c = sweepBase + s;
+    float len = constants[c].segmentLength;
+    bool yielded = false;
+    for (int round = 0; round < 4; ++round) {
+        bool turned = false;
+        for (uint r = sweepRecord; r < sweepRecord + sweepRecords; ++r) {
+            if (records[r].kind != FROND_FORCE_SPHERE) continue;
+            vec4 sphere = sphereAt(r);
+            vec3 centre = sphere.xyz;
+            vec3 origin = state[g].posedOrigin.xyz;
+            if (length(centre - origin) > sphere.w + sweepMaxRadius + sweepMargin + constants[c].extent) continue;
+            float surface = sphere.w + constants[c].radius;
+            vec3 dir = quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0));
+            if (turnOut(origin, dir, len, centre, surface + sweepMargin, surface, quatRotate(state[g].rotation, vec3(1.0, 0.0, 0.0)))) {
+                sweepTurn(s, dir, yielded);
+                turned = true;
             }
-            if (!turned) break;
-            moved = 1u;
+            for (int k = constants[c].firstChild; k >= 0; k = constants[sweepBase + uint(k)].nextSibling) {
+                vec3 arm = quatRotate(state[g].rotation, constants[sweepBase + uint(k)].relativeOffset.xyz);
+                vec4 q;
+                float reach = sphere.w + constants[sweepBase + uint(k)].radius + sweepMargin;
+                if (!turnPointOut(state[g].posedOrigin.xyz, arm, centre, reach, q)) continue;
+                sweepTurn(s, quatRotate(q, quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0))), yielded);
+                turned = true;
+            }
         }
-        state[g].turned = moved;
+        if (!turned) break;
+    }
+}
+
+// Sweep::measure and Sweep::pass: the deepest point at the sub-step before any clearing, then
+// every segment placed and cleared, parents first.
+void sweepPass() {
+    state[sweepFirst].posedOrigin = vec4(0.0);
+    state[sweepFirst].rotation = state[sweepFirst].worldFrame;
+    state[sweepFirst].turned = 0u;
+    for (uint s = 1u; s < sweepCount; ++s) {
+        sweepPlace(s);
+        uint g = sweepFirst + s, c = sweepBase + s;
+        vec3 dir = quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0));
+        for (uint r = sweepRecord; r < sweepRecord + sweepRecords; ++r) {
+            if (records[r].kind != FROND_FORCE_SPHERE) continue;
+            vec4 sphere = sphereAt(r);
+            sweepDeepest = max(sweepDeepest, sphere.w + constants[c].radius -
+                                                 segmentDistance(sphere.xyz, state[g].posedOrigin.xyz, dir, constants[c].segmentLength));
+        }
+    }
+    for (uint s = 1u; s < sweepCount; ++s) {
+        sweepPlace(s);
+        sweepClear(s);
+    }
+}
+
+// forces.cpp's sweepSteps: the spheres' travel over the step plus the farthest any segment's
+// tip moves over it, over FROND_SWEEP_SPACING of the smallest sphere's and segment's radii.
+int sweepSteps(float minRadius) {
+    float travel = 0.0, smallest = 1e30;
+    for (uint r = sweepRecord; r < sweepRecord + sweepRecords; ++r) {
+        if (records[r].kind != FROND_FORCE_SPHERE) continue;
+        travel = max(travel, length(records[r].force.xyz - records[r].start.xyz));
+        smallest = min(smallest, records[r].force.w);
+    }
+    float moved = 0.0;
+    if (sweepFromStart) {  // the start pose's tips (into sweepShown) against the end pose's
+        state[sweepFirst].posedOrigin = vec4(0.0);
+        state[sweepFirst].rotation = state[sweepFirst].worldFrame;
+        for (uint s = 1u; s < sweepCount; ++s) {
+            uint g = sweepFirst + s, c = sweepBase + s;
+            uint gp = sweepFirst + uint(constants[c].parent);
+            vec3 origin = state[gp].posedOrigin.xyz + quatRotate(state[gp].rotation, constants[c].relativeOffset.xyz);
+            state[g].posedOrigin = vec4(origin, 0.0);
+            vec4 chain = quatMul(constants[c].relativeFrame, rotationFromDeflection(state[g].startShown.xyz));
+            state[g].rotation = quatNormalize(quatMul(state[gp].rotation, chain));
+            state[g].sweepShown = vec4(origin + quatRotate(state[g].rotation, vec3(0.0, 0.0, constants[c].segmentLength)), 0.0);
+        }
+        poseOrigins(sweepFirst, sweepCount, sweepBase);
+        for (uint s = 1u; s < sweepCount; ++s) {
+            uint g = sweepFirst + s;
+            vec3 tip = state[g].posedOrigin.xyz + quatRotate(state[g].worldFrame, vec3(0.0, 0.0, constants[sweepBase + s].segmentLength));
+            moved = max(moved, length(tip - state[g].sweepShown.xyz));
+        }
+    }
+    float spacing = FROND_SWEEP_SPACING * (smallest + max(minRadius, sweepMargin));
+    float steps = ceil((travel + moved) / spacing);
+    return steps > 1.0 ? int(min(steps, float(FROND_MAX_SWEEP_STEPS))) : 1;
+}
+
+// The sweep's globals for plant p's step, its spheres the step's FROND_FORCE_SPHERE records.
+void sweepSetup(uint p, uint first, uint count, uint constantBase, uint firstRecord, uint recordCount) {
+    sweepFirst = first;
+    sweepBase = constantBase;
+    sweepCount = count;
+    sweepRecord = firstRecord;
+    sweepRecords = recordCount;
+    sweepFromStart = plantInfo[p].swept != 0u;
+    sweepMaxRadius = plantInfo[p].maxRadius;
+    sweepMargin = 0.0;
+    for (uint r = firstRecord; r < firstRecord + recordCount; ++r)
+        if (records[r].kind == FROND_FORCE_SPHERE) sweepMargin = records[r].contactMargin;
+}
+
+// The end of resolveColliders: the end pose into the state (each turned segment's deflection,
+// shown and followed alike, its pitch and yaw back to following, the frames of what it
+// carries), and the deepest point inside any sphere before and after the resolve.
+void sweepEnd(uint p) {
+    uint first = sweepFirst, count = sweepCount, constantBase = sweepBase;
+    uint firstRecord = sweepRecord, recordCount = sweepRecords;
+    float after = 0.0;
+    for (uint s = 1u; s < count; ++s) {
+        uint g = first + s, c = constantBase + s;
+        uint turned = state[g].turned;
+        if ((turned & 1u) != 0u) {
+            state[g].shown.xy = state[g].sweepShown.xy;
+            state[g].deflection.xy = state[g].sweepShown.xy;
+            state[g].mode.xy = uvec2(FROND_AXIS_FOLLOWING);
+            state[g].timer.xy = vec2(0.0);
+            state[g].force.xy = vec2(0.0);
+            state[g].local = rotationFromDeflection(state[g].shown.xyz);
+            state[g].contact = 1u;
+        }
+        if ((turned & 2u) != 0u) state[g].worldFrame = state[g].rotation;
         vec3 dir = quatRotate(state[g].worldFrame, vec3(0.0, 0.0, 1.0));
         for (uint r = firstRecord; r < firstRecord + recordCount; ++r) {
             if (records[r].kind != FROND_FORCE_SPHERE) continue;
-            deepest = max(deepest, records[r].force.w - segmentDistance(records[r].force.xyz, origin, dir, len));
+            after = max(after, records[r].force.w + constants[c].radius -
+                                   segmentDistance(records[r].force.xyz, state[g].posedOrigin.xyz, dir, constants[c].segmentLength));
         }
     }
-    return deepest;
+    plantInfo[p].swept = 1u;
+    plantInfo[p].sweepSteps = 0u;
+    plantInfo[p].deepestBefore = max(0.0, sweepDeepest);
+    plantInfo[p].deepest = max(0.0, after);
+}
+
+// Sub-steps from..(at most FROND_SWEEP_CHUNK of them) of a sweep of `subSteps`; the last ends
+// the resolve. A sweep of many sub-steps over a plant of a few hundred segments passes
+// llvmpipe's 65,535 loop iterations an invocation (see the steps' dispatches above), so one
+// dispatch takes a chunk and the step's sweep dispatches take the rest.
+void sweepRun(uint p, int from, int subSteps) {
+    int to = min(subSteps, from + FROND_SWEEP_CHUNK - 1);
+    sweepDeepest = plantInfo[p].deepestBefore;
+    for (int j = from; j <= to; ++j) {
+        sweepU = j == subSteps ? 1.0 : float(j) / float(subSteps);
+        sweepPass();
+    }
+    plantInfo[p].deepestBefore = sweepDeepest;
+    if (to == subSteps) sweepEnd(p);
+}
+
+// forces.cpp's resolveColliders with the spheres of the step's records (FROND_FORCE_SPHERE,
+// model units), from its step's dispatch: the sweep's sub-steps and its first chunk.
+void resolveColliders(uint p, uint first, uint count, uint constantBase, uint firstRecord, uint recordCount) {
+    sweepSetup(p, first, count, constantBase, firstRecord, recordCount);
+    int subSteps = sweepSteps(plantInfo[p].minRadius);
+    plantInfo[p].sweepSteps = uint(subSteps);
+    for (uint s = 0u; s < count; ++s) state[first + s].turned = 0u;
+    plantInfo[p].deepestBefore = 0.0;
+    sweepRun(p, 1, subSteps);
+}
+
+// A sweep dispatch of the step: its chunk of the sweep in progress, if any.
+void continueSweep(uint p, uint first, uint count, uint constantBase, uint step) {
+    int subSteps = int(plantInfo[p].sweepSteps);
+    int from = int(sc.sweepChunk) * FROND_SWEEP_CHUNK + 1;
+    if (from > subSteps) return;
+    SimStep stepInput = steps[p * sc.steps + step];
+    sweepSetup(p, first, count, constantBase, stepInput.firstRecord, stepInput.recordCount);
+    sweepRun(p, from, subSteps);
 }
 
 void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint step) {
@@ -427,8 +699,12 @@ void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint s
     uint firstRecord = stepInput.firstRecord, recordCount = stepInput.recordCount;
     bool forced = plantInfo[p].forced != 0u;
     if (forced) applyRecords(first, count, constantBase, firstRecord, recordCount);
+    if (forced && stepInput.pulseCount > 0u) rainStep(p, first, count, constantBase, stepInput);
     bool windDropped = detectWindDrop(p, length(wind), variants[v].restorationWindDrop);
-    for (uint s = 1u; s < count; ++s) updateSegment(first + s, constantBase + s, first, v, wind, windDropped, forced);
+    for (uint s = 1u; s < count; ++s) {
+        if (forced) state[first + s].startShown = state[first + s].shown;  // where a swept step starts
+        updateSegment(first + s, constantBase + s, first, v, wind, windDropped, forced);
+    }
     for (uint s = 1u; s < count; ++s) {
         uint c = constantBase + s;
         vec4 chainRotation = quatMul(constants[c].relativeFrame, state[first + s].local);
@@ -438,7 +714,14 @@ void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint s
     if (!forced) return;
     bool spheres = false;
     for (uint r = firstRecord; r < firstRecord + recordCount; ++r) spheres = spheres || records[r].kind == FROND_FORCE_SPHERE;
-    plantInfo[p].deepest = spheres ? resolveColliders(first, count, constantBase, firstRecord, recordCount) : 0.0;
+    if (spheres) {
+        resolveColliders(p, first, count, constantBase, firstRecord, recordCount);
+        return;
+    }
+    plantInfo[p].swept = 0u;  // collidersNear: no sphere near, nothing inside
+    plantInfo[p].sweepSteps = 0u;
+    plantInfo[p].deepest = 0.0;
+    plantInfo[p].deepestBefore = 0.0;
 }
 
 // computeSegmentMatrices for one plant, from the local rotations of its last step.
@@ -475,5 +758,6 @@ void main() {
     if (p >= sc.plants) return;
     SimPlant plant = plantInfo[p];
     if (sc.matrices != 0u) writeMatrices(p, plant.firstSegment, plant.segmentCount, plant.firstConstant);
+    else if (sc.sweepChunk != 0u) continueSweep(p, plant.firstSegment, plant.segmentCount, plant.firstConstant, sc.step);
     else stepPlant(p, plant.firstSegment, plant.segmentCount, plant.firstConstant, plant.variant, sc.step);
 }

@@ -22,7 +22,7 @@ bool stepOnDevice(const gpu::Context& ctx, gpu::SimPass& pass, Stage& stage, int
             gpu::prepareSimFrame(pass, 0, 0);
             return false;
         }
-        writePlantForces(stage, int(n), winds, gpu::simForceRecords(pass, 0));
+        writePlantForces(stage, int(n), gpu::simSteps(pass, 0), gpu::simForceRecords(pass, 0));
         gpu::runSimPass(ctx, pass, 0);
         advanceClock(stage, int(n));
         steps -= n;

@@ -106,7 +106,7 @@ PathFigures measureSimOnDevice(const gpu::Context& ctx, Stage& stage, int frames
         const int taken = takeFixedSteps(stage, 1.0 / 60.0, 16);
         const std::span<glm::vec4> winds = gpu::prepareSimFrame(pass, 0, uint32_t(taken));
         if (!writePlantWinds(stage, taken, winds)) break;  // motion.error says why
-        writePlantForces(stage, taken, winds, gpu::simForceRecords(pass, 0));
+        writePlantForces(stage, taken, gpu::simSteps(pass, 0), gpu::simForceRecords(pass, 0));
         advanceClock(stage, taken);
         const auto t1 = std::chrono::steady_clock::now();
         gpu::runSimPass(ctx, pass, 0);

@@ -47,7 +47,7 @@ int prepareComputeFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot
         gpu::prepareSimFrame(renderer.sim, slotIndex, 0);
         return 0;
     }
-    writePlantForces(stage, steps, winds, gpu::simForceRecords(renderer.sim, slotIndex));
+    writePlantForces(stage, steps, gpu::simSteps(renderer.sim, slotIndex), gpu::simForceRecords(renderer.sim, slotIndex));
     advanceClock(stage, steps);
     return steps;
 }

@@ -52,7 +52,7 @@ Result<SceneTrace> traceSceneOnDevice(const gpu::Context& ctx, const Scene& scen
         const glm::vec3 wind = plantWind(stage, 0, k);  // finite: the wind definition was validated
         const std::span<glm::vec4> winds = gpu::prepareSimFrame(pass, 0, 1);
         winds[0] = glm::vec4(wind, 0.0f);
-        writePlantForces(stage, 1, winds, gpu::simForceRecords(pass, 0));
+        writePlantForces(stage, 1, gpu::simSteps(pass, 0), gpu::simForceRecords(pass, 0));
         gpu::runSimPass(ctx, pass, 0);
         advanceClock(stage, 1);
         gpu::readSimState(ctx, pass, stage);

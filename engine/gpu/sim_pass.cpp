@@ -1,7 +1,6 @@
 #include "engine/gpu/sim_pass.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -16,33 +15,40 @@ namespace {
 
 // The compute structs are shaders/shared.h's; tools/gpu-layout checks them against glslang's
 // layout at build time, and these pin what this file and forces.h rely on.
-static_assert(sizeof(SimSegmentConstants) == 160 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
-                  offsetof(SimSegmentConstants, restGravity) == 112,
+static_assert(sizeof(SimSegmentConstants) == 192 && offsetof(SimSegmentConstants, relativeFrame) == 16 &&
+                  offsetof(SimSegmentConstants, restGravity) == 112 && offsetof(SimSegmentConstants, radius) == 128,
               "SimSegmentConstants must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 && offsetof(SimVariant, totalTime) == 128,
               "SimVariant must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(SimPlant) == 96 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, heldWind) == 80,
+static_assert(sizeof(SimPlant) == 144 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, heldWind) == 80 &&
+                  offsetof(SimPlant, rainForce) == 96,
               "SimPlant must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimStep) == 48 && offsetof(SimStep, firstRecord) == 16, "SimStep: std430 (shaders/shared.h)");
-static_assert(sizeof(SimSegmentState) == 176 && offsetof(SimSegmentState, mode) == 64 &&
+static_assert(sizeof(SimSegmentState) == 208 && offsetof(SimSegmentState, mode) == 64 &&
                   offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, externalForce) == 144 &&
-                  offsetof(SimSegmentState, heldExternal) == 160 && offsetof(SimSegmentState, turned) == 172,
+                  offsetof(SimSegmentState, heldExternal) == 160 && offsetof(SimSegmentState, turned) == 172 &&
+                  offsetof(SimSegmentState, startShown) == 192,
               "SimSegmentState must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(SimConstants) == 24);
+static_assert(sizeof(SimConstants) == 28);
 // writePlantForces writes forces.h's ForceRecords into the buffer the shader reads as
 // SimForceRecords: info[0] the segment, info[1] the kind, info[2] a sphere's margin's bits.
 static_assert(sizeof(ForceRecord) == sizeof(SimForceRecord) && offsetof(ForceRecord, force) == offsetof(SimForceRecord, force) &&
                   offsetof(ForceRecord, info) == offsetof(SimForceRecord, segment) &&
                   offsetof(ForceRecord, info) + sizeof(uint32_t) == offsetof(SimForceRecord, kind) &&
-                  offsetof(ForceRecord, info) + 2 * sizeof(uint32_t) == offsetof(SimForceRecord, contactMargin),
+                  offsetof(ForceRecord, info) + 2 * sizeof(uint32_t) == offsetof(SimForceRecord, contactMargin) &&
+                  offsetof(ForceRecord, start) == offsetof(SimForceRecord, start),
               "ForceRecord (engine/sim/forces.h) must match SimForceRecord in shaders/shared.h");
 static_assert(uint32_t(ForceKind::Chain) == FROND_FORCE_CHAIN && uint32_t(ForceKind::LeafChain) == FROND_FORCE_LEAF_CHAIN &&
-                  uint32_t(ForceKind::Riders) == FROND_FORCE_RIDERS && uint32_t(ForceKind::Sphere) == FROND_FORCE_SPHERE,
+                  uint32_t(ForceKind::Riders) == FROND_FORCE_RIDERS && uint32_t(ForceKind::Sphere) == FROND_FORCE_SPHERE &&
+                  uint32_t(ForceKind::Drop) == FROND_FORCE_DROP && uint32_t(ForceKind::Pulse) == FROND_FORCE_PULSE,
               "ForceKind (engine/sim/forces.h) must match FROND_FORCE_* in shaders/shared.h");
+static_assert(kContactYield == FROND_CONTACT_YIELD && kSweepSpacing == FROND_SWEEP_SPACING &&
+                  kMaxSweepSteps == FROND_MAX_SWEEP_STEPS && kMaxRainHits == FROND_SIM_RAIN_HITS,
+              "the contact's constants (engine/sim/forces.h) must match shaders/shared.h's");
+static_assert(sizeof(SimRainHit) == 8);
 static_assert(uint32_t(AxisMode::None) == FROND_AXIS_FOLLOWING && uint32_t(AxisMode::Restoration) == FROND_AXIS_RESTORATION &&
                   uint32_t(AxisMode::Oscillation) == FROND_AXIS_OSCILLATION,
               "AxisMode (engine/sim/sim.h) must match FROND_AXIS_* in shaders/shared.h");
-static_assert(FROND_SIM_FORCE_RECORDS <= 0x10000u, "writePlantForces counts a step's first record in 16 bits");
 
 glm::vec4 toVec4(const glm::quat& q) { return {q.x, q.y, q.z, q.w}; }
 glm::quat toQuat(const glm::vec4& v) { return glm::quat(v.w, v.x, v.y, v.z); }
@@ -79,7 +85,24 @@ void uploadConstants(const Context& ctx, SimPass& pass, const Stage& stage, std:
             c.restGravity = glm::vec4(st.restGravity[s], 0.0f);
             c.windGain = st.windGain[s];
             c.flutterPhase = st.flutterPhase[s];
+            c.partRoot = int32_t(s);
+            c.firstChild = c.nextSibling = -1;
+            if (stage.motion.forces.active) {
+                const PlantForces& pf = stage.motion.forces.plants[i];
+                c.radius = pf.radius[s];
+                c.compliance = pf.compliance[s];
+                c.partRoot = pf.partRoot[s];
+            }
             constants.push_back(c);
+        }
+        // Each segment's children in index order, as forces.cpp's childLists walks them.
+        std::vector<int32_t> last(st.parent.size(), -1);
+        for (size_t s = 1; s < st.parent.size(); ++s) {
+            const auto p = size_t(st.parent[s]);
+            SimSegmentConstants* base = constants.data() + constantBase[v];
+            if (last[p] < 0) base[p].firstChild = int32_t(s);
+            else base[size_t(last[p])].nextSibling = int32_t(s);
+            last[p] = int32_t(s);
         }
         SimVariant& out = variants[v];
         out.segmentFraction = st.segmentFraction;
@@ -113,20 +136,23 @@ std::vector<SimPlant> plantRecords(const Stage& stage, const std::vector<uint32_
         plants[i].firstConstant = constantBase[p.variant];
         plants[i].variant = p.variant;
         plants[i].placement = p.placement;
+        if (!stage.motion.forces.active) continue;
+        const PlantForces& pf = stage.motion.forces.plants[i];
+        plants[i].rainForce = glm::vec4(rainForce(stage.motion.forces, i), 0.0f);
+        plants[i].maxRadius = pf.maxRadius;
+        plants[i].minRadius = pf.minRadius;
     }
     return plants;
 }
 
-// The slot's SimSteps from the winds the caller wrote: writePlantForces (engine/stage) gives a
-// step's records as first | count << 16 in the float bits of its wind's w; the shader reads
-// them as fields. No allocation.
+bool hasRain(const Stage& stage) { return stage.motion.forces.active && stage.motion.forces.def.rain.rate > 0.0f; }
+
+// The slot's SimSteps' winds from those the caller wrote (writePlantForces wrote their record
+// ranges). No allocation.
 void writeSteps(const SimPass& pass, SimSlot& slot) {
     auto* out = static_cast<SimStep*>(slot.stepInputs.mapped);
     const size_t n = size_t(pass.plantCount) * slot.steps;
-    for (size_t i = 0; i < n; ++i) {
-        const uint32_t records = std::bit_cast<uint32_t>(slot.winds[i].w);
-        out[i] = SimStep{glm::vec4(glm::vec3(slot.winds[i]), 0.0f), records & 0xffffu, records >> 16, {0, 0}, {}};
-    }
+    for (size_t i = 0; i < n; ++i) out[i].wind = glm::vec4(glm::vec3(slot.winds[i]), 0.0f);
     if (!pass.flutters) return;
     // Flutter's phase per plant and step, in double on the CPU as stepSim takes it.
     for (uint32_t p = 0; p < pass.plantCount; ++p) {
@@ -140,10 +166,10 @@ void writeSteps(const SimPass& pass, SimSlot& slot) {
 void writeSlotDescriptors(const Context& ctx, SimPass& pass, SimSlot& slot, const Buffer& output) {
     static_assert(FROND_SIM_BINDING_SEGMENTS == 0 && FROND_SIM_BINDING_STEPS == 1 && FROND_SIM_BINDING_STATE == 2 &&
                   FROND_SIM_BINDING_PLANTS == 3 && FROND_SIM_BINDING_CONSTANTS == 4 &&
-                  FROND_SIM_BINDING_VARIANTS == 5 && FROND_SIM_BINDING_FORCES == 6);
+                  FROND_SIM_BINDING_VARIANTS == 5 && FROND_SIM_BINDING_FORCES == 6 && FROND_SIM_BINDING_RAIN == 7);
     const VkBuffer buffers[kBindings] = {output.buffer,          slot.stepInputs.buffer,     pass.state.buffer,
                                          pass.plants.buffer,     pass.constants.buffer, pass.variants.buffer,
-                                         slot.forces.buffer};
+                                         slot.forces.buffer,     pass.rainHits.buffer};
     slot.descriptors = allocateStorageSet(ctx, pass.descriptorPool, pass.setLayout, buffers);
 }
 
@@ -165,6 +191,7 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     pass.segmentCount = uint32_t(stage.matrices.size());
     pass.maxSteps = std::max(maxSteps, 1u);
     pass.dt = stage.motion.def.dt;
+    pass.colliders = stage.motion.forces.active && !stage.motion.forces.def.colliders.empty();
     // As stepSim computes it, on the CPU, so that both paths follow with the same alpha.
     pass.alpha = 1.0f - std::exp(-pass.dt / stage.motion.def.windResponseTime);
 
@@ -177,6 +204,8 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
 
     const VkDeviceSize stateBytes = VkDeviceSize(std::max(pass.segmentCount, 1u)) * sizeof(SimSegmentState);
     const VkDeviceSize plantBytes = VkDeviceSize(std::max(pass.plantCount, 1u)) * sizeof(SimPlant);
+    const VkDeviceSize rainBytes =
+        (hasRain(stage) ? VkDeviceSize(std::max(pass.plantCount, 1u)) * FROND_SIM_RAIN_HITS : 1) * sizeof(SimRainHit);
     const VkDeviceSize stepCount = VkDeviceSize(std::max(pass.plantCount, 1u)) * pass.maxSteps;
     const VkDeviceSize windBytes = stepCount * (sizeof(SimStep) + sizeof(glm::vec4));
     // The state, the plants and their readback, and each slot's winds, before any is allocated
@@ -185,13 +214,15 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
                         "the compute pass over " + std::to_string(pass.plantCount) +
                             " plants (--sim gpu): the states of their " + std::to_string(pass.segmentCount) +
                             " segments");
-    requireDeviceMemory(ctx, 2 * (stateBytes + plantBytes) + outputs.size() * windBytes,
+    requireDeviceMemory(ctx, 2 * (stateBytes + plantBytes + rainBytes) + outputs.size() * windBytes,
                         "the compute pass over " + std::to_string(pass.plantCount) + " plants (" +
                             std::to_string(pass.segmentCount) + " segments, --sim gpu)");
     uploadConstants(ctx, pass, stage, pass.constantBase);
     pass.state = createBuffer(ctx, stateBytes, kStorage | kTransfer, MemoryUse::Device);
     pass.plants = createBuffer(ctx, plantBytes, kStorage | kTransfer, MemoryUse::Device);
-    pass.readback = createBuffer(ctx, stateBytes + plantBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback);
+    pass.rainHits = createBuffer(ctx, rainBytes, kStorage | kTransfer, MemoryUse::Device);
+    pass.readback = createBuffer(ctx, stateBytes + plantBytes + rainBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                 MemoryUse::Readback);
     const uint32_t slots = uint32_t(outputs.size());
     pass.descriptorPool = createStoragePool(ctx, slots, kBindings);
     pass.slots.resize(slots);
@@ -214,7 +245,7 @@ void destroySimPass(const Context& ctx, SimPass& pass) {
         destroyBuffer(ctx, slot.stepInputs);
         destroyBuffer(ctx, slot.forces);
     }
-    for (Buffer* b : {&pass.state, &pass.plants, &pass.constants, &pass.variants, &pass.readback})
+    for (Buffer* b : {&pass.state, &pass.plants, &pass.constants, &pass.variants, &pass.rainHits, &pass.readback})
         destroyBuffer(ctx, *b);
     vkDestroyDescriptorPool(ctx.device, pass.descriptorPool, nullptr);
     destroyStorageComputePipeline(ctx, pass.setLayout, pass.layout, pass.pipeline);
@@ -236,6 +267,7 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
             for (int a = 0; a < 3; ++a) out[s].mode[a] = uint32_t(st.mode[s][size_t(a)]);
             out[s].local = toVec4(st.local[s]);
             out[s].worldFrame = toVec4(st.worldFrame[s]);
+            out[s].startShown = out[s].shown;
             if (!st.forced) continue;
             out[s].externalForce = glm::vec4(st.external[s], 0.0f);
             out[s].heldExternal = st.heldExternal[s];
@@ -245,7 +277,9 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
     }
     uploadBuffer(ctx, pass.commandPool, pass.state, state.data(), pass.state.size);
     std::vector<SimPlant> plants = plantRecords(stage, pass.constantBase);
-    pass.flutterClock = stage.motion.time;  // the next step's start
+    std::vector<SimRainHit> hits(size_t(pass.rainHits.size / sizeof(SimRainHit)), SimRainHit{});
+    const double dt = double(stage.motion.def.dt), now = stage.motion.time;
+    pass.flutterClock = now;  // the next step's start
     pass.flutterSteps = 0;
     pass.flutters = !stage.motion.sims.empty() && stage.motion.sims[0].flutter != 0.0f;
     pass.flutterOffset.assign(std::max<size_t>(stage.plants.size(), 1), 0.0f);
@@ -253,8 +287,29 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
     for (size_t i = 0; i < stage.plants.size(); ++i) {
         plants[i].heldWind = stage.motion.sims[i].heldWind;
         plants[i].forced = stage.motion.sims[i].forced ? 1u : 0u;
+        if (!stage.motion.forces.active) continue;
+        const PlantForces& pf = stage.motion.forces.plants[i];
+        // The CPU's last resolve ended the last step: the next sweep starts from its pose.
+        plants[i].swept = std::fabs(pf.beforeTime - now) <= 1e-9 * std::max(1.0, now) ? 1u : 0u;
+        plants[i].deepest = pf.maxPenetrationAfter / pf.scale;
+        plants[i].deepestBefore = pf.maxPenetration / pf.scale;
+        plants[i].rainHits = uint32_t(pf.rainHits);
+        if (!hasRain(stage)) continue;
+        // A drop's age at the last step taken (it landed in the step starting at until - pulse).
+        plants[i].hitCount = uint32_t(std::min<size_t>(pf.hits.size(), FROND_SIM_RAIN_HITS));
+        for (uint32_t h = 0; h < plants[i].hitCount; ++h) {
+            const double landed = pf.hits[h].until - double(kRainPulse);
+            const double age = std::round((now - dt - landed) / dt);
+            hits[i * FROND_SIM_RAIN_HITS + h] = {pf.hits[h].segment, uint32_t(std::max(0.0, age))};
+        }
     }
     uploadBuffer(ctx, pass.commandPool, pass.plants, plants.data(), pass.plants.size);
+    uploadBuffer(ctx, pass.commandPool, pass.rainHits, hits.data(), pass.rainHits.size);
+}
+
+std::span<SimStep> simSteps(SimPass& pass, uint32_t slotIndex) {
+    SimSlot& slot = pass.slots[slotIndex % pass.slots.size()];
+    return {static_cast<SimStep*>(slot.stepInputs.mapped), size_t(pass.plantCount) * slot.steps};
 }
 
 std::span<ForceRecord> simForceRecords(SimPass& pass, uint32_t slotIndex) {
@@ -266,6 +321,7 @@ std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slotIndex, uint32_t
     SimSlot& slot = pass.slots[slotIndex % pass.slots.size()];
     slot.steps = std::min(steps, pass.maxSteps);
     slot.prepared = true;
+    std::fill_n(static_cast<SimStep*>(slot.stepInputs.mapped), size_t(pass.plantCount) * slot.steps, SimStep{});
     return {slot.winds.data(), size_t(pass.plantCount) * slot.steps};
 }
 
@@ -299,14 +355,20 @@ bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slotIndex) {
     between.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
     between.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
     between.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    // A stage with colliders takes FROND_SWEEP_DISPATCHES more a step, for the sweeps of many
+    // sub-steps (shaders/sim.comp, sweepRun); the plants whose sweep has ended return at once.
+    const uint32_t chunks = pass.colliders ? FROND_SWEEP_DISPATCHES : 0u;
     for (uint32_t k = 0; k <= slot.steps; ++k) {
-        if (k > 0) {
-            dep.pMemoryBarriers = &between;
-            vkCmdPipelineBarrier2(cmd, &dep);
+        for (uint32_t chunk = 0; chunk <= (k < slot.steps ? chunks : 0u); ++chunk) {
+            if (k > 0 || chunk > 0) {
+                dep.pMemoryBarriers = &between;
+                vkCmdPipelineBarrier2(cmd, &dep);
+            }
+            const SimConstants constants = {slot.steps, k,        pass.plantCount, k == slot.steps ? 1u : 0u,
+                                            pass.dt,    pass.alpha, chunk};
+            vkCmdPushConstants(cmd, pass.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
+            vkCmdDispatch(cmd, groups, 1, 1);
         }
-        const SimConstants constants = {slot.steps, k, pass.plantCount, k == slot.steps ? 1u : 0u, pass.dt, pass.alpha};
-        vkCmdPushConstants(cmd, pass.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
-        vkCmdDispatch(cmd, groups, 1, 1);
     }
 
     // After: skin.vert reads the matrices in this submission; a readback copies the state.
@@ -345,6 +407,8 @@ void copyStateToHost(const Context& ctx, SimPass& pass) {
         vkCmdCopyBuffer(cmd, pass.state.buffer, pass.readback.buffer, 1, &state);
         const VkBufferCopy plants = {0, pass.state.size, pass.plants.size};
         vkCmdCopyBuffer(cmd, pass.plants.buffer, pass.readback.buffer, 1, &plants);
+        const VkBufferCopy rain = {0, pass.state.size + pass.plants.size, pass.rainHits.size};
+        vkCmdCopyBuffer(cmd, pass.rainHits.buffer, pass.readback.buffer, 1, &rain);
         barrier.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
         barrier.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
         barrier.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
@@ -360,6 +424,8 @@ void readSimState(const Context& ctx, SimPass& pass, Stage& stage) {
     const auto* state = static_cast<const SimSegmentState*>(pass.readback.mapped);
     const auto* plants = reinterpret_cast<const SimPlant*>(static_cast<const char*>(pass.readback.mapped) +
                                                            pass.state.size);
+    const auto* hits = reinterpret_cast<const SimRainHit*>(static_cast<const char*>(pass.readback.mapped) +
+                                                           pass.state.size + pass.plants.size);
     for (size_t i = 0; i < stage.plants.size(); ++i) {
         SimState& st = stage.motion.sims[i];
         const SimSegmentState* in = state + stage.plants[i].segmentBase;
@@ -380,7 +446,21 @@ void readSimState(const Context& ctx, SimPass& pass, Stage& stage) {
         st.time = stage.motion.time;
         if (stage.motion.forces.active) {
             PlantForces& pf = stage.motion.forces.plants[i];
-            pf.maxPenetration = plants[i].deepest * pf.scale;
+            pf.maxPenetration = plants[i].deepestBefore * pf.scale;
+            pf.maxPenetrationAfter = plants[i].deepest * pf.scale;
+            pf.rainHits = int64_t(plants[i].rainHits);
+            std::copy(st.shown.begin(), st.shown.end(), pf.beforeShown.begin());
+            pf.beforeTime = plants[i].swept != 0u ? stage.motion.time : -1.0;
+            if (!hasRain(stage)) continue;
+            // Back to forces.cpp's drops (capacity kMaxRainHits, reserved): each pushes until
+            // kRainPulse after the start of the step it landed in.
+            pf.hits.clear();
+            const double dt = double(stage.motion.def.dt);
+            for (uint32_t h = 0; h < plants[i].hitCount; ++h) {
+                const SimRainHit& hit = hits[i * FROND_SIM_RAIN_HITS + h];
+                const double landed = stage.motion.time - dt * double(1 + hit.age);
+                pf.hits.push_back({hit.segment, landed + double(kRainPulse)});
+            }
         }
     }
 }

@@ -33,12 +33,15 @@ struct SimPass {
     VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
     VkCommandPool commandPool = VK_NULL_HANDLE;  // uploads and readbacks
     Buffer state, plants, constants, variants;   // device-local
-    Buffer readback;                             // host copy of state then plants
+    Buffer rainHits;                             // device-local: SimRainHit[], per plant FROND_SIM_RAIN_HITS
+                                                 // (one entry without rain)
+    Buffer readback;                             // host copy of state, plants then rain hits
     std::vector<SimSlot> slots;                  // one per frame in flight
     std::vector<uint32_t> constantBase;          // per variant: its first segment constants
     uint32_t plantCount = 0, segmentCount = 0;
     uint32_t maxSteps = 0;                       // steps one frame can take (the winds' capacity)
     float dt = 0.0f, alpha = 0.0f;
+    bool colliders = false;                      // the stage has colliders: sweeps to dispatch
     // Flutter's clock (engine/sim flutterWave): the time of the next step when uploadSimState
     // ran, the steps dispatched since, and each plant's SimState::flutterOffset.
     double flutterClock = 0.0;
@@ -68,13 +71,15 @@ void destroySimPass(const Context& ctx, SimPass& pass);
 void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage);
 
 // The winds of slot `slot`'s next dispatch: `steps` (at most pass.maxSteps) per plant, to be
-// written by the caller (plant p's step k at p * steps + k; w: writePlantForces's record range,
-// else 0) before the slot is recorded, which copies them into the slot's SimSteps. The slot
-// must be acquired (its fence waited). No allocation.
+// written by the caller (plant p's step k at p * steps + k; w unused) before the slot is
+// recorded, which copies them into the slot's SimSteps. Clears the SimSteps' record ranges.
+// The slot must be acquired (its fence waited). No allocation.
 std::span<glm::vec4> prepareSimFrame(SimPass& pass, uint32_t slot, uint32_t steps);
 
-// The slot's force records (FROND_SIM_FORCE_RECORDS for a stage with forces, else one), for
-// writePlantForces (stage.h) after prepareSimFrame.
+// The slot's SimSteps of the prepared frame (as prepareSimFrame's winds) and its force records
+// (FROND_SIM_FORCE_RECORDS for a stage with forces, else one), for writePlantForces (stage.h)
+// after prepareSimFrame.
+std::span<SimStep> simSteps(SimPass& pass, uint32_t slot);
 std::span<ForceRecord> simForceRecords(SimPass& pass, uint32_t slot);
 
 // Records the slot's dispatch when prepareSimFrame ran for it (else nothing) and the barrier
@@ -87,7 +92,8 @@ bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slot);
 void runSimPass(const Context& ctx, SimPass& pass, uint32_t slot);
 
 // Copies the device state back into stage.motion.sims (deflection, shown, modes, timers,
-// forces, local, chainRotation, worldFrame, heldWind; time from the stage's clock), for
+// forces, local, chainRotation, worldFrame, heldWind; time from the stage's clock) and the
+// forces' penetrations, drops landed and drops pushing, for
 // trace, export, a switch to the CPU path, and tests. Waits for the device: not for the
 // frame loop.
 void readSimState(const Context& ctx, SimPass& pass, Stage& stage);

@@ -462,30 +462,78 @@ SegmentPick pickSegment(const Forces& f, glm::vec3 origin, glm::vec3 direction, 
     return pick;
 }
 
+namespace {
+
+ForceRecord forceRecord(uint32_t segment, ForceKind kind, glm::vec3 force) {
+    return {glm::vec4(force, 0.0f), {segment, uint32_t(kind), 0u, 0u}};
+}
+
+// The pushes' records of the step [t, t + dt) (forceRecords), from out[0]; returns how many.
+uint32_t pushRecords(const Forces& f, const PlantForces& pf, double t, float dt, std::span<ForceRecord> out) {
+    uint32_t n = 0;
+    for (size_t j = 0; j < f.def.pushes.size() && j < pf.pushSegment.size(); ++j) {
+        const int32_t pushed = pf.pushSegment[j];
+        const PushDef& p = f.def.pushes[j];
+        if (pushed < 0 || !stepCovered(t, dt, p.t0, p.t1 + f.settle)) continue;
+        if (stepCovered(t, dt, p.t0, p.t1) && n < out.size())
+            out[n++] = forceRecord(uint32_t(pushed), ForceKind::Chain, pf.directionToModel * p.force);
+        if (n < out.size()) out[n++] = forceRecord(uint32_t(pushed), ForceKind::Riders, glm::vec3(0.0f));
+    }
+    return n;
+}
+
+}  // namespace
+
+glm::vec3 rainForce(const Forces& f, size_t plant) {
+    return f.plants[plant].directionToModel * glm::vec3(0.0f, -f.def.rain.impulse / kRainPulse, 0.0f);
+}
+
 uint32_t forceRecords(Forces& f, size_t plant, const SimState& st, int64_t step, float dt,
                       std::span<ForceRecord> out) {
     if (!f.active) return 0;
     PlantForces& pf = f.plants[plant];
     reserveDrops(f, pf);
     const double t = stepStartTime(step, dt);
-    uint32_t n = 0;
-    auto add = [&](int32_t segment, ForceKind kind, glm::vec3 force) {
-        if (n < out.size()) out[n++] = {glm::vec4(force, 0.0f), {uint32_t(segment), uint32_t(kind), 0u, 0u}};
-    };
-    for (size_t j = 0; j < f.def.pushes.size() && j < pf.pushSegment.size(); ++j) {
-        const int32_t pushed = pf.pushSegment[j];
-        const PushDef& p = f.def.pushes[j];
-        if (pushed < 0 || !stepCovered(t, dt, p.t0, p.t1 + f.settle)) continue;
-        if (stepCovered(t, dt, p.t0, p.t1)) add(pushed, ForceKind::Chain, pf.directionToModel * p.force);
-        add(pushed, ForceKind::Riders, glm::vec3(0.0f));
-    }
+    uint32_t n = pushRecords(f, pf, t, dt, out);
     if (f.def.rain.rate > 0.0f) {
         rainStep(pf, f.def.rain, st, step, dt, t);
-        const glm::vec3 down = pf.directionToModel * glm::vec3(0.0f, -f.def.rain.impulse / kRainPulse, 0.0f);
+        const glm::vec3 down = rainForce(f, plant);
         // The pulse's last step pushes for the share of it the pulse covers: the same impulse
         // at every dt.
         for (const RainHit& h : pf.hits)
-            add(h.segment, ForceKind::LeafChain, down * stepShare(t, dt, h.until - double(kRainPulse), h.until));
+            if (n < out.size())
+                out[n++] = forceRecord(uint32_t(h.segment), ForceKind::LeafChain,
+                                       down * stepShare(t, dt, h.until - double(kRainPulse), h.until));
+    }
+    return n;
+}
+
+uint32_t deviceForceRecords(Forces& f, size_t plant, int64_t step, float dt, std::span<ForceRecord> out) {
+    if (!f.active) return 0;
+    const PlantForces& pf = f.plants[plant];
+    uint32_t n = pushRecords(f, pf, stepStartTime(step, dt), dt, out);
+    if (!(f.def.rain.rate > 0.0f)) return n;
+    Rng rng(0);
+    const uint32_t count = dropCount(pf, f.def.rain, step, dt, rng);  // rainStep's drops, in its order
+    for (uint32_t i = 0; i < count && n < out.size(); ++i) {
+        const glm::vec2 q(rng.uniform(pf.rainMin.x, pf.rainMax.x), rng.uniform(pf.rainMin.y, pf.rainMax.y));
+        out[n++] = {glm::vec4(q.x, q.y, kRainCatch / pf.scale, 0.0f), {0u, uint32_t(ForceKind::Drop), 0u, 0u}};
+    }
+    return n;
+}
+
+uint32_t pulseRecords(const Forces& f, int64_t step, float dt, std::span<ForceRecord> out) {
+    if (!f.active || !(f.def.rain.rate > 0.0f)) return 0;
+    // rainStep keeps a drop of step k - a while its until, t_{k-a} + kRainPulse, lies past t_k,
+    // and forceRecords weights it by the share of step k before its until: both here per age,
+    // in the same double arithmetic, so the device's drops push as the CPU's do.
+    const double t = stepStartTime(step, dt);
+    uint32_t n = 0;
+    for (int64_t age = 0; age <= step && n < out.size(); ++age) {
+        const double until = stepStartTime(step - age, dt) + double(kRainPulse);
+        if (!(until > t)) break;
+        const float share = stepShare(t, dt, until - double(kRainPulse), until);
+        out[n++] = {glm::vec4(share, 0.0f, 0.0f, 0.0f), {uint32_t(age), uint32_t(ForceKind::Pulse), 0u, 0u}};
     }
     return n;
 }
@@ -506,6 +554,8 @@ void applyRecords(SimState& st, std::span<const ForceRecord> records) {
                 st.external[size_t(k)] += force;
             break;
         case ForceKind::Sphere: break;  // resolveColliders, after the step
+        case ForceKind::Drop:
+        case ForceKind::Pulse: break;   // the compute shader's: rainStep catches the CPU's drops
         case ForceKind::Riders:
             // Parents come before children: one pass marks every segment above the pushed one.
             for (size_t s = size_t(segment) + 1; s < n; ++s) {
@@ -538,7 +588,8 @@ uint32_t sphereRecords(Forces& f, size_t plant, double t, float dt, std::span<Fo
     uint32_t n = 0;
     for (const glm::vec4& sphere : pf.spheres) {
         if (n >= out.size()) break;
-        out[n++] = {sphere, {0u, uint32_t(ForceKind::Sphere), margin, 0u}};
+        out[n] = {sphere, {0u, uint32_t(ForceKind::Sphere), margin, 0u}, glm::vec4(pf.sphereStart[n], 0.0f)};
+        ++n;
     }
     return n;
 }
@@ -752,16 +803,17 @@ bool resolveColliders(Forces& f, size_t plant, SimState& st, double t, float dt)
                                                     : std::span<const glm::vec3>(st.shown);
     const int steps = sweepSteps(pf, st, before, margin);
     std::fill(pf.touched.begin(), pf.touched.end(), uint8_t(0));
-    // The spheres at each sub-step (pf.spheres keeps their places at the step's end).
+    // The spheres at each sub-step (pf.spheres keeps their places at the step's end): on the
+    // straight line from their places at the step's start to its end (a key inside the step is
+    // cut across), which the compute shader follows from the two places alone.
     const std::span<glm::vec4> at(pf.sweepSpheres);
     Sweep sweep{pf, st, before, margin, 1.0f, at};
     for (int j = 1; j <= steps; ++j) {
         sweep.u = j == steps ? 1.0f : float(j) / float(steps);
         for (size_t i = 0; i < pf.spheres.size(); ++i) {
-            const ColliderDef& c = f.def.colliders[i];
-            const double when = t - double(dt) * double(1.0f - sweep.u);
+            const glm::vec3 end(pf.spheres[i]);
             at[i] = j == steps ? pf.spheres[i]
-                               : glm::vec4(glm::vec3(pf.toModel * glm::vec4(colliderCentre(c, when), 1.0f)), pf.spheres[i].w);
+                               : glm::vec4(pf.sphereStart[i] + (end - pf.sphereStart[i]) * sweep.u, pf.spheres[i].w);
         }
         sweep.pass();
     }

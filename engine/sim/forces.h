@@ -107,12 +107,13 @@ glm::vec3 pushSum(const ForcesDef& def, double t, float dt);
 // What acts on one plant in one step, as records that applyRecords (or the compute shader)
 // spreads over its segments: the force on a segment and every segment below it to the anchor
 // (a push), or to the leaf's root (a drop), or the riders above a pushed segment.
-// Sphere records are the compute shader's alone (writePlantForces in stage.h): the CPU steps
-// resolve colliders from the definitions.
-enum class ForceKind : uint32_t { Chain = 0, LeafChain = 1, Riders = 2, Sphere = 3 };
+// Sphere, Drop and Pulse records are the compute shader's alone (writePlantForces in stage.h):
+// the CPU steps resolve colliders from the definitions and catch drops themselves.
+enum class ForceKind : uint32_t { Chain = 0, LeafChain = 1, Riders = 2, Sphere = 3, Drop = 4, Pulse = 5 };
 struct ForceRecord {
     glm::vec4 force{0.0f};       // xyz model-space force, wind units
     uint32_t info[4] = {};       // x the segment, y its ForceKind
+    glm::vec4 start{0.0f};       // Sphere: xyz its centre at the step's start
 };
 inline constexpr uint32_t kMaxForceRecords = uint32_t(2 * kMaxPushes) + kMaxRainHits;  // per plant and step, at most
 
@@ -223,9 +224,10 @@ uint32_t forceRecords(Forces& forces, size_t plant, const SimState& state, int64
                       std::span<ForceRecord> out);
 void applyRecords(SimState& state, std::span<const ForceRecord> records);
 
-// The compute shader's sphere records for the step ending at t (ForceKind::Sphere: centre and
-// radius in the plant's model frame, the contact margin's float bits in info[2]), none when no
-// sphere comes near the plant; at most out.size(). No allocation.
+// The compute shader's sphere records for the step ending at t (ForceKind::Sphere: centre at the
+// step's end and radius in the plant's model frame, the centre at its start in `start`, the
+// contact margin's float bits in info[2]), none when no sphere comes near the plant; at most
+// out.size(). No allocation.
 uint32_t sphereRecords(Forces& forces, size_t plant, double t, float dt, std::span<ForceRecord> out);
 
 // After that step (of dt, ending at `t`): sweeps the colliders' paths over the step against the
@@ -233,5 +235,20 @@ uint32_t sphereRecords(Forces& forces, size_t plant, double t, float dt, std::sp
 // and turns the segments out; records the deepest point inside any before and after. Returns
 // true when it turned a segment (the state changed). No allocation.
 bool resolveColliders(Forces& forces, size_t plant, SimState& state, double t, float dt);
+
+// The compute shader's records of plant `plant`'s step k: its pushes as forceRecords gives them,
+// then step k's drops (ForceKind::Drop: force.xy the model x-z point, force.z the catch radius),
+// which the shader catches on the leaves as it poses them. Reads no state; at most out.size().
+// No allocation.
+uint32_t deviceForceRecords(Forces& forces, size_t plant, int64_t step, float dt, std::span<ForceRecord> out);
+
+// Step k's pulse table, shared by every plant (none without rain): one ForceKind::Pulse record
+// per age of a drop that still pushes in step k (0, the drop of step k, first), force.x the
+// share of the step its pulse covers (stepShare), so a drop of age a pushes by that record's
+// share times the plant's rainForce; at most out.size(). No allocation.
+uint32_t pulseRecords(const Forces& forces, int64_t step, float dt, std::span<ForceRecord> out);
+
+// A plant's push per drop at full share (model frame, wind units): what the pulses scale.
+glm::vec3 rainForce(const Forces& forces, size_t plant);
 
 }  // namespace frond

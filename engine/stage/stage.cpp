@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <bit>
 #include <limits>
 #include <string>
 #include <numbers>
@@ -609,17 +608,25 @@ bool writePlantWinds(Stage& s, int steps, std::span<glm::vec4> out) {
     return true;
 }
 
-void writePlantForces(Stage& s, int steps, std::span<glm::vec4> winds, std::span<ForceRecord> records) {
+void writePlantForces(Stage& s, int steps, std::span<gpu::SimStep> out, std::span<ForceRecord> records) {
     StageMotion& m = s.motion;
     if (!m.forces.active) return;
     size_t used = 0;
+    for (int k = 0; k < steps; ++k) {  // the pulse tables, one a step for every plant
+        const uint32_t n = pulseRecords(m.forces, m.steps + k, m.def.dt, records.subspan(used));
+        for (size_t i = 0; i < s.plants.size(); ++i) {
+            out[i * size_t(steps) + size_t(k)].firstPulse = uint32_t(used);
+            out[i * size_t(steps) + size_t(k)].pulseCount = n;
+        }
+        used += n;
+    }
     for (size_t i = 0; i < s.plants.size(); ++i) {
         for (int k = 0; k < steps; ++k) {
-            const size_t room = std::min<size_t>(records.size() - used, 0xffff);
-            const std::span<ForceRecord> open = records.subspan(used, room);
-            uint32_t n = forceRecords(m.forces, i, m.sims[i], m.steps + k, m.def.dt, open);
+            const std::span<ForceRecord> open = records.subspan(used);
+            uint32_t n = deviceForceRecords(m.forces, i, m.steps + k, m.def.dt, open);
             n += sphereRecords(m.forces, i, stepStartTime(m.steps + k + 1, m.def.dt), m.def.dt, open.subspan(n));
-            winds[i * size_t(steps) + size_t(k)].w = std::bit_cast<float>(uint32_t(used) | (n << 16));
+            out[i * size_t(steps) + size_t(k)].firstRecord = uint32_t(used);
+            out[i * size_t(steps) + size_t(k)].recordCount = n;
             used += n;
         }
     }

@@ -19,6 +19,7 @@
 #include "engine/sim/wind.h"
 #include "engine/camera/camera.h"
 #include "engine/skin/skin.h"
+#include "shaders/shared.h"
 
 namespace frond {
 
@@ -195,12 +196,13 @@ glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step);
 // allocation; the clock does not move (advanceClock once the steps are taken).
 bool writePlantWinds(Stage& stage, int steps, std::span<glm::vec4> out);
 
-// The forces of the next `steps` steps of every plant as records (forces.h forceRecords), for
-// the compute pass: plant p's step k's records are written from `records`' next free entry, and
-// winds[p * steps + k].w holds their first index | count << 16 as float bits. Records past the
-// span's end (or 65535 a step) are dropped. Call once per frame's steps, before advanceClock,
-// after writePlantWinds. No allocation; nothing when the stage has no forces.
-void writePlantForces(Stage& stage, int steps, std::span<glm::vec4> winds, std::span<ForceRecord> records);
+// The forces of the next `steps` steps of every plant as records for the compute pass (forces.h
+// pulseRecords, deviceForceRecords and sphereRecords), into `records` from its start: each
+// step's pulse table, then plant p's step k's records, whose ranges go into the record fields
+// of out[p * steps + k] (the wind is writePlantWinds'). Records past the span's end are
+// dropped. Call once per frame's steps, before advanceClock. No allocation; nothing when the
+// stage has no forces.
+void writePlantForces(Stage& stage, int steps, std::span<gpu::SimStep> out, std::span<ForceRecord> records);
 
 // One fixed step of every plant, without updating matrices; an Error as advanceStage.
 Result<bool> stepStage(Stage& stage);
