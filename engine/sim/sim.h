@@ -32,10 +32,10 @@ struct SimDef {
     RigidityDef leaf = defaultRigidityDef(PartKind::Leaf);
     float gravity = 1.0f;               // wind units, along model -Y on every segment (2.3)
     float windResponseTime = 0.1f;      // s: time constant with which a segment follows its target
-    float restorationWindDrop = 0.01f;  // wind units: a wind falling faster than the plant
+    float restorationWindDrop = 0.03f;  // wind units: a wind falling faster than the plant
                                         // follows (windResponseTime), by more than this, is cut;
-                                        // small, so that restoration grows from near zero with
-                                        // the drop rather than switching on (docs/motion-model.md)
+                                        // small, so that a cut of 0.05 restores and the overshoot
+                                        // grows with the drop (docs/motion-model.md)
     float restorationThreshold = 1e-4f; // rad over a whole part: on a drop, the axes whose target
                                         // moved toward rest by more than this (per segment:
                                         // times 1 / segmentsPerPart) enter restoration mode; a
