@@ -9,7 +9,9 @@
 //     along at their rest angle to their parent (gravity through their rest tracker) from the
 //     push's start until the chain has settled after it (docs/motion-model.md says why);
 //   - a collider is a sphere on a keyframed path. After each step the sphere's path over the
-//     step is swept against the segments' motion over it, in sub-steps no farther apart than
+//     step (the straight line from its place at the step's start to its place at the end, a
+//     key inside the step cut across, so that the compute shader follows it from the two
+//     places) is swept against the segments' motion over it, in sub-steps no farther apart than
 //     kSweepSpacing of the combined radius: at each, every segment (a capsule of its own
 //     radius, Segment::radius) that reaches into the sphere is turned about its origin, parents
 //     first, by the least rotation that takes it out (plus kContactMargin), part of that turn
