@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/sim/batch.h"
+
 namespace frond::app {
 
 CLI::Validator finiteNumber() {
@@ -96,6 +98,12 @@ std::vector<int> parsePlantCounts(const std::string& text, std::string& error) {
 
 namespace {
 
+std::string joinNames(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+}
+
 void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
     if (groups & kSceneFlag)
         app.add_option("--scene", f.scene, "Scene file (JSON; docs/scene-format.md)")->option_text("FILE");
@@ -169,6 +177,12 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
                        "device, feeding the skinning shader in the same submission), scalar (the "
                        "reference stepSim, one segment at a time). Default: the scene's motion.sim")
             ->check(CLI::IsMember({"cpu", "gpu", "scalar"}))->option_text("cpu|gpu|scalar");
+    if (groups & kSimFlag)
+        app.add_option("--simd", f.simd,
+                       "Which instruction set the CPU steps use: best (default) or a slower one this "
+                       "CPU also runs (here: " + joinNames(simdTargetNames()) + "), to time what a "
+                       "machine without the better one would run; bench reports it as simd_target")
+            ->option_text("TARGET");
     if (groups & kPoseFlag)
         app.add_option("--pose", f.pose,
                        "sim: the motion model (default); rest, bend, sway: deterministic test poses "
@@ -284,6 +298,9 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
     if (std::string e = applyForceFlags(f, scene.forces); !e.empty()) return Error{e};
     scene.pose.kind = poseKind(f.pose, scene.pose.kind);
     if (!f.sim.empty() && !parseSimPath(f.sim, scene.sim)) return Error{"--sim: expected cpu, gpu or scalar, got " + f.sim};
+    // Process-wide rather than part of the scene: the instruction set is the machine's, not the plant's.
+    if (!f.simd.empty())
+        if (std::optional<Error> e = chooseSimdTarget(f.simd)) return *e;
     return scene;
 }
 

@@ -29,14 +29,14 @@ enum Flag : unsigned {
     kWindFlags = 1u << 10,    // --wind, --random-wind, --cut-at, --wind-seed
     kDeviceFlags = 1u << 11,  // --device, --validate
     kSamplesFlag = 1u << 12,  // --samples 1|2|4|8
-    kSimFlag = 1u << 13,      // --sim cpu|gpu|scalar
+    kSimFlag = 1u << 13,      // --sim cpu|gpu|scalar, --simd TARGET
     kDrawFlags = 1u << 14,    // --lod auto|off|0..3, --lod-pixels PX, --cull on|off
     kForceFlags = 1u << 15,   // --push, --sphere (repeatable), --rain RATE
 };
 
 // What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
 struct SceneFlags {
-    std::string scene, model, size, pose, wind, sim, lod, cull;
+    std::string scene, model, size, pose, wind, sim, simd, lod, cull;
     float lodPixels = 0.0f;
     std::string skinning = "gpu";
     int frames = 0, segments = 0, plants = 0, samples = 0;

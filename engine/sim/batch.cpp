@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <utility>
@@ -252,5 +253,35 @@ void PlantStepper::reload() {
 }
 
 const char* batchTargetName() { return kernel::targetName(); }
+
+namespace {
+std::string lowerName(int64_t target) {
+    std::string name = kernel::targetName(target);
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return name;
+}
+}  // namespace
+
+std::vector<std::string> simdTargetNames() {
+    std::vector<std::string> names;
+    for (int64_t target : kernel::availableTargets()) names.push_back(lowerName(target));
+    return names;
+}
+
+std::optional<Error> chooseSimdTarget(const std::string& name) {
+    if (name == "best") {
+        kernel::restrictTargets(0);
+        return std::nullopt;
+    }
+    std::string choices = "best";
+    for (int64_t target : kernel::availableTargets()) {
+        if (lowerName(target) == name) {
+            kernel::restrictTargets(target);
+            return std::nullopt;
+        }
+        choices += ", " + lowerName(target);
+    }
+    return Error{"--simd: this CPU and build run " + choices + "; got " + name};
+}
 
 }  // namespace frond

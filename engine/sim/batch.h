@@ -14,7 +14,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -112,5 +114,15 @@ private:
 
 // The name of the instruction set Highway dispatches to on this CPU ("AVX3", "AVX2", ...).
 const char* batchTargetName();
+
+// The instruction sets the steps can run on this CPU, best first, as Highway names them in
+// lower case ("avx3_zen4", "avx3", "avx2", "sse4", ...): what --simd accepts besides "best".
+std::vector<std::string> simdTargetNames();
+
+// Makes every step (scalar and batched: they share one kernel) dispatch to the named instruction
+// set, or with "best" to the best this CPU has; process-wide. On an AVX-512 machine "avx2" runs
+// the code an AVX2 machine runs (not its speed: the cores, caches and memory stay this
+// machine's). An unknown or unavailable name is an Error listing the choices.
+std::optional<Error> chooseSimdTarget(const std::string& name);
 
 }  // namespace frond

@@ -339,6 +339,19 @@ glm::vec2 deflectionToward(glm::vec3 direction) { return HWY_DYNAMIC_DISPATCH(De
 void stepLanes(const StepArgs& args) { HWY_DYNAMIC_DISPATCH(StepLanes)(args); }
 void matrixLanes(const MatrixArgs& args) { HWY_DYNAMIC_DISPATCH(MatrixLanes)(args); }
 const char* targetName() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+
+std::vector<int64_t> availableTargets() {
+    static const std::vector<int64_t> all = hwy::SupportedAndGeneratedTargets();  // before any restriction
+    return all;
+}
+
+const char* targetName(int64_t target) { return hwy::TargetName(target); }
+
+void restrictTargets(int64_t target) {
+    availableTargets();
+    // Highway orders its target bits best first: every bit below `target`'s is a better target.
+    hwy::DisableTargets(target == 0 ? 0 : target - 1);
+}
 }  // namespace kernel
 
 }  // namespace frond

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -100,6 +101,12 @@ glm::vec2 deflectionToward(glm::vec3 direction);
 void stepLanes(const StepArgs& args);
 void matrixLanes(const MatrixArgs& args);
 const char* targetName();
+// Highway's targets that this build carries and this CPU runs, best first (bits of HWY_TARGETS),
+// as they were before any restrictTargets.
+std::vector<int64_t> availableTargets();
+const char* targetName(int64_t target);  // Highway's name of one target bit, e.g. "AVX2"
+// Dispatch to `target` (one of availableTargets()) or, with 0, to the best again; process-wide.
+void restrictTargets(int64_t target);
 }  // namespace kernel
 
 }  // namespace frond

@@ -9,7 +9,7 @@ python3 - "$frond" <<'PY'
 import re, subprocess, sys
 frond = sys.argv[1]
 scene = ["--scene", "--model", "--segments", "--seed"]
-wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed", "--sim"]
+wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed", "--sim", "--simd"]
 device = ["--device", "--validate"]
 forces = ["--push", "--sphere", "--rain"]
 expected = {

@@ -54,6 +54,7 @@ add_test(NAME cli.trace_csv_format COMMAND ${CLI_DIR}/trace_csv_ok.sh ${FROND_BI
 add_test(NAME cli.trace_same_seed_same_bytes COMMAND ${CLI_DIR}/trace_seed.sh ${FROND_BIN})
 add_test(NAME cli.trace_svg_plot COMMAND ${CLI_DIR}/trace_svg_ok.sh ${FROND_BIN})
 add_test(NAME cli.trace_probe COMMAND ${CLI_DIR}/trace_probe_ok.sh ${FROND_BIN})
+add_test(NAME cli.trace_simd COMMAND ${CLI_DIR}/trace_simd.sh ${FROND_BIN})
 add_test(NAME cli.scenes_load COMMAND ${CLI_DIR}/scenes_load.sh ${FROND_BIN} ${PROJECT_SOURCE_DIR}/scenes)
 add_test(NAME cli.render_draws_spheres_and_rain COMMAND ${CLI_DIR}/render_forces_ok.sh ${FROND_BIN})
 
