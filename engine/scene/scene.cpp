@@ -266,14 +266,28 @@ bool readField(Reader& r, const json& j, Scene& scene) {
     const std::string p = "field";
     FieldDef& f = scene.field;
     int seed = int(f.seed);
-    bool ok = r.object(j, p, {"plants", "variants", "spacing", "jitter", "scale_jitter", "seed"}) &&
-              r.integer(j, "plants", p, f.plants, 1, kMaxPlants) &&
+    if (!r.object(j, p, {"layout", "plants", "variants", "spacing", "jitter", "scale_jitter", "yaw_degrees",
+                         "seed"}))
+        return false;
+    if (j.contains("layout")) {
+        const json& k = j["layout"];
+        if (k == "grid") f.layout = FieldLayout::Grid;
+        else if (k == "scatter") f.layout = FieldLayout::Scatter;
+        else return r.fail(p + ".layout", "expected \"grid\" or \"scatter\", got " + brief(k));
+    }
+    bool ok = r.integer(j, "plants", p, f.plants, 1, kMaxPlants) &&
               r.integer(j, "variants", p, f.variants, 1, kMaxVariants) &&
               r.number(j, "spacing", p, f.spacing, 0.0, 1000.0) &&
               r.number(j, "jitter", p, f.jitter, 0.0, 0.5) &&
               r.number(j, "scale_jitter", p, f.scaleJitter, 0.0, 0.9) &&
+              r.number(j, "yaw_degrees", p, f.yawDegrees, 0.0, 360.0) &&
               r.integer(j, "seed", p, seed, 0, 2147483647);
     f.seed = uint32_t(seed);
+    // A grid's 0 means "from the plant's size"; a scatter given a spacing means it as the least
+    // distance between two plants, which 0 cannot be.
+    if (ok && f.layout == FieldLayout::Scatter && j.contains("spacing") && !(f.spacing > 0.0f))
+        return r.fail(p + ".spacing", "a scatter's minimum distance between plants must be more than 0 m, got " +
+                                          brief(j["spacing"]) + " (leave it out for one from the plant's size)");
     return ok;
 }
 

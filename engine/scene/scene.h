@@ -37,16 +37,23 @@ struct RenderDef {
     bool cull = true;        // plants wholly outside the view are not drawn
 };
 
-// A field of plants (the paper's future work: "several hundred models"): a jittered grid with
-// a seeded turn, scale and leaf arrangement per plant.
+// How a field's plants are set out: a jittered grid, or a blue-noise scatter (Poisson-disk:
+// no two plants closer than the spacing, no large holes; engine/stage/placement.h).
+enum class FieldLayout { Grid, Scatter };
+
+// A field of plants (the paper's future work: "several hundred models"): a grid or a scatter
+// with a seeded turn, scale and leaf arrangement per plant.
 struct FieldDef {
+    FieldLayout layout = FieldLayout::Grid;
     int plants = 1;
     int variants = 0;       // distinct plants the field draws from (generated leaf arrangements
                             // or grammar derivations); 0: auto, 8 generated or 16 grammar
                             // plants (fieldVariants in engine/stage/stage.h)
-    float spacing = 0.0f;   // metres between grid points; 0: from the plant's size
-    float jitter = 0.35f;   // of spacing, each way
+    float spacing = 0.0f;   // metres between grid points, or a scatter's minimum distance
+                            // between plants; 0: from the plant's size
+    float jitter = 0.35f;   // of spacing, each way (grid only)
     float scaleJitter = 0.15f;  // plant scale in [1 - j, 1 + j]
+    float yawDegrees = 360.0f;  // each plant turned about +Y by a random angle in [0, this)
     uint32_t seed = 7;
 };
 

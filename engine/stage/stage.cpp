@@ -14,7 +14,7 @@
 #include "engine/base/memory.h"
 #include "engine/lsys/grow.h"
 #include "engine/model/model.h"
-#include "engine/plant/random.h"
+#include "engine/stage/placement.h"
 #include "engine/camera/camera.h"
 
 namespace frond {
@@ -41,31 +41,14 @@ PlantVariant createVariant(PlantDef def) {
     return v;
 }
 
-// Jittered grid, centred on the origin. One plant stands at the origin unturned and unscaled,
-// so a single-plant scene is exactly the generated plant.
+// The field's places (engine/stage/placement.h), each plant set down by its variant's
+// footprint: a model whose geometry lies away from its own origin stands where it is placed.
 void layOutField(Stage& s, const FieldDef& field, float plantWidth) {
-    const int n = field.plants;
-    if (n == 1) {
-        s.plants.push_back({0, 0, glm::mat4(1.0f)});
-        return;
-    }
-    const int columns = int(std::ceil(std::sqrt(double(n))));
-    const int rows = (n + columns - 1) / columns;
     const float spacing = field.spacing > 0.0f ? field.spacing : plantWidth;
-    Rng rng(field.seed);
-    for (int i = 0; i < n; ++i) {
-        const float gx = (float(i % columns) - 0.5f * float(columns - 1)) * spacing;
-        const float gz = (float(i / columns) - 0.5f * float(rows - 1)) * spacing;
-        const float jx = rng.uniform(-field.jitter, field.jitter) * spacing;
-        const float jz = rng.uniform(-field.jitter, field.jitter) * spacing;
-        const float turn = rng.uniform(0.0f, 2.0f * std::numbers::pi_v<float>);
-        const float scale = rng.uniform(1.0f - field.scaleJitter, 1.0f + field.scaleJitter);
-        const uint32_t variant = rng.nextU32() % uint32_t(s.variants.size());
-        glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(gx + jx, 0.0f, gz + jz));
-        m = glm::rotate(m, turn, glm::vec3(0, 1, 0));
-        m = glm::scale(m, glm::vec3(scale));
-        s.plants.push_back({variant, 0, m});
-    }
+    std::vector<glm::vec3> feet;
+    for (const PlantVariant& v : s.variants) feet.push_back(meshFootprint(v.mesh));
+    for (const PlantPlace& p : placeField(field, spacing, uint32_t(s.variants.size())))
+        s.plants.push_back({p.variant, 0, placementMatrix(p, feet[p.variant])});
 }
 
 void computeStageBounds(Stage& s) {
@@ -325,16 +308,19 @@ void updateMatrices(Stage& s, ThreadPool* pool, std::span<SegmentMatrix> target)
 namespace {
 
 // The gust front's delay for each plant: its distance along the wind's horizontal direction
-// from the most upwind plant, over the front's speed.
+// from the most upwind plant, over the front's speed. A plant is where its footprint stands
+// (placement.h), which is its model's origin only when the model is centred on it.
 void computeDelays(Stage& s) {
     StageMotion& m = s.motion;
     glm::vec2 dir(m.windDef.vector.x, m.windDef.vector.z);
     dir = glm::length(dir) > 1e-6f ? glm::normalize(dir) : glm::vec2(1.0f, 0.0f);
     m.delay.assign(s.plants.size(), 0.0f);
     if (s.plants.size() < 2) return;  // a single plant feels the wind as given
+    std::vector<glm::vec4> feet;
+    for (const PlantVariant& v : s.variants) feet.push_back(glm::vec4(meshFootprint(v.mesh), 1.0f));
     float nearest = 0.0f;
     for (size_t i = 0; i < s.plants.size(); ++i) {
-        const glm::vec3 at(s.plants[i].placement[3]);
+        const glm::vec3 at(s.plants[i].placement * feet[s.plants[i].variant]);
         m.delay[i] = glm::dot(glm::vec2(at.x, at.z), dir) / m.gust.speed;
         nearest = i == 0 ? m.delay[i] : std::min(nearest, m.delay[i]);
     }

@@ -1,0 +1,203 @@
+#include "engine/stage/placement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "engine/camera/camera.h"
+#include "engine/plant/random.h"
+
+namespace frond {
+
+namespace {
+
+constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
+
+// Candidates Bridson tries around a point before retiring it (his k = 30): fewer leave more
+// for the sweep to fill, more cost time for a denser packing.
+constexpr int kCandidates = 30;
+
+// The scatter's own stream of the field's seed, so its points do not share draws with the
+// plants' turns and scales.
+constexpr uint64_t kScatterStream = 0x5ca77e2d15cULL;
+
+// A turn in [0, yawDegrees): 2 pi times the fraction, so that the default full turn draws
+// exactly today's uniform(0, 2 pi) and a grid lays out as it did.
+float drawYaw(Rng& rng, const FieldDef& field) {
+    return rng.uniform(0.0f, kTwoPi * (field.yawDegrees / 360.0f));
+}
+
+float drawScale(Rng& rng, const FieldDef& field) {
+    return rng.uniform(1.0f - field.scaleJitter, 1.0f + field.scaleJitter);
+}
+
+// Jittered grid, ceil(sqrt(n)) wide, centred on the origin. The draws per plant (jitter in x
+// and z, turn, scale, variant) are in the order they always were: a grid is unchanged.
+void layOutGrid(const FieldDef& field, float spacing, uint32_t variants, std::vector<PlantPlace>& out) {
+    const int n = field.plants;
+    const int columns = int(std::ceil(std::sqrt(double(n))));
+    const int rows = (n + columns - 1) / columns;
+    Rng rng(field.seed);
+    for (int i = 0; i < n; ++i) {
+        const float gx = (float(i % columns) - 0.5f * float(columns - 1)) * spacing;
+        const float gz = (float(i / columns) - 0.5f * float(rows - 1)) * spacing;
+        const float jx = rng.uniform(-field.jitter, field.jitter) * spacing;
+        const float jz = rng.uniform(-field.jitter, field.jitter) * spacing;
+        PlantPlace p;
+        p.position = {gx + jx, gz + jz};
+        p.yaw = drawYaw(rng, field);
+        p.scale = drawScale(rng, field);
+        p.variant = rng.nextU32() % variants;
+        out.push_back(p);
+    }
+}
+
+float chebyshev(glm::vec2 p) { return std::max(std::abs(p.x), std::abs(p.y)); }
+
+// Blue noise over a square that holds at least n points, cut to the n nearest the centre by
+// the square's own norm, so the field is a square with every point inside it kept. Plant 0
+// is the centre, where the scatter starts.
+void scatter(const FieldDef& field, float spacing, uint32_t variants, std::vector<PlantPlace>& out) {
+    const auto n = size_t(field.plants);
+    std::vector<glm::vec2> points;
+    for (float side = scatterSide(field.plants, spacing);; side *= 1.1f) {
+        scatterSquare(side, spacing, field.seed, points);
+        if (points.size() >= n) break;
+    }
+    std::sort(points.begin(), points.end(), [](glm::vec2 a, glm::vec2 b) {
+        const float ca = chebyshev(a), cb = chebyshev(b);
+        if (ca != cb) return ca < cb;
+        return a.x != b.x ? a.x < b.x : a.y < b.y;  // no two points coincide: a total order
+    });
+    Rng rng(field.seed);
+    for (size_t i = 0; i < n; ++i) {
+        PlantPlace p;
+        p.position = points[i];
+        p.yaw = drawYaw(rng, field);
+        p.scale = drawScale(rng, field);
+        p.variant = rng.nextU32() % variants;
+        out.push_back(p);
+    }
+}
+
+}  // namespace
+
+float scatterSide(int plants, float spacing) {
+    return spacing * std::sqrt(float(std::max(plants, 1)) / kScatterDensity);
+}
+
+// Bridson (2007), "Fast Poisson disk sampling in arbitrary dimensions": a background grid of
+// cells spacing / sqrt 2 wide holds at most one point each, so a candidate's neighbours within
+// a spacing lie in the 5 x 5 cells about its own. Bridson's retired points can leave gaps a
+// little over a spacing wide; a sweep over a lattice of pitch spacing / 2 then adds every
+// lattice point still a spacing from all others, which bounds the largest hole (kScatterCover).
+void scatterSquare(float side, float spacing, uint64_t seed, std::vector<glm::vec2>& out) {
+    const float cell = spacing / std::numbers::sqrt2_v<float>;
+    const int cells = std::max(1, int(std::ceil(side / cell)));
+    const float half = 0.5f * side, r2 = spacing * spacing;
+    std::vector<int32_t> grid(size_t(cells) * size_t(cells), -1);
+    std::vector<int32_t> active;
+    out.clear();
+    out.reserve(grid.size());
+    active.reserve(grid.size());
+    auto cellOf = [&](float c) { return std::clamp(int((c + half) / cell), 0, cells - 1); };
+    auto fits = [&](glm::vec2 p) {
+        const int cx = cellOf(p.x), cz = cellOf(p.y);
+        if (grid[size_t(cz) * size_t(cells) + size_t(cx)] >= 0) return false;  // within a spacing
+        for (int z = std::max(cz - 2, 0); z <= std::min(cz + 2, cells - 1); ++z)
+            for (int x = std::max(cx - 2, 0); x <= std::min(cx + 2, cells - 1); ++x) {
+                const int32_t q = grid[size_t(z) * size_t(cells) + size_t(x)];
+                if (q < 0) continue;
+                const glm::vec2 d = out[size_t(q)] - p;
+                if (glm::dot(d, d) < r2) return false;
+            }
+        return true;
+    };
+    auto add = [&](glm::vec2 p) {
+        grid[size_t(cellOf(p.y)) * size_t(cells) + size_t(cellOf(p.x))] = int32_t(out.size());
+        out.push_back(p);
+    };
+    Rng rng(seed, kScatterStream);
+    add({0.0f, 0.0f});
+    active.push_back(0);
+    while (!active.empty()) {
+        const size_t k = rng.nextU32() % active.size();
+        const glm::vec2 p = out[size_t(active[k])];
+        bool placed = false;
+        for (int t = 0; t < kCandidates && !placed; ++t) {
+            const float angle = rng.uniform(0.0f, kTwoPi);
+            // Uniform over the annulus [spacing, 2 spacing]: the radius's square is uniform.
+            const float radius = spacing * std::sqrt(1.0f + 3.0f * rng.nextFloat());
+            const glm::vec2 q = p + radius * glm::vec2(std::cos(angle), std::sin(angle));
+            if (std::abs(q.x) > half || std::abs(q.y) > half || !fits(q)) continue;
+            active.push_back(int32_t(out.size()));
+            add(q);
+            placed = true;
+        }
+        if (!placed) {
+            active[k] = active.back();
+            active.pop_back();
+        }
+    }
+    const float pitch = 0.5f * spacing;
+    const int steps = int(std::ceil(side / pitch));
+    for (int i = 0; i <= steps; ++i)
+        for (int j = 0; j <= steps; ++j) {
+            const glm::vec2 q(-half + std::min(float(j) * pitch, side), -half + std::min(float(i) * pitch, side));
+            if (fits(q)) add(q);
+        }
+}
+
+std::vector<PlantPlace> placeField(const FieldDef& field, float spacing, uint32_t variants) {
+    std::vector<PlantPlace> out;
+    variants = std::max(variants, 1u);
+    if (field.plants <= 1) {
+        out.push_back({});
+        return out;
+    }
+    out.reserve(size_t(field.plants));
+    if (field.layout == FieldLayout::Grid) {
+        layOutGrid(field, spacing, variants, out);
+    } else {
+        // A plant of no width (or a caller's NaN) still scatters: at least a millimetre apart.
+        scatter(field, spacing > 1e-3f ? spacing : 1e-3f, variants, out);
+    }
+    return out;
+}
+
+glm::vec3 meshFootprint(const PlantMesh& mesh) {
+    if (mesh.positions.empty()) return glm::vec3(0.0f);
+    const Bounds b = computeBounds(mesh.positions);
+    uint32_t first = 0, count = uint32_t(mesh.positions.size());  // no parts: the whole mesh
+    float lowest = std::numeric_limits<float>::infinity();
+    for (const Part& part : mesh.parts)
+        for (uint32_t v = part.firstVertex; v < part.firstVertex + part.vertexCount; ++v)
+            if (mesh.positions[v].y < lowest) {
+                lowest = mesh.positions[v].y;
+                first = part.firstVertex;
+                count = part.vertexCount;
+            }
+    // The bottom of the lowest part, not all of it: a stem leaning from its root stands on the
+    // root, not on the middle of its lean.
+    const float top = b.min.y + kFootprintSlab * (b.max.y - b.min.y);
+    glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (uint32_t v = first; v < first + count; ++v) {
+        const glm::vec3& p = mesh.positions[v];
+        if (p.y > top) continue;
+        lo = glm::min(lo, glm::vec2(p.x, p.z));
+        hi = glm::max(hi, glm::vec2(p.x, p.z));
+    }
+    return {0.5f * (lo.x + hi.x), b.min.y, 0.5f * (lo.y + hi.y)};
+}
+
+glm::mat4 placementMatrix(const PlantPlace& place, glm::vec3 footprint) {
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), glm::vec3(place.position.x, 0.0f, place.position.y));
+    m = glm::rotate(m, place.yaw, glm::vec3(0, 1, 0));
+    m = glm::scale(m, glm::vec3(place.scale));
+    return glm::translate(m, -footprint);
+}
+
+}  // namespace frond

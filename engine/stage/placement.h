@@ -1,0 +1,53 @@
+// Where the plants of a field stand: a jittered grid or a blue-noise (Poisson-disk) scatter,
+// each plant turned and scaled, and each variant set down by its own footprint rather than by
+// its model's origin. Pure math, no Vulkan; runs once when a stage is built (it allocates).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "engine/plant/plant.h"
+#include "engine/scene/scene.h"
+
+namespace frond {
+
+struct PlantPlace {
+    glm::vec2 position{0.0f};  // metres, world x and z of the plant's footprint
+    float yaw = 0.0f;          // radians about +Y
+    float scale = 1.0f;
+    uint32_t variant = 0;      // of the field's variants
+};
+
+// The field's field.plants places, deterministic in field.seed. `spacing` (m, > 0 and finite)
+// is the grid's pitch or the scatter's minimum distance between plants; `variants` >= 1. One
+// plant stands at the origin unturned and unscaled, whatever the layout.
+std::vector<PlantPlace> placeField(const FieldDef& field, float spacing, uint32_t variants);
+
+// Blue-noise points in the square [-side/2, side/2]^2, no two closer than `spacing`, every
+// point of the square within kScatterCover * spacing of one (Bridson's algorithm from the
+// centre, then a sweep that fills what it left). Appends to `out` (cleared first).
+void scatterSquare(float side, float spacing, uint64_t seed, std::vector<glm::vec2>& out);
+
+// Every point of scatterSquare's square lies within this many spacings of a point: the sweep
+// leaves no point of its lattice (pitch spacing / 2) a spacing or more from one, and any
+// point is within half the lattice's diagonal, spacing / (2 sqrt 2), of a lattice point.
+inline constexpr float kScatterCover = 1.0f + 0.35355339f;
+
+// Points a Poisson-disk packing holds per square spacing: the side a scatter of n plants
+// starts with is spacing * sqrt(n / kScatterDensity), grown by a tenth until n fit.
+inline constexpr float kScatterDensity = 0.6f;
+float scatterSide(int plants, float spacing);
+
+// Where a mesh meets the ground, in model space: x and z the centre of the bounds of its
+// lowest part's vertices in the bottom kFootprintSlab of its height (a pot's base, a stem's
+// root ring), y its lowest point. (0, 0, 0) for the generated plant.
+inline constexpr float kFootprintSlab = 0.05f;
+glm::vec3 meshFootprint(const PlantMesh& mesh);
+
+// Model to world: the footprint moved to (position.x, 0, position.y), turned and scaled
+// about it.
+glm::mat4 placementMatrix(const PlantPlace& place, glm::vec3 footprint);
+
+}  // namespace frond
