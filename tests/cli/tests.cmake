@@ -47,6 +47,10 @@ frond_bad_input(sphere_radius_negative 2 "R must be a radius" render --sphere 0,
 frond_bad_input(rain_negative 2 "--rain" render --rain -1)
 frond_bad_input(scene_push_t1_before_t0 2 "pushes[0].t1" render --scene ${CLI_DIR}/data/push_t1_before_t0.json)
 frond_bad_input(scene_rain_negative 2 "rain.rate" render --scene ${CLI_DIR}/data/rain_negative.json)
+# A field's layout and a scatter's spacing (issue 20). JSON has no NaN (1e999 is malformed JSON).
+frond_bad_input(scene_field_layout_unknown 2 "field.layout" render --scene ${CLI_DIR}/data/field_layout_unknown.json)
+frond_bad_input(scene_field_spacing_zero 2 "field.spacing" render --scene ${CLI_DIR}/data/field_spacing_zero.json)
+frond_bad_input(scene_field_spacing_negative 2 "field.spacing" render --scene ${CLI_DIR}/data/field_spacing_negative.json)
 
 
 # frond trace (the motion model without rendering) and the paper's figure scenes.
