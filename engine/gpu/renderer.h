@@ -24,6 +24,7 @@
 #include "engine/gpu/resources.h"
 #include "engine/gpu/sim_pass.h"
 #include "engine/skin/skin.h"
+#include "engine/stage/scenery.h"
 #include "shaders/shared.h"
 
 namespace frond::gpu {
@@ -76,6 +77,8 @@ struct Geometry {
     uint32_t segmentCount = 0;        // matrices per frame, all plants
     std::vector<TextureData> textures;   // read only by createRenderer
     std::vector<MaterialData> materials; // empty: one opaque, double-sided, lit, white material
+    std::vector<SceneryVertex> groundVertices;  // the stage's ground, lit (stageGeometry); empty: none
+    std::span<const uint32_t> groundIndices;    // its triangles
 };
 
 struct RendererOptions {
@@ -137,6 +140,7 @@ struct Renderer {
     VkPipeline skinPipeline = VK_NULL_HANDLE, staticPipeline = VK_NULL_HANDLE;
     VkPipeline sceneryTriangles = VK_NULL_HANDLE, sceneryLines = VK_NULL_HANDLE;  // scenery.h
     Buffer restPositions, restNormals, attributes, indices, instanceBases, uvs;
+    Buffer groundVertices, groundIndices;  // engine/gpu/scenery.h draws them; empty without a ground
     Materials materials;
     Buffer placedVertices;  // static path: world positions then normals, built on first use
     VkQueryPool timestamps = VK_NULL_HANDLE;  // two per slot; null if the queue has none

@@ -12,8 +12,17 @@ void setSceneryCounts(FrameSlot& slot, SceneryCounts counts) {
 }
 
 void recordScenery(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, const PushConstants& constants) {
-    if (slot.sceneryTriangles + slot.sceneryLines == 0) return;
     const VkDeviceSize zero = 0;
+    if (!r.geometry.groundIndices.empty()) {  // the ground, static: the same buffers every frame
+        vkCmdBindVertexBuffers(cmd, 0, 1, &r.groundVertices.buffer, &zero);
+        vkCmdBindIndexBuffer(cmd, r.groundIndices.buffer, 0, VK_INDEX_TYPE_UINT32);
+        vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sceneryTriangles);
+        vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof(PushConstants), &constants);
+        vkCmdDrawIndexed(cmd, uint32_t(r.geometry.groundIndices.size()), 1, 0, 0, 0);
+    }
+    if (slot.sceneryTriangles + slot.sceneryLines == 0) return;
     vkCmdBindVertexBuffers(cmd, 0, 1, &slot.scenery.buffer, &zero);
     vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
     if (slot.sceneryTriangles > 0) {
@@ -31,12 +40,26 @@ void recordScenery(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot
 }
 
 void createScenery(const Context& ctx, Renderer& r) {
+    const Geometry& g = r.geometry;
+    if (!g.groundIndices.empty()) {
+        auto upload = [&](const void* data, VkDeviceSize bytes, VkBufferUsageFlags usage) {
+            Buffer b = createBuffer(ctx, bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Device);
+            uploadBuffer(ctx, r.pool, b, data, bytes);
+            return b;
+        };
+        r.groundVertices = upload(g.groundVertices.data(), g.groundVertices.size() * sizeof(SceneryVertex),
+                                  VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+        r.groundIndices = upload(g.groundIndices.data(), g.groundIndices.size() * sizeof(uint32_t),
+                                 VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    }
     for (FrameSlot& slot : r.slots)
         slot.scenery = createBuffer(ctx, VkDeviceSize(kSceneryVertices) * sizeof(SceneryVertex),
                                     VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Upload);
 }
 
 void destroyScenery(const Context& ctx, Renderer& r) {
+    destroyBuffer(ctx, r.groundVertices);
+    destroyBuffer(ctx, r.groundIndices);
     for (FrameSlot& slot : r.slots) destroyBuffer(ctx, slot.scenery);
 }
 

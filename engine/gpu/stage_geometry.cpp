@@ -61,6 +61,29 @@ void placeSphere(Instance& instance, const PlantInstance& plant, float reach) {
 
 }  // namespace
 
+namespace {
+
+// The ground's colours lit once, as plant.frag lights a plant's (the default Lighting's sun and
+// sky-to-ground ambient, gamma-encoded for the UNORM target): the ground does not move, and the
+// scenery pipeline that draws it takes a colour per vertex.
+void lightGround(const Ground& ground, Geometry& g) {
+    if (!ground.present) return;
+    const Lighting light;
+    const glm::vec3 sun = glm::normalize(light.sunDirection);
+    g.groundVertices.resize(ground.positions.size());
+    for (size_t i = 0; i < ground.positions.size(); ++i) {
+        const glm::vec3 n = ground.normals[i];
+        const float hemi = 0.5f + 0.5f * n.y;
+        const glm::vec3 ambient = glm::mix(light.skyAmbient * light.groundAmbient, light.skyAmbient, hemi);
+        const glm::vec3 lit = ground.colors[i] * (ambient + light.sunColor * std::max(glm::dot(n, sun), 0.0f));
+        const glm::vec3 encoded = glm::pow(glm::clamp(lit, 0.0f, 1.0f), glm::vec3(1.0f / 2.2f));
+        g.groundVertices[i] = {ground.positions[i], packColor(encoded)};
+    }
+    g.groundIndices = ground.indices;
+}
+
+}  // namespace
+
 Geometry stageGeometry(const Stage& stage) {
     Geometry g;
     int generatedMaterial = -1;  // shared by every generated variant
@@ -109,6 +132,7 @@ Geometry stageGeometry(const Stage& stage) {
                 placeSphere(g.instances.back(), p, stage.variants[m].reach);
             }
     g.segmentCount = uint32_t(stage.matrices.size());
+    lightGround(stage.ground, g);
     return g;
 }
 

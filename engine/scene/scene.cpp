@@ -291,6 +291,22 @@ bool readField(Reader& r, const json& j, Scene& scene) {
     return ok;
 }
 
+bool readGround(Reader& r, const json& j, Scene& scene) {
+    const std::string p = "ground";
+    GroundDef& g = scene.ground;
+    g.present = true;
+    int seed = int(g.seed);
+    bool ok = r.object(j, p, {"size", "height", "scale", "roughness", "octaves", "seed"}) &&
+              r.number(j, "size", p, g.size, 0.0, 10000.0) &&
+              r.number(j, "height", p, g.height, 0.0, 1000.0) &&
+              r.number(j, "scale", p, g.scale, 0.01, 10000.0) &&
+              r.number(j, "roughness", p, g.roughness, 0.0, 1.0) &&
+              r.integer(j, "octaves", p, g.octaves, 1, 8) &&
+              r.integer(j, "seed", p, seed, 0, 2147483647);
+    g.seed = uint32_t(seed);
+    return ok;
+}
+
 bool readRigidity(Reader& r, const json& j, const std::string& p, RigidityDef& d) {
     if (!r.object(j, p, {"rigidity", "profile", "root_ratio"})) return false;
     if (j.contains("profile")) {
@@ -442,8 +458,8 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     }
     Reader r{name, {}};
     Scene scene = defaultScene();
-    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "motion", "wind", "model",
-                                  "pushes", "colliders", "rain", "$schema", "description"});
+    bool ok = r.object(doc, "$", {"plant", "camera", "render", "pose", "field", "ground", "motion", "wind",
+                                  "model", "pushes", "colliders", "rain", "$schema", "description"});
     for (const char* key : {"description", "$schema"})
         if (ok && doc.contains(key) && !doc[key].is_string())
             ok = r.fail(key, "expected a string, got " + brief(doc[key]));
@@ -452,6 +468,7 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
     if (ok && doc.contains("pose")) ok = readPose(r, doc["pose"], scene);
     if (ok && doc.contains("field")) ok = readField(r, doc["field"], scene);
+    if (ok && doc.contains("ground")) ok = readGround(r, doc["ground"], scene);
     if (ok && doc.contains("model")) ok = readModel(r, doc["model"], scene, sceneDir);
     if (ok && doc.contains("motion")) ok = readMotion(r, doc["motion"], scene);
     if (ok && doc.contains("wind")) ok = readWind(r, doc["wind"], scene);

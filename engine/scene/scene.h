@@ -67,6 +67,18 @@ struct GustDef {
     float period = 3.0f;     // s
 };
 
+// The ground under the field (issue 20; engine/stage/ground.h builds it): fractal value noise.
+// Absent from a scene: no ground (the plants stand in the void, as every scene before it did).
+struct GroundDef {
+    bool present = false;
+    float size = 0.0f;        // m, side of the square centred on the origin; 0: from the field
+    float height = 0.15f;     // m, the relief: heights span about [-height/2, height/2]
+    float scale = 1.5f;       // m, the width of the largest hills (the first octave's cell)
+    float roughness = 0.45f;  // 0..1, each finer octave's share of the one before
+    int octaves = 4;          // 1..8
+    uint32_t seed = 1;
+};
+
 // A plant from a glTF file instead of the generated one (engine/model). `parts` maps node,
 // mesh or material names to kinds, overriding extras, names and geometry.
 struct ModelDef {
@@ -82,6 +94,7 @@ struct Scene {
     RenderDef render;
     PoseDef pose;
     FieldDef field;
+    GroundDef ground;
     SimDef motion = defaultSimDef();
     SimPath sim = SimPath::Batched;  // motion.sim: "cpu" (batched, the default), "gpu", "scalar"
     WindDef wind = defaultWindDef();

@@ -67,11 +67,24 @@ void computeStageBounds(Stage& s) {
 }
 
 
+// The ground under the laid-out field, and each plant's root lowered or raised onto it: the
+// placement's origin (the plant's root) moves to the ground's height at its place. The plants
+// stand upright (leaning with the slope is for a species to ask; issue 20).
+void standOnGround(Stage& s, const GroundDef& def, float plantWidth) {
+    if (!def.present) return;
+    float half = 0.5f * plantWidth;
+    for (const PlantInstance& p : s.plants)
+        half = std::max({half, std::abs(p.placement[3].x) + 0.5f * plantWidth, std::abs(p.placement[3].z) + 0.5f * plantWidth});
+    s.ground = createGround(def, half);
+    for (PlantInstance& p : s.plants) p.placement[3].y += groundHeight(s.ground, p.placement[3].x, p.placement[3].z);
+}
+
 // Lays out the field over the variants already in the stage, cuts and tags them.
 void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
     const Bounds b = computeBounds(s.variants[0].mesh.positions);
     const float width = std::max(b.max.x - b.min.x, b.max.z - b.min.z);
     layOutField(s, scene.field, 1.2f * width);
+    standOnGround(s, scene.ground, width);
     resegmentStage(s, scene.segments, check);  // no motion yet: cannot fail (but may throw)
     computeStageBounds(s);
 }

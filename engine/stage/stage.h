@@ -14,6 +14,7 @@
 #include "engine/base/thread_pool.h"
 #include "engine/plant/plant.h"
 #include "engine/scene/scene.h"
+#include "engine/stage/ground.h"
 #include "engine/sim/batch.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
@@ -86,6 +87,8 @@ struct Stage {
     std::vector<glm::quat> worldRotation;  // per segment: D_s of skin.h, from the last matrices
     std::vector<glm::vec3> posedOrigin;    // per segment: p_s of skin.h, likewise
     Bounds bounds;                         // world-space bounds of the field at rest
+    Ground ground;                         // scene.ground's heightfield (present false: none);
+                                           // each plant's root stands on it
     StageMotion motion;
 };
 

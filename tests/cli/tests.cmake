@@ -51,6 +51,10 @@ frond_bad_input(scene_rain_negative 2 "rain.rate" render --scene ${CLI_DIR}/data
 frond_bad_input(scene_field_layout_unknown 2 "field.layout" render --scene ${CLI_DIR}/data/field_layout_unknown.json)
 frond_bad_input(scene_field_spacing_zero 2 "field.spacing" render --scene ${CLI_DIR}/data/field_spacing_zero.json)
 frond_bad_input(scene_field_spacing_negative 2 "field.spacing" render --scene ${CLI_DIR}/data/field_spacing_negative.json)
+frond_bad_input(scene_ground_octaves_zero 2 "ground.octaves" render --scene ${CLI_DIR}/data/ground_octaves_zero.json)
+frond_bad_input(scene_ground_roughness_2 2 "ground.roughness" render --scene ${CLI_DIR}/data/ground_roughness_2.json)
+frond_bad_input(scene_ground_size_negative 2 "ground.size" render --scene ${CLI_DIR}/data/ground_size_negative.json)
+frond_bad_input(scene_ground_unknown_key 2 "ground.heigth" render --scene ${CLI_DIR}/data/ground_unknown_key.json)
 
 
 # frond trace (the motion model without rendering) and the paper's figure scenes.

@@ -1,0 +1,114 @@
+#include "engine/stage/ground.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace frond {
+
+namespace {
+
+// A lattice value in [-1, 1] from the integer point and the octave's seed (a 32-bit mix: the
+// same on every platform, unlike std::hash).
+float latticeValue(int32_t ix, int32_t iz, uint32_t seed) {
+    uint32_t h = uint32_t(ix) * 0x8da6b343u ^ uint32_t(iz) * 0xd8163841u ^ seed * 0xcb1ab31fu;
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return float(h >> 8) * (2.0f / 16777216.0f) - 1.0f;
+}
+
+float fade(float t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
+
+// Value noise: the lattice values interpolated with a quintic fade, smooth in slope.
+float valueNoise(float x, float z, uint32_t seed) {
+    const float fx = std::floor(x), fz = std::floor(z);
+    const int32_t ix = int32_t(fx), iz = int32_t(fz);
+    const float u = fade(x - fx), v = fade(z - fz);
+    const float a = latticeValue(ix, iz, seed), b = latticeValue(ix + 1, iz, seed);
+    const float c = latticeValue(ix, iz + 1, seed), d = latticeValue(ix + 1, iz + 1, seed);
+    return (a + (b - a) * u) + ((c + (d - c) * u) - (a + (b - a) * u)) * v;
+}
+
+// Fractal sum of octaves, each twice as fine and `roughness` as strong, normalised to [-1, 1].
+float fractalNoise(const GroundDef& def, float x, float z) {
+    float sum = 0.0f, amplitude = 1.0f, total = 0.0f, frequency = 1.0f / def.scale;
+    for (int o = 0; o < def.octaves; ++o) {
+        sum += amplitude * valueNoise(x * frequency, z * frequency, def.seed * 977u + uint32_t(o));
+        total += amplitude;
+        amplitude *= def.roughness;
+        frequency *= 2.0f;
+    }
+    return sum / total;
+}
+
+// Grass on the flat, drying toward the heights, soil where it steepens, rock on the steepest;
+// a faint per-vertex variation so that the grid does not read as one flat colour.
+glm::vec3 groundColor(float slope, float height01, float variation) {
+    const glm::vec3 grass(0.16f, 0.33f, 0.09f), dry(0.36f, 0.40f, 0.16f);
+    const glm::vec3 soil(0.30f, 0.22f, 0.14f), rock(0.42f, 0.40f, 0.37f);
+    glm::vec3 c = glm::mix(grass, dry, std::clamp(height01 * 1.2f - 0.3f, 0.0f, 1.0f));
+    c = glm::mix(c, soil, std::clamp((slope - 0.25f) / 0.2f, 0.0f, 1.0f));
+    c = glm::mix(c, rock, std::clamp((slope - 0.55f) / 0.2f, 0.0f, 1.0f));
+    return c * (1.0f + 0.12f * variation);
+}
+
+}  // namespace
+
+Ground createGround(const GroundDef& def, float fieldHalfExtent) {
+    Ground g;
+    if (!def.present) return g;
+    g.present = true;
+    g.size = def.size > 0.0f ? def.size : 2.0f * (fieldHalfExtent + 3.0f);
+    g.cells = kGroundCells;
+    const int n = g.cells + 1;
+    const float step = g.size / float(g.cells), half = 0.5f * g.size;
+    g.positions.resize(size_t(n) * size_t(n));
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const float x = -half + float(i) * step, z = -half + float(j) * step;
+            g.positions[size_t(j) * size_t(n) + size_t(i)] = {x, 0.5f * def.height * fractalNoise(def, x, z), z};
+        }
+    g.minHeight = g.maxHeight = g.positions[0].y;
+    for (const glm::vec3& p : g.positions) {
+        g.minHeight = std::min(g.minHeight, p.y);
+        g.maxHeight = std::max(g.maxHeight, p.y);
+    }
+    auto at = [&](int i, int j) { return g.positions[size_t(std::clamp(j, 0, n - 1)) * size_t(n) + size_t(std::clamp(i, 0, n - 1))]; };
+    g.normals.resize(g.positions.size());
+    g.colors.resize(g.positions.size());
+    const float range = std::max(g.maxHeight - g.minHeight, 1e-6f);
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const glm::vec3 dx = at(i + 1, j) - at(i - 1, j), dz = at(i, j + 1) - at(i, j - 1);
+            const glm::vec3 normal = glm::normalize(glm::cross(dz, dx));
+            const size_t k = size_t(j) * size_t(n) + size_t(i);
+            g.normals[k] = normal;
+            const float variation = latticeValue(i, j, def.seed ^ 0x5bd1e995u);
+            g.colors[k] = groundColor(1.0f - normal.y, (g.positions[k].y - g.minHeight) / range, variation);
+        }
+    g.indices.reserve(size_t(g.cells) * size_t(g.cells) * 6);
+    for (int j = 0; j < g.cells; ++j)
+        for (int i = 0; i < g.cells; ++i) {
+            const uint32_t a = uint32_t(j * n + i), b = a + 1, c = a + uint32_t(n), d = c + 1;
+            // Split along a-d: groundHeight interpolates on the same two triangles.
+            for (uint32_t v : {a, c, d, a, d, b}) g.indices.push_back(v);
+        }
+    return g;
+}
+
+float groundHeight(const Ground& g, float x, float z) {
+    if (!g.present) return 0.0f;
+    const int n = g.cells + 1;
+    const float step = g.size / float(g.cells), half = 0.5f * g.size;
+    const float gx = std::clamp((x + half) / step, 0.0f, float(g.cells)), gz = std::clamp((z + half) / step, 0.0f, float(g.cells));
+    const int i = std::min(int(gx), g.cells - 1), j = std::min(int(gz), g.cells - 1);
+    const float u = gx - float(i), v = gz - float(j);
+    auto h = [&](int di, int dj) { return g.positions[size_t(j + dj) * size_t(n) + size_t(i + di)].y; };
+    // Triangles (a, c, d) where v >= u and (a, d, b) where u > v, a = (i, j), d = (i+1, j+1).
+    if (v >= u) return h(0, 0) + (h(1, 1) - h(0, 1)) * u + (h(0, 1) - h(0, 0)) * v;
+    return h(0, 0) + (h(1, 0) - h(0, 0)) * u + (h(1, 1) - h(1, 0)) * v;
+}
+
+}  // namespace frond
