@@ -1,7 +1,7 @@
 # GLSL to SPIR-V at build time; each shader becomes a header holding a uint32_t array, so the
 # frond program carries its shaders and needs no files beside it at run time.
 # glslangValidator is found in third_party/CMakeLists.txt.
-set(FROND_SHADERS skin.vert static.vert plant.frag sim.comp cull.comp scenery.vert scenery.frag)
+set(FROND_SHADERS skin.vert static.vert plant.frag sim.comp cull.comp scenery.vert scenery.frag sky.vert sky.frag)
 set(FROND_SHADER_HEADERS)
 set(FROND_SHADER_SOURCES)
 foreach(shader ${FROND_SHADERS})
@@ -12,6 +12,7 @@ foreach(shader ${FROND_SHADERS})
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 --quiet --vn ${symbol}
             -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader} ${CMAKE_CURRENT_SOURCE_DIR}/shared.h
+            ${CMAKE_CURRENT_SOURCE_DIR}/sky.glsl
     COMMENT "glslangValidator ${shader}"
     VERBATIM)
   list(APPEND FROND_SHADER_HEADERS ${out})

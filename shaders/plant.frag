@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "shared.h"
+#include "sky.glsl"
 
 // One sun, a sky/ground hemisphere ambient, double-sided leaves: a back face is lit with its
 // normal flipped, and a little light passes through a thin leaf. (Single-sided materials are
@@ -35,6 +36,7 @@ void main() {
         vec3 ambient = mix(pc.ambient.rgb * pc.ambient.w, pc.ambient.rgb, hemi);
         lit = base.rgb * (ambient + pc.sunColor.rgb * (direct + through));
     }
+    lit = mix(lit, kSkyHorizon, fogAmount(1.0 / gl_FragCoord.w));  // 1 / w: the eye distance
     // Linear to display: the colour target is UNORM, so encode gamma here.
     outColor = vec4(pow(clamp(lit, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
 }

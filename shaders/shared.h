@@ -97,8 +97,8 @@ struct SegmentMatrix {
 // The frame's constants, pushed once per draw list at offset 0.
 struct PushConstants {
     mat4 viewProj;        // clip = viewProj * vec4(world, 1)
-    vec4 sunDir;          // xyz: unit vector toward the sun, world space
-    vec4 sunColor;        // rgb
+    vec4 sunDir;          // xyz: unit vector toward the sun, world space; w: fog start (m, sky.glsl)
+    vec4 sunColor;        // rgb; w: fog end (m; 0: no fog)
     vec4 ambient;         // rgb sky ambient; w: ground ambient factor
 };
 // The material of a draw, pushed before it at kMaterialConstantsOffset.

@@ -36,7 +36,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     options.readback = false;
     gpu::Renderer renderer = createPlayerRenderer(ctx, player, options);
     const std::vector<std::string> warnings = renderer.materials.warnings;
-    const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player.stage, scene));
+    const gpu::PushConstants constants = gpu::makePushConstants(
+        stageViewProjection(player.stage, scene), gpu::stageLighting(player.stage, stageCamera(player.stage, scene).distance));
 
     // Sized before the loop, so that the timed loop of the GPU path allocates nothing.
     const int total = warmup + frames;

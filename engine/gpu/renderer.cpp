@@ -10,6 +10,8 @@
 #include "engine/gpu/scenery.h"
 #include "shaders/scenery.frag.h"
 #include "shaders/scenery.vert.h"
+#include "shaders/sky.frag.h"
+#include "shaders/sky.vert.h"
 #include "shaders/plant.frag.h"
 #include "shaders/skin.vert.h"
 #include "shaders/static.vert.h"
@@ -137,8 +139,10 @@ struct ShaderCode {
 
 // The plants' pipelines (skin or static vertex shader) and the scenery's (triangles or lines):
 // one layout, the same depth test and dynamic state.
+// `behind`: drawn only where nothing else was (the sky): depth less-or-equal, no depth write.
 VkPipeline createPipeline(const Context& ctx, const Renderer& r, ShaderCode vertCode, ShaderCode fragCode,
-                          const VkPipelineVertexInputStateCreateInfo& vertexInput, VkPrimitiveTopology topology) {
+                          const VkPipelineVertexInputStateCreateInfo& vertexInput, VkPrimitiveTopology topology,
+                          bool behind = false) {
     VkShaderModule vert = createShader(ctx, vertCode.code, vertCode.bytes);
     VkShaderModule frag = createShader(ctx, fragCode.code, fragCode.bytes);
 
@@ -173,8 +177,8 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, ShaderCode vert
     VkPipelineDepthStencilStateCreateInfo depth = {
         VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = VK_TRUE;
-    depth.depthWriteEnable = VK_TRUE;
-    depth.depthCompareOp = VK_COMPARE_OP_LESS;
+    depth.depthWriteEnable = behind ? VK_FALSE : VK_TRUE;
+    depth.depthCompareOp = behind ? VK_COMPARE_OP_LESS_OR_EQUAL : VK_COMPARE_OP_LESS;
     VkPipelineColorBlendAttachmentState blendAttachment = {};
     blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
@@ -443,6 +447,9 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
                                         VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST);
     r.sceneryLines = createPipeline(ctx, r, sceneryVert, sceneryFrag, sceneryInputState(),
                                     VK_PRIMITIVE_TOPOLOGY_LINE_LIST);
+    const VkPipelineVertexInputStateCreateInfo noVertices = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    r.sky = createPipeline(ctx, r, {sky_vert, sizeof(sky_vert)}, {sky_frag, sizeof(sky_frag)}, noVertices,
+                           VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true);
     createMaterials(ctx, r.pool, r.geometry.textures, r.geometry.materials, r.materials);
     r.geometry.textures.clear();  // their pixels belong to the caller and are on the GPU now
     uploadGeometry(ctx, r);
@@ -483,6 +490,7 @@ void destroyRenderer(const Context& ctx, Renderer& r) {
     vkDestroyPipeline(ctx.device, r.staticPipeline, nullptr);
     vkDestroyPipeline(ctx.device, r.sceneryTriangles, nullptr);
     vkDestroyPipeline(ctx.device, r.sceneryLines, nullptr);
+    vkDestroyPipeline(ctx.device, r.sky, nullptr);
     vkDestroyPipelineLayout(ctx.device, r.pipelineLayout, nullptr);
     vkDestroyDescriptorSetLayout(ctx.device, r.setLayout, nullptr);
     vkDestroyDescriptorPool(ctx.device, r.descriptorPool, nullptr);
@@ -753,7 +761,7 @@ double gpuMilliseconds(const Context& ctx, const Renderer& r, uint32_t index) {
 }
 
 PushConstants makePushConstants(const glm::mat4& viewProj, const Lighting& l) {
-    return {viewProj, glm::vec4(glm::normalize(l.sunDirection), 0.0f), glm::vec4(l.sunColor, 0.0f),
+    return {viewProj, glm::vec4(glm::normalize(l.sunDirection), l.fogStart), glm::vec4(l.sunColor, l.fogEnd),
             glm::vec4(l.skyAmbient, l.groundAmbient)};
 }
 

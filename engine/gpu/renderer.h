@@ -139,6 +139,7 @@ struct Renderer {
     VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
     VkPipeline skinPipeline = VK_NULL_HANDLE, staticPipeline = VK_NULL_HANDLE;
     VkPipeline sceneryTriangles = VK_NULL_HANDLE, sceneryLines = VK_NULL_HANDLE;  // scenery.h
+    VkPipeline sky = VK_NULL_HANDLE;  // shaders/sky.vert: behind a stage with a ground
     Buffer restPositions, restNormals, attributes, indices, instanceBases, uvs;
     Buffer groundVertices, groundIndices;  // engine/gpu/scenery.h draws them; empty without a ground
     Materials materials;
@@ -227,7 +228,14 @@ struct Lighting {
     glm::vec3 sunColor{1.0f, 0.95f, 0.85f};
     glm::vec3 skyAmbient{0.38f, 0.42f, 0.5f};
     float groundAmbient = 0.45f;                // fraction of sky ambient from below
+    // Distance fog toward the sky's horizon (shaders/sky.glsl), eye distance in metres: none
+    // before fogStart, most of the haze by fogEnd. fogEnd 0: no fog (a stage without a ground).
+    float fogStart = 0.0f, fogEnd = 0.0f;
 };
+
+// The lighting of a stage seen from `cameraDistance` metres from its centre: with a ground, the
+// fog starts inside the field and covers most of the ground's far edge; without, no fog.
+Lighting stageLighting(const Stage& stage, float cameraDistance);
 
 PushConstants makePushConstants(const glm::mat4& viewProj, const Lighting& lighting = {});
 

@@ -22,6 +22,12 @@ void recordScenery(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot
                            sizeof(PushConstants), &constants);
         vkCmdDrawIndexed(cmd, uint32_t(r.geometry.groundIndices.size()), 1, 0, 0, 0);
     }
+    if (!r.geometry.groundIndices.empty()) {  // the sky behind the landscape, last: only where nothing was drawn
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sky);
+        vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof(PushConstants), &constants);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
     if (slot.sceneryTriangles + slot.sceneryLines == 0) return;
     vkCmdBindVertexBuffers(cmd, 0, 1, &slot.scenery.buffer, &zero);
     vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);

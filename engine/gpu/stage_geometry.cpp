@@ -84,6 +84,16 @@ void lightGround(const Ground& ground, Geometry& g) {
 
 }  // namespace
 
+Lighting stageLighting(const Stage& stage, float cameraDistance) {
+    Lighting l;
+    if (!stage.ground.present) return l;
+    const glm::vec3 extent = stage.bounds.max - stage.bounds.min;
+    const float fieldRadius = 0.5f * std::max(extent.x, extent.z);
+    l.fogStart = cameraDistance + 0.5f * fieldRadius;
+    l.fogEnd = cameraDistance + 1.25f * 0.5f * stage.ground.size;
+    return l;
+}
+
 Geometry stageGeometry(const Stage& stage) {
     Geometry g;
     int generatedMaterial = -1;  // shared by every generated variant

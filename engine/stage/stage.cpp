@@ -688,10 +688,12 @@ size_t stageVertexCount(const Stage& s) {
     return n;
 }
 
+Camera stageCamera(const Stage& s, const Scene& scene) {
+    return frameBounds(s.bounds, scene.camera, float(scene.render.width) / float(scene.render.height));
+}
+
 glm::mat4 stageViewProjection(const Stage& s, const Scene& scene) {
-    const float aspect = float(scene.render.width) / float(scene.render.height);
-    const Camera camera = frameBounds(s.bounds, scene.camera, aspect);
-    return viewProjection(camera, aspect);
+    return viewProjection(stageCamera(s, scene), float(scene.render.width) / float(scene.render.height));
 }
 
 }  // namespace frond

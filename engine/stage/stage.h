@@ -231,5 +231,7 @@ uint32_t packColor(glm::vec3 linear);
 // The camera of a frame: the field's rest bounds framed at the render's aspect ratio, with
 // the scene camera's margin leaving room for motion. Clip space as Vulkan wants it.
 glm::mat4 stageViewProjection(const Stage& stage, const Scene& scene);
+// The camera stageViewProjection looks through: the scene's camera framing the field's bounds.
+Camera stageCamera(const Stage& stage, const Scene& scene);
 
 }  // namespace frond

@@ -58,5 +58,41 @@ TEST_F(GpuTest, ThePlantsStandInFrontOfTheGround) {
     EXPECT_GT(with, 0.5 * without) << "the ground hides the pots";
 }
 
+// Behind a landscape the sky is a gradient, not the clear colour: darker blue overhead, paler
+// toward the horizon; without a ground the background stays the clear colour (every older
+// scene and golden image).
+TEST_F(GpuTest, ALandscapeHasASkyThatPalesTowardTheHorizon) {
+    auto rowMean = [](const ImageRgba& image, uint32_t y) {
+        glm::vec3 sum(0.0f);
+        for (uint32_t x = 0; x < image.width; ++x) {
+            const uint8_t* p = &image.pixels[(size_t(y) * image.width + x) * 4];
+            sum += glm::vec3(p[0], p[1], p[2]);
+        }
+        return sum / float(image.width);
+    };
+    const Scene hills = hillField(true);
+    Stage stage = createStage(hills);
+    const ImageRgba image = render(stage, hills, gpu::Skinning::Gpu);
+    const glm::vec3 top = rowMean(image, 0), lower = rowMean(image, image.height / 8);
+    EXPECT_GT(top.b, top.r + 40.0f) << "the sky overhead is not blue";
+    EXPECT_GT(lower.r, top.r + 3.0f) << "the sky does not pale toward the horizon";
+    // (A uniform clear colour would give top == lower: the gradient is the sky's own.)
+    const glm::vec3 clear = gpu::RendererOptions{}.clearColor * 255.0f;
+    const Scene bare = hillField(false);
+    Stage plain = createStage(bare);
+    EXPECT_LT(glm::length(rowMean(render(plain, bare, gpu::Skinning::Gpu), 0) - clear), 1.5f);
+}
+
+// The fog of a landscape begins inside the field, past the camera's target, and ends beyond the
+// ground's far edge; a stage without a ground has none.
+TEST(StageLighting, FogCoversTheFarGroundAndNothingWithoutOne) {
+    const Scene hills = hillField(true), bare = hillField(false);
+    const Stage a = createStage(hills), b = createStage(bare);
+    const gpu::Lighting l = gpu::stageLighting(a, 4.0f);
+    EXPECT_GT(l.fogStart, 4.0f);
+    EXPECT_GT(l.fogEnd, 4.0f + 0.5f * a.ground.size);
+    EXPECT_EQ(gpu::stageLighting(b, 4.0f).fogEnd, 0.0f);
+}
+
 }  // namespace
 }  // namespace frond::test

@@ -125,7 +125,8 @@ int run(const RenderArgs& a) {
     gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
     printMaterialWarnings(kCmd, renderer.materials.warnings);
     ThreadPool pool;
-    const gpu::PushConstants constants = gpu::makePushConstants(stageViewProjection(player->stage, *scene));
+    const gpu::PushConstants constants = gpu::makePushConstants(
+        stageViewProjection(player->stage, *scene), gpu::stageLighting(player->stage, stageCamera(player->stage, *scene).distance));
     Result<std::string> outDir = createOutputDirectory(a.out);
     if (!outDir) {
         gpu::destroyRenderer(ctx, renderer);
