@@ -33,7 +33,7 @@ frond_room(image SOURCES ${IMAGE} PUBLIC frond_base PRIVATE frond::stb)
 file(GLOB PLOT CONFIGURE_DEPENDS plot/*.cpp)
 frond_room(plot SOURCES ${PLOT} PUBLIC frond_base)
 file(GLOB SCENE CONFIGURE_DEPENDS scene/*.cpp)
-frond_room(scene SOURCES ${SCENE} PUBLIC frond_sim frond_camera PRIVATE frond::json)
+frond_room(scene SOURCES ${SCENE} PUBLIC frond_sim frond_camera frond_image PRIVATE frond::json)
 file(GLOB STAGE CONFIGURE_DEPENDS stage/*.cpp)
 frond_room(stage SOURCES ${STAGE} PUBLIC frond_scene frond_sim frond_skin frond_model frond_lsys frond_camera)
 

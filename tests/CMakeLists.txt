@@ -8,7 +8,8 @@ target_link_libraries(frond_unit_tests PRIVATE frond_app frond::gtest_main frond
 # their SOURCE.txt licences (tests fail, not skip, when they are missing).
 target_compile_definitions(frond_unit_tests PRIVATE
     FROND_EXTERNAL_MODELS_DIR="${PROJECT_SOURCE_DIR}/tests/data/external"
-    FROND_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants")
+    FROND_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants"
+    FROND_CLI_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/cli/data")
 gtest_discover_tests(frond_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 if(FROND_BUILD_TOOLS)

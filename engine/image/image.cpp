@@ -1,5 +1,7 @@
 #include "engine/image/image.h"
 
+#include "engine/base/input_file.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -49,6 +51,27 @@ Result<ImageRgba> readPng(const std::string& path) {
     image.pixels.assign(data, data + size_t(w) * size_t(h) * 4);
     stbi_image_free(data);
     return image;
+}
+
+Result<ImageGrey16> readGreyPng(const std::string& path, const std::string& what) {
+    Result<std::string> bytes = readInputFile(path, kMaxMapBytes, what.c_str());
+    if (!bytes) return Error{bytes.error()};
+    const auto* data = reinterpret_cast<const stbi_uc*>(bytes->data());
+    const int length = int(bytes->size());
+    int w = 0, h = 0, channels = 0;
+    if (!stbi_info_from_memory(data, length, &w, &h, &channels))
+        return Error{path + ": " + what + ": not a PNG image (" + stbi_failure_reason() + ")"};
+    if (w < 2 || h < 2 || uint32_t(w) > kMaxMapSide || uint32_t(h) > kMaxMapSide)
+        return Error{path + ": " + what + ": " + std::to_string(w) + " x " + std::to_string(h) +
+                     " pixels; a map must be 2 to " + std::to_string(kMaxMapSide) + " pixels a side"};
+    stbi_us* pixels = stbi_load_16_from_memory(data, length, &w, &h, &channels, 1);
+    if (!pixels) return Error{path + ": " + what + ": cannot decode PNG (" + stbi_failure_reason() + ")"};
+    ImageGrey16 map;
+    map.width = uint32_t(w);
+    map.height = uint32_t(h);
+    map.values.assign(pixels, pixels + size_t(w) * size_t(h));
+    stbi_image_free(pixels);
+    return map;
 }
 
 ImageRgba contactSheet(const std::vector<ImageRgba>& frames, int columns, int shrink) {

@@ -291,13 +291,22 @@ bool readField(Reader& r, const json& j, Scene& scene) {
     return ok;
 }
 
-bool readGround(Reader& r, const json& j, Scene& scene) {
+bool readGround(Reader& r, const json& j, Scene& scene, const std::string& sceneDir) {
     const std::string p = "ground";
     GroundDef& g = scene.ground;
     g.present = true;
     int seed = int(g.seed);
-    bool ok = r.object(j, p, {"size", "height", "scale", "roughness", "octaves", "seed"}) &&
-              r.number(j, "size", p, g.size, 0.0, 10000.0) &&
+    if (!r.object(j, p, {"size", "height", "scale", "roughness", "octaves", "seed", "heightmap"})) return false;
+    if (j.contains("heightmap")) {
+        if (!j["heightmap"].is_string() || j["heightmap"].get<std::string>().empty())
+            return r.fail(p + ".heightmap", "expected a path to a greyscale PNG, got " + brief(j["heightmap"]));
+        const std::filesystem::path file = j["heightmap"].get<std::string>();
+        g.heightmap = file.is_absolute() || sceneDir.empty() ? file.string() : (std::filesystem::path(sceneDir) / file).string();
+        Result<ImageGrey16> map = readGreyPng(g.heightmap, "heightmap");
+        if (!map) return r.fail(p + ".heightmap", map.error());
+        g.map = std::make_shared<const ImageGrey16>(std::move(*map));
+    }
+    bool ok = r.number(j, "size", p, g.size, 0.0, 10000.0) &&
               r.number(j, "height", p, g.height, 0.0, 1000.0) &&
               r.number(j, "scale", p, g.scale, 0.01, 10000.0) &&
               r.number(j, "roughness", p, g.roughness, 0.0, 1.0) &&
@@ -468,7 +477,7 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
     if (ok && doc.contains("pose")) ok = readPose(r, doc["pose"], scene);
     if (ok && doc.contains("field")) ok = readField(r, doc["field"], scene);
-    if (ok && doc.contains("ground")) ok = readGround(r, doc["ground"], scene);
+    if (ok && doc.contains("ground")) ok = readGround(r, doc["ground"], scene, sceneDir);
     if (ok && doc.contains("model")) ok = readModel(r, doc["model"], scene, sceneDir);
     if (ok && doc.contains("motion")) ok = readMotion(r, doc["motion"], scene);
     if (ok && doc.contains("wind")) ok = readWind(r, doc["wind"], scene);

@@ -13,6 +13,7 @@
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
 #include "engine/camera/camera.h"
+#include "engine/image/image.h"
 
 namespace frond {
 
@@ -77,6 +78,10 @@ struct GroundDef {
     float roughness = 0.45f;  // 0..1, each finer octave's share of the one before
     int octaves = 4;          // 1..8
     uint32_t seed = 1;
+    // A greyscale PNG instead of the noise: black at -height/2, white at +height/2, stretched
+    // over the square (rows along +z, columns along +x). Read by loadScene.
+    std::string heightmap;  // resolved against the scene's folder; empty: the noise
+    std::shared_ptr<const ImageGrey16> map;
 };
 
 // A plant from a glTF file instead of the generated one (engine/model). `parts` maps node,

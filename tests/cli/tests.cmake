@@ -55,6 +55,10 @@ frond_bad_input(scene_ground_octaves_zero 2 "ground.octaves" render --scene ${CL
 frond_bad_input(scene_ground_roughness_2 2 "ground.roughness" render --scene ${CLI_DIR}/data/ground_roughness_2.json)
 frond_bad_input(scene_ground_size_negative 2 "ground.size" render --scene ${CLI_DIR}/data/ground_size_negative.json)
 frond_bad_input(scene_ground_unknown_key 2 "ground.heigth" render --scene ${CLI_DIR}/data/ground_unknown_key.json)
+frond_bad_input(scene_ground_heightmap_missing 2 "no-such-map.png: cannot read heightmap: no such file" render --scene ${CLI_DIR}/data/ground_heightmap_missing.json)
+frond_bad_input(scene_ground_heightmap_corrupt 2 "malformed.json: heightmap: not a PNG" render --scene ${CLI_DIR}/data/ground_heightmap_corrupt.json)
+frond_bad_input(scene_ground_heightmap_tiny 2 "1 x 1 pixels" render --scene ${CLI_DIR}/data/ground_heightmap_tiny.json)
+frond_bad_input(scene_ground_heightmap_number 2 "ground.heightmap: expected a path" render --scene ${CLI_DIR}/data/ground_heightmap_number.json)
 
 
 # frond trace (the motion model without rendering) and the paper's figure scenes.

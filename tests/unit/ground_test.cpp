@@ -124,5 +124,24 @@ TEST(Ground, APlantOnTheHillsMovesAsItDoesOnTheFlat) {
                     << "segment " << i - first << " row " << r << " column " << c;
 }
 
+// A heightmap instead of the noise: tests/cli/data/ramp16.png is a 16-bit ramp from black at
+// its left column to white at its right, so the ground rises linearly along +x from -height/2
+// to +height/2 and is level along z.
+TEST(Ground, AHeightmapGivesTheGroundItsRelief) {
+    Result<Scene> scene = loadScene(std::string(FROND_CLI_DATA_DIR) + "/ramp_ground.json");
+    ASSERT_TRUE(scene) << scene.error();
+    ASSERT_TRUE(scene->ground.map);
+    EXPECT_EQ(scene->ground.map->width, 64u);
+    const Ground g = createGround(scene->ground, 1.0f);
+    const float h = scene->ground.height, half = 0.5f * g.size;
+    for (float x : {-0.9f, -0.3f, 0.0f, 0.45f, 0.8f})
+        for (float z : {-0.7f, 0.0f, 0.6f}) {
+            const float expected = h * (x * half + half) / g.size - 0.5f * h;
+            EXPECT_NEAR(groundHeight(g, x * half, z * half), expected, 1e-4f) << x << ", " << z;
+        }
+    EXPECT_NEAR(g.minHeight, -0.5f * h, 1e-5f);
+    EXPECT_NEAR(g.maxHeight, 0.5f * h, 1e-5f);
+}
+
 }  // namespace
 }  // namespace frond
