@@ -18,7 +18,7 @@ expected = {
     "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
     "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind + forces + device,  # device: --sim gpu
     "export": scene + ["--fps", "--out", "--bake"] + wind + forces + device,
-    "info": ["--scene", "--segments", "--seed", "--json", "--string"],
+    "info": ["--scene", "--segments", "--seed", "--json", "--string", "--field", "--plants"],
 }
 # Flags whose meaning is the command's own, named here so that no other may differ unnoticed.
 own = {("bench", "--plants"): "a list of plant counts, one field each",

@@ -115,8 +115,16 @@ int run(const InfoArgs& a) {
     if (!loaded) return fail(cmd, loaded.error(), kExitUsage);
     Scene& scene = *loaded;
     if (!a.file.empty()) scene.model.file = a.file;
+    if (a.field || (scene.model.file.empty() && !a.flags.scene.empty())) {
+        Result<Stage> stage = buildStage(scene);
+        if (!stage) return fail(cmd, stage.error(), kExitUsage);
+        const std::string source = a.flags.scene.empty() ? "the default scene" : a.flags.scene;
+        if (a.json) std::printf("%s\n", fieldInfoJson(source, scene, *stage).dump(2).c_str());
+        else printFieldTable(source, scene, *stage);
+        return kExitOk;
+    }
     if (scene.model.file.empty())
-        return fail(cmd, "no model: give FILE.gltf|FILE.glb|FILE.lsys, or a --scene with model.file", kExitUsage);
+        return fail(cmd, "no model: give FILE.gltf|FILE.glb|FILE.lsys, or a --scene with model.file (or --field for the field)", kExitUsage);
     if (isGrammarFile(scene.model.file)) return runGrammarInfo(scene, a);
     if (a.string) return fail(cmd, "--string: " + scene.model.file + " is not a grammar (.lsys)", kExitUsage);
     Result<StageModel> model = loadStageModel(scene);
@@ -134,7 +142,8 @@ int run(const InfoArgs& a) {
 Command addInfoCommand(CLI::App& root) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* app = root.add_subcommand(
-        "info", "Show what frond makes of a glTF model or a grammar: parts, kinds and why, segments, attachments");
+        "info", "Show what frond makes of a glTF model or a grammar (parts, kinds and why, segments, attachments), "
+                "or of a scene's field (--field: where each plant stands)");
     app->footer(
         "Each part is a stem, a leaf or static (docs/scene-format.md, \"model\", gives the rules);\n"
         "'why this kind' names the rule that decided. A stem or leaf is cut into the given number\n"
@@ -144,7 +153,9 @@ Command addInfoCommand(CLI::App& root) {
         "prints the derived module string instead (docs/lsystem-format.md).");
     app->add_option("file", args->file, "The model (.gltf, .glb or .lsys); default: the scene's model.file")
         ->option_text("FILE");
-    app::addSceneFlags(*app, args->flags, app::kSceneFlag | app::kSegmentsFlag | app::kSeedFlag);
+    app::addSceneFlags(*app, args->flags, app::kSceneFlag | app::kSegmentsFlag | app::kSeedFlag | app::kPlantsFlag);
+    app->add_flag("--field", args->field, "The scene's field instead of a model: each plant's index, variant, root "
+                  "position, turn and scale, and the ground (the default for a --scene without model.file)");
     app->add_flag("--json", args->json, "Print the same as JSON");
     app->add_flag("--string", args->string, "A grammar's derived module string, one line (with --json: as JSON)");
     return {app, [args] { return run(*args); }};

@@ -11,6 +11,7 @@
 #include "engine/model/model.h"
 #include "engine/plant/lod.h"
 #include "engine/scene/scene.h"
+#include "engine/stage/stage.h"
 
 namespace frond::cli {
 
@@ -19,6 +20,7 @@ struct InfoArgs {
     std::string file;
     bool json = false;
     bool string = false;  // --string: a grammar's derived string
+    bool field = false;   // --field: the scene's field, not a model (info_field.cpp)
 };
 
 // Where a part hangs from: the plant's anchor (part -1), or segment `segment` (1-based) of part
@@ -39,6 +41,11 @@ void printModelTable(const std::string& file, const ModelMesh& m, const Skeleton
                      const std::vector<MeshLod>& lods);
 nlohmann::json modelInfoJson(const std::string& file, const ModelMesh& m, const Skeleton& skeleton,
                              const std::vector<MeshLod>& lods);
+
+// The field `stage` laid out from `scene` (read from `source`): each plant's index, variant,
+// root position, turn and scale, and the ground (info_field.cpp).
+void printFieldTable(const std::string& source, const Scene& scene, const Stage& stage);
+nlohmann::json fieldInfoJson(const std::string& source, const Scene& scene, const Stage& stage);
 
 // frond info FILE.lsys: derives with scene.plant.seed, grows, cuts, and prints the figures and
 // the parts (or the string with --string); returns the exit code.
