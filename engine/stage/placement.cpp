@@ -168,28 +168,43 @@ std::vector<PlantPlace> placeField(const FieldDef& field, float spacing, uint32_
     return out;
 }
 
+namespace {
+
+// A part the plant stands on: one that hangs from the plant's anchor and is not a leaf (a pot,
+// a base, a stem rising from the ground). A rosette's basal leaves hang from the anchor too and
+// curl lower than the stem: standing on one would set the plant off its root.
+bool standsOn(const Part& part) { return part.parent < 0 && part.kind != PartKind::Leaf; }
+
+// Calls f on each vertex of the parts the mesh stands on, or on every vertex when it has none.
+template <class F>
+void forStandingVertices(const PlantMesh& mesh, F f) {
+    bool any = false;
+    for (const Part& part : mesh.parts) any = any || (standsOn(part) && part.vertexCount > 0);
+    if (!any) {
+        for (const glm::vec3& p : mesh.positions) f(p);
+        return;
+    }
+    for (const Part& part : mesh.parts)
+        if (standsOn(part))
+            for (uint32_t v = part.firstVertex; v < part.firstVertex + part.vertexCount; ++v) f(mesh.positions[v]);
+}
+
+}  // namespace
+
 glm::vec3 meshFootprint(const PlantMesh& mesh) {
     if (mesh.positions.empty()) return glm::vec3(0.0f);
     const Bounds b = computeBounds(mesh.positions);
-    uint32_t first = 0, count = uint32_t(mesh.positions.size());  // no parts: the whole mesh
     float lowest = std::numeric_limits<float>::infinity();
-    for (const Part& part : mesh.parts)
-        for (uint32_t v = part.firstVertex; v < part.firstVertex + part.vertexCount; ++v)
-            if (mesh.positions[v].y < lowest) {
-                lowest = mesh.positions[v].y;
-                first = part.firstVertex;
-                count = part.vertexCount;
-            }
-    // The bottom of the lowest part, not all of it: a stem leaning from its root stands on the
+    forStandingVertices(mesh, [&](glm::vec3 p) { lowest = std::min(lowest, p.y); });
+    // The bottom of those parts, not all of them: a stem leaning from its root stands on the
     // root, not on the middle of its lean.
-    const float top = b.min.y + kFootprintSlab * (b.max.y - b.min.y);
+    const float top = lowest + kFootprintSlab * (b.max.y - b.min.y);
     glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
-    for (uint32_t v = first; v < first + count; ++v) {
-        const glm::vec3& p = mesh.positions[v];
-        if (p.y > top) continue;
+    forStandingVertices(mesh, [&](glm::vec3 p) {
+        if (p.y > top) return;
         lo = glm::min(lo, glm::vec2(p.x, p.z));
         hi = glm::max(hi, glm::vec2(p.x, p.z));
-    }
+    });
     return {0.5f * (lo.x + hi.x), b.min.y, 0.5f * (lo.y + hi.y)};
 }
 

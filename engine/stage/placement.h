@@ -40,9 +40,11 @@ inline constexpr float kScatterCover = 1.0f + 0.35355339f;
 inline constexpr float kScatterDensity = 0.6f;
 float scatterSide(int plants, float spacing);
 
-// Where a mesh meets the ground, in model space: x and z the centre of the bounds of its
-// lowest part's vertices in the bottom kFootprintSlab of its height (a pot's base, a stem's
-// root ring), y its lowest point. (0, 0, 0) for the generated plant.
+// Where a mesh meets the ground, in model space: x and z the centre of the bounds of the
+// vertices of the parts it stands on (those that hang from the plant's anchor, Part::parent
+// < 0, and are not leaves: a pot, a base, stems from the ground; every vertex when it has
+// none) within kFootprintSlab of the plant's height above their lowest point (a pot's base, the
+// stems' root rings); y the mesh's lowest point. (0, 0, 0) for the generated plant.
 inline constexpr float kFootprintSlab = 0.05f;
 glm::vec3 meshFootprint(const PlantMesh& mesh);
 

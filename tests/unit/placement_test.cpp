@@ -159,28 +159,43 @@ TEST(Placement, OnePlantStandsAtTheOriginUnturnedWhateverTheLayout) {
     }
 }
 
-// The generated plant's footprint is its pot's centre at the origin, exactly: its fields and
-// the paper's scenes stand where they always did (the golden images and traces check the rest).
+// The generated plant's footprint is its pot's centre at the origin, exactly, for each of a
+// default field's 8 variants (seeds 1 to 8) and another: its fields and the paper's scenes
+// stand where they always did (the golden images and traces check the rest).
 TEST(Placement, TheGeneratedPlantsFootprintIsTheOrigin) {
-    for (uint32_t seed : {1u, 2u, 9u}) {
+    for (uint32_t seed : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 41u}) {
         PlantDef def = defaultPlantDef();
         def.seed = seed;
         EXPECT_EQ(meshFootprint(generatePlant(def)), glm::vec3(0.0f)) << "seed " << seed;
     }
 }
 
-// A stem leaning from its root stands on its root: only the bottom of the lowest part counts.
-TEST(Placement, AFootprintIsTheBottomOfTheLowestPart) {
+// A plant stands on the bottom of the parts that hang from its anchor and are not leaves (its
+// stems' root rings, here two stems'), though a leaf lies lower: a leaning stem's lean and a
+// basal leaf curling to the ground do not move it in x and z; the leaf sets y.
+TEST(Placement, AFootprintIsTheBottomOfTheRootParts) {
     PlantMesh mesh;
-    mesh.positions = {{1.0f, 0.5f, 1.0f}, {2.0f, 0.5f, 2.0f},                  // a leaf, higher
-                      {-1.0f, 0.0f, 3.0f}, {-3.0f, 0.0f, 5.0f}, {4.0f, 1.0f, 9.0f}};  // a stem's root, its lean
-    Part leaf, stem;
-    leaf.firstVertex = 0;
-    leaf.vertexCount = 2;
+    mesh.positions = {{9.0f, -0.5f, 9.0f}, {8.0f, 0.5f, 8.0f},                  // a basal leaf, lowest
+                      {-1.0f, 0.0f, 3.0f}, {-3.0f, 0.0f, 5.0f}, {4.0f, 1.0f, 9.0f},  // a stem's root, its lean
+                      {1.0f, 0.05f, 4.0f}, {1.0f, 0.5f, 4.0f},                  // a second stem's root
+                      {-7.0f, -0.2f, 0.0f}};                                    // a leaf on the stem
+    Part basal, stem, second, leaf;
+    basal.kind = PartKind::Leaf;
+    basal.firstVertex = 0;
+    basal.vertexCount = 2;
     stem.firstVertex = 2;
     stem.vertexCount = 3;
-    mesh.parts = {leaf, stem};
-    EXPECT_EQ(meshFootprint(mesh), glm::vec3(-2.0f, 0.0f, 4.0f));
+    second.firstVertex = 5;
+    second.vertexCount = 2;
+    leaf.kind = PartKind::Leaf;
+    leaf.parent = 1;
+    leaf.firstVertex = 7;
+    leaf.vertexCount = 1;
+    mesh.parts = {basal, stem, second, leaf};
+    // The slab: 5% of the plant's 1.5 m above the stems' lowest point, 0.075 m.
+    EXPECT_EQ(meshFootprint(mesh), glm::vec3(-1.0f, -0.5f, 4.0f));
+    mesh.parts.clear();  // no parts: the bottom of the whole mesh
+    EXPECT_EQ(meshFootprint(mesh), glm::vec3(9.0f, -0.5f, 9.0f));
 }
 
 Stage offsetStage(FieldLayout layout, int plants, glm::vec3 offset) {
