@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "engine/base/interrupt.h"
 #include "engine/model/model.h"
 #include "engine/stage/stage.h"
 
@@ -43,6 +44,45 @@ Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::str
         traceSim(skeleton, mesh.parts, scene.motion, scene.wind, seconds, out.probe, scene.sim, scene.forces);
     if (!rows) return Error{rows.error()};
     out.rows = std::move(*rows);
+    return out;
+}
+
+Result<SceneTrace> traceFieldPlant(const Scene& scene, double seconds, int plant, const std::string& probe) {
+    Result<Stage> built = buildStage(scene);
+    if (!built) return Error{built.error()};
+    Stage& stage = *built;
+    if (plant < 0 || size_t(plant) >= stage.plants.size())
+        return Error{"--plant: the field has " + std::to_string(stage.plants.size()) + " plant(s), 0 to " +
+                     std::to_string(stage.plants.size() - 1) + "; got " + std::to_string(plant)};
+    const size_t k = size_t(plant);
+    const PlantVariant& variant = stage.variants[stage.plants[k].variant];
+    SceneTrace out;
+    if (!probe.empty()) {
+        Result<int> segment = resolveProbe(variant.skeleton, variant.mesh.parts, probe);
+        if (!segment) return Error{segment.error()};
+        out.probe = *segment;
+    }
+    if (Result<bool> ok = startMotion(stage, scene); !ok) return Error{ok.error()};
+    syncPlantStates(stage);
+    StageMotion& m = stage.motion;
+    SimState& state = m.sims[k];
+    PlantStepper stepper(state, scene.sim == SimPath::Scalar ? SimPath::Scalar : SimPath::Batched);
+    const double ratio = seconds / double(m.def.dt);  // as traceSim counts
+    const auto steps = int64_t(std::ceil(ratio * (1.0 - 1e-7) - 1e-9));
+    out.rows.reserve(size_t(steps) + 1);
+    out.rows.push_back(traceRow(state, plantWind(stage, k, 0), out.probe));
+    // The inner loop of the stage's own stepPlants (stage.cpp), for this plant alone.
+    for (int64_t step = 0; step < steps && interruptSignal() == 0; ++step) {
+        const glm::vec3 w = plantWind(stage, k, step);
+        applyForces(m.forces, k, state, step, m.def.dt);
+        if (!stepper.step(w, m.def.dt)) return Error{"--plant " + std::to_string(plant) + ": the wind at t = " +
+                                                     std::to_string(stepStartTime(step, m.def.dt)) + " s is not finite"};
+        state.time = stepStartTime(step + 1, m.def.dt);
+        if (resolveColliders(m.forces, k, state, state.time, m.def.dt)) stepper.reload();
+        TraceRow row = traceRow(state, w, out.probe);
+        traceForces(row, m.forces, stepStartTime(step, m.def.dt), m.def.dt, k);
+        out.rows.push_back(row);
+    }
     return out;
 }
 

@@ -35,6 +35,14 @@ struct SceneTrace {
 // stem-mid, leaf-tip). An Error names the model file, the motion field or the probe.
 Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::string& probe = {});
 
+// Plant `plant` of the scene's field (engine/stage: its variant, its place, turn and scale),
+// traced for `seconds` with the wind it has at its place (its gust delay and the front's
+// scaling, in its own frame) and the forces as they meet it there; the columns are in its model
+// frame, as the lone plant's are. Only that plant is stepped: plants do not act on each other,
+// so it moves exactly as it does in the running field (tests/unit/trace_plant_test.cpp). An
+// Error names --plant and the field's size, the model, the motion field or the probe.
+Result<SceneTrace> traceFieldPlant(const Scene& scene, double seconds, int plant, const std::string& probe = {});
+
 // The rows as CSV: the header, then one line per row, numbers as %.9g; with `probe`, the
 // probe's six columns after the others (kProbeCsvHeader).
 std::string traceCsv(const std::vector<TraceRow>& rows, bool probe = false);

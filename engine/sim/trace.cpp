@@ -66,12 +66,12 @@ TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe) {
     return row;
 }
 
-void traceForces(TraceRow& row, const Forces& forces, double stepStart, float dt) {
+void traceForces(TraceRow& row, const Forces& forces, double stepStart, float dt, size_t plant) {
     if (!forces.active) return;
     row.push = pushSum(forces.def, stepStart, dt);
-    row.maxPenetration = forces.plants[0].maxPenetration;
-    row.maxPenetrationAfter = forces.plants[0].maxPenetrationAfter;
-    row.rainHits = forces.plants[0].rainHits;
+    row.maxPenetration = forces.plants[plant].maxPenetration;
+    row.maxPenetrationAfter = forces.plants[plant].maxPenetrationAfter;
+    row.rainHits = forces.plants[plant].rainHits;
 }
 
 Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const Part> parts,

@@ -58,9 +58,9 @@ Result<int> resolveProbe(const Skeleton& skeleton, std::span<const Part> parts, 
 
 // The row for the state as it is now; `probe` a segment index, or -1 for none.
 TraceRow traceRow(const SimState& state, glm::vec3 wind, int probe = -1);
-// Its force columns from plant 0 of `forces` after the step of dt that started at `stepStart`
+// Its force columns from plant `plant` of `forces` after the step of dt that started at `stepStart`
 // (nothing when the forces are inactive).
-void traceForces(TraceRow& row, const Forces& forces, double stepStart, float dt);
+void traceForces(TraceRow& row, const Forces& forces, double stepStart, float dt, size_t plant = 0);
 
 // Creates a sim and a wind from the definitions and steps it for `seconds` at def.dt,
 // ceil(seconds / dt) steps (with a relative slack of 1e-7, so that a dt rounded to float adds

@@ -16,7 +16,7 @@ expected = {
     "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + forces + device,
     "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + forces + device,
     "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples", "--lod", "--lod-pixels", "--cull"] + wind + device,
-    "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe"] + wind + forces + device,  # device: --sim gpu
+    "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe", "--plant", "--plants"] + wind + forces + device,  # device: --sim gpu
     "export": scene + ["--fps", "--out", "--bake"] + wind + forces + device,
     "info": ["--scene", "--segments", "--seed", "--json", "--string", "--field", "--plants"],
 }

@@ -72,8 +72,11 @@ TEST(SimAliveLaw, TheLoadIsTheLeafLengthCarried) {
     constexpr float kSumTolerance = 1e-4f;  // a float sum of 400 lengths
     EXPECT_NEAR(st.windGain[1], 1.0f + def.leafLoad * leafLength, kSumTolerance);
     for (size_t s = 1; s < st.parent.size(); ++s) {
-        if (st.isLeaf[s]) EXPECT_EQ(st.windGain[s], 1.0f);
-        else if (st.parent[s] > 0) EXPECT_LE(st.windGain[s], st.windGain[size_t(st.parent[s])]);
+        if (st.isLeaf[s]) {
+            EXPECT_EQ(st.windGain[s], 1.0f);
+        } else if (st.parent[s] > 0) {
+            EXPECT_LE(st.windGain[s], st.windGain[size_t(st.parent[s])]);
+        }
     }
     EXPECT_LT(st.windGain[size_t(st.stemTip)], st.windGain[1]);
 }
@@ -164,7 +167,9 @@ TEST_P(SimAlive, OvershootGrowsContinuouslyWithTheDrop) {
         const double overshoot = double(rest - least), share = overshoot / double(atCut - rest);
         EXPECT_GT(share, kLeastShare) << "cut of " << w;
         EXPECT_GT(overshoot, previousOvershoot) << "cut of " << w;
-        if (previousShare >= 0.0) EXPECT_LT(std::abs(share - previousShare), kShareStep) << "cut of " << w;
+        if (previousShare >= 0.0) {
+            EXPECT_LT(std::abs(share - previousShare), kShareStep) << "cut of " << w;
+        }
         previousShare = share;
         previousOvershoot = overshoot;
     }

@@ -22,6 +22,7 @@ struct TraceArgs {
     std::string csv, svg, probe;
     double seconds = -1.0;  // negative: the scene's render duration
     double dt = 0.0;        // 0: the scene's motion.dt
+    int plant = -1;         // --plant K: plant K of the field; negative: the plant alone
 };
 
 // The scene with trace's own flags applied, its length checked; an empty string or the error.
@@ -90,8 +91,11 @@ int run(const TraceArgs& a) {
     if (std::string error = resolveTrace(a, *scene, seconds); !error.empty()) return fail(kCmd, error, kExitUsage);
     if (std::string error = checkOutputs(a); !error.empty()) return fail(kCmd, error, kExitFailure);
     int messages = 0;
-    Result<app::SceneTrace> trace = scene->sim == SimPath::Compute ? traceOnDevice(a, *scene, seconds, messages)
-                                                                   : app::traceScene(*scene, seconds, a.probe);
+    if (a.plant >= 0 && scene->sim == SimPath::Compute)
+        return fail(kCmd, "--plant with --sim gpu: the device traces the plant alone; use --sim cpu or scalar", kExitUsage);
+    Result<app::SceneTrace> trace = a.plant >= 0                   ? app::traceFieldPlant(*scene, seconds, a.plant, a.probe)
+                                    : scene->sim == SimPath::Compute ? traceOnDevice(a, *scene, seconds, messages)
+                                                                     : app::traceScene(*scene, seconds, a.probe);
     if (!trace) return fail(kCmd, trace.error(), trace.error().rfind(kNoDevice, 0) == 0 ? kExitFailure : kExitUsage);
     const std::vector<TraceRow>& rows = trace->rows;
     std::string svg, error;
@@ -138,7 +142,7 @@ Command addTraceCommand(CLI::App& root) {
         "stem-tip, stem-mid, leaf-tip (the first stem's or leaf's).\n" + std::string(kSegmentNumbering) +
         "\nN is --segments, the segments per part.");
     app::addSceneFlags(*app, args->flags,
-                       app::kSceneFlag | app::kModelFlag | app::kSegmentsFlag | app::kSeedFlag |
+                       app::kSceneFlag | app::kModelFlag | app::kSegmentsFlag | app::kSeedFlag | app::kPlantsFlag |
                            app::kWindFlags | app::kForceFlags | app::kSimFlag | app::kDeviceFlags);
     app->add_option("--seconds", args->seconds,
                     "Simulated time (default: the scene's frames / fps, 2 s for the default scene; "
@@ -157,6 +161,11 @@ Command addTraceCommand(CLI::App& root) {
                     "Also write one segment's deflection and modes per step: a segment index, or "
                     "stem-tip, stem-mid, leaf-tip (see below); --svg then plots it")
         ->option_text("SEGMENT");
+    app->add_option("--plant", args->plant,
+                    "Trace plant K of the scene's field (--plants, field.*) at its place, with the wind "
+                    "and forces it meets there; columns in its own model frame (default: the plant "
+                    "alone at the origin)")
+        ->check(CLI::Range(0, 100000))->option_text("K");
     return {app, [args] { return run(*args); }};
 }
 
