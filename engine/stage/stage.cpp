@@ -76,7 +76,14 @@ void standOnGround(Stage& s, const GroundDef& def, float plantWidth) {
     for (const PlantInstance& p : s.plants)
         half = std::max({half, std::abs(p.placement[3].x) + 0.5f * plantWidth, std::abs(p.placement[3].z) + 0.5f * plantWidth});
     s.ground = createGround(def, half);
-    for (PlantInstance& p : s.plants) p.placement[3].y += groundHeight(s.ground, p.placement[3].x, p.placement[3].z);
+    // The root is the variant's footprint (placement.h), which is the model's origin only when
+    // the model is centred on it.
+    std::vector<glm::vec4> feet;
+    for (const PlantVariant& v : s.variants) feet.push_back(glm::vec4(meshFootprint(v.mesh), 1.0f));
+    for (PlantInstance& p : s.plants) {
+        const glm::vec3 root(p.placement * feet[p.variant]);
+        p.placement[3].y += groundHeight(s.ground, root.x, root.z);
+    }
 }
 
 // Lays out the field over the variants already in the stage, cuts and tags them.

@@ -2,11 +2,15 @@
 // keys, deterministic by seed, and plants whose roots stand on the triangles that are drawn.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <optional>
 
 #include <gtest/gtest.h>
 
+#include "engine/model/model.h"
+#include "engine/plant/plant.h"
 #include "engine/stage/ground.h"
+#include "engine/stage/placement.h"
 #include "engine/stage/stage.h"
 
 namespace frond {
@@ -122,6 +126,37 @@ TEST(Ground, APlantOnTheHillsMovesAsItDoesOnTheFlat) {
             for (int c = 0; c < 4; ++c)
                 EXPECT_NEAR(a.matrices[i].rows[r][c] + (r == 1 && c == 3 ? lift : 0.0f), b.matrices[i].rows[r][c], 1e-5f)
                     << "segment " << i - first << " row " << r << " column " << c;
+}
+
+// A model exported from a larger scene (its plant 50 m off its origin and 3 m up) stands on the
+// ground by its footprint, its root, not by its origin: the root of each plant lies on the
+// drawn surface, as the centred model's roots do.
+TEST(Ground, AnOffsetModelStandsOnTheGroundByItsRoot) {
+    Scene scene = defaultScene();
+    scene.field.plants = 12;
+    scene.ground = hills();
+    auto model = std::make_shared<ModelMesh>();
+    model->plant = generatePlant(scene.plant);
+    const glm::vec3 offset(50.0f, 3.0f, -20.0f);
+    for (glm::vec3& p : model->plant.positions) p += offset;
+    for (Part& part : model->plant.parts) {
+        part.axisStart += offset;
+        part.axisEnd += offset;
+        for (glm::vec3& c : part.curve) c += offset;
+    }
+    model->colors.assign(model->plant.positions.size(), glm::vec4(1.0f));
+    const Stage stage = createModelStage(scene, model);
+    const glm::vec4 foot(meshFootprint(stage.variants[0].mesh), 1.0f);
+    float lowest = 1e9f, highest = -1e9f;
+    for (const PlantInstance& p : stage.plants) {
+        const glm::vec3 root(p.placement * foot);
+        const std::optional<float> surface = meshHeight(stage.ground, root.x, root.z);
+        ASSERT_TRUE(surface) << "a root at " << root.x << ", " << root.z << " is off the ground";
+        EXPECT_NEAR(root.y, *surface, 0.01f);
+        lowest = std::min(lowest, root.y);
+        highest = std::max(highest, root.y);
+    }
+    EXPECT_GT(highest - lowest, 0.01f);
 }
 
 // A heightmap instead of the noise: tests/cli/data/ramp16.png is a 16-bit ramp from black at
