@@ -42,7 +42,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     // Sized before the loop, so that the timed loop of the GPU path allocates nothing.
     const int total = warmup + frames;
     std::vector<FrameRecord> records(static_cast<size_t>(total));
-    playOffscreen(ctx, player, renderer, constants, total, 1.0 / 60.0, &pool, records, {});
+    playOffscreen(ctx, player, renderer, std::span<const gpu::PushConstants>(&constants, 1), total, 1.0 / 60.0, &pool, records, {});
     const bool timestamps = renderer.timestamps != VK_NULL_HANDLE;
     const std::string error = player.stage.motion.error;
     const VkSampleCountFlagBits samples = renderer.samples;

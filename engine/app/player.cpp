@@ -171,7 +171,7 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
 }
 
 int playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer,
-                  const gpu::PushConstants& constants, int frames, double frameSeconds,
+                  std::span<const gpu::PushConstants> constants, int frames, double frameSeconds,
                   ThreadPool* pool, std::span<FrameRecord> records,
                   const std::function<void(int, gpu::FrameSlot&)>& finished) {
     const int inFlight = int(renderer.slots.size());
@@ -187,7 +187,7 @@ int playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& render
         if (f >= inFlight) done(f - inFlight, slot);
         const Clock::time_point t0 = Clock::now();
         const FrameWork work = advanceFrame(player, renderer, slot, f == 0 ? 0.0 : frameSeconds, pool);
-        gpu::submitFrame(ctx, renderer, slot, player.skinning, constants);
+        gpu::submitFrame(ctx, renderer, slot, player.skinning, constants[std::min(size_t(f), constants.size() - 1)]);
         if (!records.empty()) {
             records[size_t(f)].startMs = msBetween(start, t0);
             records[size_t(f)].work = work;

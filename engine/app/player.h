@@ -73,13 +73,14 @@ struct FrameRecord {
 };
 
 // Renders `frames` frames offscreen, frame 0 at the current pose and each later one
-// `frameSeconds` of animation further. `finished(f, slot)`, when set, runs once frame f's GPU
+// `frameSeconds` of animation further, frame f seen with constants[f] (the last of them once f
+// is past the end: one for a still camera, one a frame for a camera path). `finished(f, slot)`, when set, runs once frame f's GPU
 // work is done (in frame order; the slot's readback then holds its pixels). `records`, when
 // not empty (frames entries), receives each frame's figures. Stops before the next frame once
 // an interrupt was asked for (engine/base/interrupt.h), the frames begun still finished; returns
 // the number of frames played.
 int playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer,
-                  const gpu::PushConstants& constants, int frames, double frameSeconds,
+                  std::span<const gpu::PushConstants> constants, int frames, double frameSeconds,
                   ThreadPool* pool, std::span<FrameRecord> records,
                   const std::function<void(int, gpu::FrameSlot&)>& finished);
 

@@ -67,6 +67,39 @@ glm::vec3 cameraRay(const Camera& c, float aspect, float x, float y) {
     return glm::normalize(forward + (x * h * aspect) * right + (y * h) * up);
 }
 
+namespace {
+
+// Uniform Catmull-Rom between b and c at u in [0, 1], with neighbours a and d.
+glm::vec3 catmullRom(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d, float u) {
+    const float u2 = u * u, u3 = u2 * u;
+    return 0.5f * ((2.0f * b) + (c - a) * u + (2.0f * a - 5.0f * b + 4.0f * c - d) * u2 + (3.0f * b - a - 3.0f * c + d) * u3);
+}
+
+}  // namespace
+
+Camera cameraOnPath(std::span<const CameraKey> path, double t, float fovY, float farPlane) {
+    size_t i = 0;
+    while (i + 2 < path.size() && t >= path[i + 1].t) ++i;  // the span [i, i + 1] holding t
+    const CameraKey& b = path[i];
+    const CameraKey& c = path[i + 1];
+    const CameraKey& a = path[i == 0 ? 0 : i - 1];
+    const CameraKey& d = path[std::min(i + 2, path.size() - 1)];
+    const float u = float(std::clamp((t - b.t) / (c.t - b.t), 0.0, 1.0));
+    const glm::vec3 position = catmullRom(a.position, b.position, c.position, d.position, u);
+    const glm::vec3 target = catmullRom(a.target, b.target, c.target, d.target, u);
+    Camera camera;
+    camera.target = target;
+    const glm::vec3 back = position - target;
+    camera.distance = std::max(glm::length(back), 1e-4f);
+    const glm::vec3 dir = back / camera.distance;
+    camera.pitch = std::asin(std::clamp(dir.y, -0.999f, 0.999f));  // lookAt needs a direction off +Y
+    camera.yaw = std::atan2(dir.x, dir.z);
+    camera.fovY = fovY;
+    camera.nearPlane = std::max(0.01f, 0.002f * camera.distance);
+    camera.farPlane = farPlane;
+    return camera;
+}
+
 glm::mat4 viewProjection(const Camera& c, float aspect) {
     const glm::mat4 view = glm::lookAt(cameraPosition(c), c.target, glm::vec3(0, 1, 0));
     glm::mat4 proj = glm::perspective(c.fovY, aspect, c.nearPlane, c.farPlane);

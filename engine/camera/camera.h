@@ -3,6 +3,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -23,11 +24,18 @@ struct Camera {
     float nearPlane = 0.01f, farPlane = 100.0f;
 };
 
+// A key of a camera path (scene key camera.path): where the camera stands and looks at time t.
+struct CameraKey {
+    double t = 0.0;           // s
+    glm::vec3 position{0.0f}, target{0.0f};  // world metres; never equal
+};
+
 struct CameraDef {
     float yawDegrees = 35.0f;
     float pitchDegrees = 12.0f;
     float fovDegrees = 35.0f;
     float margin = 1.15f;  // >1 leaves room around the framed bounds (for motion)
+    std::vector<CameraKey> path;  // empty: frame the bounds; else at least 2 keys, t increasing
 };
 
 CameraDef defaultCameraDef();
@@ -40,6 +48,11 @@ glm::vec3 cameraPosition(const Camera& camera);
 // The unit direction from the camera through the point (x, y) of the image, each in -1 .. 1
 // (x to the right, y up), at the given aspect ratio: the viewer's picking ray.
 glm::vec3 cameraRay(const Camera& camera, float aspect, float x, float y);
+// The camera of `path` (2 or more keys, times increasing) at time t: position and target each
+// on a Catmull-Rom spline through the keys (it passes through every key, with a continuous
+// velocity), held at the first key before it and at the last after it. `farPlane` metres deep.
+Camera cameraOnPath(std::span<const CameraKey> path, double t, float fovY, float farPlane);
+
 // Vulkan clip space: y down, depth 0..1.
 glm::mat4 viewProjection(const Camera& camera, float aspect);
 

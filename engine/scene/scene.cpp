@@ -155,14 +155,42 @@ bool readPlant(Reader& r, const json& j, Scene& scene) {
     return ok;
 }
 
+// camera.path: keys {t, position, target}, at least two, times increasing, a position never on
+// its target.
+bool readCameraPath(Reader& r, const json& path, CameraDef& c) {
+    const std::string p = "camera.path";
+    if (!path.is_array() || path.size() < 2)
+        return r.fail(p, "expected a list of at least 2 keys {\"t\": s, \"position\": [x, y, z], \"target\": [x, y, z]}, got " +
+                             (path.is_array() ? std::to_string(path.size()) + " key(s)" : brief(path)));
+    for (size_t k = 0; k < path.size(); ++k) {
+        const std::string kp = p + "[" + std::to_string(k) + "]";
+        CameraKey key;
+        float t = 0.0f;
+        if (!r.object(path[k], kp, {"t", "position", "target"})) return false;
+        if (!path[k].contains("t") || !path[k].contains("position") || !path[k].contains("target"))
+            return r.fail(kp, "a key needs t, position and target");
+        if (!(r.number(path[k], "t", kp, t, 0.0, 1e6) && r.vec3(path[k], "position", kp, key.position, -1e5, 1e5) &&
+              r.vec3(path[k], "target", kp, key.target, -1e5, 1e5)))
+            return false;
+        key.t = double(t);
+        if (k > 0 && !(key.t > c.path.back().t))
+            return r.fail(kp + ".t", "must be after the key before it (" + Reader::fmt(c.path.back().t) + "), got " + Reader::fmt(key.t));
+        if (glm::length(key.position - key.target) < 1e-3f)
+            return r.fail(kp + ".target", "must be at least 1 mm from the position");
+        c.path.push_back(key);
+    }
+    return true;
+}
+
 bool readCamera(Reader& r, const json& j, Scene& scene) {
     const std::string p = "camera";
     CameraDef& c = scene.camera;
-    return r.object(j, p, {"yaw_degrees", "pitch_degrees", "fov_degrees", "margin"}) &&
+    return r.object(j, p, {"yaw_degrees", "pitch_degrees", "fov_degrees", "margin", "path"}) &&
            r.number(j, "yaw_degrees", p, c.yawDegrees, -360.0, 360.0) &&
            r.number(j, "pitch_degrees", p, c.pitchDegrees, -89.0, 89.0) &&
            r.number(j, "fov_degrees", p, c.fovDegrees, 1.0, 170.0) &&
-           r.number(j, "margin", p, c.margin, 0.1, 100.0);
+           r.number(j, "margin", p, c.margin, 0.1, 100.0) &&
+           (!j.contains("path") || readCameraPath(r, j["path"], c));
 }
 
 }  // namespace

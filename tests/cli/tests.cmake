@@ -176,6 +176,7 @@ set(MODELS_DIR ${PROJECT_SOURCE_DIR}/tests/data/external)
 add_test(NAME cli.model_render_and_trace COMMAND ${CLI_DIR}/model_render_ok.sh ${FROND_BIN} ${MODELS_DIR})
 add_test(NAME cli.model_info_tables COMMAND ${CLI_DIR}/model_info_ok.sh ${FROND_BIN} ${MODELS_DIR})
 add_test(NAME cli.info_field COMMAND ${CLI_DIR}/info_field_ok.sh ${FROND_BIN} ${PROJECT_SOURCE_DIR}/scenes)
+add_test(NAME cli.render_camera_path COMMAND ${CLI_DIR}/render_camera_path.sh ${FROND_BIN} ${CLI_DIR}/data)
 foreach(kind missing truncated garbage empty)
   foreach(command render view trace bench info)
     add_test(NAME cli.model_bad_input.${kind}_${command}

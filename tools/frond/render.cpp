@@ -99,6 +99,22 @@ int commitOutputs(const RenderArgs& a, FrameFiles& files, const Stage& stage, in
     return fail(kCmd, error + "; nothing written", kExitFailure);
 }
 
+// What each frame is seen with: the scene's camera framing the field, or with camera.path the
+// camera on the path at the frame's time (frame f at f / fps), its fog measured from there.
+std::vector<gpu::PushConstants> frameConstants(const Scene& scene, const Stage& stage, int frames) {
+    const float aspect = float(scene.render.width) / float(scene.render.height);
+    if (scene.camera.path.empty())
+        return {gpu::makePushConstants(stageViewProjection(stage, scene), gpu::stageLighting(stage, stageCamera(stage, scene).distance))};
+    const float farPlane = std::max(100.0f, 4.0f * stage.ground.size);
+    std::vector<gpu::PushConstants> out;
+    for (int f = 0; f < frames; ++f) {
+        const Camera camera = cameraOnPath(scene.camera.path, double(f) / double(scene.render.fps),
+                                           glm::radians(scene.camera.fovDegrees), farPlane);
+        out.push_back(gpu::makePushConstants(viewProjection(camera, aspect), gpu::stageLighting(stage, camera.distance)));
+    }
+    return out;
+}
+
 int run(const RenderArgs& a) {
     installInterruptHandlers();  // stops at the next frame; commitOutputs then writes nothing
     Result<Scene> scene = app::sceneFromFlags(a.flags);
@@ -125,8 +141,7 @@ int run(const RenderArgs& a) {
     gpu::Renderer renderer = app::createPlayerRenderer(ctx, *player, options);
     printMaterialWarnings(kCmd, renderer.materials.warnings);
     ThreadPool pool;
-    const gpu::PushConstants constants = gpu::makePushConstants(
-        stageViewProjection(player->stage, *scene), gpu::stageLighting(player->stage, stageCamera(player->stage, *scene).distance));
+    const std::vector<gpu::PushConstants> constants = frameConstants(*scene, player->stage, frames);
     Result<std::string> outDir = createOutputDirectory(a.out);
     if (!outDir) {
         gpu::destroyRenderer(ctx, renderer);
