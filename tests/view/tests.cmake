@@ -18,6 +18,7 @@ add_test(NAME view.keys_drive_wind_field_and_pause COMMAND ${VIEW_DIR}/keys_ok.s
 add_test(NAME view.sim_gpu_keys_switch_paths COMMAND ${VIEW_DIR}/sim_gpu_ok.sh ${FROND_BIN})
 add_test(NAME view.no_display_exits_2_in_one_line COMMAND ${VIEW_DIR}/no_display.sh ${FROND_BIN})
 add_test(NAME view.sphere_and_rain_keys COMMAND ${VIEW_DIR}/forces_ok.sh ${FROND_BIN})
+add_test(NAME view.fly_mode COMMAND ${VIEW_DIR}/fly_ok.sh ${FROND_BIN})
 add_test(NAME view.screenshot_refuses_hostile_outputs COMMAND ${VIEW_DIR}/screenshot_refused.sh ${FROND_BIN})
 
 set_tests_properties(view.runs_resizes_and_screenshots view.cpu_skinning_field_window_grows

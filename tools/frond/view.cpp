@@ -93,8 +93,10 @@ void printSummary(ViewerState& st) {
         st.sim.modes = stageModes(st.player.stage);
     }
     const glm::vec3 w = st.wind.vector;
+    const glm::vec3 eye = cameraPosition(st.camera);
     std::printf("frond view: %llu frames %ux%u on %s, %s skinning, %s sim, %zu plants, %zu segments, "
-                "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, lod %s, cull %s, %u drawn, %.2f ms/frame%s\n",
+                "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, lod %s, cull %s, %u drawn, %.2f ms/frame%s, "
+                "camera at %.2f %.2f %.2f%s\n",
                 static_cast<unsigned long long>(st.frame), st.swapchain.extent.width,
                 st.swapchain.extent.height, st.ctx->properties.deviceName,
                 gpu::skinningName(st.player.skinning), simPathName(st.player.stage.motion.path),
@@ -103,7 +105,7 @@ void printSummary(ViewerState& st) {
                 double(w.x), double(w.y), double(w.z), st.wind.randomised ? " randomised" : "",
                 st.sim.modes.restoring, st.sim.modes.oscillating, lodName(st.scene.render.lod),
                 st.scene.render.cull ? "on" : "off", st.timings.drawn.plants, st.timings.frameMs,
-                forcesSummary(st).c_str());
+                forcesSummary(st).c_str(), double(eye.x), double(eye.y), double(eye.z), st.fly.on ? " (flying)" : "");
 }
 
 // GLFW and a Vulkan context that can present; an empty string, or the error and its exit code.

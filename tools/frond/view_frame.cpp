@@ -156,8 +156,11 @@ bool drawFrame(ViewerState& st) {
     if (screenshot)
         copy = gpu::createBuffer(*st.ctx, VkDeviceSize(extent.width) * extent.height * 4,
                                  VK_BUFFER_USAGE_TRANSFER_DST_BIT, gpu::MemoryUse::Readback);
-    const gpu::PushConstants constants = gpu::makePushConstants(
-        viewProjection(st.camera, aspectRatio(st)), gpu::stageLighting(st.player.stage, st.camera.distance));
+    flyStep(st, sinceLastMs * 1e-3);
+    const Bounds& b = st.player.stage.bounds;  // the fog is measured from the field's centre, in fly mode too
+    const float fromField = glm::length(cameraPosition(st.camera) - 0.5f * (b.min + b.max));
+    const gpu::PushConstants constants = gpu::makePushConstants(viewProjection(st.camera, aspectRatio(st)),
+                                                                gpu::stageLighting(st.player.stage, fromField));
     st.renderer.options.draw = app::drawOptions(st.scene.render);  // the panel's and L, K's choices
     const app::SwapchainFrame f =
         app::playSwapchainFrame(*st.ctx, st.player, st.renderer, st.swapchain, st.frame, frameSeconds(st, sinceLastMs),

@@ -59,7 +59,7 @@ void onCursor(GLFWwindow* window, double x, double y) {
     st.cursorX = x;
     st.cursorY = y;
     if (st.forces.push >= 0) dragPush(st, x, y);
-    if (st.orbiting) orbit(st, dx, dy);
+    if (st.orbiting) st.fly.on ? flyLook(st, dx, dy) : orbit(st, dx, dy);
     if (st.panning) pan(st, dx, dy);
 }
 
@@ -78,6 +78,7 @@ void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
 void onScroll(GLFWwindow* window, double /*dx*/, double dy) {
     ViewerState& st = stateOf(window);
     if (ImGui::GetIO().WantCaptureMouse) return;
+    if (st.fly.on) return flySpeed(st, dy);
     st.camera.distance *= std::pow(kZoomPerNotch, float(dy));
     st.camera.distance = std::clamp(st.camera.distance, 1e-3f, 1e4f);
     fitClipPlanes(st);
@@ -116,6 +117,7 @@ bool fieldKey(ViewerState& st, int key) {
 
 void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) {
     ViewerState& st = stateOf(window);
+    if (flyKeyEvent(st, key, action != GLFW_RELEASE)) return;  // held, flown each frame
     if (action == GLFW_RELEASE || ImGui::GetIO().WantCaptureKeyboard) return;
     pressKey(st, key, mods, action == GLFW_REPEAT);
 }
@@ -123,6 +125,7 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int mods) 
 }  // namespace
 
 void pressKey(ViewerState& st, int key, int mods, bool repeat) {
+    if (flyTap(st, key)) return;
     if (windKey(st, key, (mods & GLFW_MOD_SHIFT) != 0) || forceKey(st, key) || repeat || fieldKey(st, key)) return;
     switch (key) {
     case GLFW_KEY_R:
@@ -135,6 +138,7 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
     case GLFW_KEY_SPACE: st.paused = !st.paused; break;
     case GLFW_KEY_N: st.stepOnce = st.paused; break;
     case GLFW_KEY_F: reframe(st); break;
+    case GLFW_KEY_V: toggleFly(st); break;
     case GLFW_KEY_P:
     case GLFW_KEY_F12: st.screenshotRequested = true; break;
     case GLFW_KEY_H:

@@ -65,6 +65,13 @@ struct ViewSim {
     std::string error;             // why the motion model is not running (then a test pose)
 };
 
+// Fly mode (view_fly.cpp).
+struct FlyControl {
+    bool on = false;
+    float speed = 1.0f;  // m/s; the wheel's
+    int held = 0;        // W, S, A, D held: bits 1, 2, 4, 8
+};
+
 // Milliseconds, smoothed over recent frames.
 struct ViewTimings {
     double frameMs = 0.0, simMs = 0.0, skinMs = 0.0, gpuMs = -1.0;
@@ -91,6 +98,7 @@ struct ViewerState {
 
     WindControl wind;
     ForceControl forces;
+    FlyControl fly;
     ViewSim sim;
     bool paused = false, stepOnce = false;
 
@@ -177,6 +185,16 @@ void panelForces(ViewerState& state);
 // ", N spheres, sphere at X Y Z, rain R, deepest D mm, N drops" for the summary line; empty
 // when no force was ever used.
 std::string forcesSummary(const ViewerState& state);
+
+// view_fly.cpp: V toggles fly mode; W, A, S, D held fly (flyKeyEvent from the key callback,
+// flyStep each frame), one press through --press-at flies a quarter second (flyTap); in fly mode
+// a left drag looks (flyLook) and the wheel sets the speed (flySpeed). Each true when it did.
+void toggleFly(ViewerState& state);
+bool flyKeyEvent(ViewerState& state, int key, bool press);
+bool flyTap(ViewerState& state, int key);
+void flyStep(ViewerState& state, double realSeconds);
+void flyLook(ViewerState& state, float dx, float dy);
+void flySpeed(ViewerState& state, double notches);
 
 // view_ui.cpp
 // The panel: Dear ImGui's context, its GLFW backend, and its Vulkan side (state.overlay).

@@ -109,7 +109,8 @@ void keyMap(ViewerState& st) {
         {"P or F12", "screenshot PNG"},   {"Tab", "panel on / off"},
         {"Shift + left drag", "push the plant where the ray meets it; release: it springs back"},
         {"O", "a sphere beside the field on / off"}, {"arrows", "move the sphere"},
-        {"W", "rain on / off"},
+        {"W", "rain on / off (fly mode: forward)"},
+        {"V", "fly mode on / off: W A S D fly, left drag looks, wheel sets the speed"},
         {"F1 or H", "this key map"},      {"Esc or Q", "quit"},
     };
     for (const auto& row : rows) {
