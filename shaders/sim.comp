@@ -388,27 +388,21 @@ float segmentDistance(vec3 c, vec3 origin, vec3 dir, float len) {
     return length(c - (origin + along * dir));
 }
 
-// forces.cpp's turnOut and turnPointOut, line for line: continuous where a child's origin
-// lands on the contact radius, and the least angle as its cosine and sine, with no asin, acos
-// or atan, whose device versions may be much coarser than float.
+// forces.cpp's turnOut and turnPointOut, line for line: the least angle the larger of the
+// body's bound (against `surface`) and the tip's (on r), so that a child's origin on r lies a
+// margin off the radius its own tangent is taken to; the angle as its cosine and sine, with no
+// asin, acos or atan, whose device versions may be much coarser than float.
 bool turnOut(vec3 origin, inout vec3 dir, float len, vec3 c, float r, float surface, vec3 sideways) {
     vec3 toCentre = c - origin;
     float d = length(toCentre);
     if (!(d > 0.0) || len <= 0.0) return false;
     vec3 u = toCentre / d;
-    if (d <= surface) {
-        if (dot(dir, -u) > 0.9999) return false;
-        dir = -u;
-        return true;
-    }
-    float cosLeast = 0.0, sinLeast = 1.0;
-    if (d > r && len * len >= d * d - r * r) {
-        sinLeast = r / d;
-        cosLeast = sqrt((d - r) * (d + r)) / d;
-    } else if (d > r) {
-        cosLeast = clamp((d * d + len * len - r * r) / (2.0 * d * len), -1.0, 1.0);
-        sinLeast = sqrt(max(0.0, 1.0 - cosLeast * cosLeast));
-    }
+    float off = (d - surface) * (d + surface), twice = 2.0 * d * len;
+    float body = 0.0;
+    if (d > surface) body = len * len >= off ? sqrt(off) / d : (off + len * len) / twice;
+    float tip = ((d - r) * (d + r) + len * len) / twice;
+    float cosLeast = clamp(min(body, tip), -1.0, 1.0);
+    float sinLeast = sqrt(max(0.0, 1.0 - cosLeast * cosLeast));
     float along = clamp(dot(dir, u), -1.0, 1.0);
     if (along <= cosLeast) return false;
     vec3 e = dir - along * u;
@@ -423,9 +417,9 @@ bool turnPointOut(vec3 origin, vec3 arm, vec3 c, float r, out vec4 turn) {
     turn = vec4(0.0, 0.0, 0.0, 1.0);
     vec3 toCentre = c - origin;
     float d = length(toCentre), rho = length(arm);
-    if (!(d > r) || !(rho > 1e-7) || length(origin + arm - c) >= r) return false;
+    if (!(d > 0.0) || !(rho > 1e-7) || length(origin + arm - c) >= r) return false;
     vec3 u = toCentre / d, a = arm / rho;
-    float cosLeast = clamp((d * d + rho * rho - r * r) / (2.0 * d * rho), -1.0, 1.0);
+    float cosLeast = clamp(((d - r) * (d + r) + rho * rho) / (2.0 * d * rho), -1.0, 1.0);
     float sinLeast = sqrt(max(0.0, 1.0 - cosLeast * cosLeast));
     float along = clamp(dot(a, u), -1.0, 1.0);
     vec3 e = a - along * u;
@@ -492,38 +486,74 @@ void sweepPoint(uint s, vec3 dir) {
     state[g].rotation = quatNormalize(quatMul(state[gp].rotation, chain));
 }
 
-// Sweep::yieldBelow: the chain below s on its part takes its share of `turn` by compliance.
-bool sweepYield(uint s, vec4 turn) {
+// Sweep::yieldBelow: the chain below s on its part moves s's point p by its share of `move`,
+// by compliance times lever squared (`own` s's own term).
+bool sweepYield(uint s, vec3 p, vec3 move, float own) {
     uint root = uint(constants[sweepBase + s].partRoot);
     if (root >= s || FROND_CONTACT_YIELD <= 0.0) return false;
-    float sum = constants[sweepBase + s].compliance;
-    for (uint a = root; a < s; ++a) sum += constants[sweepBase + a].compliance;
+    float sum = own;
+    for (uint a = root; a < s; ++a) {
+        vec3 lever = p - state[sweepFirst + a].posedOrigin.xyz;
+        sum += constants[sweepBase + a].compliance * dot(lever, lever);
+    }
     if (!(sum > 0.0)) return false;
     for (uint a = root; a < s; ++a) {
+        vec3 w = (FROND_CONTACT_YIELD * constants[sweepBase + a].compliance / sum) * cross(p - state[sweepFirst + a].posedOrigin.xyz, move);
         sweepPlace(a);
-        float share = FROND_CONTACT_YIELD * constants[sweepBase + a].compliance / sum;
-        vec4 q = quatNormalize(vec4(share * turn.x, share * turn.y, share * turn.z, 1.0 - share + share * turn.w));
+        vec4 q = quatNormalize(vec4(0.5 * w, 1.0));
         sweepPoint(a, quatRotate(q, quatRotate(state[sweepFirst + a].rotation, vec3(0.0, 0.0, 1.0))));
     }
     sweepPlace(s);
     return true;
 }
 
-// Sweep::turn: the first turn of s in a sub-step yields below.
-void sweepTurn(uint s, vec3 dir, inout bool yielded) {
-    if (!yielded) {
-        yielded = true;
-        vec3 from = quatRotate(state[sweepFirst + s].rotation, vec3(0.0, 0.0, 1.0));
-        vec3 axis = cross(from, dir);
-        if (dot(axis, axis) > 1e-18 && sweepYield(s, quatNormalize(vec4(axis, 1.0 + dot(from, dir))))) return;
+// Sweep::clearCapsule: s's capsule out of `sphere`, shared with the chain below when `yield`.
+bool sweepClearCapsule(uint s, vec4 sphere, bool yield, inout bool yielded) {
+    uint g = sweepFirst + s, c = sweepBase + s;
+    float surface = sphere.w + constants[c].radius, len = constants[c].segmentLength;
+    vec3 dir = quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0));
+    if (!turnOut(state[g].posedOrigin.xyz, dir, len, sphere.xyz, surface + sweepMargin, surface,
+                 quatRotate(state[g].rotation, vec3(1.0, 0.0, 0.0))))
+        return false;
+    if (yield && !yielded) {
+        vec3 from = quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0));
+        float own = constants[c].compliance * len * len;
+        vec3 past = from;  // the turn to three margins past the contact radius, for the chain
+        turnOut(state[g].posedOrigin.xyz, past, len, sphere.xyz, surface + 4.0 * sweepMargin, surface,
+                quatRotate(state[g].rotation, vec3(1.0, 0.0, 0.0)));
+        if (sweepYield(s, state[g].posedOrigin.xyz + len * from, len * (past - from), own)) {
+            yielded = true;
+            dir = quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0));
+            if (!turnOut(state[g].posedOrigin.xyz, dir, len, sphere.xyz, surface + sweepMargin, surface,
+                         quatRotate(state[g].rotation, vec3(1.0, 0.0, 0.0))))
+                return true;
+        }
     }
     sweepPoint(s, dir);
+    return true;
 }
 
-// Sweep::clear: segment s's capsule and the points its children hang from out of every sphere.
-void sweepClear(uint s) {
+// Sweep::clearChildPoint: the point child k hangs from on s out of `sphere`, likewise.
+bool sweepClearChildPoint(uint s, uint k, vec4 sphere, bool yield, inout bool yielded) {
     uint g = sweepFirst + s, c = sweepBase + s;
-    float len = constants[c].segmentLength;
+    float r = sphere.w + constants[sweepBase + k].radius + sweepMargin;
+    vec3 arm = quatRotate(state[g].rotation, constants[sweepBase + k].relativeOffset.xyz);
+    vec4 q;
+    if (!turnPointOut(state[g].posedOrigin.xyz, arm, sphere.xyz, r, q)) return false;
+    if (yield && !yielded && sweepYield(s, state[g].posedOrigin.xyz + arm, quatRotate(q, arm) - arm, constants[c].compliance * dot(arm, arm))) {
+        yielded = true;
+        arm = quatRotate(state[g].rotation, constants[sweepBase + k].relativeOffset.xyz);
+        if (!turnPointOut(state[g].posedOrigin.xyz, arm, sphere.xyz, r, q)) return true;
+    }
+    sweepPoint(s, quatRotate(q, quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0))));
+    return true;
+}
+
+// Sweep::clear: segment s's capsule and the points its children hang from out of every
+// sphere, every turn shared with the chain below when `yield` (which also moves an origin
+// inside a sphere out to its surface); whether the chain below moved.
+bool sweepClear(uint s, bool yield) {
+    uint g = sweepFirst + s, c = sweepBase + s;
     bool yielded = false;
     for (int round = 0; round < 4; ++round) {
         bool turned = false;
@@ -531,25 +561,20 @@ void sweepClear(uint s) {
             if (records[r].kind != FROND_FORCE_SPHERE) continue;
             vec4 sphere = sphereAt(r);
             vec3 centre = sphere.xyz;
-            vec3 origin = state[g].posedOrigin.xyz;
-            if (length(centre - origin) > sphere.w + sweepMaxRadius + sweepMargin + constants[c].extent) continue;
-            float surface = sphere.w + constants[c].radius;
-            vec3 dir = quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0));
-            if (turnOut(origin, dir, len, centre, surface + sweepMargin, surface, quatRotate(state[g].rotation, vec3(1.0, 0.0, 0.0)))) {
-                sweepTurn(s, dir, yielded);
+            if (length(centre - state[g].posedOrigin.xyz) > sphere.w + sweepMaxRadius + sweepMargin + constants[c].extent) continue;
+            vec3 outward = state[g].posedOrigin.xyz - centre;
+            float d = length(outward), surface = sphere.w + constants[c].radius;
+            if (yield && d > 0.0 && d < surface && sweepYield(s, state[g].posedOrigin.xyz, outward * ((surface - d) / d), 0.0)) {
+                yielded = true;
                 turned = true;
             }
-            for (int k = constants[c].firstChild; k >= 0; k = constants[sweepBase + uint(k)].nextSibling) {
-                vec3 arm = quatRotate(state[g].rotation, constants[sweepBase + uint(k)].relativeOffset.xyz);
-                vec4 q;
-                float reach = sphere.w + constants[sweepBase + uint(k)].radius + sweepMargin;
-                if (!turnPointOut(state[g].posedOrigin.xyz, arm, centre, reach, q)) continue;
-                sweepTurn(s, quatRotate(q, quatRotate(state[g].rotation, vec3(0.0, 0.0, 1.0))), yielded);
-                turned = true;
-            }
+            turned = sweepClearCapsule(s, sphere, yield, yielded) || turned;
+            for (int k = constants[c].firstChild; k >= 0; k = constants[sweepBase + uint(k)].nextSibling)
+                turned = sweepClearChildPoint(s, uint(k), sphere, yield, yielded) || turned;
         }
         if (!turned) break;
     }
+    return yielded;
 }
 
 // Sweep::measure and Sweep::pass: the deepest point at the sub-step before any clearing, then
@@ -569,9 +594,13 @@ void sweepPass() {
                                                  segmentDistance(sphere.xyz, state[g].posedOrigin.xyz, dir, constants[c].segmentLength));
         }
     }
-    for (uint s = 1u; s < sweepCount; ++s) {
+    for (uint s = 1u; s < sweepCount; ++s) {  // where the chain yielded, cleared again up to s
         sweepPlace(s);
-        sweepClear(s);
+        if (!sweepClear(s, true)) continue;
+        for (uint a = uint(constants[sweepBase + s].partRoot); a <= s; ++a) {
+            sweepPlace(a);
+            sweepClear(a, false);
+        }
     }
 }
 

@@ -209,33 +209,33 @@ float segmentDistance(glm::vec3 c, glm::vec3 origin, glm::vec3 dir, float length
     return glm::length(c - (origin + along * dir));
 }
 
-// The least turn of unit `dir` about `origin` that keeps the segment of `length` outside the
-// sphere (c, r), r the sphere's radius `surface` plus the contact margin; false (dir unchanged)
-// when it is already outside. A turned segment's end, where its child hangs, lands on r, so
-// the rule is continuous there: an origin in the margin (surface < d <= r) turns to the tangent
-// plane, the limit of the tangent cone as d comes down to r, and only an origin inside the
-// sphere itself is pointed straight out (the most that a turn can do). The angle is carried as
-// its cosine and sine from square roots and quotients, never asin or acos: the compute shader
-// runs these lines, and a device's asin and acos may be much coarser than float (Mesa's are
-// polynomials good to about 1e-4 rad).
+// The least turn of unit `dir` about `origin` that keeps the segment of `length` clear of the
+// sphere (c, surface), `surface` the sphere's radius plus the segment's, and puts its tip at
+// least r (surface plus the contact margin) from c; false (dir unchanged) when it is clear
+// already. The least angle from the direction u to the centre is the larger of two bounds:
+// the body's (the tangent to `surface` when the segment reaches past it, else its tip on
+// `surface`) and the tip's (on r). Why two radii: a turned segment's tip, where its child
+// hangs, lands on r, and the tangent from a point at distance d off a sphere of radius q turns
+// as sqrt(d - q), without bound as d comes down to q. With one radius every child of a turned
+// segment started within rounding of that point, and the resolve amplified a difference of
+// rounding between two paths (or a 1e-7 rad perturbation) about 1.3 times a step in contact
+// (docs/motion-model.md). Against `surface`, a child's origin on r is a margin off it, where
+// the turn is Lipschitz. An origin inside `surface` takes its body bound from the tangent plane
+// (the limit at d = surface), so the rule is continuous everywhere; the chain below moves such
+// an origin out (Sweep::clear). The angle is carried as its cosine and sine from square roots
+// and quotients, never asin or acos: the compute shader runs these lines, and a device's asin
+// and acos may be much coarser than float (Mesa's are polynomials good to about 1e-4 rad).
 bool turnOut(glm::vec3 origin, glm::vec3& dir, float length, glm::vec3 c, float r, float surface, glm::vec3 sideways) {
     const glm::vec3 toCentre = c - origin;
     const float d = glm::length(toCentre);
     if (!(d > 0.0f) || length <= 0.0f) return false;
     const glm::vec3 u = toCentre / d;
-    if (d <= surface) {
-        if (glm::dot(dir, -u) > 0.9999f) return false;
-        dir = -u;
-        return true;
-    }
-    float cosLeast = 0.0f, sinLeast = 1.0f;  // the smallest angle from u that clears the sphere
-    if (d > r && length * length >= d * d - r * r) {
-        sinLeast = r / d;  // the tangent: every ray closer to u meets the sphere within length
-        cosLeast = std::sqrt((d - r) * (d + r)) / d;
-    } else if (d > r) {
-        cosLeast = std::clamp((d * d + length * length - r * r) / (2.0f * d * length), -1.0f, 1.0f);
-        sinLeast = std::sqrt(std::max(0.0f, 1.0f - cosLeast * cosLeast));
-    }
+    const float off = (d - surface) * (d + surface), twice = 2.0f * d * length;
+    float body = 0.0f;  // the tangent plane, for an origin on or inside `surface`
+    if (d > surface) body = length * length >= off ? std::sqrt(off) / d : (off + length * length) / twice;
+    const float tip = ((d - r) * (d + r) + length * length) / twice;
+    const float cosLeast = std::clamp(std::min(body, tip), -1.0f, 1.0f);
+    const float sinLeast = std::sqrt(std::max(0.0f, 1.0f - cosLeast * cosLeast));
     const float along = std::clamp(glm::dot(dir, u), -1.0f, 1.0f);
     if (along <= cosLeast) return false;
     glm::vec3 e = dir - along * u;
@@ -247,14 +247,17 @@ bool turnOut(glm::vec3 origin, glm::vec3& dir, float length, glm::vec3 c, float 
 }
 
 // The least turn about `origin` that takes the point origin + arm out of the sphere (c, r), or
-// false when it is outside already (or the origin is inside, where no turn can help). As
-// turnOut, no inverse trigonometry: the turn is the half-way quaternion from arm to its target.
+// false when it is outside already. An origin inside the sphere turns the arm as far out as
+// it reaches (straight away from c when it cannot reach r), so that the rule is continuous as
+// the origin crosses r (it gave up there before, and a child's point stayed inside by up to
+// the difference of the two capsules' radii). As turnOut, no inverse trigonometry: the turn is
+// the half-way quaternion from arm to its target.
 bool turnPointOut(glm::vec3 origin, glm::vec3 arm, glm::vec3 c, float r, glm::quat& turn) {
     const glm::vec3 toCentre = c - origin;
     const float d = glm::length(toCentre), rho = glm::length(arm);
-    if (!(d > r) || !(rho > 1e-7f) || glm::length(origin + arm - c) >= r) return false;
+    if (!(d > 0.0f) || !(rho > 1e-7f) || glm::length(origin + arm - c) >= r) return false;
     const glm::vec3 u = toCentre / d, a = arm / rho;
-    const float cosLeast = std::clamp((d * d + rho * rho - r * r) / (2.0f * d * rho), -1.0f, 1.0f);
+    const float cosLeast = std::clamp(((d - r) * (d + r) + rho * rho) / (2.0f * d * rho), -1.0f, 1.0f);
     const float sinLeast = std::sqrt(std::max(0.0f, 1.0f - cosLeast * cosLeast));
     const float along = std::clamp(glm::dot(a, u), -1.0f, 1.0f);
     glm::vec3 e = a - along * u;
@@ -672,69 +675,104 @@ struct Sweep {
         pf.sweepFrame[s] = glm::normalize(pf.sweepFrame[p] * (st.relativeFrame[s] * deflectionRotation(pf.sweepShown[s])));
     }
 
-    // The chain below s on its part yields: segment a turns about its own origin by the share
-    // kContactYield c_a / sum(c) of the turn `turn` that s needs (c the compliance, the sum over
-    // the chain and s itself, as a push at s bends them), taken as the normalised blend of no
-    // turn and `turn` (no inverse trigonometry). Then s is placed again on the moved chain.
-    bool yieldBelow(size_t s, glm::quat turn) {
+    // The chain below s on its part yields to a contact at point p of s that must move by
+    // `move`, as a load at p bends it (segment a by c_a l_a, c the compliance, l_a = |p - o_a|
+    // its lever): each segment a below s turns about its origin so that p moves by the share
+    // kContactYield c_a l_a^2 / sum(c l^2) of `move` (the sum over those segments and s's own
+    // term `own`), its rotation vector that share times (p - o_a) x move / l_a^2, as a
+    // normalised quaternion (no trigonometry). A share of the displacement, not of s's angle:
+    // an angle shared down levers longer than s moved p by several times the turn's own
+    // displacement, so a difference in s's turn came back larger at the next touch
+    // (docs/motion-model.md). Then s is placed again on the moved chain.
+    bool yieldBelow(size_t s, glm::vec3 p, glm::vec3 move, float own) {
         const auto root = size_t(pf.partRoot[s]);
         if (root >= s || kContactYield <= 0.0f) return false;
-        float sum = pf.compliance[s];
-        for (size_t a = root; a < s; ++a) sum += pf.compliance[a];
+        float sum = own;
+        for (size_t a = root; a < s; ++a) {
+            const glm::vec3 lever = p - pf.origins[a];
+            sum += pf.compliance[a] * glm::dot(lever, lever);
+        }
         if (!(sum > 0.0f)) return false;
         for (size_t a = root; a < s; ++a) {  // a part's segments are contiguous, root first
+            const glm::vec3 w = (kContactYield * pf.compliance[a] / sum) * glm::cross(p - pf.origins[a], move);
             place(a);
-            const float share = kContactYield * pf.compliance[a] / sum;
-            const glm::quat q = glm::normalize(glm::quat(1.0f - share + share * turn.w, share * turn.x,
-                                                         share * turn.y, share * turn.z));
+            const glm::quat q = glm::normalize(glm::quat(1.0f, 0.5f * w.x, 0.5f * w.y, 0.5f * w.z));
             point(a, q * (pf.sweepFrame[a] * glm::vec3(0, 0, 1)));
         }
         place(s);
         return true;
     }
 
-    // Turns segment s from its direction to `dir`; the first turn in a sub-step yields below.
-    void turn(size_t s, glm::vec3 dir, bool& yielded) {
-        if (!yielded) {
-            yielded = true;
+    // Segment s's capsule out of `sphere`: the least turn, shared with the chain below when
+    // `yield` and nothing has yielded yet, and then what is left taken from where the chain
+    // put it. Returns whether it turned.
+    bool clearCapsule(size_t s, glm::vec4 sphere, bool yield, bool& yielded) {
+        const glm::vec3 centre(sphere);
+        const float surface = sphere.w + pf.radius[s], length = st.length[s];
+        glm::vec3 dir = pf.sweepFrame[s] * glm::vec3(0, 0, 1);
+        if (!turnOut(pf.origins[s], dir, length, centre, surface + margin, surface, pf.sweepFrame[s] * glm::vec3(1, 0, 0)))
+            return false;
+        if (yield && !yielded) {
             const glm::vec3 from = pf.sweepFrame[s] * glm::vec3(0, 0, 1);
-            const glm::vec3 axis = glm::cross(from, dir);
-            if (glm::dot(axis, axis) > 1e-18f &&
-                yieldBelow(s, glm::normalize(glm::quat(1.0f + glm::dot(from, dir), axis.x, axis.y, axis.z))))
-                return;  // the rounds resolve s for the rest from where the chain put it
+            const float own = pf.compliance[s] * length * length;
+            // The chain is given the turn that puts the tip three margins past the contact
+            // radius, so that it usually leaves s clear: a turn of s to the radius itself
+            // follows the rounding of its origin over its own few millimetres (one step from
+            // the same state parted the compute and scalar paths by 2.6e-5 rad that way).
+            glm::vec3 past = from;
+            turnOut(pf.origins[s], past, length, centre, surface + 4.0f * margin, surface, pf.sweepFrame[s] * glm::vec3(1, 0, 0));
+            if (yieldBelow(s, pf.origins[s] + length * from, length * (past - from), own)) {
+                yielded = true;
+                dir = pf.sweepFrame[s] * glm::vec3(0, 0, 1);
+                if (!turnOut(pf.origins[s], dir, length, centre, surface + margin, surface,
+                             pf.sweepFrame[s] * glm::vec3(1, 0, 0)))
+                    return true;
+            }
         }
         point(s, dir);
+        return true;
+    }
+
+    // The point child hangs from on s out of `sphere` (with the child's radius), as clearCapsule.
+    bool clearChildPoint(size_t s, uint32_t child, glm::vec4 sphere, bool yield, bool& yielded) {
+        const glm::vec3 centre(sphere);
+        const float r = sphere.w + pf.radius[child] + margin;
+        glm::vec3 arm = pf.sweepFrame[s] * st.relativeOffset[child];
+        glm::quat q;
+        if (!turnPointOut(pf.origins[s], arm, centre, r, q)) return false;
+        if (yield && !yielded && yieldBelow(s, pf.origins[s] + arm, q * arm - arm, pf.compliance[s] * glm::dot(arm, arm))) {
+            yielded = true;
+            arm = pf.sweepFrame[s] * st.relativeOffset[child];
+            if (!turnPointOut(pf.origins[s], arm, centre, r, q)) return true;
+        }
+        point(s, q * (pf.sweepFrame[s] * glm::vec3(0, 0, 1)));
+        return true;
     }
 
     // Clears segment s (its capsule and the points its children hang from) of every sphere: a
-    // few rounds of least turns (each round at most one turn per sphere and point; in practice
-    // one or two rounds).
-    void clear(size_t s) {
+    // few rounds of least turns (in practice one or two). With `yield`, the first turn is
+    // shared with the chain below s, and an origin inside a sphere, which no turn of s can
+    // help, is moved out to the sphere's surface by the chain below alone (before, it stayed
+    // in: the field sphere at 8 segments a part left 9 mm inside). Returns whether the chain
+    // below moved.
+    bool clear(size_t s, bool yield) {
         bool yielded = false;
         for (int round = 0; round < 4; ++round) {
             bool turned = false;
             for (const glm::vec4& sphere : spheres) {
                 const glm::vec3 centre(sphere);
-                const glm::vec3 origin = pf.origins[s];
-                if (glm::length(centre - origin) > sphere.w + pf.maxRadius + margin + pf.extent[s]) continue;
-                const float surface = sphere.w + pf.radius[s];
-                glm::vec3 dir = pf.sweepFrame[s] * glm::vec3(0, 0, 1);
-                if (turnOut(origin, dir, st.length[s], centre, surface + margin, surface,
-                            pf.sweepFrame[s] * glm::vec3(1, 0, 0))) {
-                    turn(s, dir, yielded);
-                    turned = true;
-                }
-                for (uint32_t k = pf.childFirst[s]; k < pf.childFirst[s + 1]; ++k) {
-                    const uint32_t child = pf.children[k];
-                    const glm::vec3 arm = pf.sweepFrame[s] * st.relativeOffset[child];
-                    glm::quat q;
-                    if (!turnPointOut(pf.origins[s], arm, centre, sphere.w + pf.radius[child] + margin, q)) continue;
-                    turn(s, q * (pf.sweepFrame[s] * glm::vec3(0, 0, 1)), yielded);
-                    turned = true;
-                }
+                if (glm::length(centre - pf.origins[s]) > sphere.w + pf.maxRadius + margin + pf.extent[s]) continue;
+                const glm::vec3 out = pf.origins[s] - centre;
+                const float d = glm::length(out), surface = sphere.w + pf.radius[s];
+                if (yield && d > 0.0f && d < surface && yieldBelow(s, pf.origins[s], out * ((surface - d) / d), 0.0f))
+                    yielded = turned = true;
+                turned = clearCapsule(s, sphere, yield, yielded) || turned;
+                for (uint32_t k = pf.childFirst[s]; k < pf.childFirst[s + 1]; ++k)
+                    turned = clearChildPoint(s, pf.children[k], sphere, yield, yielded) || turned;
             }
             if (!turned) break;
         }
+        return yielded;
     }
 
     // The deepest point of any capsule inside a sphere at the sub-step, before any is cleared.
@@ -753,9 +791,15 @@ struct Sweep {
         pf.sweepFrame[0] = st.worldFrame[0];
         pf.moved[0] = 0;
         measure();
+        // Parents first. Where the chain below s yielded it may have carried segments it had
+        // cleared back into a sphere: they are cleared again, up to s, without yielding.
         for (size_t s = 1; s < st.parent.size(); ++s) {
             place(s);
-            clear(s);
+            if (!clear(s, true)) continue;
+            for (auto a = size_t(pf.partRoot[s]); a <= s; ++a) {
+                place(a);
+                clear(a, false);
+            }
         }
     }
 };

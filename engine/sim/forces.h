@@ -14,9 +14,10 @@
 //     places) is swept against the segments' motion over it, in sub-steps no farther apart than
 //     kSweepSpacing of the combined radius: at each, every segment (a capsule of its own
 //     radius, Segment::radius) that reaches into the sphere is turned about its origin, parents
-//     first, by the least rotation that takes it out (plus kContactMargin), part of that turn
-//     given to the segments below it on its part by their compliance (kContactYield): a
-//     kinematic contact, not a force, so that a fast sphere cannot pass through. The turns are
+//     first, by the least rotation that takes it out with its tip kContactMargin clear, part
+//     of the displacement given to the segments below it on its part as a load there bends
+//     them (kContactYield): a kinematic contact, not a force, so that a fast sphere cannot
+//     pass through. The turns are
 //     written into the segments' deflections, and the step after the sphere lets go they
 //     restore and oscillate as after a cut wind;
 //   - rain is seeded drops per plant at a rate per square metre of ground; a drop caught by a
@@ -84,11 +85,12 @@ inline constexpr float kSweepSpacing = 0.5f;     // sub-steps of a swept contact
                                                  // fraction of sphere radius + segment radius apart
 inline constexpr int kMaxSweepSteps = 128;       // sub-steps a step at most (a sphere under
                                                  // about 1 mm at 5 m/s and dt 1/30 goes coarser)
-inline constexpr float kContactYield = 1.0f;     // share of a contact's turn that the segments
-                                                 // below the touched one on its part take, by
-                                                 // compliance (1 / rigidity): 1 bends them as a
-                                                 // push at the touch does, 0 kinks the touched
-                                                 // segment alone (docs/motion-model.md)
+inline constexpr float kContactYield = 1.0f;     // how much of a contact's displacement the
+                                                 // segments below the touched one on its part
+                                                 // take, by compliance (1 / rigidity) times lever
+                                                 // squared: 1 bends them as a load at the touch
+                                                 // does, 0 kinks the touched segment alone
+                                                 // (docs/motion-model.md)
 inline constexpr uint32_t kMaxRainHits = 256;    // drops pushing one plant at once (more are dropped)
 inline constexpr float kMaxForce = 1000.0f;      // wind units, the most a push may give
 inline constexpr float kMaxRainRate = 100000.0f; // drops / s / m^2

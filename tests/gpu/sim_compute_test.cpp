@@ -17,15 +17,15 @@ namespace frond::test {
 namespace {
 
 constexpr float kTipTolerance = 1e-4f;  // m: docs/motion-model.md, "The compute path"
-// Where a sphere touches the plant the bounds are a millimetre at every segment's tip (under a
-// pixel of the README's 640x480 pictures, where the plant's 0.5 m fill 480 pixels) and 0.03
-// rad per frame (a 1 cm segment's end moves 0.3 mm): the contact resolves each step by
-// iterated least turns, which agree to 4.3e-6 rad after one step from the same state
-// (tests/gpu/sim_contact_device_test.cpp holds that at 1e-5) but amplify a difference about
-// 1.3 times per step while segments stay in contact (measured), so over a whole scene the
-// paths part by up to 4e-4 m and 1e-2 rad. docs/motion-model.md, "The compute path".
-constexpr float kContactTipTolerance = 1e-3f;    // m
-constexpr float kContactFrameTolerance = 0.03f;  // rad
+// Where a sphere touches the plant: every segment's tip within the other scenes' bound, and its
+// frame within 3e-3 rad per frame. Measured on lavapipe since issue 18's contact fix (docs/
+// motion-model.md, "The compute path"): 1.3e-6 m and 1.8e-5 rad over sphere_through_plant,
+// 6.7e-6 m and 6.4e-4 rad over sphere_through_field (before it 3.2e-4 m and 7.6e-3 rad, held
+// to 1 mm and 0.03 rad). The field's frames part most where a segment a few millimetres long
+// is turned with its tip on a sphere 0.3 m across: its direction follows its origin's rounding
+// over its own length; 3e-3 rad is about five times that worst (a 1 cm segment's end 30 um).
+constexpr float kContactTipTolerance = kTipTolerance;
+constexpr float kContactFrameTolerance = 3e-3f;  // rad
 
 Scene computeScene(int plants) {
     Scene scene = defaultScene();
@@ -159,10 +159,9 @@ TEST_F(SimCompute, SphereThroughAFieldOfAHundredPlants) {
     scene.field.plants = 100;
     scene.wind.vector = glm::vec3(0.0f);
     scene.pose.kind = PoseKind::Sim;
-    // 12 segments a part, quicker on lavapipe than 20. Not 8: there the contact leaves up to 8.3 mm
-    // inside after the resolve on both paths (a segment's chain below yields after its lower
-    // segments were cleared and can carry them back in; docs/motion-model.md, an open limit).
-    scene.segments = 12;
+    // 8 segments a part, quicker on lavapipe than 20 (before the contact's fix of issue 18 the
+    // resolve left up to 8.3 mm inside there, on both paths: docs/motion-model.md).
+    scene.segments = 8;
     const Stage layout = createStage(scene);
     const float z = layout.plants[45].placement[3].z;  // through that plant's stem
     ColliderDef sphere;

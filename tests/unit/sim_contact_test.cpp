@@ -5,8 +5,12 @@
 // max_penetration_after after it. And the timing of forces between steps: drops are caught by
 // the leaves where they are, a drop's pulse gives the same impulse at every dt, and a cut or a
 // push's end off the step grid takes effect at the nearest step edge.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -146,6 +150,73 @@ TEST_P(SimContact, ATouchBendsTheChainBelowItDownToTheRoot) {
         EXPECT_GT(glm::length(st.shown[size_t(s)] - st.restDeflection[size_t(s)]), 1e-5f) << "segment " << s;
     EXPECT_GT(glm::length(segmentTipPosition(st, mid) - stemMidTip()), 0.5f * plant.skeleton.segments[size_t(mid)].radius);
     EXPECT_LE(f.plants[0].maxPenetrationAfter, 1e-4f);
+}
+
+// The angle between two unit quaternions' rotations, accurate for small angles.
+float rotationAngle(const glm::quat& a, const glm::quat& b) {
+    const glm::vec4 u(a.x, a.y, a.z, a.w), v(b.x, b.y, b.z, b.w);
+    const float sign = glm::dot(u, v) < 0.0f ? -1.0f : 1.0f;
+    return 4.0f * std::asin(std::min(1.0f, 0.5f * glm::length(u - sign * v)));
+}
+
+// Two copies of the default plant, one with every segment's pitch 1e-7 rad off (about a step's
+// rounding between two paths), through scenes/sphere_through_plant.json's sphere: every
+// segment's frame and tip stay close, a difference is not blown up by the contact that holds
+// both. Before the contact's two radii and its yield by displacement (docs/motion-model.md,
+// "The compute path") the pass took them 4.5e-4 rad and 1.4e-5 m apart (a child's origin on
+// the contact radius turned as the square root of its rounding, and an angle shared down the
+// stem's long levers moved the touched point several times the turn's own displacement). A
+// frame still differs by more than the perturbation: a turned segment's direction follows its
+// origin over its own length (a few mm).
+TEST_P(SimContact, TheResolveDoesNotBlowUpADifference) {
+    // Measured since: 1.8e-5 rad and 1.1e-6 m. The bounds lie between, about three times under
+    // the old figures and eight and four and a half times over the new.
+    constexpr float kPerturbation = 1e-7f;     // rad
+    constexpr float kFrameBound = 1.5e-4f;     // rad
+    constexpr float kTipBound = 5e-6f;         // m
+    const auto& plant = defaultPlant();
+    const SimDef def = defaultSimDef();
+    ForcesDef forces;
+    forces.colliders = {{{{0.3, glm::vec3(-0.35f, 0.33f, 0.05f)}, {1.7, glm::vec3(0.35f, 0.33f, 0.05f)}}, 0.05f}};
+    const glm::mat4 placement(1.0f);
+    const Skeleton* shape = &plant.skeleton;
+    SimState a = *createSim(plant.skeleton, plant.mesh.parts, def), b = a;
+    Forces fa = createForces(forces, {&a, 1}, {&placement, 1}, def, false, {&shape, 1});
+    Forces fb = createForces(forces, {&b, 1}, {&placement, 1}, def, false, {&shape, 1});
+    const auto first = int64_t(0.5 / double(def.dt)), last = int64_t(2.0 / double(def.dt));
+    for (int64_t k = 0; k < first; ++k) {  // to just before the sphere arrives, both alike
+        for (auto [st, f] : {std::pair{&a, &fa}, std::pair{&b, &fb}}) {
+            PlantStepper stepper(*st, test::currentPath());
+            applyForces(*f, 0, *st, k, def.dt);
+            ASSERT_TRUE(stepper.step(glm::vec3(0.0f), def.dt));
+            st->time = stepStartTime(k + 1, def.dt);
+            resolveColliders(*f, 0, *st, st->time, def.dt);
+        }
+    }
+    for (size_t s = 1; s < b.shown.size(); ++s) {
+        b.shown[s].x += kPerturbation;
+        b.deflection[s].x += kPerturbation;
+    }
+    float frame = 0.0f, tip = 0.0f;
+    int touched = 0;
+    PlantStepper sa(a, test::currentPath()), sb(b, test::currentPath());
+    for (int64_t k = first; k < last; ++k) {
+        for (auto [st, f, stepper] : {std::tuple{&a, &fa, &sa}, std::tuple{&b, &fb, &sb}}) {
+            applyForces(*f, 0, *st, k, def.dt);
+            ASSERT_TRUE(stepper->step(glm::vec3(0.0f), def.dt));
+            st->time = stepStartTime(k + 1, def.dt);
+            if (resolveColliders(*f, 0, *st, st->time, def.dt)) stepper->reload();
+        }
+        for (size_t s = 1; s < a.worldFrame.size(); ++s) {
+            frame = std::max(frame, rotationAngle(a.worldFrame[s], b.worldFrame[s]));
+            tip = std::max(tip, glm::length(segmentTipPosition(a, int(s)) - segmentTipPosition(b, int(s))));
+            touched += a.contact[s];
+        }
+    }
+    EXPECT_GT(touched, 100);  // segment-steps in contact: the sphere went through the crown
+    EXPECT_LE(frame, kFrameBound);
+    EXPECT_LE(tip, kTipBound);
+    std::printf("a 1e-7 rad difference through contact: frames %.3g rad, tips %.3g m apart at most\n", frame, tip);
 }
 
 // A leaf standing straight up covers almost no ground: it catches far fewer drops than the same
