@@ -1,5 +1,6 @@
 #include "engine/scene/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -290,12 +291,53 @@ bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneD
     return true;
 }
 
-bool readField(Reader& r, const json& j, Scene& scene) {
+// field.density: the map read now (a missing or corrupt PNG is the scene's error), and refused
+// when black everywhere, where no plant could be kept.
+bool readDensity(Reader& r, const json& j, FieldDef& f, const std::string& sceneDir) {
+    const std::string where = "field.density";
+    if (!j["density"].is_string() || j["density"].get<std::string>().empty())
+        return r.fail(where, "expected a path to a greyscale PNG, got " + brief(j["density"]));
+    const std::filesystem::path file = j["density"].get<std::string>();
+    f.density = file.is_absolute() || sceneDir.empty() ? file.string() : (std::filesystem::path(sceneDir) / file).string();
+    Result<ImageGrey16> map = readGreyPng(f.density, "density map");
+    if (!map) return r.fail(where, map.error());
+    if (std::all_of(map->values.begin(), map->values.end(), [](uint16_t v) { return v == 0; }))
+        return r.fail(where, f.density + ": black everywhere: no plant could stand (white is full density)");
+    f.densityMap = std::make_shared<const ImageGrey16>(std::move(*map));
+    return true;
+}
+
+// field.slope_max_degrees and field.height_range limit where a plant stands on the ground: with
+// no ground there is nothing to measure, and a grid places every plant, so both refuse them.
+bool readFieldLimits(Reader& r, const json& j, FieldDef& f, bool ground) {
+    const std::string p = "field";
+    for (const char* key : {"density", "slope_max_degrees", "height_range"}) {
+        if (!j.contains(key)) continue;
+        if (f.layout != FieldLayout::Scatter)
+            return r.fail(p + "." + key, "limits a scatter only (set field.layout to \"scatter\")");
+        if (!ground && std::string(key) != "density")
+            return r.fail(p + "." + key, "limits plants on a ground; the scene has none (add a ground)");
+    }
+    if (!r.number(j, "slope_max_degrees", p, f.slopeMaxDegrees, 0.0, 90.0)) return false;
+    if (!j.contains("height_range")) return true;
+    const json& v = j["height_range"];
+    const std::string where = p + ".height_range";
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+        !std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()))
+        return r.fail(where, "expected [lo, hi] in metres of the ground's height, got " + brief(v));
+    if (v[0].get<double>() > v[1].get<double>())
+        return r.fail(where, "lo must not be above hi, got " + brief(v));
+    f.heightLo = v[0].get<float>();
+    f.heightHi = v[1].get<float>();
+    return true;
+}
+
+bool readField(Reader& r, const json& j, Scene& scene, const std::string& sceneDir, bool ground) {
     const std::string p = "field";
     FieldDef& f = scene.field;
     int seed = int(f.seed);
     if (!r.object(j, p, {"layout", "plants", "variants", "spacing", "jitter", "scale_jitter", "yaw_degrees",
-                         "seed"}))
+                         "seed", "density", "slope_max_degrees", "height_range"}))
         return false;
     if (j.contains("layout")) {
         const json& k = j["layout"];
@@ -316,7 +358,7 @@ bool readField(Reader& r, const json& j, Scene& scene) {
     if (ok && f.layout == FieldLayout::Scatter && j.contains("spacing") && !(f.spacing > 0.0f))
         return r.fail(p + ".spacing", "a scatter's minimum distance between plants must be more than 0 m, got " +
                                           brief(j["spacing"]) + " (leave it out for one from the plant's size)");
-    return ok;
+    return ok && readFieldLimits(r, j, f, ground) && (!j.contains("density") || readDensity(r, j, f, sceneDir));
 }
 
 bool readGround(Reader& r, const json& j, Scene& scene, const std::string& sceneDir) {
@@ -476,6 +518,11 @@ bool readRain(Reader& r, const json& j, Scene& scene) {
 
 Scene defaultScene() { return Scene{}; }
 
+bool fieldHasLimits(const FieldDef& field) {
+    return field.densityMap || field.slopeMaxDegrees < 90.0f || std::isfinite(field.heightLo) ||
+           std::isfinite(field.heightHi);
+}
+
 Result<Scene> parseScene(const std::string& text, const std::string& name) {
     const std::string sceneDir = std::filesystem::path(name).parent_path().string();
     // nlohmann's parser would stop at a NUL and ignore the rest; its printer and destructor
@@ -504,7 +551,7 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     if (ok && doc.contains("camera")) ok = readCamera(r, doc["camera"], scene);
     if (ok && doc.contains("render")) ok = readRender(r, doc["render"], scene);
     if (ok && doc.contains("pose")) ok = readPose(r, doc["pose"], scene);
-    if (ok && doc.contains("field")) ok = readField(r, doc["field"], scene);
+    if (ok && doc.contains("field")) ok = readField(r, doc["field"], scene, sceneDir, doc.contains("ground"));
     if (ok && doc.contains("ground")) ok = readGround(r, doc["ground"], scene, sceneDir);
     if (ok && doc.contains("model")) ok = readModel(r, doc["model"], scene, sceneDir);
     if (ok && doc.contains("motion")) ok = readMotion(r, doc["motion"], scene);

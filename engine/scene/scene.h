@@ -3,6 +3,8 @@
 // of the field and what was expected.
 #pragma once
 
+#include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,7 +58,19 @@ struct FieldDef {
     float scaleJitter = 0.15f;  // plant scale in [1 - j, 1 + j]
     float yawDegrees = 360.0f;  // each plant turned about +Y by a random angle in [0, this)
     uint32_t seed = 7;
+    // Where a scatter may put plants (issue 20; engine/stage/placement.h applies them). A
+    // greyscale PNG, white = full density, black = none, stretched over the ground's square (or
+    // the field's without a ground); read by loadScene, resolved against the scene's folder.
+    std::string density;  // empty: full density everywhere
+    std::shared_ptr<const ImageGrey16> densityMap;
+    float slopeMaxDegrees = 90.0f;  // the ground's steepest slope a plant stands on; 90: any
+    float heightLo = -std::numeric_limits<float>::infinity();  // m, the ground's height a plant
+    float heightHi = std::numeric_limits<float>::infinity();   // stands at lies in [lo, hi]
 };
+
+// Whether a field thins its scatter by density, slope or height (each plant kept or dropped
+// where it would stand); false: the scatter as it always was.
+bool fieldHasLimits(const FieldDef& field);
 
 // How the wind varies across a field, so that plants do not move in lockstep: a gust front
 // travels with the wind's direction, and each plant feels the wind scaled by

@@ -43,17 +43,6 @@ float fractalNoise(const GroundDef& def, float x, float z) {
     return sum / total;
 }
 
-// The map's value at (u, v) in [0, 1]^2 (u along its rows, v down its columns), bilinear, 0..1.
-float mapValue(const ImageGrey16& map, float u, float v) {
-    const float fx = std::clamp(u, 0.0f, 1.0f) * float(map.width - 1), fy = std::clamp(v, 0.0f, 1.0f) * float(map.height - 1);
-    const uint32_t x = std::min(uint32_t(fx), map.width - 2), y = std::min(uint32_t(fy), map.height - 2);
-    const float tx = fx - float(x), ty = fy - float(y);
-    auto at = [&](uint32_t i, uint32_t j) { return float(map.values[size_t(j) * map.width + i]) / 65535.0f; };
-    const float top = at(x, y) + (at(x + 1, y) - at(x, y)) * tx;
-    const float bottom = at(x, y + 1) + (at(x + 1, y + 1) - at(x, y + 1)) * tx;
-    return top + (bottom - top) * ty;
-}
-
 // Grass on the flat, drying toward the heights, soil where it steepens, rock on the steepest;
 // a faint per-vertex variation so that the grid does not read as one flat colour.
 glm::vec3 groundColor(float slope, float height01, float variation) {
@@ -66,6 +55,16 @@ glm::vec3 groundColor(float slope, float height01, float variation) {
 }
 
 }  // namespace
+
+float mapValue(const ImageGrey16& map, float u, float v) {
+    const float fx = std::clamp(u, 0.0f, 1.0f) * float(map.width - 1), fy = std::clamp(v, 0.0f, 1.0f) * float(map.height - 1);
+    const uint32_t x = std::min(uint32_t(fx), map.width - 2), y = std::min(uint32_t(fy), map.height - 2);
+    const float tx = fx - float(x), ty = fy - float(y);
+    auto at = [&](uint32_t i, uint32_t j) { return float(map.values[size_t(j) * map.width + i]) / 65535.0f; };
+    const float top = at(x, y) + (at(x + 1, y) - at(x, y)) * tx;
+    const float bottom = at(x, y + 1) + (at(x + 1, y + 1) - at(x, y + 1)) * tx;
+    return top + (bottom - top) * ty;
+}
 
 Ground createGround(const GroundDef& def, float fieldHalfExtent) {
     Ground g;

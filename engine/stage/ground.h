@@ -33,6 +33,10 @@ inline constexpr int kGroundCells = 160;
 // def is absent.
 Ground createGround(const GroundDef& def, float fieldHalfExtent);
 
+// A greyscale map's value at (u, v) in [0, 1]^2 (u along its rows, v down its columns; clamped
+// to the square), bilinear, 0..1. The map is at least 2 x 2 (readGreyPng's maps are).
+float mapValue(const ImageGrey16& map, float u, float v);
+
 // The drawn surface's height at (x, z): the grid's triangle under the point interpolated
 // linearly, so a root placed here touches the triangles the renderer draws. Outside the grid:
 // the nearest edge's height. 0 without a ground.

@@ -57,21 +57,19 @@ void layOutGrid(const FieldDef& field, float spacing, uint32_t variants, std::ve
 
 float chebyshev(glm::vec2 p) { return std::max(std::abs(p.x), std::abs(p.y)); }
 
-// Blue noise over a square that holds at least n points, cut to the n nearest the centre by
-// the square's own norm, so the field is a square with every point inside it kept. Plant 0
-// is the centre, where the scatter starts.
-void scatter(const FieldDef& field, float spacing, uint32_t variants, std::vector<PlantPlace>& out) {
-    const auto n = size_t(field.plants);
-    std::vector<glm::vec2> points;
-    for (float side = scatterSide(field.plants, spacing);; side *= 1.1f) {
-        scatterSquare(side, spacing, field.seed, points);
-        if (points.size() >= n) break;
-    }
+// Nearest the centre first by the square's own norm, so that the first n of the points are a
+// square with every point inside it kept.
+void sortByCentre(std::vector<glm::vec2>& points) {
     std::sort(points.begin(), points.end(), [](glm::vec2 a, glm::vec2 b) {
         const float ca = chebyshev(a), cb = chebyshev(b);
         if (ca != cb) return ca < cb;
         return a.x != b.x ? a.x < b.x : a.y < b.y;  // no two points coincide: a total order
     });
+}
+
+// The first n points as plants, each turned, scaled and given a variant from the field's seed.
+void drawPlaces(const FieldDef& field, const std::vector<glm::vec2>& points, size_t n, uint32_t variants,
+                std::vector<PlantPlace>& out) {
     Rng rng(field.seed);
     for (size_t i = 0; i < n; ++i) {
         PlantPlace p;
@@ -81,6 +79,34 @@ void scatter(const FieldDef& field, float spacing, uint32_t variants, std::vecto
         p.variant = rng.nextU32() % variants;
         out.push_back(p);
     }
+}
+
+// Blue noise over a square that holds at least n points, cut to the n nearest the centre.
+// Plant 0 is the centre, where the scatter starts.
+void scatter(const FieldDef& field, float spacing, uint32_t variants, std::vector<PlantPlace>& out) {
+    const auto n = size_t(field.plants);
+    std::vector<glm::vec2> points;
+    for (float side = scatterSide(field.plants, spacing);; side *= 1.1f) {
+        scatterSquare(side, spacing, field.seed, points);
+        if (points.size() >= n) break;
+    }
+    sortByCentre(points);
+    drawPlaces(field, points, n, variants, out);
+}
+
+// The density's own stream of the field's seed: one draw per candidate, in the scatter's order.
+constexpr uint64_t kDensityStream = 0xde45171ULL;
+
+// Whether a plant may stand at p: on the ground (when there is one), kept by the density map
+// (stretched over [-mapHalf, mapHalf]^2) for its uniform draw, within the slope and height.
+bool allowed(const FieldDef& f, const Ground& g, float mapHalf, glm::vec2 p, float draw) {
+    if (g.present && std::max(std::abs(p.x), std::abs(p.y)) > 0.5f * g.size) return false;
+    if (f.densityMap && !(draw < mapValue(*f.densityMap, 0.5f + 0.5f * p.x / mapHalf, 0.5f + 0.5f * p.y / mapHalf)))
+        return false;
+    if (!g.present) return true;
+    const float h = groundHeight(g, p.x, p.y);
+    if (h < f.heightLo || h > f.heightHi) return false;
+    return f.slopeMaxDegrees >= 90.0f || groundSlopeDegrees(g, p.x, p.y) <= f.slopeMaxDegrees;
 }
 
 }  // namespace
@@ -166,6 +192,50 @@ std::vector<PlantPlace> placeField(const FieldDef& field, float spacing, uint32_
         scatter(field, spacing > 1e-3f ? spacing : 1e-3f, variants, out);
     }
     return out;
+}
+
+FieldPlaces placeFieldOnGround(const FieldDef& field, const GroundDef& ground, float spacing, uint32_t variants,
+                               float plantWidth) {
+    FieldPlaces out;
+    if (field.layout != FieldLayout::Scatter || field.plants <= 1 || !fieldHasLimits(field)) {
+        out.places = placeField(field, spacing, variants);
+        return out;
+    }
+    variants = std::max(variants, 1u);
+    spacing = spacing > 1e-3f ? spacing : 1e-3f;
+    const auto n = size_t(field.plants);
+    const bool fixed = ground.present && ground.size > 0.0f;
+    if (fixed) out.ground = createGround(ground, 0.0f);
+    std::vector<glm::vec2> points, kept, dropped;
+    const float first = scatterSide(field.plants, spacing);
+    for (float side = first;; side *= 1.1f) {
+        if (ground.present && !fixed) out.ground = createGround(ground, 0.5f * (side + plantWidth));
+        scatterSquare(side, spacing, field.seed, points);
+        const float mapHalf = 0.5f * (ground.present ? out.ground.size : side);
+        Rng rng(field.seed, kDensityStream);
+        kept.clear();
+        dropped.clear();
+        for (glm::vec2 p : points) (allowed(field, out.ground, mapHalf, p, rng.nextFloat()) ? kept : dropped).push_back(p);
+        // Past a fixed ground's square a larger one adds only points off it.
+        const bool last = side >= kMaxScatterGrowth * first || (fixed && side >= out.ground.size);
+        if (kept.size() >= n || (last && points.size() >= n)) break;
+    }
+    sortByCentre(kept);
+    if (kept.size() < n) {
+        sortByCentre(dropped);
+        kept.insert(kept.end(), dropped.begin(), dropped.begin() + std::ptrdiff_t(n - kept.size()));
+    }
+    out.places.reserve(n);
+    drawPlaces(field, kept, n, variants, out.places);
+    return out;
+}
+
+float groundSlopeDegrees(const Ground& g, float x, float z) {
+    if (!g.present) return 0.0f;
+    const float d = g.size / float(g.cells);
+    const float sx = (groundHeight(g, x + d, z) - groundHeight(g, x - d, z)) / (2.0f * d);
+    const float sz = (groundHeight(g, x, z + d) - groundHeight(g, x, z - d)) / (2.0f * d);
+    return std::atan(std::sqrt(sx * sx + sz * sz)) * (180.0f / std::numbers::pi_v<float>);
 }
 
 namespace {

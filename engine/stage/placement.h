@@ -10,6 +10,7 @@
 
 #include "engine/plant/plant.h"
 #include "engine/scene/scene.h"
+#include "engine/stage/ground.h"
 
 namespace frond {
 
@@ -24,6 +25,28 @@ struct PlantPlace {
 // is the grid's pitch or the scatter's minimum distance between plants; `variants` >= 1. One
 // plant stands at the origin unturned and unscaled, whatever the layout.
 std::vector<PlantPlace> placeField(const FieldDef& field, float spacing, uint32_t variants);
+
+// A scatter thinned by the field's limits (fieldHasLimits: density, slope_max_degrees,
+// height_range) on the ground it stands on. Without limits, or on a grid: placeField, and no
+// ground (the caller builds it about the laid-out field). With them, the ground comes first:
+// ground.size's, or one about each square the scatter tries (plantWidth, m, its margin, as
+// the stage's); a candidate point is kept with probability the density map's value there
+// (stretched over the ground's square, or the tried square without a ground), and dropped off
+// the ground, on ground steeper than slope_max_degrees (groundSlopeDegrees) or outside
+// height_range. The square grows by tenths until `plants` are kept, up to the ground's own
+// square or kMaxScatterGrowth times the side; short of that the rest take the dropped points
+// nearest the centre. Plant 0 is then the kept point nearest the centre, not the origin.
+struct FieldPlaces {
+    std::vector<PlantPlace> places;
+    Ground ground;  // present only when built here
+};
+FieldPlaces placeFieldOnGround(const FieldDef& field, const GroundDef& ground, float spacing, uint32_t variants,
+                               float plantWidth);
+inline constexpr float kMaxScatterGrowth = 40.0f;
+
+// The ground's slope at (x, z) in degrees from level: central differences of groundHeight a
+// ground cell (size / cells) either way, the width over which a plant's footprint meets it.
+float groundSlopeDegrees(const Ground& ground, float x, float z);
 
 // Blue-noise points in the square [-side/2, side/2]^2, no two closer than `spacing`, every
 // point of the square within kScatterCover * spacing of one (Bridson's algorithm from the

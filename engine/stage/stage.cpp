@@ -43,12 +43,15 @@ PlantVariant createVariant(PlantDef def) {
 
 // The field's places (engine/stage/placement.h), each plant set down by its variant's
 // footprint: a model whose geometry lies away from its own origin stands where it is placed.
-void layOutField(Stage& s, const FieldDef& field, float plantWidth) {
-    const float spacing = field.spacing > 0.0f ? field.spacing : plantWidth;
+// A field limited by density, slope or height is laid out on its ground, built here first.
+void layOutField(Stage& s, const Scene& scene, float defaultSpacing, float plantWidth) {
+    const FieldDef& field = scene.field;
+    const float spacing = field.spacing > 0.0f ? field.spacing : defaultSpacing;
     std::vector<glm::vec3> feet;
     for (const PlantVariant& v : s.variants) feet.push_back(meshFootprint(v.mesh));
-    for (const PlantPlace& p : placeField(field, spacing, uint32_t(s.variants.size())))
-        s.plants.push_back({p.variant, 0, placementMatrix(p, feet[p.variant])});
+    FieldPlaces laid = placeFieldOnGround(field, scene.ground, spacing, uint32_t(s.variants.size()), plantWidth);
+    for (const PlantPlace& p : laid.places) s.plants.push_back({p.variant, 0, placementMatrix(p, feet[p.variant])});
+    s.ground = std::move(laid.ground);
 }
 
 void computeStageBounds(Stage& s) {
@@ -72,10 +75,12 @@ void computeStageBounds(Stage& s) {
 // stand upright (leaning with the slope is for a species to ask; issue 20).
 void standOnGround(Stage& s, const GroundDef& def, float plantWidth) {
     if (!def.present) return;
-    float half = 0.5f * plantWidth;
-    for (const PlantInstance& p : s.plants)
-        half = std::max({half, std::abs(p.placement[3].x) + 0.5f * plantWidth, std::abs(p.placement[3].z) + 0.5f * plantWidth});
-    s.ground = createGround(def, half);
+    if (!s.ground.present) {  // a field laid out by its limits stands on the ground it was judged on
+        float half = 0.5f * plantWidth;
+        for (const PlantInstance& p : s.plants)
+            half = std::max({half, std::abs(p.placement[3].x) + 0.5f * plantWidth, std::abs(p.placement[3].z) + 0.5f * plantWidth});
+        s.ground = createGround(def, half);
+    }
     // The root is the variant's footprint (placement.h), which is the model's origin only when
     // the model is centred on it.
     std::vector<glm::vec4> feet;
@@ -90,7 +95,7 @@ void standOnGround(Stage& s, const GroundDef& def, float plantWidth) {
 void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
     const Bounds b = computeBounds(s.variants[0].mesh.positions);
     const float width = std::max(b.max.x - b.min.x, b.max.z - b.min.z);
-    layOutField(s, scene.field, 1.2f * width);
+    layOutField(s, scene, 1.2f * width, width);
     standOnGround(s, scene.ground, width);
     resegmentStage(s, scene.segments, check);  // no motion yet: cannot fail (but may throw)
     computeStageBounds(s);

@@ -59,6 +59,15 @@ frond_bad_input(scene_ground_heightmap_missing 2 "no-such-map.png: cannot read h
 frond_bad_input(scene_ground_heightmap_corrupt 2 "malformed.json: heightmap: not a PNG" render --scene ${CLI_DIR}/data/ground_heightmap_corrupt.json)
 frond_bad_input(scene_ground_heightmap_tiny 2 "1 x 1 pixels" render --scene ${CLI_DIR}/data/ground_heightmap_tiny.json)
 frond_bad_input(scene_ground_heightmap_number 2 "ground.heightmap: expected a path" render --scene ${CLI_DIR}/data/ground_heightmap_number.json)
+frond_bad_input(scene_field_density_missing 2 "no-such-density.png: cannot read density map: no such file" render --scene ${CLI_DIR}/data/density_missing.json)
+frond_bad_input(scene_field_density_corrupt 2 "malformed.json: density map: not a PNG" render --scene ${CLI_DIR}/data/density_corrupt.json)
+frond_bad_input(scene_field_density_black 2 "black everywhere" render --scene ${CLI_DIR}/data/density_black.json)
+frond_bad_input(scene_field_density_on_grid 2 "field.density: limits a scatter only" render --scene ${CLI_DIR}/data/density_on_grid.json)
+frond_bad_input(scene_field_slope_max_negative 2 "field.slope_max_degrees: expected a number in [0, 90]" render --scene ${CLI_DIR}/data/slope_max_negative.json)
+frond_bad_input(scene_field_slope_max_95 2 "field.slope_max_degrees: expected a number in [0, 90]" render --scene ${CLI_DIR}/data/slope_max_95.json)
+frond_bad_input(scene_field_slope_max_no_ground 2 "field.slope_max_degrees: limits plants on a ground" render --scene ${CLI_DIR}/data/slope_max_no_ground.json)
+frond_bad_input(scene_field_height_range_backwards 2 "field.height_range: lo must not be above hi" render --scene ${CLI_DIR}/data/height_range_backwards.json)
+frond_bad_input(scene_field_height_range_one 2 "field.height_range: expected [lo, hi]" render --scene ${CLI_DIR}/data/height_range_one.json)
 
 
 # frond trace (the motion model without rendering) and the paper's figure scenes.
