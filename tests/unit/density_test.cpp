@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/scene/scene.h"
 #include "engine/stage/ground.h"
 #include "engine/stage/placement.h"
 #include "engine/stage/stage.h"
@@ -189,6 +190,24 @@ TEST(Density, TheStageStandsLimitedPlantsOnTheGroundTheyWereJudgedOn) {
         EXPECT_NEAR(root.y, groundHeight(stage.ground, root.x, root.z), 0.01f);  // the 1 cm
         EXPECT_GE(root.y, -0.5f - 0.01f);
         EXPECT_LE(root.y, 0.5f + 0.01f);
+    }
+}
+
+// scenes/hillside.json keeps to its own limits with room to spare: none of its 450 plants
+// stands where the path is black, on the bank steeper than its limit or above its summit line
+// (a field that ran short would put the rest there: at 520 plants it does).
+TEST(Density, TheHillsideKeepsItsPathAndBankBare) {
+    Result<Scene> scene = loadScene(std::string(FROND_PLANTS_DIR) + "/../scenes/hillside.json");
+    ASSERT_TRUE(scene) << scene.error();
+    ASSERT_TRUE(scene->field.densityMap);
+    const Stage stage = createStage(*scene);
+    ASSERT_EQ(stage.plants.size(), size_t(scene->field.plants));
+    const float half = 0.5f * stage.ground.size;
+    for (const PlantInstance& p : stage.plants) {
+        const glm::vec2 at(p.placement[3].x, p.placement[3].z);  // the generated plant's footprint is its origin
+        EXPECT_GT(mapValue(*scene->field.densityMap, 0.5f + 0.5f * at.x / half, 0.5f + 0.5f * at.y / half), 0.0f);
+        EXPECT_LE(slopeAt(stage.ground, at), scene->field.slopeMaxDegrees + kSlopeRounding);
+        EXPECT_LE(groundHeight(stage.ground, at.x, at.y), scene->field.heightHi);
     }
 }
 
