@@ -30,12 +30,7 @@ std::shared_ptr<const ImageGrey16> map(uint32_t width, uint32_t height, uint16_t
 }
 
 FieldDef scatterDef(int plants, float spacing, uint32_t seed = 7) {
-    FieldDef f;
-    f.layout = FieldLayout::Scatter;
-    f.plants = plants;
-    f.spacing = spacing;
-    f.seed = seed;
-    return f;
+    return FieldDef{.layout = FieldLayout::Scatter, .plants = plants, .spacing = spacing, .seed = seed};
 }
 
 // Rolling noise with slopes from level to well over 45 degrees and heights over about 3 m.
