@@ -234,7 +234,7 @@ struct Lighting {
 };
 
 // The lighting of a stage seen from `cameraDistance` metres from its centre: with a ground, the
-// fog starts inside the field and covers most of the ground's far edge; without, no fog.
+// fog starts at the field's far side and thickens over a ground's size beyond; without, no fog.
 Lighting stageLighting(const Stage& stage, float cameraDistance);
 
 PushConstants makePushConstants(const glm::mat4& viewProj, const Lighting& lighting = {});

@@ -89,8 +89,8 @@ Lighting stageLighting(const Stage& stage, float cameraDistance) {
     if (!stage.ground.present) return l;
     const glm::vec3 extent = stage.bounds.max - stage.bounds.min;
     const float fieldRadius = 0.5f * std::max(extent.x, extent.z);
-    l.fogStart = cameraDistance + 0.5f * fieldRadius;
-    l.fogEnd = cameraDistance + 1.25f * 0.5f * stage.ground.size;
+    l.fogStart = cameraDistance + fieldRadius;  // the field's far side: the field itself stays clear
+    l.fogEnd = l.fogStart + std::max(stage.ground.size, 4.0f * fieldRadius);
     return l;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace frond {
 
@@ -52,6 +54,52 @@ glm::vec3 groundColor(float slope, float height01, float variation) {
     c = glm::mix(c, soil, std::clamp((slope - 0.25f) / 0.2f, 0.0f, 1.0f));
     c = glm::mix(c, rock, std::clamp((slope - 0.55f) / 0.2f, 0.0f, 1.0f));
     return c * (1.0f + 0.12f * variation);
+}
+
+// A plain around the grid out to kSkirtReach times its size, at the height of the edge it leaves
+// from (groundHeight's value outside the grid), so that a sized ground does not end in a cliff
+// against the sky: the fog covers it long before its end. Each edge vertex gets a far twin
+// straight outward (corners: diagonally), and the ring between is two triangles a cell.
+void addSkirt(Ground& g) {
+    const int n = g.cells + 1;
+    const float far = kSkirtReach * g.size;
+    auto outward = [&](int i, int j) {
+        glm::vec3 p = g.positions[size_t(j) * size_t(n) + size_t(i)];
+        if (i == 0) p.x -= far;
+        if (i == n - 1) p.x += far;
+        if (j == 0) p.z -= far;
+        if (j == n - 1) p.z += far;
+        return p;
+    };
+    // The boundary once around: along z = min, x = max, z = max, x = min.
+    std::vector<std::pair<int, int>> ring;
+    for (int i = 0; i < n - 1; ++i) ring.push_back({i, 0});
+    for (int j = 0; j < n - 1; ++j) ring.push_back({n - 1, j});
+    for (int i = n - 1; i > 0; --i) ring.push_back({i, n - 1});
+    for (int j = n - 1; j > 0; --j) ring.push_back({0, j});
+    // The far ring takes the edge's mean colour: the edge's per-vertex variation stretched over
+    // the plain would streak.
+    glm::vec3 mean(0.0f);
+    for (const auto& [i, j] : ring) mean += g.colors[size_t(j) * size_t(n) + size_t(i)];
+    mean /= float(ring.size());
+    // Its inner ring copies the edge's positions with the plain's one colour and an upward
+    // normal, so that nothing of the edge's shading is stretched outward either.
+    const uint32_t inner = uint32_t(g.positions.size()), outer = inner + uint32_t(ring.size());
+    for (const auto& [i, j] : ring) {
+        g.positions.push_back(g.positions[size_t(j) * size_t(n) + size_t(i)]);
+        g.normals.push_back(glm::vec3(0, 1, 0));
+        g.colors.push_back(mean);
+    }
+    for (const auto& [i, j] : ring) {
+        g.positions.push_back(outward(i, j));
+        g.normals.push_back(glm::vec3(0, 1, 0));
+        g.colors.push_back(mean);
+    }
+    for (size_t r = 0; r < ring.size(); ++r) {
+        const uint32_t next = uint32_t((r + 1) % ring.size());
+        const uint32_t a = inner + uint32_t(r), b = inner + next, fa = outer + uint32_t(r), fb = outer + next;
+        for (uint32_t v : {a, fa, fb, a, fb, b}) g.indices.push_back(v);
+    }
 }
 
 }  // namespace
@@ -107,6 +155,7 @@ Ground createGround(const GroundDef& def, float fieldHalfExtent) {
             // Split along a-d: groundHeight interpolates on the same two triangles.
             for (uint32_t v : {a, c, d, a, d, b}) g.indices.push_back(v);
         }
+    addSkirt(g);
     return g;
 }
 

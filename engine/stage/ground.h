@@ -19,10 +19,14 @@ struct Ground {
     float size = 0.0f;
     int cells = 0;
     float minHeight = 0.0f, maxHeight = 0.0f;
-    std::vector<glm::vec3> positions, normals;  // world metres, unit normals
+    std::vector<glm::vec3> positions, normals;  // world metres, unit normals: the grid's
+                                                // (cells + 1)^2, then the skirt's ring
     std::vector<glm::vec3> colors;              // linear base colour per vertex
     std::vector<uint32_t> indices;              // two triangles a cell, counter-clockwise from above
 };
+
+// How far the plain around the grid reaches, in ground sizes (engine/stage/ground.cpp addSkirt).
+inline constexpr float kSkirtReach = 6.0f;
 
 // Cells per side: fine enough that a plant's footprint (a few cm) sees the relief's curvature.
 inline constexpr int kGroundCells = 160;
