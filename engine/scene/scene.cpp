@@ -264,15 +264,32 @@ bool readPose(Reader& r, const json& j, Scene& scene) {
            r.number(j, "sway_period", p, d.swayPeriod, 0.01, 1000.0);
 }
 
+// A path a scene names, relative to the scene's folder unless absolute.
+std::string scenePath(const std::string& sceneDir, const std::string& name) {
+    const std::filesystem::path file = name;
+    return file.is_absolute() || sceneDir.empty() ? file.string() : (std::filesystem::path(sceneDir) / file).string();
+}
+
+// j[key], a greyscale PNG's path (`where` its JSON path, `what` its name in errors), resolved
+// into `path` and read into `map` (readGreyPng: a user's input file, its size checked).
+bool readGreyMap(Reader& r, const json& j, const char* key, const std::string& where, const std::string& sceneDir,
+                 const char* what, std::string& path, std::shared_ptr<const ImageGrey16>& map) {
+    if (!j[key].is_string() || j[key].get<std::string>().empty())
+        return r.fail(where, "expected a path to a greyscale PNG, got " + brief(j[key]));
+    path = scenePath(sceneDir, j[key].get<std::string>());
+    Result<ImageGrey16> read = readGreyPng(path, what);
+    if (!read) return r.fail(where, read.error());
+    map = std::make_shared<const ImageGrey16>(std::move(*read));
+    return true;
+}
+
 bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneDir) {
     const std::string p = "model";
     if (!r.object(j, p, {"file", "parts"})) return false;
     if (j.contains("file")) {
         if (!j["file"].is_string() || j["file"].get<std::string>().empty())
             return r.fail(p + ".file", "expected a path to a .gltf or .glb file, got " + brief(j["file"]));
-        const std::filesystem::path file = j["file"].get<std::string>();
-        scene.model.file = file.is_absolute() || sceneDir.empty() ? file.string()
-                                                                  : (std::filesystem::path(sceneDir) / file).string();
+        scene.model.file = scenePath(sceneDir, j["file"].get<std::string>());
     }
     if (j.contains("parts")) {
         const json& parts = j["parts"];
@@ -295,15 +312,9 @@ bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneD
 // when black everywhere, where no plant could be kept.
 bool readDensity(Reader& r, const json& j, FieldDef& f, const std::string& sceneDir) {
     const std::string where = "field.density";
-    if (!j["density"].is_string() || j["density"].get<std::string>().empty())
-        return r.fail(where, "expected a path to a greyscale PNG, got " + brief(j["density"]));
-    const std::filesystem::path file = j["density"].get<std::string>();
-    f.density = file.is_absolute() || sceneDir.empty() ? file.string() : (std::filesystem::path(sceneDir) / file).string();
-    Result<ImageGrey16> map = readGreyPng(f.density, "density map");
-    if (!map) return r.fail(where, map.error());
-    if (std::all_of(map->values.begin(), map->values.end(), [](uint16_t v) { return v == 0; }))
+    if (!readGreyMap(r, j, "density", where, sceneDir, "density map", f.density, f.densityMap)) return false;
+    if (std::all_of(f.densityMap->values.begin(), f.densityMap->values.end(), [](uint16_t v) { return v == 0; }))
         return r.fail(where, f.density + ": black everywhere: no plant could stand (white is full density)");
-    f.densityMap = std::make_shared<const ImageGrey16>(std::move(*map));
     return true;
 }
 
@@ -367,15 +378,8 @@ bool readGround(Reader& r, const json& j, Scene& scene, const std::string& scene
     g.present = true;
     int seed = int(g.seed);
     if (!r.object(j, p, {"size", "height", "scale", "roughness", "octaves", "seed", "heightmap"})) return false;
-    if (j.contains("heightmap")) {
-        if (!j["heightmap"].is_string() || j["heightmap"].get<std::string>().empty())
-            return r.fail(p + ".heightmap", "expected a path to a greyscale PNG, got " + brief(j["heightmap"]));
-        const std::filesystem::path file = j["heightmap"].get<std::string>();
-        g.heightmap = file.is_absolute() || sceneDir.empty() ? file.string() : (std::filesystem::path(sceneDir) / file).string();
-        Result<ImageGrey16> map = readGreyPng(g.heightmap, "heightmap");
-        if (!map) return r.fail(p + ".heightmap", map.error());
-        g.map = std::make_shared<const ImageGrey16>(std::move(*map));
-    }
+    if (j.contains("heightmap") && !readGreyMap(r, j, "heightmap", p + ".heightmap", sceneDir, "heightmap", g.heightmap, g.map))
+        return false;
     bool ok = r.number(j, "size", p, g.size, 0.0, 10000.0) &&
               r.number(j, "height", p, g.height, 0.0, 1000.0) &&
               r.number(j, "scale", p, g.scale, 0.01, 10000.0) &&

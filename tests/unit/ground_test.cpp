@@ -12,6 +12,7 @@
 #include "engine/stage/ground.h"
 #include "engine/stage/placement.h"
 #include "engine/stage/stage.h"
+#include "tests/unit/offset_model.h"
 
 namespace frond {
 namespace {
@@ -135,17 +136,7 @@ TEST(Ground, AnOffsetModelStandsOnTheGroundByItsRoot) {
     Scene scene = defaultScene();
     scene.field.plants = 12;
     scene.ground = hills();
-    auto model = std::make_shared<ModelMesh>();
-    model->plant = generatePlant(scene.plant);
-    const glm::vec3 offset(50.0f, 3.0f, -20.0f);
-    for (glm::vec3& p : model->plant.positions) p += offset;
-    for (Part& part : model->plant.parts) {
-        part.axisStart += offset;
-        part.axisEnd += offset;
-        for (glm::vec3& c : part.curve) c += offset;
-    }
-    model->colors.assign(model->plant.positions.size(), glm::vec4(1.0f));
-    const Stage stage = createModelStage(scene, model);
+    const Stage stage = createModelStage(scene, test::offsetPlantModel(scene.plant, glm::vec3(50.0f, 3.0f, -20.0f)));
     const glm::vec4 foot(meshFootprint(stage.variants[0].mesh), 1.0f);
     float lowest = 1e9f, highest = -1e9f;
     for (const PlantInstance& p : stage.plants) {

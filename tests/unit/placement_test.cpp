@@ -16,6 +16,7 @@
 #include "engine/plant/random.h"
 #include "engine/stage/placement.h"
 #include "engine/stage/stage.h"
+#include "tests/unit/offset_model.h"
 
 namespace frond {
 namespace {
@@ -203,16 +204,7 @@ Stage offsetStage(FieldLayout layout, int plants, glm::vec3 offset) {
     scene.field.plants = plants;
     scene.field.layout = layout;
     scene.field.spacing = 0.5f;
-    auto model = std::make_shared<ModelMesh>();
-    model->plant = generatePlant(scene.plant);
-    for (glm::vec3& p : model->plant.positions) p += offset;
-    for (Part& part : model->plant.parts) {
-        part.axisStart += offset;
-        part.axisEnd += offset;
-        for (glm::vec3& c : part.curve) c += offset;
-    }
-    model->colors.assign(model->plant.positions.size(), glm::vec4(1.0f));
-    return createModelStage(scene, model);
+    return createModelStage(scene, test::offsetPlantModel(scene.plant, offset));
 }
 
 // A model exported from a larger scene, its plant 50 m off its origin and 3 m up, stands where
