@@ -23,6 +23,7 @@ endif()
 # GLM: radians everywhere, depth 0..1 as Vulkan wants, quaternions from glm/gtc.
 add_compile_definitions(GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL)
 
+include(GNUInstallDirs)
 add_subdirectory(third_party)
 if(FROND_BUILD_TOOLS)
   add_subdirectory(shaders)
@@ -31,6 +32,20 @@ add_subdirectory(engine)
 if(FROND_BUILD_TOOLS)
   add_subdirectory(tools/frond)
 endif()
+
+# The installed package (cmake --install build/release --prefix P): the public headers, frond::motion
+# (engine/CMakeLists.txt) and the config a host's find_package(frond CONFIG) reads; its
+# frond_VERSION is project()'s, which `frond --version` prints too.
+include(CMakePackageConfigHelpers)
+set(FROND_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/frond)
+install(DIRECTORY include/frond DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT frondTargets NAMESPACE frond:: DESTINATION ${FROND_CMAKE_DIR})
+configure_package_config_file(cmake/frondConfig.cmake.in ${PROJECT_BINARY_DIR}/frondConfig.cmake
+    INSTALL_DESTINATION ${FROND_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/frondConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/frondConfig.cmake ${PROJECT_BINARY_DIR}/frondConfigVersion.cmake
+    DESTINATION ${FROND_CMAKE_DIR})
+
 if(FROND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

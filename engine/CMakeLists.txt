@@ -57,3 +57,24 @@ frond_room(app SOURCES ${APP} PUBLIC frond_stage frond_image frond_plot frond::c
 if(FROND_BUILD_TOOLS)
   frond_room(player SOURCES ${APP_PLAYER} PUBLIC frond_app frond_gpu)
 endif()
+
+# api: frond::motion, the library a host installs and links (include/frond/frond.hpp and its C
+# twin frond.h; docs/embedding.md). One shared library over the rooms below, linked privately
+# and folded in: only the API's symbols are exported (visibility hidden, the rooms' archives
+# excluded), so a host needs none of frond's dependencies' headers or packages.
+set_target_properties(frond_plant frond_sim frond_skin frond_model frond_lsys frond_camera frond_image
+    frond_plot frond_scene frond_stage frond_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+file(GLOB API CONFIGURE_DEPENDS api/*.cpp)
+add_library(frond_motion SHARED ${API})
+add_library(frond::motion ALIAS frond_motion)
+target_include_directories(frond_motion PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(frond_motion PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(frond_motion PRIVATE frond_app frond_stage frond_warnings)
+target_compile_definitions(frond_motion PRIVATE FROND_VERSION="${PROJECT_VERSION}")
+target_link_options(frond_motion PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(frond_motion PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME motion)
+install(TARGETS frond_motion EXPORT frondTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

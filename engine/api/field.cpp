@@ -1,0 +1,203 @@
+// include/frond/frond.hpp over engine/stage (the field, its motion, its matrices) and
+// engine/app's trace (what `frond trace` runs): the API builds a Scene from a FieldDesc and
+// hands it to the code the frond program runs, so that a host's plant moves exactly as
+// frond's. Every entry point catches what the engine may throw (OutOfMemory, bad_alloc) and
+// returns it as an Error: nothing crosses into the host.
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <new>
+
+#include "engine/api/convert.h"
+#include "engine/app/trace_files.h"
+#include "engine/base/memory.h"
+#include "engine/stage/stage.h"
+
+namespace frond::api {
+
+namespace {
+
+Error invalid(std::string message) { return Error{ErrorCode::InvalidArgument, std::move(message)}; }
+
+// The Error of an exception thrown below the API.
+Error caught(std::exception_ptr thrown) {
+    try {
+        std::rethrow_exception(thrown);
+    } catch (const OutOfMemory& e) {
+        return Error{ErrorCode::OutOfMemory, e.what()};
+    } catch (const std::bad_alloc&) {
+        return Error{ErrorCode::OutOfMemory, "out of memory"};
+    } catch (const std::exception& e) {
+        return Error{ErrorCode::Internal, std::string("internal error: ") + e.what()};
+    } catch (...) {
+        return Error{ErrorCode::Internal, "internal error: an unknown exception"};
+    }
+}
+
+// Runs `body`, turning anything it throws into an Error of the Expected it returns.
+template <class F>
+auto guarded(F&& body) -> decltype(body()) {
+    try {
+        return body();
+    } catch (...) {
+        return caught(std::current_exception());
+    }
+}
+
+Error outOfRange(const char* what, size_t index, size_t count) {
+    return invalid(std::string(what) + ": " + std::to_string(index) + " is past the field's " +
+                   std::to_string(count) + " plant(s)");
+}
+
+}  // namespace
+
+FieldDesc defaultFieldDesc() {
+    const Scene scene = defaultScene();
+    const PlantDef& p = scene.plant;
+    FieldDesc d;
+    d.plant = GeneratedPlant{p.seed, p.leafCount, p.stemHeight, p.stemRadius, p.leafLength,
+                             p.leafWidth, p.potHeight, p.potRadius, p.leafStart};
+    d.segments = scene.segments;
+    d.plants = scene.field.plants;
+    d.layout = scene.field.layout == FieldLayout::Scatter ? Layout::Scatter : Layout::Grid;
+    d.spacing = scene.field.spacing;
+    d.fieldSeed = scene.field.seed;
+    d.dt = scene.motion.dt;
+    d.wind = fromGlm(scene.wind.vector);
+    d.gustStrength = scene.gust.strength;
+    d.scalar = scene.sim == SimPath::Scalar;
+    return d;
+}
+
+struct Field::Impl {
+    Scene scene;
+    Stage stage;
+    int64_t windSince = 0;  // the step from which the wind last set blows (sample's wind)
+};
+
+Field::Field(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Field::Field(Field&&) noexcept = default;
+Field& Field::operator=(Field&&) noexcept = default;
+Field::~Field() = default;
+
+Expected<Field> Field::create(const FieldDesc& desc) {
+    return guarded([&]() -> Expected<Field> {
+        Expected<Scene> scene = sceneOf(desc);
+        if (!scene) return scene.error();
+        auto impl = std::make_unique<Impl>();
+        impl->scene = std::move(*scene);
+        Result<Stage> stage = buildStage(impl->scene);
+        if (!stage) return Error{ErrorCode::Input, stage.error()};
+        impl->stage = std::move(*stage);
+        if (Result<bool> ok = startMotion(impl->stage, impl->scene); !ok) return invalid(ok.error());
+        return Field(std::move(impl));
+    });
+}
+
+size_t Field::plantCount() const { return impl_->stage.plants.size(); }
+size_t Field::segmentCount() const { return impl_->stage.matrices.size(); }
+
+Expected<size_t> Field::segmentBase(size_t plant) const {
+    if (plant >= plantCount()) return outOfRange("plant", plant, plantCount());
+    return size_t(impl_->stage.plants[plant].segmentBase);
+}
+
+Expected<size_t> Field::plantSegments(size_t plant) const {
+    if (plant >= plantCount()) return outOfRange("plant", plant, plantCount());
+    const Stage& s = impl_->stage;
+    return s.variants[s.plants[plant].variant].skeleton.segments.size();
+}
+
+Expected<std::array<float, 16>> Field::placement(size_t plant) const {
+    if (plant >= plantCount()) return outOfRange("plant", plant, plantCount());
+    std::array<float, 16> out;
+    std::memcpy(out.data(), &impl_->stage.plants[plant].placement[0][0], sizeof out);
+    return out;
+}
+
+float Field::dt() const { return impl_->stage.motion.def.dt; }
+int64_t Field::steps() const { return impl_->stage.motion.steps; }
+double Field::time() const { return impl_->stage.motion.time; }
+
+Expected<void> Field::setWind(Vec3 wind) {
+    return guarded([&]() -> Expected<void> {
+        WindDef def = impl_->stage.motion.windDef;
+        def.vector = toGlm(wind);
+        if (std::optional<frond::Error> e = validateWindDef(def)) return invalid(e->message);
+        setStageWind(impl_->stage, def);
+        impl_->windSince = impl_->stage.motion.steps;
+        return {};
+    });
+}
+
+Expected<void> Field::step(int count) {
+    if (count < 0) return invalid("steps: must be >= 0, got " + std::to_string(count));
+    return guarded([&]() -> Expected<void> {
+        Stage& s = impl_->stage;
+        for (int i = 0; i < count; ++i) {
+            if (!s.motion.active) return Error{ErrorCode::MotionStopped, s.motion.error};
+            if (Result<bool> ok = stepStage(s); !ok) return Error{ErrorCode::MotionStopped, ok.error()};
+        }
+        updateMatrices(s);
+        return {};
+    });
+}
+
+Expected<void> Field::readMatrices(SegmentMatrix* out, size_t count) const {
+    const std::vector<frond::SegmentMatrix>& m = impl_->stage.matrices;
+    if (out == nullptr) return invalid("matrices: the array is null");
+    if (count < m.size())
+        return Error{ErrorCode::BufferTooSmall, "matrices: the array holds " + std::to_string(count) +
+                                                    " matrices; the field has " + std::to_string(m.size())};
+    static_assert(sizeof(SegmentMatrix) == sizeof(frond::SegmentMatrix));
+    std::memcpy(out, m.data(), m.size() * sizeof(SegmentMatrix));
+    return {};
+}
+
+Expected<std::vector<SegmentRest>> Field::rest(size_t plant) const {
+    if (plant >= plantCount()) return outOfRange("plant", plant, plantCount());
+    return guarded([&]() -> Expected<std::vector<SegmentRest>> {
+        Stage& s = impl_->stage;
+        syncPlantStates(s);
+        const PlantVariant& variant = s.variants[s.plants[plant].variant];
+        return restOf(variant.skeleton, variant.mesh.parts, s.motion.sims[plant]);
+    });
+}
+
+Expected<TraceRow> Field::sample(size_t plant) const {
+    if (plant >= plantCount()) return outOfRange("plant", plant, plantCount());
+    return guarded([&]() -> Expected<TraceRow> {
+        Stage& s = impl_->stage;
+        syncPlantStates(s);
+        StageMotion& m = s.motion;
+        // The last step's wind, as a trace row carries; before the first (or since the wind was
+        // last set) the next step's. Sampling a step the stage has sampled is allowed (wind.h:
+        // times non-decreasing).
+        const int64_t last = std::max(m.steps - 1, impl_->windSince);
+        frond::TraceRow row = traceRow(m.sims[plant], plantWind(s, plant, last));
+        if (m.steps > 0) traceForces(row, m.forces, stepStartTime(m.steps - 1, m.def.dt), m.def.dt, plant);
+        return fromTraceRow(row);
+    });
+}
+
+Expected<std::vector<TraceRow>> trace(const FieldDesc& desc, double seconds, int plant) {
+    return guarded([&]() -> Expected<std::vector<TraceRow>> {
+        Expected<Scene> scene = sceneOf(desc);
+        if (!scene) return scene.error();
+        if (!(std::isfinite(seconds) && seconds >= 0.0 && seconds <= app::kMaxTraceSeconds))
+            return invalid("seconds: must be in [0, " + std::to_string(int(app::kMaxTraceSeconds)) + "], got " +
+                           std::to_string(seconds));
+        if (std::string e = app::checkTraceLength(*scene, seconds); !e.empty()) return invalid(e);
+        Result<app::SceneTrace> traced = plant < 0 ? app::traceScene(*scene, seconds)
+                                                   : app::traceFieldPlant(*scene, seconds, plant);
+        if (!traced) return Error{ErrorCode::Input, traced.error()};
+        std::vector<TraceRow> rows;
+        rows.reserve(traced->rows.size());
+        for (const frond::TraceRow& r : traced->rows) rows.push_back(fromTraceRow(r));
+        return rows;
+    });
+}
+
+const char* version() { return FROND_VERSION; }
+
+}  // namespace frond::api
