@@ -16,6 +16,8 @@ if(FROND_BUILD_TOOLS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/gpu/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/view/tests.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/install/tests.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/python/tests.cmake OPTIONAL)
 endif()
 
 # libFuzzer targets for the glTF and scene readers: preset fuzz (clang), run by tools/fuzz.
