@@ -32,6 +32,10 @@ add_subdirectory(engine)
 if(FROND_BUILD_TOOLS)
   add_subdirectory(tools/frond)
 endif()
+# The Python module (python/): in the release build only, not under the sanitizers or the fuzzer.
+if(FROND_BUILD_TOOLS AND NOT FROND_SANITIZE)
+  add_subdirectory(python)
+endif()
 
 # The installed package (cmake --install build/release --prefix P): the public headers, frond::motion
 # (engine/CMakeLists.txt) and the config a host's find_package(frond CONFIG) reads; its
