@@ -17,6 +17,7 @@ if(FROND_BUILD_TOOLS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/view/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/install/tests.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/install/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/python/tests.cmake OPTIONAL)
 endif()
 

@@ -188,6 +188,7 @@ Expected<std::vector<TraceRow>> trace(const FieldDesc& desc, double seconds, int
             return invalid("seconds: must be in [0, " + std::to_string(int(app::kMaxTraceSeconds)) + "], got " +
                            std::to_string(seconds));
         if (std::string e = app::checkTraceLength(*scene, seconds); !e.empty()) return invalid(e);
+        if (plant >= desc.plants) return outOfRange("plant", size_t(plant), size_t(desc.plants));
         Result<app::SceneTrace> traced = plant < 0 ? app::traceScene(*scene, seconds)
                                                    : app::traceFieldPlant(*scene, seconds, plant);
         if (!traced) return Error{ErrorCode::Input, traced.error()};
