@@ -135,16 +135,18 @@ struct Reader {
     }
 };
 
-bool readPlant(Reader& r, const json& j, Scene& scene) {
-    const std::string p = "plant";
-    if (!r.object(j, p, {"seed", "leaves", "segments", "stem_height", "stem_radius",
-                         "leaf_length", "leaf_width", "pot_height", "pot_radius", "leaf_start"}))
+// The generated plant's keys at JSON path p into d; `segments` null where the key is not
+// allowed (a species' plant: the segments are the scene's).
+bool readPlantDef(Reader& r, const json& j, const std::string& p, PlantDef& d, int* segments) {
+    if (!(segments ? r.object(j, p, {"seed", "leaves", "segments", "stem_height", "stem_radius", "leaf_length",
+                                     "leaf_width", "pot_height", "pot_radius", "leaf_start"})
+                   : r.object(j, p, {"seed", "leaves", "stem_height", "stem_radius", "leaf_length", "leaf_width",
+                                     "pot_height", "pot_radius", "leaf_start"})))
         return false;
-    int seed = int(scene.plant.seed);
-    PlantDef& d = scene.plant;
+    int seed = int(d.seed);
     bool ok = r.integer(j, "seed", p, seed, 0, 2147483647) &&
               r.integer(j, "leaves", p, d.leafCount, 0, kMaxLeaves) &&
-              r.integer(j, "segments", p, scene.segments, 1, kMaxSegments) &&
+              (!segments || r.integer(j, "segments", p, *segments, 1, kMaxSegments)) &&
               r.number(j, "stem_height", p, d.stemHeight, 1e-3, 100.0) &&
               r.number(j, "stem_radius", p, d.stemRadius, 1e-5, 10.0) &&
               r.number(j, "leaf_length", p, d.leafLength, 1e-4, 100.0) &&
@@ -154,6 +156,10 @@ bool readPlant(Reader& r, const json& j, Scene& scene) {
               r.number(j, "leaf_start", p, d.leafStart, 0.0, 1.0);
     d.seed = uint32_t(seed);
     return ok;
+}
+
+bool readPlant(Reader& r, const json& j, Scene& scene) {
+    return readPlantDef(r, j, "plant", scene.plant, &scene.segments);
 }
 
 // camera.path: keys {t, position, target}, at least two, times increasing, a position never on
@@ -283,13 +289,13 @@ bool readGreyMap(Reader& r, const json& j, const char* key, const std::string& w
     return true;
 }
 
-bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneDir) {
-    const std::string p = "model";
+// A model's keys at JSON path p into m (scene.model, or a species' model).
+bool readModelDef(Reader& r, const json& j, const std::string& p, const std::string& sceneDir, ModelDef& m) {
     if (!r.object(j, p, {"file", "parts"})) return false;
     if (j.contains("file")) {
         if (!j["file"].is_string() || j["file"].get<std::string>().empty())
             return r.fail(p + ".file", "expected a path to a .gltf or .glb file, got " + brief(j["file"]));
-        scene.model.file = scenePath(sceneDir, j["file"].get<std::string>());
+        m.file = scenePath(sceneDir, j["file"].get<std::string>());
     }
     if (j.contains("parts")) {
         const json& parts = j["parts"];
@@ -302,10 +308,14 @@ bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneD
             else if (*it == "leaf") kind = PartKind::Leaf;
             else if (*it == "static") kind = PartKind::Static;
             else return r.fail(where, "expected \"stem\", \"leaf\" or \"static\", got " + brief(*it));
-            scene.model.parts.emplace_back(it.key(), kind);
+            m.parts.emplace_back(it.key(), kind);
         }
     }
     return true;
+}
+
+bool readModel(Reader& r, const json& j, Scene& scene, const std::string& sceneDir) {
+    return readModelDef(r, j, "model", sceneDir, scene.model);
 }
 
 // field.density: the map read now (a missing or corrupt PNG is the scene's error), and refused
@@ -343,12 +353,76 @@ bool readFieldLimits(Reader& r, const json& j, FieldDef& f, bool ground) {
     return true;
 }
 
+// field.species[i]: its model (a file that must exist: a missing one is the scene's error, not a
+// late one when the stage is built) or its generated plant over the scene's, weight, spacing,
+// scale range, variants and pot.
+bool readSpecies(Reader& r, const json& j, const std::string& p, const Scene& scene, const std::string& sceneDir,
+                 SpeciesDef& s) {
+    if (!r.object(j, p, {"model", "plant", "weight", "spacing", "scale", "variants", "pot"})) return false;
+    s.plant = scene.plant;
+    if (j.contains("model") && !readModelDef(r, j["model"], p + ".model", sceneDir, s.model)) return false;
+    if (j.contains("model") && s.model.file.empty()) return r.fail(p + ".model.file", "missing (a path to a .gltf, .glb or .lsys file)");
+    if (!s.model.file.empty()) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(s.model.file, ec))
+            return r.fail(p + ".model.file", "no such file: " + cut(s.model.file));
+        if (j.contains("plant") && !r.object(j["plant"], p + ".plant", {"seed"})) return false;  // a grammar's seed
+    }
+    if (j.contains("plant") && !readPlantDef(r, j["plant"], p + ".plant", s.plant, nullptr)) return false;
+    if (!(r.number(j, "weight", p, s.weight, 0.0, 1e6) && r.integer(j, "variants", p, s.variants, 1, kMaxVariants) &&
+          r.boolean(j, "pot", p, s.pot)))
+        return false;
+    if (j.contains("spacing")) {
+        const json& v = j["spacing"];
+        if (!v.is_number() || !std::isfinite(v.get<double>()) || !(v.get<double>() > 0.0) || v.get<double>() > 1000.0)
+            return r.fail(p + ".spacing", "expected the least distance in metres between two plants of the species, "
+                                          "more than 0 and at most 1000, got " + brief(v));
+        s.spacing = v.get<float>();
+    }
+    if (!s.model.file.empty() && j.contains("pot") && s.pot)
+        return r.fail(p + ".pot", "only the generated plant has a pot to keep (a model's pot is its own geometry)");
+    if (!j.contains("scale")) return true;
+    const json& v = j["scale"];
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+        return r.fail(p + ".scale", "expected [lo, hi], got " + brief(v));
+    const double lo = v[0].get<double>(), hi = v[1].get<double>();
+    if (!(std::isfinite(lo) && std::isfinite(hi) && lo > 0.0 && hi <= 100.0 && lo <= hi))
+        return r.fail(p + ".scale", "expected [lo, hi] with 0 < lo <= hi <= 100, got " + brief(v));
+    s.scaleLo = float(lo);
+    s.scaleHi = float(hi);
+    return true;
+}
+
+// field.species: a list of at least one species whose weights sum to more than 0; it mixes a
+// scatter, so the layout is "scatter" unless a grid was asked for, which is refused.
+bool readSpeciesList(Reader& r, const json& j, Scene& scene, const std::string& sceneDir) {
+    const std::string p = "field.species";
+    const json& list = j["species"];
+    if (!list.is_array() || list.empty()) return r.fail(p, "expected a list of species {model or plant, weight, spacing, scale, variants, pot}, got " + brief(list));
+    if (list.size() > size_t(kMaxVariants)) return r.fail(p, "at most " + std::to_string(kMaxVariants) + " species, got " + std::to_string(list.size()));
+    FieldDef& f = scene.field;
+    if (j.contains("layout") && f.layout != FieldLayout::Scatter)
+        return r.fail("field.layout", "field.species mixes a scatter only (set field.layout to \"scatter\" or leave it out)");
+    f.layout = FieldLayout::Scatter;
+    double sum = 0.0;
+    std::string weights;
+    for (size_t i = 0; i < list.size(); ++i) {
+        SpeciesDef s;
+        if (!readSpecies(r, list[i], p + "[" + std::to_string(i) + "]", scene, sceneDir, s)) return false;
+        sum += double(s.weight);
+        weights += (weights.empty() ? "" : ", ") + Reader::fmt(double(s.weight));
+        f.species.push_back(std::move(s));
+    }
+    if (!(sum > 0.0)) return r.fail(p + "[*].weight", "the weights must sum to more than 0, got " + cut(weights));
+    return true;
+}
+
 bool readField(Reader& r, const json& j, Scene& scene, const std::string& sceneDir, bool ground) {
     const std::string p = "field";
     FieldDef& f = scene.field;
     int seed = int(f.seed);
     if (!r.object(j, p, {"layout", "plants", "variants", "spacing", "jitter", "scale_jitter", "yaw_degrees",
-                         "seed", "density", "slope_max_degrees", "height_range"}))
+                         "seed", "density", "slope_max_degrees", "height_range", "species"}))
         return false;
     if (j.contains("layout")) {
         const json& k = j["layout"];
@@ -369,6 +443,7 @@ bool readField(Reader& r, const json& j, Scene& scene, const std::string& sceneD
     if (ok && f.layout == FieldLayout::Scatter && j.contains("spacing") && !(f.spacing > 0.0f))
         return r.fail(p + ".spacing", "a scatter's minimum distance between plants must be more than 0 m, got " +
                                           brief(j["spacing"]) + " (leave it out for one from the plant's size)");
+    if (ok && j.contains("species") && !readSpeciesList(r, j, scene, sceneDir)) return false;
     return ok && readFieldLimits(r, j, f, ground) && (!j.contains("density") || readDensity(r, j, f, sceneDir));
 }
 

@@ -44,6 +44,27 @@ struct RenderDef {
 // no two plants closer than the spacing, no large holes; engine/stage/placement.h).
 enum class FieldLayout { Grid, Scatter };
 
+// A plant from a glTF file instead of the generated one (engine/model). `parts` maps node,
+// mesh or material names to kinds, overriding extras, names and geometry.
+struct ModelDef {
+    std::string file;  // empty: the generated plant; relative paths are relative to the scene
+    std::vector<std::pair<std::string, PartKind>> parts;
+};
+
+// One species of a mixed field (field.species; issue 20 part 2): its plant, the share of the
+// field's plants it takes, how close two of it may stand and how each one is scaled.
+struct SpeciesDef {
+    ModelDef model;              // a .gltf/.glb or .lsys file; empty: the generated plant, `plant`
+    PlantDef plant;              // the generated plant's keys (a grammar's seed), over the scene's
+    float weight = 1.0f;         // its share of the plants is weight / the sum of the weights
+    float spacing = 0.0f;        // m, the least distance between two plants of this species;
+                                 // 0: 1.2 times its plant's width
+    float scaleLo = 0.0f, scaleHi = 0.0f;  // each plant's scale drawn in [lo, hi]; both 0: the
+                                           // field's 1 -/+ scale_jitter
+    int variants = 0;            // as field.variants, for this species alone
+    bool pot = true;             // the generated plant's pot; false: it stands in the soil
+};
+
 // A field of plants (the paper's future work: "several hundred models"): a grid or a scatter
 // with a seeded turn, scale and leaf arrangement per plant.
 struct FieldDef {
@@ -66,6 +87,9 @@ struct FieldDef {
     float slopeMaxDegrees = 90.0f;  // the ground's steepest slope a plant stands on; 90: any
     float heightLo = -std::numeric_limits<float>::infinity();  // m, the ground's height a plant
     float heightHi = std::numeric_limits<float>::infinity();   // stands at lies in [lo, hi]
+    // Several species mixed by weight, each scattered as blue noise at its own spacing
+    // (placement.h). Empty: the scene's one plant (plant, or model.file), as before.
+    std::vector<SpeciesDef> species;
 };
 
 // Whether a field thins its scatter by density, slope or height (each plant kept or dropped
@@ -96,13 +120,6 @@ struct GroundDef {
     // over the square (rows along +z, columns along +x). Read by loadScene.
     std::string heightmap;  // resolved against the scene's folder; empty: the noise
     std::shared_ptr<const ImageGrey16> map;
-};
-
-// A plant from a glTF file instead of the generated one (engine/model). `parts` maps node,
-// mesh or material names to kinds, overriding extras, names and geometry.
-struct ModelDef {
-    std::string file;  // empty: the generated plant; relative paths are relative to the scene
-    std::vector<std::pair<std::string, PartKind>> parts;
 };
 
 struct Scene {

@@ -115,12 +115,20 @@ float scatterSide(int plants, float spacing) {
     return spacing * std::sqrt(float(std::max(plants, 1)) / kScatterDensity);
 }
 
+namespace {
+
+// Candidate first points a species tries when the centre is taken by another species.
+constexpr int kStartDarts = 1000;
+
 // Bridson (2007), "Fast Poisson disk sampling in arbitrary dimensions": a background grid of
 // cells spacing / sqrt 2 wide holds at most one point each, so a candidate's neighbours within
 // a spacing lie in the 5 x 5 cells about its own. Bridson's retired points can leave gaps a
 // little over a spacing wide; a sweep over a lattice of pitch spacing / 2 then adds every
 // lattice point still a spacing from all others, which bounds the largest hole (kScatterCover).
-void scatterSquare(float side, float spacing, uint64_t seed, std::vector<glm::vec2>& out) {
+// `blocked(q)`: q is too near a point of another species (never for a field of one); the scatter
+// then starts from the first of kStartDarts darts that is free when the centre is not.
+template <class Blocked>
+void scatterAmong(float side, float spacing, Rng& rng, Blocked blocked, std::vector<glm::vec2>& out) {
     const float cell = spacing / std::numbers::sqrt2_v<float>;
     const int cells = std::max(1, int(std::ceil(side / cell)));
     const float half = 0.5f * side, r2 = spacing * spacing;
@@ -140,15 +148,18 @@ void scatterSquare(float side, float spacing, uint64_t seed, std::vector<glm::ve
                 const glm::vec2 d = out[size_t(q)] - p;
                 if (glm::dot(d, d) < r2) return false;
             }
-        return true;
+        return !blocked(p);
     };
     auto add = [&](glm::vec2 p) {
         grid[size_t(cellOf(p.y)) * size_t(cells) + size_t(cellOf(p.x))] = int32_t(out.size());
         out.push_back(p);
     };
-    Rng rng(seed, kScatterStream);
-    add({0.0f, 0.0f});
-    active.push_back(0);
+    glm::vec2 start(0.0f);
+    for (int t = 0; t < kStartDarts && blocked(start); ++t) start = {rng.uniform(-half, half), rng.uniform(-half, half)};
+    if (!blocked(start)) {
+        add(start);
+        active.push_back(0);
+    }
     while (!active.empty()) {
         const size_t k = rng.nextU32() % active.size();
         const glm::vec2 p = out[size_t(active[k])];
@@ -175,6 +186,13 @@ void scatterSquare(float side, float spacing, uint64_t seed, std::vector<glm::ve
             const glm::vec2 q(-half + std::min(float(j) * pitch, side), -half + std::min(float(i) * pitch, side));
             if (fits(q)) add(q);
         }
+}
+
+}  // namespace
+
+void scatterSquare(float side, float spacing, uint64_t seed, std::vector<glm::vec2>& out) {
+    Rng rng(seed, kScatterStream);
+    scatterAmong(side, spacing, rng, [](glm::vec2) { return false; }, out);
 }
 
 std::vector<PlantPlace> placeField(const FieldDef& field, float spacing, uint32_t variants) {
@@ -227,6 +245,166 @@ FieldPlaces placeFieldOnGround(const FieldDef& field, const GroundDef& ground, f
     }
     out.places.reserve(n);
     drawPlaces(field, kept, n, variants, out.places);
+    return out;
+}
+
+std::vector<int> speciesCounts(std::span<const SpeciesPlacing> species, int plants) {
+    double sum = 0.0;
+    for (const SpeciesPlacing& s : species) sum += double(s.weight);
+    std::vector<int> counts(species.size(), 0);
+    std::vector<double> remainder(species.size(), 0.0);
+    int given = 0;
+    for (size_t i = 0; i < species.size(); ++i) {
+        const double share = double(plants) * double(species[i].weight) / sum;
+        counts[i] = int(std::floor(share));
+        remainder[i] = share - double(counts[i]);
+        given += counts[i];
+    }
+    for (; given < plants; ++given) {
+        size_t best = 0;
+        for (size_t i = 1; i < species.size(); ++i)
+            if (remainder[i] > remainder[best]) best = i;
+        ++counts[best];
+        remainder[best] = -1.0;
+    }
+    return counts;
+}
+
+namespace {
+
+// Every species' points of one square, each species' from its own stream of the seed.
+struct SpeciesPoint {
+    glm::vec2 position;
+    uint32_t species;
+};
+
+// The points already scattered, in buckets of `cell` metres, for the cross-species test.
+struct PointBuckets {
+    float half = 0.0f, cell = 1.0f;
+    int cells = 1;
+    std::vector<std::vector<uint32_t>> buckets;  // into `points`
+    std::vector<SpeciesPoint> points;
+
+    int cellOf(float c) const { return std::clamp(int((c + half) / cell), 0, cells - 1); }
+    void add(SpeciesPoint p) {
+        buckets[size_t(cellOf(p.position.y)) * size_t(cells) + size_t(cellOf(p.position.x))].push_back(uint32_t(points.size()));
+        points.push_back(p);
+    }
+};
+
+// The species scattered over a square of `side`, sparsest first, into points[s].
+void scatterSpecies(float side, const FieldDef& field, std::span<const SpeciesPlacing> species,
+                    const std::vector<float>& spread, const std::vector<int>& counts,
+                    std::vector<std::vector<glm::vec2>>& points) {
+    std::vector<size_t> order;
+    float least = std::numeric_limits<float>::infinity();
+    for (size_t s = 0; s < species.size(); ++s) {
+        points[s].clear();
+        if (counts[s] == 0) continue;
+        order.push_back(s);
+        least = std::min(least, species[s].spacing);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return spread[a] > spread[b]; });
+    PointBuckets placed;
+    placed.half = 0.5f * side;
+    // Buckets as wide as the least cross distance, but no more than 2,048 a side.
+    placed.cell = std::max(kSpeciesCross * least, side / 2048.0f);
+    placed.cells = std::max(1, int(std::ceil(side / placed.cell)));
+    placed.buckets.resize(size_t(placed.cells) * size_t(placed.cells));
+    for (size_t k = 0; k < order.size(); ++k) {
+        const size_t s = order[k];
+        const float own = species[s].spacing;
+        const int reach = int(std::ceil(kSpeciesCross * own / placed.cell));
+        auto blocked = [&](glm::vec2 q) {
+            const int cx = placed.cellOf(q.x), cz = placed.cellOf(q.y);
+            for (int z = std::max(cz - reach, 0); z <= std::min(cz + reach, placed.cells - 1); ++z)
+                for (int x = std::max(cx - reach, 0); x <= std::min(cx + reach, placed.cells - 1); ++x)
+                    for (uint32_t i : placed.buckets[size_t(z) * size_t(placed.cells) + size_t(x)]) {
+                        const SpeciesPoint& o = placed.points[i];
+                        const float cross = kSpeciesCross * std::min(own, species[o.species].spacing);
+                        const glm::vec2 d = o.position - q;
+                        if (glm::dot(d, d) < cross * cross) return true;
+                    }
+            return false;
+        };
+        Rng rng(field.seed, kScatterStream + 1 + s);  // a stream per species
+        scatterAmong(side, spread[s], rng, blocked, points[s]);
+        for (glm::vec2 q : points[s]) placed.add({q, uint32_t(s)});
+    }
+}
+
+}  // namespace
+
+FieldPlaces placeSpecies(const FieldDef& field, const GroundDef& ground, std::span<const SpeciesPlacing> species,
+                         float plantWidth) {
+    FieldPlaces out;
+    const std::vector<int> counts = speciesCounts(species, std::max(field.plants, 1));
+    if (field.plants <= 1) {
+        const size_t s = size_t(std::max_element(counts.begin(), counts.end()) - counts.begin());
+        PlantPlace one;
+        one.variant = species[s].firstVariant;
+        one.species = uint32_t(s);
+        out.places.push_back(one);
+        return out;
+    }
+    // The square the densest species needs at its own spacing; each other species spreads its
+    // count over it (its spacing grows to spread, never shrinks below its own).
+    float first = 0.0f;
+    for (size_t s = 0; s < species.size(); ++s)
+        if (counts[s] > 0) first = std::max(first, scatterSide(counts[s], species[s].spacing));
+    std::vector<float> spread(species.size());
+    for (size_t s = 0; s < species.size(); ++s)
+        spread[s] = counts[s] > 0 ? std::max(species[s].spacing, first * std::sqrt(kScatterDensity / float(counts[s])))
+                                  : species[s].spacing;
+    const bool limited = fieldHasLimits(field);
+    const bool fixed = limited && ground.present && ground.size > 0.0f;
+    if (fixed) out.ground = createGround(ground, 0.0f);
+    std::vector<std::vector<glm::vec2>> points(species.size()), kept(species.size()), dropped(species.size());
+    for (float side = first;; side *= 1.1f) {
+        if (limited && ground.present && !fixed) out.ground = createGround(ground, 0.5f * (side + plantWidth));
+        scatterSpecies(side, field, species, spread, counts, points);
+        const float mapHalf = 0.5f * (out.ground.present ? out.ground.size : side);
+        Rng rng(field.seed, kDensityStream);
+        bool enough = true, all = true;
+        for (size_t s = 0; s < species.size(); ++s) {
+            kept[s].clear();
+            dropped[s].clear();
+            for (glm::vec2 p : points[s])
+                (!limited || allowed(field, out.ground, mapHalf, p, rng.nextFloat()) ? kept[s] : dropped[s]).push_back(p);
+            enough = enough && kept[s].size() >= size_t(counts[s]);
+            all = all && points[s].size() >= size_t(counts[s]);
+        }
+        const bool last = limited && (side >= kMaxScatterGrowth * first || (fixed && side >= out.ground.size));
+        if (enough || (last && all)) break;
+    }
+    if (!limited) out.ground = {};  // the stage builds it about the laid-out field
+    std::vector<SpeciesPoint> chosen;
+    for (size_t s = 0; s < species.size(); ++s) {
+        sortByCentre(kept[s]);
+        if (kept[s].size() < size_t(counts[s])) {
+            sortByCentre(dropped[s]);
+            kept[s].insert(kept[s].end(), dropped[s].begin(), dropped[s].begin() + std::ptrdiff_t(size_t(counts[s]) - kept[s].size()));
+        }
+        for (size_t i = 0; i < size_t(counts[s]); ++i) chosen.push_back({kept[s][i], uint32_t(s)});
+    }
+    std::sort(chosen.begin(), chosen.end(), [](const SpeciesPoint& a, const SpeciesPoint& b) {
+        const float ca = chebyshev(a.position), cb = chebyshev(b.position);
+        if (ca != cb) return ca < cb;
+        if (a.position.x != b.position.x) return a.position.x < b.position.x;
+        return a.position.y != b.position.y ? a.position.y < b.position.y : a.species < b.species;
+    });
+    Rng rng(field.seed);
+    out.places.reserve(chosen.size());
+    for (const SpeciesPoint& c : chosen) {
+        const SpeciesPlacing& sp = species[c.species];
+        PlantPlace p;
+        p.position = c.position;
+        p.yaw = drawYaw(rng, field);
+        p.scale = rng.uniform(sp.scaleLo, sp.scaleHi);
+        p.variant = sp.firstVariant + rng.nextU32() % std::max(sp.variants, 1u);
+        p.species = c.species;
+        out.places.push_back(p);
+    }
     return out;
 }
 

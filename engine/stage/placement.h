@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -18,7 +19,8 @@ struct PlantPlace {
     glm::vec2 position{0.0f};  // metres, world x and z of the plant's footprint
     float yaw = 0.0f;          // radians about +Y
     float scale = 1.0f;
-    uint32_t variant = 0;      // of the field's variants
+    uint32_t variant = 0;      // of the field's variants (a species' run of them, with species)
+    uint32_t species = 0;      // of field.species; 0 without
 };
 
 // The field's field.plants places, deterministic in field.seed. `spacing` (m, > 0 and finite)
@@ -43,6 +45,40 @@ struct FieldPlaces {
 FieldPlaces placeFieldOnGround(const FieldDef& field, const GroundDef& ground, float spacing, uint32_t variants,
                                float plantWidth);
 inline constexpr float kMaxScatterGrowth = 40.0f;
+
+// A species of a mixed field as the placement sees it (field.species, its meshes built): its
+// weight, its spacing in metres (> 0: the species' own, or from its plant's width), its scale
+// range and its run of the stage's variants.
+struct SpeciesPlacing {
+    float weight = 1.0f;
+    float spacing = 0.1f;
+    float scaleLo = 1.0f, scaleHi = 1.0f;
+    uint32_t firstVariant = 0, variants = 1;
+};
+
+// How many of `plants` each species takes: plants * weight / sum, rounded by largest remainder
+// (ties to the earlier species), so the counts sum to `plants` and each is within 1 of its share.
+std::vector<int> speciesCounts(std::span<const SpeciesPlacing> species, int plants);
+
+// Plants of two different species stand at least this times the smaller of their spacings
+// apart: half a spacing keeps a small plant's stem out of a larger one's and lets a meadow's
+// species interleave (a daisy among the grass), where a whole spacing would make each species
+// hold the other off like its own.
+inline constexpr float kSpeciesCross = 0.5f;
+
+// A mixed field (field.species): each species scattered as blue noise over one square, the
+// sparsest first, at the larger of its spacing and the spacing that spreads its count over the
+// square the densest species needs (so every species covers the field, not a square of its
+// own), no two of one species closer than its spacing and no two of different species closer
+// than kSpeciesCross times the smaller spacing; each species cut to its count nearest the
+// centre. The field's density, slope and height limits thin every species as placeFieldOnGround
+// does (the ground built here when they apply), the square growing by tenths until every
+// species has its count. Each plant turned in field.yaw_degrees and scaled in its species'
+// range, its variant drawn among its species'; all deterministic in field.seed. Plant 0 is the
+// plant nearest the centre; a field of one plant is one plant of the heaviest species at the
+// origin, unturned and unscaled.
+FieldPlaces placeSpecies(const FieldDef& field, const GroundDef& ground, std::span<const SpeciesPlacing> species,
+                         float plantWidth);
 
 // The ground's slope at (x, z) in degrees from level: central differences of groundHeight a
 // ground cell (size / cells) either way, the width over which a plant's footprint meets it.

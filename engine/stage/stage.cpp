@@ -7,6 +7,7 @@
 #include <string>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -44,12 +45,41 @@ PlantVariant createVariant(PlantDef def) {
 // The field's places (engine/stage/placement.h), each plant set down by its variant's
 // footprint: a model whose geometry lies away from its own origin stands where it is placed.
 // A field limited by density, slope or height is laid out on its ground, built here first.
+float variantWidth(const PlantVariant& v) {
+    const Bounds b = computeBounds(v.mesh.positions);
+    return std::max(b.max.x - b.min.x, b.max.z - b.min.z);
+}
+
+// field.species as the placement takes them: each species' spacing (its own, or 1.2 times its
+// first variant's width, as a field of one plant's), scale range and run of variants.
+std::vector<SpeciesPlacing> speciesPlacings(const Stage& s, const FieldDef& field) {
+    std::vector<SpeciesPlacing> out(field.species.size());
+    for (size_t k = 0; k < out.size(); ++k) {
+        const SpeciesDef& def = field.species[k];
+        SpeciesPlacing& p = out[k];
+        p.weight = def.weight;
+        const bool ranged = def.scaleLo > 0.0f;
+        p.scaleLo = ranged ? def.scaleLo : 1.0f - field.scaleJitter;
+        p.scaleHi = ranged ? def.scaleHi : 1.0f + field.scaleJitter;
+        p.variants = 0;
+        for (uint32_t v = 0; v < s.variants.size(); ++v) {
+            if (s.variants[v].species != k) continue;
+            if (p.variants++ == 0) p.firstVariant = v;
+        }
+        p.spacing = def.spacing > 0.0f ? def.spacing : 1.2f * variantWidth(s.variants[p.firstVariant]);
+        p.spacing = std::max(p.spacing, 1e-3f);  // a plant of no width still scatters
+    }
+    return out;
+}
+
 void layOutField(Stage& s, const Scene& scene, float defaultSpacing, float plantWidth) {
     const FieldDef& field = scene.field;
     const float spacing = field.spacing > 0.0f ? field.spacing : defaultSpacing;
     std::vector<glm::vec3> feet;
     for (const PlantVariant& v : s.variants) feet.push_back(meshFootprint(v.mesh));
-    FieldPlaces laid = placeFieldOnGround(field, scene.ground, spacing, uint32_t(s.variants.size()), plantWidth);
+    FieldPlaces laid = s.species.empty()
+                           ? placeFieldOnGround(field, scene.ground, spacing, uint32_t(s.variants.size()), plantWidth)
+                           : placeSpecies(field, scene.ground, speciesPlacings(s, field), plantWidth);
     for (const PlantPlace& p : laid.places) s.plants.push_back({p.variant, 0, placementMatrix(p, feet[p.variant])});
     s.ground = std::move(laid.ground);
 }
@@ -93,9 +123,11 @@ void standOnGround(Stage& s, const GroundDef& def, float plantWidth) {
 
 // Lays out the field over the variants already in the stage, cuts and tags them.
 void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
-    const Bounds b = computeBounds(s.variants[0].mesh.positions);
-    const float width = std::max(b.max.x - b.min.x, b.max.z - b.min.z);
-    layOutField(s, scene, 1.2f * width, width);
+    float width = variantWidth(s.variants[0]);
+    const float spacing = 1.2f * width;
+    if (!s.species.empty())  // the widest species' plants set the ground's margin
+        for (const PlantVariant& v : s.variants) width = std::max(width, variantWidth(v));
+    layOutField(s, scene, spacing, width);
     standOnGround(s, scene.ground, width);
     resegmentStage(s, scene.segments, check);  // no motion yet: cannot fail (but may throw)
     computeStageBounds(s);
@@ -104,6 +136,11 @@ void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
 }  // namespace
 
 Stage createStage(const Scene& scene, const FieldCheck& check) {
+    if (!scene.field.species.empty()) {
+        Result<StageModel> model = loadStageModel(scene);
+        if (!model) throw std::invalid_argument(model.error());
+        return createModelStage(scene, *model, check);
+    }
     Stage s;
     const int variants = fieldVariants(scene.field, false);  // at most field.plants
     for (int v = 0; v < variants; ++v) {
@@ -122,6 +159,13 @@ bool isGrammarFile(const std::string& path) {
 int fieldVariants(const FieldDef& field, bool grammar) {
     const int wanted = field.variants > 0 ? field.variants : grammar ? 16 : 8;
     return std::max(1, std::min(wanted, field.plants));
+}
+
+int speciesVariants(const FieldDef& field, const SpeciesDef& species) {
+    if (!species.model.file.empty() && !isGrammarFile(species.model.file)) return 1;
+    FieldDef own = field;
+    own.variants = species.variants;
+    return fieldVariants(own, !species.model.file.empty());
 }
 
 namespace {
@@ -162,7 +206,88 @@ PlantVariant modelVariant(std::shared_ptr<const ModelMesh> model) {
 
 }  // namespace
 
+namespace {
+
+// The scene one species of a field builds its variants from: its model (or none) and plant,
+// its variants as the field's, and no species.
+Scene speciesScene(const Scene& scene, size_t k) {
+    Scene own = scene;
+    const SpeciesDef& def = scene.field.species[k];
+    own.model = def.model;
+    own.plant = def.plant;
+    own.field.variants = def.variants;
+    own.field.species.clear();
+    return own;
+}
+
+// The generated plant without its pot and soil (generatePlant adds them last, after the stem
+// and leaves): the stem's root ring becomes its footprint, standing in the ground's soil.
+void removePot(PlantVariant& v) {
+    PlantMesh& m = v.mesh;
+    while (!m.parts.empty() && m.parts.back().kind == PartKind::Static &&
+           (m.parts.back().name == "pot" || m.parts.back().name == "soil")) {
+        const Part& last = m.parts.back();
+        m.positions.resize(last.firstVertex);
+        m.normals.resize(last.firstVertex);
+        v.colors.resize(last.firstVertex);
+        m.indices.resize(last.firstIndex);
+        m.parts.pop_back();
+    }
+}
+
+Result<StageModel> loadSpeciesModel(const Scene& scene) {
+    StageModel out;
+    for (size_t k = 0; k < scene.field.species.size(); ++k) {
+        const SpeciesDef& def = scene.field.species[k];
+        const int count = speciesVariants(scene.field, def);
+        if (def.model.file.empty()) {
+            out.variants.insert(out.variants.end(), size_t(count), nullptr);
+            out.species.insert(out.species.end(), size_t(count), uint32_t(k));
+            continue;
+        }
+        Result<StageModel> model = loadStageModel(speciesScene(scene, k));
+        if (!model)
+            return Error{"field.species[" + std::to_string(k) + "].model.file: " + model.error()};
+        out.variants.insert(out.variants.end(), model->variants.begin(), model->variants.end());
+        out.species.insert(out.species.end(), model->variants.size(), uint32_t(k));
+    }
+    return out;
+}
+
+std::string speciesName(const SpeciesDef& def) {
+    if (def.model.file.empty()) return "generated";
+    const size_t slash = def.model.file.find_last_of("/\\");
+    return slash == std::string::npos ? def.model.file : def.model.file.substr(slash + 1);
+}
+
+// A field of species: each variant from its model, or generated from its species' plant (seed
+// plant.seed + its index within the species), potted or not as the species says.
+Stage createSpeciesStage(const Scene& scene, const StageModel& model, const FieldCheck& check) {
+    Stage s;
+    for (const SpeciesDef& def : scene.field.species) s.species.push_back(speciesName(def));
+    std::vector<uint32_t> within(scene.field.species.size(), 0);
+    for (size_t v = 0; v < model.variants.size(); ++v) {
+        const uint32_t k = model.species[v];
+        const SpeciesDef& def = scene.field.species[k];
+        if (model.variants[v]) {
+            s.variants.push_back(modelVariant(model.variants[v]));
+        } else {
+            PlantDef plant = def.plant;
+            plant.seed = def.plant.seed + within[k];
+            s.variants.push_back(createVariant(plant));
+            if (!def.pot) removePot(s.variants.back());
+        }
+        s.variants.back().species = k;
+        ++within[k];
+    }
+    finishStage(s, scene, check);
+    return s;
+}
+
+}  // namespace
+
 Result<StageModel> loadStageModel(const Scene& scene) {
+    if (!scene.field.species.empty()) return loadSpeciesModel(scene);
     if (isGrammarFile(scene.model.file)) return growStageModel(scene);
     ModelOptions options = defaultModelOptions();
     for (const auto& [name, kind] : scene.model.parts) options.partKinds[name] = kind;
@@ -174,6 +299,7 @@ Result<StageModel> loadStageModel(const Scene& scene) {
 }
 
 Stage createModelStage(const Scene& scene, const StageModel& model, const FieldCheck& check) {
+    if (!scene.field.species.empty()) return createSpeciesStage(scene, model, check);
     Stage s;
     const size_t count = std::min(model.variants.size(), size_t(std::max(scene.field.plants, 1)));
     for (size_t v = 0; v < count; ++v) s.variants.push_back(modelVariant(model.variants[v]));
@@ -189,6 +315,13 @@ Stage createModelStage(const Scene& scene, std::shared_ptr<const ModelMesh> mode
 
 StageModel stageModelOf(const Stage& stage) {
     StageModel out;
+    if (!stage.species.empty()) {  // a generated species' variants as null: generated again
+        for (const PlantVariant& v : stage.variants) {
+            out.variants.push_back(v.model);
+            out.species.push_back(v.species);
+        }
+        return out;
+    }
     for (const PlantVariant& v : stage.variants) {
         if (!v.model) return {};
         out.variants.push_back(v.model);
@@ -197,7 +330,7 @@ StageModel stageModelOf(const Stage& stage) {
 }
 
 Result<Stage> buildStage(const Scene& scene, const FieldCheck& check) {
-    if (scene.model.file.empty()) return createStage(scene, check);
+    if (scene.model.file.empty() && scene.field.species.empty()) return createStage(scene, check);
     Result<StageModel> model = loadStageModel(scene);
     if (!model) return Error{model.error()};
     return createModelStage(scene, *model, check);

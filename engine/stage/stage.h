@@ -34,6 +34,7 @@ struct PlantVariant {
     std::vector<uint32_t> colors;  // per vertex: packed RGBA8, linear
     float reach = 0.0f;            // poseReach: model-space radius about the anchor that holds
                                    // the mesh in every pose (the culling sphere of issue 11)
+    uint32_t species = 0;          // of field.species (Stage::species); 0 without
 };
 
 struct PlantInstance {
@@ -89,6 +90,9 @@ struct Stage {
     Bounds bounds;                         // world-space bounds of the field at rest
     Ground ground;                         // scene.ground's heightfield (present false: none);
                                            // each plant's root stands on it
+    std::vector<std::string> species;      // field.species' names (a model's file name, or
+                                           // "generated"), each species' variants in turn in
+                                           // `variants`; empty: a field of one plant
     StageMotion motion;
 };
 
@@ -100,7 +104,9 @@ using FieldCheck = std::function<void(uint64_t plants, uint64_t segments)>;
 // Lays out scene.field.plants generated plants; deterministic in scene.plant.seed and
 // scene.field.seed. Ignores scene.model. A field whose poses and motion would not fit in the
 // memory left (engine/base/memory.h), or that `check` refuses, throws OutOfMemory before its
-// arrays are allocated; so do buildStage, createModelStage and resegmentStage.
+// arrays are allocated; so do buildStage, createModelStage and resegmentStage. A field of
+// species (scene.field.species) is built as buildStage builds it; a species' model file that
+// cannot be read throws std::invalid_argument with buildStage's Error (buildStage reports it).
 Stage createStage(const Scene& scene, const FieldCheck& check = {});
 
 // The stage of a scene: its model file's plant when scene.model.file is set (every plant of the
@@ -111,8 +117,11 @@ Result<Stage> buildStage(const Scene& scene, const FieldCheck& check = {});
 // The plants of scene.model.file: a glTF model's one mesh (scene.model.parts applied), or a
 // grammar's (.lsys, engine/lsys) plants, one per variant of the field, each derived from its own
 // seed scene.plant.seed + v. Empty: the generated plant.
+// A field of species (scene.field.species): every species' variants in turn, a generated
+// species' as null (the stage generates them), and each variant's species.
 struct StageModel {
     std::vector<std::shared_ptr<const ModelMesh>> variants;
+    std::vector<uint32_t> species;  // per variant, for a field of species; empty otherwise
     bool grammar = false;  // grown from a .lsys file
     explicit operator bool() const { return !variants.empty(); }
 };
@@ -124,6 +133,9 @@ bool isGrammarFile(const std::string& path);
 // Distinct plants a field of `plants` draws from: field.variants, or when it is 0 (auto) 8
 // generated plants or 16 grammar plants; at most `plants`; 1 for a glTF model.
 int fieldVariants(const FieldDef& field, bool grammar);
+// A species' variants: its own `variants` as fieldVariants reads field.variants (8 generated,
+// 16 grammar, 1 glTF when 0), at most field.plants.
+int speciesVariants(const FieldDef& field, const SpeciesDef& species);
 
 // The model of scene.model.file as buildStage reads it, for callers that build several stages
 // of one model (frond bench): a grammar grows fieldVariants(scene.field, true) plants (in
