@@ -37,18 +37,19 @@ if(FROND_BUILD_TOOLS AND NOT FROND_SANITIZE)
   add_subdirectory(python)
 endif()
 
-# The installed package (cmake --install build/release --prefix P): the public headers, frond::motion
-# (engine/CMakeLists.txt) and the config a host's find_package(frond CONFIG) reads; its
-# frond_VERSION is project()'s, which `frond --version` prints too.
+# The installed package (cmake --install build/release --prefix P; --component motion for it
+# alone): the public headers, frond::motion (engine/CMakeLists.txt) and the config a host's
+# find_package(frond CONFIG) reads; its frond_VERSION is project()'s, which `frond --version`
+# prints too.
 include(CMakePackageConfigHelpers)
 set(FROND_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/frond)
-install(DIRECTORY include/frond DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT frondTargets NAMESPACE frond:: DESTINATION ${FROND_CMAKE_DIR})
+install(DIRECTORY include/frond DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT motion)
+install(EXPORT frondTargets NAMESPACE frond:: DESTINATION ${FROND_CMAKE_DIR} COMPONENT motion)
 configure_package_config_file(cmake/frondConfig.cmake.in ${PROJECT_BINARY_DIR}/frondConfig.cmake
     INSTALL_DESTINATION ${FROND_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/frondConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/frondConfig.cmake ${PROJECT_BINARY_DIR}/frondConfigVersion.cmake
-    DESTINATION ${FROND_CMAKE_DIR})
+    DESTINATION ${FROND_CMAKE_DIR} COMPONENT motion)
 
 if(FROND_BUILD_TESTS)
   enable_testing()
