@@ -11,12 +11,12 @@ target_compile_definitions(frond_unit_tests PRIVATE
     FROND_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants"
     FROND_CLI_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/cli/data")
 gtest_discover_tests(frond_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+include(${CMAKE_CURRENT_SOURCE_DIR}/api/tests.cmake)
 
 if(FROND_BUILD_TOOLS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/gpu/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/view/tests.cmake OPTIONAL)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/install/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/install/tests.cmake OPTIONAL)
   include(${CMAKE_CURRENT_SOURCE_DIR}/python/tests.cmake OPTIONAL)
 endif()

@@ -118,8 +118,8 @@ std::vector<SegmentRest> restOf(const Skeleton& skeleton, std::span<const Part> 
         r.frame[3] = g.frame.w;
         r.length = g.length;
         r.radius = g.radius;
-        // The anchor does not bend: no rigidity (its inverse is 0 or absent).
-        const glm::vec3 inverse = i < state.inverseRigidity.size() ? state.inverseRigidity[i] : glm::vec3(0.0f);
+        // The anchor does not bend: no rigidity (the state keeps a placeholder of 1 there).
+        const glm::vec3 inverse = g.part >= 0 && i < state.inverseRigidity.size() ? state.inverseRigidity[i] : glm::vec3(0.0f);
         auto rigidity = [](float inv) { return inv > 0.0f ? 1.0f / inv : 0.0f; };
         r.rigidity = Vec3{rigidity(inverse.x), rigidity(inverse.y), rigidity(inverse.z)};
         out.push_back(r);

@@ -87,7 +87,7 @@ typedef struct frond_segment_rest {
     frond_vec3 origin; /* model metres, +Y up */
     float frame[4];    /* rest frame, unit quaternion x, y, z, w */
     float length, radius; /* m */
-    frond_vec3 rigidity;  /* per local axis x, y, z */
+    frond_vec3 rigidity;  /* per local axis x, y, z; 0 for the anchor */
 } frond_segment_rest;
 
 /* The columns of `frond trace --csv`, in the plant's model frame. */

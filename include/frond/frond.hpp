@@ -144,7 +144,7 @@ struct SegmentRest {
     float length = 0.0f;      // m
     float radius = 0.0f;      // m: its capsule, what spheres meet
     Vec3 rigidity;            // per local axis (x across, y normal, z along), wind units per unit
-                              // of effective wind (paper 2.2)
+                              // of effective wind (paper 2.2); 0 for the anchor
 };
 
 // The columns of `frond trace --csv` (its --help documents each): model metres of the plant.

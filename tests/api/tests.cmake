@@ -1,0 +1,7 @@
+# The public C++ API through frond::motion alone (no engine header), as a host links it; also
+# under the sanitizers (preset asan).
+add_executable(frond_api_tests ${CMAKE_CURRENT_LIST_DIR}/api_test.cpp)
+target_link_libraries(frond_api_tests PRIVATE frond_motion frond::gtest_main frond_warnings)
+target_compile_definitions(frond_api_tests PRIVATE FROND_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants"
+    FROND_EXPECTED_VERSION="${PROJECT_VERSION}")
+gtest_discover_tests(frond_api_tests TEST_PREFIX api. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
