@@ -94,6 +94,8 @@ std::optional<Error> checkPlant(const ExportPlant& plant, const ExportOptions& o
         const int part = plant.skeleton->segments[s].part;
         if (part >= int(mesh.parts.size())) return Error{path + ": segment " + std::to_string(s) + " names no part"};
     }
+    if (!plant.rigidity.empty() && plant.rigidity.size() != segments)
+        return Error{path + ": rigidity must have one entry per segment (" + std::to_string(segments) + ")"};
     for (uint32_t tag : plant.tags)
         if (tag >= segments) return Error{path + ": a vertex tag " + std::to_string(tag) + " names no segment"};
     for (const glm::vec3& p : mesh.positions)
@@ -297,6 +299,52 @@ Value segmentExtras(const ExportPlant& plant, size_t s) {
     return object({{"frondSegment", object(std::move(o))}});
 }
 
+Value vec(std::initializer_list<float> v) {
+    Value::Array a;
+    for (float x : v) a.push_back(number(double(x)));  // a float as a double: read back exactly
+    return Value(std::move(a));
+}
+
+// FROND_segments (docs/gltf-frond-segments.md): what an engine needs to run the motion model
+// on the exported skeleton, and what skin_reader.h turns back into a Skeleton.
+Value segmentsExtension(const ExportPlant& plant) {
+    const Skeleton& skeleton = *plant.skeleton;
+    Value::Array parts;
+    for (size_t i = 0; i < plant.mesh->parts.size(); ++i) {
+        const Part& part = plant.mesh->parts[i];
+        const int first = i < skeleton.partFirstSegment.size() ? skeleton.partFirstSegment[i] : -1;
+        parts.push_back(object({{"kind", Value(std::string(partKindName(part.kind)))},
+                                {"parent", Value(part.parent)},
+                                {"stiffness", number(double(part.stiffness))},
+                                {"firstSegment", Value(first)}}));
+    }
+    Value::Array segments;
+    for (size_t s = 0; s < skeleton.segments.size(); ++s) {
+        const Segment& g = skeleton.segments[s];
+        Value::Object o = {
+            {"joint", integer(s)},
+            {"parent", Value(g.parent)},
+            {"part", Value(g.part)},
+            {"indexInPart", Value(g.indexInPart)},
+            {"origin", vec({g.origin.x, g.origin.y, g.origin.z})},
+            {"frame", vec({g.frame.x, g.frame.y, g.frame.z, g.frame.w})},
+            {"length", number(double(g.length))},
+            {"distance", number(double(g.distance))},
+            {"distanceInPart", number(double(g.distanceInPart))},
+            {"radius", number(double(g.radius))},
+        };
+        if (!plant.rigidity.empty()) {
+            const glm::vec3 r = plant.rigidity[s];
+            o["rigidity"] = vec({r.x, r.y, r.z});
+        }
+        segments.push_back(object(std::move(o)));
+    }
+    return object({{"version", Value(1)},
+                   {"segmentsPerPart", Value(skeleton.segmentsPerPart)},
+                   {"parts", Value(std::move(parts))},
+                   {"segments", Value(std::move(segments))}});
+}
+
 // Nodes 0..S-1 are the joints (segment order, so parents come first), node S the mesh.
 void addSkeleton(Builder& b, const ExportPlant& plant) {
     const std::vector<Segment>& segments = plant.skeleton->segments;
@@ -325,6 +373,8 @@ void addSkeleton(Builder& b, const ExportPlant& plant) {
     meshNode.name = "plant";
     meshNode.mesh = 0;
     meshNode.skin = 0;
+    meshNode.extensions["FROND_segments"] = segmentsExtension(plant);
+    b.gltf.extensionsUsed.push_back("FROND_segments");
     b.gltf.nodes.push_back(meshNode);
     tinygltf::Scene scene;
     scene.name = "frond plant";

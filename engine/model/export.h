@@ -23,6 +23,10 @@
 //     given (ModelMesh::colors) already carry the factor; a generated plant gets one material.
 //   - extras: scene "frond" {segmentsPerPart, joints, parts, fps, frames}; joint nodes
 //     "frondSegment" {segment, part, kind, indexInPart, length, frame: [x, y, z, w]}.
+//   - the skinned mesh node's extension FROND_segments (docs/gltf-frond-segments.md): the whole
+//     skeleton the motion model needs, per part (kind, parent, stiffness, first segment) and per
+//     segment (joint, parent, part, index in part, rest origin and frame, length, distances,
+//     capsule radius, rigidity), every float written exactly; skin_reader.h reads it back.
 #pragma once
 
 #include <cstdint>
@@ -49,6 +53,9 @@ struct ExportPlant {
     std::span<const uint32_t> tags;
     std::span<const uint32_t> colors;
     const ModelMesh* model = nullptr;
+    // Per segment, the rigidity its motion uses (x across, y normal, z along; SimState's
+    // 1 / inverseRigidity), written into FROND_segments; empty: the extension has none.
+    std::span<const glm::vec3> rigidity;
 };
 
 // A clip of poses sampled at t = k / fps, k = 0 .. frames - 1: local[k * segments + s] is

@@ -9,6 +9,7 @@
 
 #include "engine/base/input_file.h"
 #include "engine/model/accessor.h"
+#include "engine/model/frond_segments.h"
 #include "engine/model/model.h"
 #include "engine/model/tinygltf_include.h"
 
@@ -215,6 +216,12 @@ Result<SkinnedFile> readSkinnedGltf(const std::string& path) {
     for (const glm::uvec4& j : out.joints)
         if (glm::any(glm::greaterThanEqual(j, glm::uvec4(uint32_t(out.parent.size())))))
             return Error{path + ": a JOINTS_0 index is past the skin's " + std::to_string(out.parent.size()) + " joints"};
+    if (const auto ext = node->extensions.find("FROND_segments"); ext != node->extensions.end()) {
+        const std::string where = path + ": nodes[" + std::to_string(node - gltf->nodes.begin()) + "].extensions.FROND_segments";
+        Result<FrondSegments> segments = readFrondSegments(ext->second, where, out.parent.size());
+        if (!segments) return Error{segments.error()};
+        out.segments = std::move(*segments);
+    }
     return out;
 }
 

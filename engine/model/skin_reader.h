@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,15 @@ struct JointTrack {
     bool step = false;
 };
 
+// The skinned node's FROND_segments extension (docs/gltf-frond-segments.md): the skeleton the
+// motion model ran on, as frond wrote it. parts carry kind, parent and stiffness only (no
+// vertices): what createSim reads.
+struct FrondSegments {
+    Skeleton skeleton;
+    std::vector<Part> parts;
+    std::vector<glm::vec3> rigidity;  // per segment; empty when the file has none
+};
+
 struct SkinnedFile {
     // Vertices of every primitive of the skinned mesh, in primitive order.
     std::vector<glm::vec3> positions;
@@ -39,10 +49,13 @@ struct SkinnedFile {
     std::vector<glm::mat4> inverseBind;
     std::vector<JointTrack> rotationTracks, translationTracks;  // per joint; empty: not animated
     float duration = 0.0f;  // s, the last key of any track
+    std::optional<FrondSegments> segments;  // the node's FROND_segments; none in other files
 };
 
 // Reads `path` (.gltf or .glb). The skinned node's own transform is ignored (as glTF says);
-// joints' parents outside the skin are treated as roots.
+// joints' parents outside the skin are treated as roots. A FROND_segments extension that does
+// not hold together (a parent after its child, a part or joint past the end, a number not
+// finite, a frame not a rotation) is an Error naming the file and the field.
 Result<SkinnedFile> readSkinnedGltf(const std::string& path);
 
 // Each joint's global transform at time t (seconds; clamped to the tracks' ranges), the

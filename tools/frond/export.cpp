@@ -91,7 +91,12 @@ int run(const ExportArgs& a) {
     options.path = a.out;
     options.clip = a.bake > 0.0 ? &clip : nullptr;
     options.generator = std::string("frond ") + FROND_VERSION;
-    const ExportPlant what{&plant.mesh, &plant.skeleton, plant.tags, plant.colors, plant.model.get()};
+    // The rigidity the motion runs with, per segment, for FROND_segments (export.h).
+    Result<SimState> sim = createSim(plant.skeleton, plant.mesh.parts, scene->motion);
+    if (!sim) return fail(kCmd, sim.error(), kExitUsage);
+    std::vector<glm::vec3> rigidity;
+    for (const glm::vec3& inverse : sim->inverseRigidity) rigidity.push_back(1.0f / inverse);
+    const ExportPlant what{&plant.mesh, &plant.skeleton, plant.tags, plant.colors, plant.model.get(), rigidity};
     Result<bool> ok = exportGltf(what, options);
     // commitFile refused the rename: nothing in place. A signal after it finds the work done.
     if (!ok && interruptSignal() != 0) return interrupted("while writing");
