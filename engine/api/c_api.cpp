@@ -218,6 +218,43 @@ frond_status frond_field_rest(const frond_field* field, size_t plant, frond_segm
     });
 }
 
+frond_status frond_field_mesh_size(const frond_field* field, size_t plant, size_t* vertices, size_t* indices) {
+    if (!field) return nullArgument("frond_field_mesh_size", "field");
+    if (!vertices || !indices) return nullArgument("frond_field_mesh_size", vertices ? "indices" : "vertices");
+    return guarded([&] {
+        api::Expected<api::Mesh> mesh = field->field.mesh(plant);
+        if (!mesh) return fail(mesh.error());
+        *vertices = mesh->segments.size();
+        *indices = mesh->indices.size();
+        return FROND_OK;
+    });
+}
+
+frond_status frond_field_mesh(const frond_field* field, size_t plant, float* positions, float* normals,
+                              uint32_t* segments, uint32_t* colors, size_t vertices, uint32_t* indices,
+                              size_t indicesCount) {
+    if (!field) return nullArgument("frond_field_mesh", "field");
+    return guarded([&] {
+        api::Expected<api::Mesh> mesh = field->field.mesh(plant);
+        if (!mesh) return fail(mesh.error());
+        const size_t n = mesh->segments.size(), m = mesh->indices.size();
+        if ((positions || normals || segments || colors) && vertices < n)
+            return fail(FROND_ERROR_BUFFER_TOO_SMALL, "frond_field_mesh: the arrays hold " + std::to_string(vertices) +
+                                                          " vertices; plant " + std::to_string(plant) + " has " +
+                                                          std::to_string(n));
+        if (indices && indicesCount < m)
+            return fail(FROND_ERROR_BUFFER_TOO_SMALL, "frond_field_mesh: the index array holds " +
+                                                          std::to_string(indicesCount) + "; plant " +
+                                                          std::to_string(plant) + " has " + std::to_string(m));
+        if (positions) std::memcpy(positions, mesh->positions.data(), n * 3 * sizeof(float));
+        if (normals) std::memcpy(normals, mesh->normals.data(), n * 3 * sizeof(float));
+        if (segments) std::memcpy(segments, mesh->segments.data(), n * sizeof(uint32_t));
+        if (colors) std::memcpy(colors, mesh->colors.data(), n * sizeof(uint32_t));
+        if (indices) std::memcpy(indices, mesh->indices.data(), m * sizeof(uint32_t));
+        return FROND_OK;
+    });
+}
+
 frond_status frond_field_sample(const frond_field* field, size_t plant, frond_trace_row* out) {
     if (!field) return nullArgument("frond_field_sample", "field");
     if (!out) return nullArgument("frond_field_sample", "out");

@@ -164,6 +164,30 @@ Expected<std::vector<SegmentRest>> Field::rest(size_t plant) const {
     });
 }
 
+Expected<Mesh> Field::mesh(size_t plant) const {
+    if (plant >= plantCount()) return outOfRange("plant", plant, plantCount());
+    return guarded([&]() -> Expected<Mesh> {
+        const Stage& s = impl_->stage;
+        const PlantVariant& v = s.variants[s.plants[plant].variant];
+        Mesh out;
+        auto flat = [](const std::vector<glm::vec3>& from, std::vector<float>& to) {
+            to.resize(from.size() * 3);
+            std::memcpy(to.data(), from.data(), to.size() * sizeof(float));
+        };
+        flat(v.mesh.positions, out.positions);
+        flat(v.mesh.normals, out.normals);
+        out.segments = v.tags;
+        out.colors = v.colors;
+        out.indices = v.mesh.indices;
+        // Every array a vertex long, whatever a model left out (C copies n of each).
+        const size_t n = v.mesh.positions.size();
+        out.normals.resize(n * 3, 0.0f);
+        out.segments.resize(n, 0u);
+        out.colors.resize(n, 0xffffffffu);
+        return out;
+    });
+}
+
 Expected<TraceRow> Field::sample(size_t plant) const {
     if (plant >= plantCount()) return outOfRange("plant", plant, plantCount());
     return guarded([&]() -> Expected<TraceRow> {

@@ -131,6 +131,15 @@ FROND_API frond_status frond_field_step(frond_field* field, int steps);
 FROND_API frond_status frond_field_matrices(const frond_field* field, frond_segment_matrix* out, size_t count);
 /* Plant `plant`'s segments at rest into out[0 .. its segment count). */
 FROND_API frond_status frond_field_rest(const frond_field* field, size_t plant, frond_segment_rest* out, size_t count);
+/* Plant `plant`'s mesh at rest (model metres), to skin with the matrices: its vertex and index
+ * counts, then the arrays, each of which may be NULL to skip it: positions and normals 3 floats
+ * a vertex, segments 1 a vertex (the plant's segment that moves it; add its base for the
+ * matrices), colors 1 a vertex (linear RGBA8, red in the low byte), indices a triangle list.
+ * `vertices` and `indices_count` are the arrays' lengths in vertices and indices. */
+FROND_API frond_status frond_field_mesh_size(const frond_field* field, size_t plant, size_t* vertices, size_t* indices);
+FROND_API frond_status frond_field_mesh(const frond_field* field, size_t plant, float* positions, float* normals,
+                                        uint32_t* segments, uint32_t* colors, size_t vertices, uint32_t* indices,
+                                        size_t indices_count);
 /* Plant `plant` now, as `frond trace --plant` writes its row. */
 FROND_API frond_status frond_field_sample(const frond_field* field, size_t plant, frond_trace_row* out);
 

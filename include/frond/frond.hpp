@@ -157,6 +157,17 @@ struct TraceRow {
     int64_t rainHits = 0;
 };
 
+// A plant's mesh at rest, to skin with the matrices: model metres, +Y up; vertex v moves with
+// its plant's segment segments[v] (0: the anchor; add the plant's segmentBase for the matrices'
+// index). Plants of one variant share one mesh.
+struct Mesh {
+    std::vector<float> positions;    // x, y, z per vertex
+    std::vector<float> normals;      // x, y, z per vertex, unit
+    std::vector<uint32_t> segments;  // per vertex
+    std::vector<uint32_t> colors;    // per vertex: linear RGBA8, red in the low byte
+    std::vector<uint32_t> indices;   // triangle list
+};
+
 // A field of plants running the motion model. Move-only; not thread-safe (one thread at a time).
 class FROND_API Field {
 public:
@@ -191,6 +202,8 @@ public:
     Expected<void> readMatrices(SegmentMatrix* out, size_t count) const;
     // Plant `plant`'s segments at rest, segment 0 first; its rigidity as its motion uses it.
     Expected<std::vector<SegmentRest>> rest(size_t plant) const;
+    // Plant `plant`'s mesh (its variant's).
+    Expected<Mesh> mesh(size_t plant) const;
     // Plant `plant` now as `frond trace --plant` writes its row: in its model frame, the wind
     // and forces of the last step (the next step's before the first).
     Expected<TraceRow> sample(size_t plant) const;

@@ -124,6 +124,44 @@ TEST(Api, RestDataHasParentsFirstAndRigidityOnEveryMovingSegment) {
     }
 }
 
+// The mesh is what the matrices skin: every vertex tagged with one of its plant's segments,
+// indices inside it, and the pot's vertices (the anchor's) moved by the placement alone.
+TEST(Api, TheMeshSkinnedByTheMatricesStandsOnItsPlacement) {
+    constexpr float kPlacedM = 1e-5f;  // float rounding of one affine map against another, within 1 m
+    FieldDesc d = defaultFieldDesc();
+    d.plants = 3;
+    Field field = create(d);
+    ASSERT_TRUE(field.step(20));
+    const size_t plant = 1;
+    const Mesh mesh = *field.mesh(plant);
+    const size_t n = mesh.segments.size(), segments = *field.plantSegments(plant);
+    ASSERT_GT(n, 0u);
+    ASSERT_EQ(mesh.positions.size(), 3 * n);
+    ASSERT_EQ(mesh.normals.size(), 3 * n);
+    ASSERT_EQ(mesh.colors.size(), n);
+    for (uint32_t tag : mesh.segments) ASSERT_LT(tag, segments);
+    for (uint32_t i : mesh.indices) ASSERT_LT(i, n);
+    std::vector<SegmentMatrix> matrices(field.segmentCount());
+    ASSERT_TRUE(field.readMatrices(matrices.data(), matrices.size()));
+    const std::array<float, 16> place = *field.placement(plant);
+    size_t anchored = 0;
+    for (size_t v = 0; v < n; ++v) {
+        if (mesh.segments[v] != 0) continue;
+        ++anchored;
+        const SegmentMatrix& m = matrices[*field.segmentBase(plant)];
+        const float p[4] = {mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2], 1.0f};
+        for (int i = 0; i < 3; ++i) {
+            float skinned = 0.0f, placed = 0.0f;
+            for (int j = 0; j < 4; ++j) {
+                skinned += m.rows[i][j] * p[j];
+                placed += place[size_t(j * 4 + i)] * p[j];
+            }
+            ASSERT_NEAR(skinned, placed, kPlacedM) << "vertex " << v << " axis " << i;
+        }
+    }
+    EXPECT_GT(anchored, 100u) << "the generated plant's pot";
+}
+
 TEST(Api, BadInputIsAnErrorNamingIt) {
     FieldDesc d = defaultFieldDesc();
     d.plantFile = "/nonexistent/frond.glb";

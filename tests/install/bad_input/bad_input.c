@@ -27,6 +27,7 @@ int main(void) {
     frond_field* none = (frond_field*)&desc; /* overwritten with NULL by a failed create */
     frond_segment_matrix matrices[8];
     frond_segment_rest rest[8];
+    uint32_t base_tags[4];
     frond_trace_row row;
     frond_vec3 nan_wind;
     size_t count = 0, written = 99, base = 0, segments = 0;
@@ -84,6 +85,10 @@ int main(void) {
     expect("rest(short)", frond_field_rest(field, 0, rest, 2), FROND_ERROR_BUFFER_TOO_SMALL, "the array holds 2");
     expect("rest(plant 1 of 1)", frond_field_rest(field, 1, rest, 8), FROND_ERROR_INVALID_ARGUMENT, "plant");
     expect("sample(plant 5 of 1)", frond_field_sample(field, 5, &row), FROND_ERROR_INVALID_ARGUMENT, "plant");
+    expect("mesh_size(plant 1 of 1)", frond_field_mesh_size(field, 1, &count, &count), FROND_ERROR_INVALID_ARGUMENT,
+           "plant");
+    expect("mesh(short)", frond_field_mesh(field, 0, NULL, NULL, base_tags, NULL, 4, NULL, 0),
+           FROND_ERROR_BUFFER_TOO_SMALL, "the arrays hold 4");
     expect("plant_segments(base NULL)", frond_field_plant_segments(field, 0, NULL, &count),
            FROND_ERROR_INVALID_ARGUMENT, "base is NULL");
     expect("plant_segments", frond_field_plant_segments(field, 0, &base, &count), FROND_OK, "");
