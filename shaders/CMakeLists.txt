@@ -13,6 +13,7 @@ foreach(shader ${FROND_SHADERS})
             -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader} ${CMAKE_CURRENT_SOURCE_DIR}/shared.h
             ${CMAKE_CURRENT_SOURCE_DIR}/sky.glsl
+            ${CMAKE_CURRENT_SOURCE_DIR}/wind_field.h
     COMMENT "glslangValidator ${shader}"
     VERBATIM)
   list(APPEND FROND_SHADER_HEADERS ${out})

@@ -166,6 +166,8 @@ struct SimPlant {
     float minRadius;        // PlantForces::minRadius
     uint sweepSteps;        // the sub-steps of the sweep in progress, 0 without
     uint unused[2];
+    vec4 windPlace;         // xy: where the wind field is sampled for it (its footprint's world
+                            // x, z: StageMotion::place); zw unused
 };
 
 // One plant's input to one step: its model-frame wind and its records in SimForceRecord[].
@@ -176,6 +178,8 @@ struct SimStep {
     uint firstPulse;        // the step's FROND_FORCE_PULSE records, one per age a drop's pulse
     uint pulseCount;        // lasts (shared by every plant); 0 without rain
     vec4 flutterWave;       // engine/sim flutterWave at the step's start, this plant's clock
+    vec4 fieldScroll;       // the wind field's scrolls at the step's start (wind_field.h
+                            // windFieldAt; engine/stage windFieldScroll); zw unused
 };
 
 // forces.h ForceRecord as the shader reads it (static_assert in sim_pass.cpp).
@@ -224,6 +228,9 @@ struct SimConstants {
     float dt;               // s
     float alpha;            // 1 - exp(-dt / windResponseTime), as stepSim computes it
     uint sweepChunk;        // 0: the step; n > 0: the step's sweep's sub-steps from n FROND_SWEEP_CHUNKs on
+    uint fieldSeed;         // the wind field (shaders/wind_field.h): its seed
+    vec4 fieldAxis;         // windFieldAt's axis; z = 0: no field, the step's wind as written
+    vec4 fieldGusts;        // windFieldAt's gusts
 };
 
 struct CullPlant {

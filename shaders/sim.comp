@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 #define FROND_SIM_COMPUTE 1
 #include "shared.h"
+#include "wind_field.h"
 
 // The motion model's step (engine/sim/sim.cpp, stepSim) on the device: one invocation per
 // plant, which takes one fixed step as stepSim does (pass 1 over every segment from the
@@ -721,9 +722,20 @@ void continueSweep(uint p, uint first, uint count, uint constantBase, uint step)
     sweepRun(p, from, subSteps);
 }
 
+// The wind field's law (wind_field.h) over the mean wind the CPU wrote (model frame), sampled at
+// the plant's place; the turbulence, horizontal in the world, turned into the model frame as
+// StageMotion::toModel turns the CPU's (the placement's turn undone, its scale divided out).
+vec3 fieldWind(uint p, vec3 mean, vec2 scroll) {
+    vec4 f = windFieldAt(plantInfo[p].windPlace.xy, sc.fieldAxis, sc.fieldGusts, sc.fieldSeed, scroll);
+    mat3 linear = mat3(plantInfo[p].placement);
+    vec3 turbulence = transpose(linear) * f.xyz / length(linear[0]);
+    return applyWindField(mean, vec4(turbulence, f.w));
+}
+
 void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint step) {
     SimStep stepInput = steps[p * sc.steps + step];
     vec3 wind = stepInput.wind.xyz;
+    if (sc.fieldAxis.z > 0.0) wind = fieldWind(p, wind, stepInput.fieldScroll.xy);
     stepFlutterWave = stepInput.flutterWave;
     uint firstRecord = stepInput.firstRecord, recordCount = stepInput.recordCount;
     bool forced = plantInfo[p].forced != 0u;

@@ -20,16 +20,17 @@ static_assert(sizeof(SimSegmentConstants) == 192 && offsetof(SimSegmentConstants
               "SimSegmentConstants must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 && offsetof(SimVariant, totalTime) == 128,
               "SimVariant must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(SimPlant) == 144 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, heldWind) == 80 &&
-                  offsetof(SimPlant, rainForce) == 96,
+static_assert(sizeof(SimPlant) == 160 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, heldWind) == 80 &&
+                  offsetof(SimPlant, rainForce) == 96 && offsetof(SimPlant, windPlace) == 144,
               "SimPlant must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(SimStep) == 48 && offsetof(SimStep, firstRecord) == 16, "SimStep: std430 (shaders/shared.h)");
+static_assert(sizeof(SimStep) == 64 && offsetof(SimStep, firstRecord) == 16 && offsetof(SimStep, fieldScroll) == 48,
+              "SimStep: std430 (shaders/shared.h)");
 static_assert(sizeof(SimSegmentState) == 208 && offsetof(SimSegmentState, mode) == 64 &&
                   offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, externalForce) == 144 &&
                   offsetof(SimSegmentState, heldExternal) == 160 && offsetof(SimSegmentState, turned) == 172 &&
                   offsetof(SimSegmentState, startShown) == 192,
               "SimSegmentState must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(SimConstants) == 28);
+static_assert(sizeof(SimConstants) == 64 && offsetof(SimConstants, fieldAxis) == 32);
 // writePlantForces writes forces.h's ForceRecords into the buffer the shader reads as
 // SimForceRecords: info[0] the segment, info[1] the kind, info[2] a sphere's margin's bits.
 static_assert(sizeof(ForceRecord) == sizeof(SimForceRecord) && offsetof(ForceRecord, force) == offsetof(SimForceRecord, force) &&
@@ -136,6 +137,7 @@ std::vector<SimPlant> plantRecords(const Stage& stage, const std::vector<uint32_
         plants[i].firstConstant = constantBase[p.variant];
         plants[i].variant = p.variant;
         plants[i].placement = p.placement;
+        if (i < stage.motion.place.size()) plants[i].windPlace = glm::vec4(stage.motion.place[i], 0.0f, 0.0f);
         if (!stage.motion.forces.active) continue;
         const PlantForces& pf = stage.motion.forces.plants[i];
         plants[i].rainForce = glm::vec4(rainForce(stage.motion.forces, i), 0.0f);
@@ -153,6 +155,13 @@ void writeSteps(const SimPass& pass, SimSlot& slot) {
     auto* out = static_cast<SimStep*>(slot.stepInputs.mapped);
     const size_t n = size_t(pass.plantCount) * slot.steps;
     for (size_t i = 0; i < n; ++i) out[i].wind = glm::vec4(glm::vec3(slot.winds[i]), 0.0f);
+    // The wind field's scrolls on the stage's own clock (stepStartTime of its step count), in
+    // double as plantWind takes them, the same for every plant.
+    for (uint32_t k = 0; pass.field.present && k < slot.steps; ++k) {
+        const glm::vec2 scroll = windFieldScroll(pass.field, stepStartTime(pass.fieldSteps + pass.flutterSteps + k, pass.dt));
+        for (uint32_t p = 0; p < pass.plantCount; ++p)
+            out[size_t(p) * slot.steps + k].fieldScroll = glm::vec4(scroll, 0.0f, 0.0f);
+    }
     if (!pass.flutters) return;
     // Flutter's phase per plant and step, in double on the CPU as stepSim takes it.
     for (uint32_t p = 0; p < pass.plantCount; ++p) {
@@ -281,6 +290,9 @@ void uploadSimState(const Context& ctx, SimPass& pass, const Stage& stage) {
     const double dt = double(stage.motion.def.dt), now = stage.motion.time;
     pass.flutterClock = now;  // the next step's start
     pass.flutterSteps = 0;
+    pass.fieldSteps = stage.motion.steps;
+    pass.field = stage.motion.field;
+    pass.fieldLaw = stage.motion.fieldLaw;
     pass.flutters = !stage.motion.sims.empty() && stage.motion.sims[0].flutter != 0.0f;
     pass.flutterOffset.assign(std::max<size_t>(stage.plants.size(), 1), 0.0f);
     for (size_t i = 0; i < stage.plants.size(); ++i) pass.flutterOffset[i] = stage.motion.sims[i].flutterOffset;
@@ -364,8 +376,12 @@ bool recordSimPass(VkCommandBuffer cmd, SimPass& pass, uint32_t slotIndex) {
                 dep.pMemoryBarriers = &between;
                 vkCmdPipelineBarrier2(cmd, &dep);
             }
-            const SimConstants constants = {slot.steps, k,        pass.plantCount, k == slot.steps ? 1u : 0u,
-                                            pass.dt,    pass.alpha, chunk};
+            SimConstants constants = {slot.steps, k,        pass.plantCount, k == slot.steps ? 1u : 0u,
+                                      pass.dt,    pass.alpha, chunk};
+            // A zero axis tells the shader there is no field (its z, cells per metre, is never 0).
+            constants.fieldSeed = pass.field.present ? pass.fieldLaw.seed : 0u;
+            constants.fieldAxis = pass.field.present ? pass.fieldLaw.axis : glm::vec4(0.0f);
+            constants.fieldGusts = pass.field.present ? pass.fieldLaw.gusts : glm::vec4(0.0f);
             vkCmdPushConstants(cmd, pass.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
             vkCmdDispatch(cmd, groups, 1, 1);
         }

@@ -48,11 +48,16 @@ struct SimPass {
     int64_t flutterSteps = 0;
     bool flutters = false;
     std::vector<float> flutterOffset;
+    // The wind field (StageMotion::field and its law) when uploadSimState ran, and the stage's
+    // step count then: its scrolls are taken at stepStartTime(fieldSteps + flutterSteps + k).
+    WindFieldDef field;
+    WindFieldLaw fieldLaw;
+    int64_t fieldSteps = 0;
 };
 
 // Steps per frame the pass is sized for when the caller has no better figure: 2 s at the
-// default dt. Each slot holds 48 bytes per plant and step (the host winds and the SimSteps):
-// plants * 11.25 KiB at that many.
+// default dt. Each slot holds 80 bytes per plant and step (the host winds and the SimSteps):
+// plants * 18.75 KiB at that many.
 inline constexpr uint32_t kDefaultSimMaxSteps = 240;
 
 // An empty string when the context's queue can run the pass, else why not (one line).

@@ -500,6 +500,33 @@ bool readMotion(Reader& r, const json& j, Scene& scene) {
            r.number(j, "flutter", p, d.flutter, 0.0, 10.0);
 }
 
+// wind.field (WindFieldDef): it replaces wind.gust, so a scene cannot give both.
+bool readWindField(Reader& r, const json& wind, WindFieldDef& f) {
+    const std::string p = "wind.field";
+    const json& j = wind["field"];
+    if (wind.contains("gust"))
+        return r.fail("wind.gust", "not with wind.field (whose gusts are wind.field.gusts)");
+    int seed = int(f.seed);
+    bool ok = r.object(j, p, {"scale", "speed", "turbulence", "gusts", "seed"}) &&
+              r.number(j, "scale", p, f.scale, 1e-3, 1e4) && r.number(j, "speed", p, f.speed, 1e-3, 1000.0) &&
+              r.number(j, "turbulence", p, f.turbulence, 0.0, 1.0) && r.integer(j, "seed", p, seed, 0, 2147483647);
+    f.seed = uint32_t(seed);
+    f.present = true;
+    if (!ok || !j.contains("gusts")) return ok;
+    const json& gj = j["gusts"];
+    const std::string gp = p + ".gusts";
+    ok = r.object(gj, gp, {"strength", "speed", "spacing", "width"}) &&
+         r.number(gj, "strength", gp, f.gustStrength, 0.0, 4.0) &&
+         r.number(gj, "speed", gp, f.gustSpeed, 1e-3, 1000.0) &&
+         r.number(gj, "spacing", gp, f.gustSpacing, 1e-3, 1e4) &&
+         r.number(gj, "width", gp, f.gustWidth, 1e-3, 1e4);
+    if (ok && !gj.contains("width")) f.gustWidth = std::min(f.gustWidth, f.gustSpacing);  // the default fits
+    if (ok && f.gustWidth > f.gustSpacing)
+        return r.fail(gp + ".width", "expected at most gusts.spacing (" + Reader::fmt(double(f.gustSpacing)) +
+                                         " m), got " + brief(gj["width"]));
+    return ok;
+}
+
 bool readWind(Reader& r, const json& j, Scene& scene) {
     const std::string p = "wind";
     WindDef& w = scene.wind;
@@ -507,7 +534,7 @@ bool readWind(Reader& r, const json& j, Scene& scene) {
     int seed = int(w.seed);
     float cutAt = float(w.cutAt), rampSeconds = float(w.rampSeconds);
     bool ok = r.object(j, p, {"vector", "randomised", "seed", "step", "range", "tick_rate",
-                              "cut_at", "ramp_to", "ramp_seconds", "gust"}) &&
+                              "cut_at", "ramp_to", "ramp_seconds", "gust", "field"}) &&
               r.vec3(j, "vector", p, w.vector, -100.0, 100.0) &&
               r.boolean(j, "randomised", p, w.randomised) &&
               r.integer(j, "seed", p, seed, 0, 2147483647) &&
@@ -528,6 +555,7 @@ bool readWind(Reader& r, const json& j, Scene& scene) {
              r.number(gj, "speed", gp, g.speed, 1e-3, 1000.0) &&
              r.number(gj, "period", gp, g.period, 1e-3, 1000.0);
     }
+    if (ok && j.contains("field")) ok = readWindField(r, j, scene.windField);
     return ok;
 }
 

@@ -106,6 +106,22 @@ struct GustDef {
     float period = 3.0f;     // s
 };
 
+// A wind field in space and time (issue 20; shaders/wind_field.h has the law, docs/motion-model.md
+// "The wind field"): turbulence of cell `scale` scrolled downwind at `speed` over the mean wind,
+// and gust fronts across the wind rolling at their own speed. It replaces the gust front above
+// (the mean's delay is the distance along the wind over `speed`). Absent: the gust front.
+struct WindFieldDef {
+    bool present = false;
+    float scale = 2.0f;         // m, the turbulence's cell: plants this far apart sway apart
+    float speed = 1.5f;         // m/s, how fast the turbulence and the mean's changes travel downwind
+    float turbulence = 0.3f;    // 0..1: each horizontal component within this share of the mean's speed
+    float gustStrength = 0.5f;  // 0..4: a front's peak adds up to this share of the wind
+    float gustSpeed = 3.0f;     // m/s, the fronts' own speed downwind
+    float gustSpacing = 8.0f;   // m between fronts
+    float gustWidth = 2.0f;     // m, each front's width along the wind, at most the spacing
+    uint32_t seed = 1;
+};
+
 // The ground under the field (issue 20; engine/stage/ground.h builds it): fractal value noise.
 // Absent from a scene: no ground (the plants stand in the void, as every scene before it did).
 struct GroundDef {
@@ -135,6 +151,7 @@ struct Scene {
     SimPath sim = SimPath::Batched;  // motion.sim: "cpu" (batched, the default), "gpu", "scalar"
     WindDef wind = defaultWindDef();
     GustDef gust;
+    WindFieldDef windField;  // wind.field
     ForcesDef forces;  // pushes, colliders, rain (issue 10)
 };
 

@@ -466,20 +466,26 @@ void updateMatrices(Stage& s, ThreadPool* pool, std::span<SegmentMatrix> target)
 namespace {
 
 // The gust front's delay for each plant: its distance along the wind's horizontal direction
-// from the most upwind plant, over the front's speed. A plant is where its footprint stands
-// (placement.h), which is its model's origin only when the model is centred on it.
+// from the most upwind plant, over the front's speed (a wind field's: its changes travel with
+// its turbulence). A plant is where its footprint stands (placement.h), which is its model's
+// origin only when the model is centred on it; the field is sampled there too.
 void computeDelays(Stage& s) {
     StageMotion& m = s.motion;
-    glm::vec2 dir(m.windDef.vector.x, m.windDef.vector.z);
-    dir = glm::length(dir) > 1e-6f ? glm::normalize(dir) : glm::vec2(1.0f, 0.0f);
+    const glm::vec2 dir = windDirection(m.windDef.vector);
+    m.fieldLaw = windFieldLaw(m.field, m.windDef.vector);
     m.delay.assign(s.plants.size(), 0.0f);
-    if (s.plants.size() < 2) return;  // a single plant feels the wind as given
+    m.place.assign(s.plants.size(), glm::vec2(0.0f));
     std::vector<glm::vec4> feet;
     for (const PlantVariant& v : s.variants) feet.push_back(glm::vec4(meshFootprint(v.mesh), 1.0f));
-    float nearest = 0.0f;
     for (size_t i = 0; i < s.plants.size(); ++i) {
         const glm::vec3 at(s.plants[i].placement * feet[s.plants[i].variant]);
-        m.delay[i] = glm::dot(glm::vec2(at.x, at.z), dir) / m.gust.speed;
+        m.place[i] = glm::vec2(at.x, at.z);
+    }
+    if (s.plants.size() < 2) return;  // a single plant feels the mean wind as given
+    const float speed = m.field.present ? m.field.speed : m.gust.speed;
+    float nearest = 0.0f;
+    for (size_t i = 0; i < s.plants.size(); ++i) {
+        m.delay[i] = glm::dot(m.place[i], dir) / speed;
         nearest = i == 0 ? m.delay[i] : std::min(nearest, m.delay[i]);
     }
     for (float& d : m.delay) d -= nearest;
@@ -566,6 +572,10 @@ Result<bool> startMotion(Stage& s, const Scene& scene) {
     m.forces.def = scene.forces;
     m.path = scene.sim;
     m.gust = scene.gust;
+    m.field = scene.windField;
+    // A lone plant feels the mean wind as given, as under the gust front, so that it moves
+    // exactly as `frond trace` traces it (traceSim knows no place).
+    m.field.present = m.field.present && s.plants.size() > 1;
     if (Result<bool> ok = createSims(s); !ok) return ok;
     m.active = true;
     setStageWind(s, scene.wind);
@@ -592,14 +602,24 @@ double plantTime(const Stage& s, size_t i, int64_t step) {
     return std::max(0.0, stepStartTime(step, s.motion.def.dt) - double(s.motion.delay[i]));
 }
 
+// Plant i's wind in step `step` before a wind field (world): its own wind at its delay, scaled
+// by the gust front when there is no field.
+glm::vec3 meanWind(Stage& s, size_t i, int64_t step) {
+    StageMotion& m = s.motion;
+    const double local = plantTime(s, i, step);
+    glm::vec3 wind = stepWind(m.winds[i], local, m.def.dt);  // a cut at the step edge nearest it
+    if (!m.field.present && s.plants.size() > 1 && m.gust.strength > 0.0f)
+        wind *= 1.0f + m.gust.strength * float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
+    return wind;
+}
+
 }  // namespace
 
 glm::vec3 plantWind(Stage& s, size_t i, int64_t step) {
     StageMotion& m = s.motion;
-    const double local = plantTime(s, i, step);
-    glm::vec3 wind = stepWind(m.winds[i], local, m.def.dt);  // a cut at the step edge nearest it
-    if (s.plants.size() > 1 && m.gust.strength > 0.0f)
-        wind *= 1.0f + m.gust.strength * float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
+    glm::vec3 wind = meanWind(s, i, step);
+    if (m.field.present)  // the field scrolls on the one clock; the mean arrives at its delay
+        wind = sampleWindField(m.fieldLaw, m.place[i], windFieldScroll(m.field, stepStartTime(step, m.def.dt)), wind);
     return m.toModel[i] * wind;
 }
 
@@ -741,7 +761,7 @@ bool writePlantWinds(Stage& s, int steps, std::span<glm::vec4> out) {
     StageMotion& m = s.motion;
     for (size_t i = 0; i < s.plants.size(); ++i) {
         for (int k = 0; k < steps; ++k) {
-            const glm::vec3 w = plantWind(s, i, m.steps + k);
+            const glm::vec3 w = m.toModel[i] * meanWind(s, i, m.steps + k);  // the device adds the field
             if (!(std::isfinite(w.x) && std::isfinite(w.y) && std::isfinite(w.z))) {
                 refuseWind(s, i, plantTime(s, i, m.steps + k));
                 return false;

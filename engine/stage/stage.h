@@ -15,6 +15,7 @@
 #include "engine/plant/plant.h"
 #include "engine/scene/scene.h"
 #include "engine/stage/ground.h"
+#include "engine/stage/wind_field.h"
 #include "engine/sim/batch.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/wind.h"
@@ -60,13 +61,17 @@ struct StageMotion {
     SimDef def;
     WindDef windDef;
     GustDef gust;
+    WindFieldDef field;               // wind.field: when present it replaces the gust front
+    WindFieldLaw fieldLaw;            // field's constants for the mean wind's direction
     std::vector<SimState> sims;       // per plant; on the Batched path only after syncPlantStates
     std::vector<PlantBatch> batches;  // Batched: where every plant's state lives, the plants of
                                       // each variant in order, kBatchLanes to a batch
     bool simsBehind = false;          // Batched: `sims` lag the batches
     std::vector<Wind> winds;          // per plant: one wind, each sampled at its own delay
     Wind reference;                   // the same wind, undelayed: what the user set
-    std::vector<float> delay;         // per plant, s: when the gust front reaches it
+    std::vector<float> delay;         // per plant, s: when the gust front (or the field's
+                                      // scroll) brings the mean wind to it
+    std::vector<glm::vec2> place;     // per plant: its footprint's world x, z (the field's sample)
     std::vector<glm::mat3> toModel;   // per plant: world directions into its model frame
     int64_t steps = 0;                // fixed steps taken; time = stepStartTime(steps, def.dt)
     double time = 0.0, accumulator = 0.0;
@@ -201,13 +206,16 @@ void advanceClock(Stage& stage, int steps);
 
 // The wind plant `plant` blows with in step `step` of the one clock, in its model frame: its
 // own wind sampled at its gust delay (cut at the step edge nearest the cut: stepWind), scaled
-// by the gust front. Calls for one plant must come
+// by the gust front, or with a wind field (motion.field) the field's law over it at the
+// plant's place (shaders/wind_field.h). Calls for one plant must come
 // with non-decreasing steps (the random walk only moves forward). No allocation.
 glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step);
 
 // The winds of the next `steps` steps of every plant (plantWind from step motion.steps on), plant
 // p's step k into out[p * steps + k] (w zero), for a path that steps elsewhere (the compute
-// pass). A wind that is not finite stops the motion (refuseWind) and returns false. No
+// pass). With a wind field, the mean wind before the field, which the device applies
+// (shaders/sim.comp, from SimPlant::windPlace and SimStep::fieldScroll). A wind that is not
+// finite stops the motion (refuseWind) and returns false. No
 // allocation; the clock does not move (advanceClock once the steps are taken).
 bool writePlantWinds(Stage& stage, int steps, std::span<glm::vec4> out);
 

@@ -132,9 +132,11 @@ using SimLawsPaths = OnComputePath;
 }  // namespace frond
 
 #include "tests/unit/sim_laws.inc"
+#include "tests/unit/wind_field_laws.inc"
 
 namespace frond {
 namespace {
 INSTANTIATE_TEST_SUITE_P(Device, SimLaws, ::testing::Values(SimPath::Compute), test::pathName);
+INSTANTIATE_TEST_SUITE_P(Device, WindFieldLaws, ::testing::Values(SimPath::Compute), test::pathName);
 }  // namespace
 }  // namespace frond

@@ -9,9 +9,11 @@ using SimLawsPaths = test::OnEveryCpuPath;
 }  // namespace frond
 
 #include "tests/unit/sim_laws.inc"
+#include "tests/unit/wind_field_laws.inc"
 
 namespace frond {
 namespace {
 FROND_ON_EVERY_CPU_PATH(SimLaws);
+FROND_ON_EVERY_CPU_PATH(WindFieldLaws);
 }  // namespace
 }  // namespace frond
