@@ -19,6 +19,6 @@ target_link_libraries(frond_python PRIVATE frond::motion frond_warnings)
 set_target_properties(frond_python PROPERTIES INSTALL_RPATH "$ORIGIN/../..")
 set(FROND_PYTHON_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
     "Where cmake --install puts the Python module, under the prefix")
-install(TARGETS frond_python LIBRARY DESTINATION ${FROND_PYTHON_DIR})
+install(TARGETS frond_python LIBRARY DESTINATION ${FROND_PYTHON_DIR} COMPONENT python)
 set(FROND_PYTHON_MODULE_DIR ${CMAKE_CURRENT_BINARY_DIR} PARENT_SCOPE)
 set(FROND_PYTHON ${Python_EXECUTABLE} PARENT_SCOPE)  # what tests/python runs pytest with
