@@ -5,7 +5,8 @@
 # numbers to the bit, equal to `frond trace --plant 4`'s row at 2 s; frond_VERSION is
 # `frond --version`'s; under AddressSanitizer, tests/install/bad_input gets an error for every
 # bad call (null handles, a missing file, NaN winds, short arrays) and c_host one line for a
-# missing file and a NaN wind.
+# missing file and a NaN wind; examples/vulkan_host draws the plants it skins with frond's
+# matrices where the CPU skins them, with no validation message.
 #   install_ok.sh BUILD_DIR SOURCE_DIR FROND_BIN
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -38,6 +39,7 @@ consumer c_host "$source/examples/c_host"
 asan=(-DCMAKE_C_FLAGS="-fsanitize=address -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address)
 consumer c_host_asan "$source/examples/c_host" "${asan[@]}"
 consumer bad_input "$source/tests/install/bad_input" "${asan[@]}"
+consumer vulkan_host "$source/examples/vulkan_host"
 
 version=$(sed -n 's/^-- frond_VERSION=//p' "$work/bad_input.log")
 expected=$("$frond" --version | awk '{print $2}')
@@ -56,6 +58,11 @@ got=$(sed -n 2p "$work/cpp.txt")
 [[ $got == "$want" ]] || { echo "FAIL: the hosts print"; echo "  $got"; echo "frond trace --plant 4 writes"; echo "  $want"; exit 1; }
 grep -q "^frond $expected: 9 plants, [0-9]* segments, 240 steps$" "$work/cpp.txt" ||
     { echo "FAIL: the hosts' first line:"; head -1 "$work/cpp.txt"; exit 1; }
+
+# examples/vulkan_host checks its own frame: the drawn pixels' box is the CPU-skinned vertices'.
+if ! FROND_VALIDATION=1 "$work/vulkan_host/vulkan_host" "$work/vulkan_host.ppm" >"$work/vulkan.txt" 2>&1; then
+    echo "FAIL: vulkan_host:"; cat "$work/vulkan.txt"; exit 1
+fi
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 "$work/bad_input/bad_input" || { echo "FAIL: bad_input (above)"; exit 1; }
