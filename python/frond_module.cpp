@@ -233,6 +233,27 @@ PYBIND11_MODULE(frond, m) {
         .def("rest", [](const Field& f, size_t plant) { return restArray(take(f.rest(plant))); },
              "Plant's segments at rest as a structured array (parent, part, kind, index_in_part, origin,\n"
              "frame, length, radius, rigidity).")
+        .def("mesh",
+             [](const Field& f, size_t plant) {
+                 const Mesh mesh = take(f.mesh(plant));
+                 const py::ssize_t n = py::ssize_t(mesh.segments.size());
+                 auto copy = [](const auto& v, std::vector<py::ssize_t> shape) {
+                     using T = typename std::decay_t<decltype(v)>::value_type;
+                     py::array_t<T> out(shape);
+                     std::memcpy(out.mutable_data(), v.data(), v.size() * sizeof(T));
+                     return out;
+                 };
+                 py::dict out;
+                 out["positions"] = copy(mesh.positions, {n, 3});
+                 out["normals"] = copy(mesh.normals, {n, 3});
+                 out["segments"] = copy(mesh.segments, {n});
+                 out["colors"] = copy(mesh.colors, {n});
+                 out["indices"] = copy(mesh.indices, {py::ssize_t(mesh.indices.size() / 3), 3});
+                 return out;
+             },
+             "Plant's mesh at rest as a dict of arrays: positions and normals (vertices, 3) float32, segments\n"
+             "(vertices,) uint32 (the plant's segment that moves each vertex: add segment_base(plant) for the\n"
+             "matrices' row), colors (vertices,) uint32 linear RGBA8, indices (triangles, 3) uint32.")
         .def("sample",
              [](const Field& f, size_t plant) {
                  py::array row = traceArray({take(f.sample(plant))});

@@ -66,6 +66,26 @@ def test_matrices_have_one_3x4_per_segment_and_move_in_wind():
     assert np.abs(moved - still).max() > 1e-3  # half a second of wind 1 bends every plant
 
 
+def test_skinning_the_mesh_with_the_matrices_moves_the_stem_tip_where_the_trace_says():
+    field = frond.Field(plants=1, wind=(1.0, 0.0, 0.0))
+    field.step(120)
+    mesh = field.mesh(0)
+    n = len(mesh["segments"])
+    assert mesh["positions"].shape == (n, 3) and mesh["normals"].shape == (n, 3)
+    assert mesh["indices"].shape[1] == 3 and mesh["indices"].max() < n
+    assert mesh["segments"].max() < field.plant_segments(0)
+    m = field.matrices()[field.segment_base(0) + mesh["segments"]]   # (n, 3, 4)
+    rest = np.concatenate([mesh["positions"], np.ones((n, 1), np.float32)], axis=1)
+    skinned = np.einsum("nij,nj->ni", m, rest)
+    assert np.abs(skinned - mesh["positions"]).max() > 0.01  # a second of wind 1 bends it
+    # The highest skinned stem vertex lies near the traced stem tip: the tip is the centre line's
+    # end and the vertices ring it at the stem's radius, 2 mm at the top (a third of the base's 6).
+    tip = field.sample(0)
+    stem = field.rest(0)["kind"][mesh["segments"]] == frond.STEM
+    top = skinned[stem][np.argmax(skinned[stem][:, 1])]
+    assert np.linalg.norm(top - [tip["stem_tip_x"], tip["stem_tip_y"], tip["stem_tip_z"]]) < 0.005
+
+
 def test_the_same_inputs_give_the_same_motion():
     a, b = frond.Field(plants=3, wind=(0.7, 0, 0.2)), frond.Field(plants=3, wind=(0.7, 0, 0.2))
     a.step(30)
