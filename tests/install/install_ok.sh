@@ -34,8 +34,9 @@ consumer() {  # NAME SOURCE [cmake arguments]
         echo "FAIL: $name did not configure and build against $prefix:"; cat "$work/$name.log"; exit 1
     fi
 }
-consumer cpp_host "$source/examples/cpp_host"
-consumer c_host "$source/examples/c_host"
+# The public headers compile clean under strict warnings: C99 pedantic, C++17 with frond's own.
+consumer cpp_host "$source/examples/cpp_host" -DCMAKE_CXX_FLAGS="-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror"
+consumer c_host "$source/examples/c_host" -DCMAKE_C_FLAGS="-Wall -Wextra -Wpedantic -Werror"
 asan=(-DCMAKE_C_FLAGS="-fsanitize=address -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address)
 consumer c_host_asan "$source/examples/c_host" "${asan[@]}"
 consumer bad_input "$source/tests/install/bad_input" "${asan[@]}"
