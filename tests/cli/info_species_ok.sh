@@ -3,13 +3,16 @@
 # (issue 20 part 2; tests/cli/data/species_mixed.json: 60 plants of weights 3, 2, 1): the
 # species by name, each plant's species and variant within that species' run, the counts
 # 30 / 20 / 10 (largest remainder of 60 x weight / 6), no two plants of a species closer than
-# its spacing, none of two species closer than half the smaller spacing, scales in range.
+# its spacing, none of two species closer than half the smaller spacing, scales in range; and
+# scenes/meadow.json (issue 20 part 7): at least 2,000 plants of at least four species, every
+# species planted, every root on the ground's square within its heights.
 set -eu
-frond=$1 data=$2
+frond=$1 data=$2 scenes=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$frond" info --scene "$data/species_mixed.json" --json >"$work/mixed.json"
 "$frond" info --scene "$data/species_mixed.json" >"$work/mixed.txt"
+"$frond" info --scene "$scenes/meadow.json" --json >"$work/meadow.json"
 grep -q "60 plant(s) of 12 variant(s) (3 species)" "$work/mixed.txt" || { echo "FAIL: table: $(head -1 "$work/mixed.txt")"; exit 1; }
 grep -q "species 1: grass.lsys" "$work/mixed.txt" || { echo "FAIL: table lists no grass"; exit 1; }
 python3 - "$work" <<'PY'
@@ -34,5 +37,14 @@ for i, a in enumerate(plants):
         sa, sb = a["species"], b["species"]
         least = spacing[sa] if sa == sb else 0.5 * min(spacing[sa], spacing[sb])
         assert dist >= least * (1 - rounding), (a, b, dist, least)
-print("ok: 60 plants, species counts", counts)
+meadow = json.load(open(f"{sys.argv[1]}/meadow.json"))
+g = meadow["ground"]
+species = set(p["species"] for p in meadow["plants"])
+assert len(meadow["plants"]) >= 2000 and len(meadow["species"]) >= 4, (len(meadow["plants"]), meadow["species"])
+assert species == set(range(len(meadow["species"]))), species
+for p in meadow["plants"]:
+    x, y, z = p["position"]
+    assert abs(x) <= g["size"] / 2 and abs(z) <= g["size"] / 2, p
+    assert g["min_height"] - 1e-6 <= y <= g["max_height"] + 1e-6, p
+print("ok: 60 plants, species counts", counts, "; the meadow", len(meadow["plants"]), "plants of", meadow["species"])
 PY
