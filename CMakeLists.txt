@@ -9,11 +9,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(FROND_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(FROND_BUILD_TESTS "Build the test suite" ON)
 option(FROND_BUILD_TOOLS "Build the frond program (needs Vulkan)" ON)
+option(FROND_WERROR "Compiler warnings are errors (tools/test turns this on; tools/run does not)" OFF)
 
 # Warnings as an INTERFACE target, linked by everything frond builds.
 add_library(frond_warnings INTERFACE)
 target_compile_options(frond_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-    -Wno-sign-conversion -Wno-missing-field-initializers)
+    -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${FROND_WERROR}>:-Werror>)
 
 if(FROND_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
