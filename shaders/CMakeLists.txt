@@ -1,7 +1,8 @@
 # GLSL to SPIR-V at build time; each shader becomes a header holding a uint32_t array, so the
 # frond program carries its shaders and needs no files beside it at run time.
 # glslangValidator is found in third_party/CMakeLists.txt.
-set(FROND_SHADERS skin.vert static.vert plant.frag sim.comp cull.comp scenery.vert scenery.frag sky.vert sky.frag)
+set(FROND_SHADERS skin.vert static.vert plant.frag sim.comp cull.comp scenery.vert scenery.frag sky.vert sky.frag
+    ground.frag shadow.frag)
 set(FROND_SHADER_HEADERS)
 set(FROND_SHADER_SOURCES)
 foreach(shader ${FROND_SHADERS})
@@ -12,12 +13,24 @@ foreach(shader ${FROND_SHADERS})
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 --quiet --vn ${symbol}
             -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader} ${CMAKE_CURRENT_SOURCE_DIR}/shared.h
-            ${CMAKE_CURRENT_SOURCE_DIR}/sky.glsl
+            ${CMAKE_CURRENT_SOURCE_DIR}/sky.glsl ${CMAKE_CURRENT_SOURCE_DIR}/shadow.glsl
             ${CMAKE_CURRENT_SOURCE_DIR}/wind_field.h
     COMMENT "glslangValidator ${shader}"
     VERBATIM)
   list(APPEND FROND_SHADER_HEADERS ${out})
   list(APPEND FROND_SHADER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${shader})
+endforeach()
+# The shadow pass's depth-only variants of the plants' vertex shaders (skin_depth.vert.h, ...).
+foreach(shader skin static)
+  set(out ${PROJECT_BINARY_DIR}/generated/shaders/${shader}_depth.vert.h)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.2 --quiet --vn ${shader}_depth_vert -DFROND_DEPTH_ONLY=1
+            -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${shader}.vert
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${shader}.vert ${CMAKE_CURRENT_SOURCE_DIR}/shared.h
+    COMMENT "glslangValidator ${shader}.vert (depth only)"
+    VERBATIM)
+  list(APPEND FROND_SHADER_HEADERS ${out})
 endforeach()
 
 # shared.h's structs laid out by both languages must agree (tools/gpu-layout): a probe built

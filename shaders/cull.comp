@@ -8,6 +8,9 @@
 // and appends its segment base to the instance list of its mesh and level, counting it into
 // that level's indirect draw commands. The CPU and static paths make the same choice in C++
 // (engine/camera/view_choice.h); keep the two alike.
+// With shadows it also lists the sun's casters (engine/gpu/shadow.h) for the shadow pass, a
+// level coarser: a plant outside the view still casts when its shadow may fall into it, so its
+// sphere is swept along the sun's rays down to the lowest ground it may shade.
 
 layout(local_size_x = FROND_CULL_GROUP_SIZE) in;
 
@@ -16,6 +19,8 @@ layout(std430, binding = FROND_CULL_BINDING_MESHES) readonly buffer Meshes { Cul
 layout(std430, binding = FROND_CULL_BINDING_COMMANDS) buffer Commands { uint commands[]; };
 layout(std430, binding = FROND_CULL_BINDING_INSTANCES) writeonly buffer Instances { uint instances[]; };
 layout(std430, binding = FROND_CULL_BINDING_LEVELS) buffer Levels { uint levels[]; };
+layout(std430, binding = FROND_CULL_BINDING_SHADOW_COMMANDS) buffer ShadowCommands { uint shadowCommands[]; };
+layout(std430, binding = FROND_CULL_BINDING_SHADOW_INSTANCES) writeonly buffer ShadowInstances { uint shadowInstances[]; };
 
 layout(push_constant) uniform CullPush {
     CullConstants pc;
@@ -23,13 +28,25 @@ layout(push_constant) uniform CullPush {
 
 vec4 row(int r) { return vec4(pc.viewProj[0][r], pc.viewProj[1][r], pc.viewProj[2][r], pc.viewProj[3][r]); }
 
-bool sphereVisible(vec3 c, float radius) {
+// The sphere at c moved along d (a capsule, d = 0: the sphere) is outside the frustum only if
+// both its ends are beyond one plane by its radius: conservative, it never drops what shows.
+bool sweptVisible(vec3 c, float radius, vec3 d) {
     const vec4 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
     vec4 planes[6] = vec4[6](r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2);
-    for (int i = 0; i < 6; ++i)
-        if (dot(planes[i].xyz, c) + planes[i].w < -radius * length(planes[i].xyz)) return false;
+    for (int i = 0; i < 6; ++i) {
+        const float near = max(dot(planes[i].xyz, c), dot(planes[i].xyz, c + d)) + planes[i].w;
+        if (near < -radius * length(planes[i].xyz)) return false;
+    }
     return true;
 }
+
+// Appends a plant's segment base to its mesh level's list, counting it into every section's
+// command.
+#define APPEND(cmds, list, m, level, base) { \
+    const uint first = m.firstCommand[level]; \
+    const uint at = atomicAdd(cmds[first * 5 + 1], 1u); \
+    for (uint k = 1; k < m.commandCount[level]; ++k) atomicAdd(cmds[(first + k) * 5 + 1], 1u); \
+    list[m.firstInstance[level] + at] = base; }
 
 // The coarsest level whose deviation projects to at most the threshold; with hysteresis
 // (FROND_LOD_HYSTERESIS) once the plant has a level.
@@ -61,9 +78,13 @@ void main() {
         level = chooseLevel(m.error, length(row(1).xyz) * 0.5 * pc.targetHeight * p.scale / w, levels[i]);
         levels[i] = level;
     }
-    if (pc.cull != 0u && !sphereVisible(p.sphere.xyz, p.sphere.w)) return;
-    const uint first = m.firstCommand[level];
-    const uint at = atomicAdd(commands[first * 5 + 1], 1u);
-    for (uint k = 1; k < m.commandCount[level]; ++k) atomicAdd(commands[(first + k) * 5 + 1], 1u);
-    instances[m.firstInstance[level] + at] = p.segmentBase;
+    if (pc.shadows != 0u) {
+        // A shadow falls at most the sphere's height plus the ground's relief below its top.
+        const vec3 sweep = pc.sweep.xyz * (2.0 * p.sphere.w + pc.sweep.w);
+        const uint coarser = min(level + pc.shadowShift, FROND_LOD_LEVELS - 1);
+        if (pc.cull == 0u || sweptVisible(p.sphere.xyz, p.sphere.w, sweep))
+            APPEND(shadowCommands, shadowInstances, m, coarser, p.segmentBase)
+    }
+    if (pc.cull != 0u && !sweptVisible(p.sphere.xyz, p.sphere.w, vec3(0.0))) return;
+    APPEND(commands, instances, m, level, p.segmentBase)
 }

@@ -1,11 +1,17 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#define FROND_SHADOW_RECEIVER 1
 #include "shared.h"
 #include "sky.glsl"
+#include "shadow.glsl"
 
 // One sun, a sky/ground hemisphere ambient, double-sided leaves: a back face is lit with its
 // normal flipped, and a little light passes through a thin leaf. (Single-sided materials are
 // drawn with back faces culled, so only double-sided ones ever show a back face.)
+// With shadows (engine/gpu/shadow.h) the sun is masked by the shadow map, light through a leaf
+// lit from behind glows more (a thin leaf scatters forward: strongest looking toward the sun),
+// and the ambient is the sky's own colours, zenith overhead and horizon to the side, over a
+// bounce from the ground below. Without shadows the light is as it was before them.
 // The base colour is the vertex colour (glTF's baseColorFactor times COLOR_0, linear) times the
 // base colour texture (sRGB, decoded by the sampler; 1x1 white when there is none). Alpha mask
 // materials discard below their cutoff. Unlit materials (KHR_materials_unlit) show the base
@@ -20,6 +26,18 @@ layout(location = 3) in vec2 inUv;
 
 layout(location = 0) out vec4 outColor;
 
+// The share of the sun a leaf lit from behind passes on (without shadows 0.25: the leaves then
+// glowed in every shade).
+const float kThrough = 0.4;
+
+// The sky's light on a surface facing n: its colours (sky.glsl) scaled to the plain ambient's
+// brightness, with the ground's bounce (ambient.w of it) from below.
+vec3 skyAmbient(vec3 n) {
+    const float kSkyToAmbient = 0.7;  // kSkyHorizon's luminance (0.60) to pc.ambient's (0.42)
+    vec3 sky = kSkyToAmbient * mix(kSkyHorizon, kSkyZenith, 0.5 * clamp(n.y, 0.0, 1.0));
+    return mix(pc.ambient.rgb * pc.ambient.w, sky, 0.5 + 0.5 * n.y);
+}
+
 void main() {
     vec4 base = inColor * texture(baseColorTexture, inUv);
     if (base.a < material.alphaCutoff) discard;
@@ -29,12 +47,19 @@ void main() {
     vec3 lit;
     if (material.unlit == FROND_MATERIAL_UNLIT) {
         lit = base.rgb * mix(0.8, 1.0, hemi);
-    } else {
+    } else if (!shadowsOn()) {
         vec3 l = pc.sunDir.xyz;
         float direct = max(dot(n, l), 0.0);
         float through = 0.25 * max(dot(-n, l), 0.0);  // translucency of thin leaves
         vec3 ambient = mix(pc.ambient.rgb * pc.ambient.w, pc.ambient.rgb, hemi);
         lit = base.rgb * (ambient + pc.sunColor.rgb * (direct + through));
+    } else {  // shadows on
+        vec3 l = pc.sunDir.xyz;
+        float sun = sunVisibility(inWorld);
+        float direct = max(dot(n, l), 0.0);
+        // A leaf lit from behind glows with the light through it, unless the leaf is shaded.
+        float through = kThrough * max(dot(-n, l), 0.0);
+        lit = base.rgb * (skyAmbient(n) + pc.sunColor.rgb * sun * (direct + through));
     }
     lit = mix(lit, kSkyHorizon, fogAmount(1.0 / gl_FragCoord.w));  // 1 / w: the eye distance
     // Linear to display: the colour target is UNORM, so encode gamma here.

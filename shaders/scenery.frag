@@ -6,6 +6,7 @@
 // The scenery's colours are display values (lit and encoded on the CPU): the haze is mixed in
 // encoded too.
 layout(location = 0) in vec4 inColor;
+layout(location = 1) in vec3 inWorld;  // scenery.vert's for ground.frag; unread here
 layout(location = 0) out vec4 outColor;
 
 void main() {

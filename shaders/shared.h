@@ -10,6 +10,8 @@
 
 #define FROND_SET_FRAME 0          // per frame in flight
 #define FROND_BINDING_SEGMENTS 0   // set 0, storage buffer: SegmentMatrix[] for this frame
+#define FROND_BINDING_SHADOW_MAP 1 // set 0, depth-compare sampler: the frame's sun shadow map
+#define FROND_BINDING_SHADOW 2     // set 0, uniform buffer: the frame's ShadowConstants
 #define FROND_SET_MATERIAL 1       // per material, written once at load
 #define FROND_BINDING_BASE_COLOR 0 // set 1, combined image sampler: sRGB base colour texture
 
@@ -62,7 +64,9 @@
 #define FROND_CULL_BINDING_COMMANDS 2  // uint[]: the frame's VkDrawIndexedIndirectCommands, 5 each
 #define FROND_CULL_BINDING_INSTANCES 3 // uint[]: the frame's instance lists (segment bases)
 #define FROND_CULL_BINDING_LEVELS 4    // uint[]: per instance, the level it was drawn at last
-#define FROND_CULL_BINDINGS 5
+#define FROND_CULL_BINDING_SHADOW_COMMANDS 5  // uint[]: the shadow pass's commands, as COMMANDS
+#define FROND_CULL_BINDING_SHADOW_INSTANCES 6 // uint[]: the shadow pass's instance lists
+#define FROND_CULL_BINDINGS 7
 #define FROND_CULL_GROUP_SIZE 64       // instances per workgroup
 #define FROND_LOD_LEVELS 4u            // engine/plant/lod.h kLodLevels
 #define FROND_LOD_NONE 0xffffffffu     // a level state before the first frame
@@ -105,6 +109,13 @@ struct PushConstants {
 struct MaterialConstants {
     float alphaCutoff;    // fragments with alpha below are discarded; 0: opaque
     float unlit;          // FROND_MATERIAL_UNLIT: base colour with a mild sky gradient only
+};
+
+// The sun's shadow map (engine/gpu/shadow.h), read by plant.frag and ground.frag.
+struct ShadowConstants {
+    mat4 lightViewProj;   // map clip from world: x, y across the map, z depth from the sun's side
+    vec4 params;          // x: 1 shadows on, 0 off; y: one map texel in uv; z: how far a receiver
+                          // is moved toward the sun before it is looked up (m); w: unused
 };
 
 // The compute pass's structs (engine/gpu/sim_pass.cpp fills them). Quaternions are vec4
@@ -257,6 +268,11 @@ struct CullConstants {
     int forcedLevel;        // every plant at this level; negative: chosen per plant
     uint cull;              // 1: skip plants outside the frustum
     uint plants;
+    uint shadows;           // 1: also list the shadow pass's casters
+    uint shadowShift;       // a caster is drawn this many levels coarser than its view level
+    uint unused;
+    vec4 sweep;             // xyz: a shadow's offset per metre of drop (-sun / sun.y); w: the
+                            // ground's relief, m (a shadow may drop that much below its root)
 };
 
 #ifdef __cplusplus
@@ -269,6 +285,11 @@ layout(push_constant) uniform Push {
     PushConstants pc;
     MaterialConstants material;
 };
+#ifdef FROND_SHADOW_RECEIVER  // plant.frag and ground.frag (shadow.glsl)
+layout(std140, set = FROND_SET_FRAME, binding = FROND_BINDING_SHADOW) uniform Shadow {
+    ShadowConstants shadow;
+};
+#endif
 #endif
 
 #endif

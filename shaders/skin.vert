@@ -16,20 +16,23 @@ layout(std430, set = FROND_SET_FRAME, binding = FROND_BINDING_SEGMENTS) readonly
     SegmentMatrix segments[];
 };
 
+// FROND_DEPTH_ONLY (the shadow pass, engine/gpu/shadow.h): only what shadow.frag reads.
+#ifndef FROND_DEPTH_ONLY
 layout(location = 0) out vec3 outNormal;
-layout(location = 1) out vec4 outColor;
 layout(location = 2) out vec3 outWorld;
+#endif
+layout(location = 1) out vec4 outColor;
 layout(location = 3) out vec2 outUv;
 
 void main() {
     SegmentMatrix m = segments[inSegmentBase + inSegment];
     vec4 p = vec4(inPosition, 1.0);
     vec3 world = vec3(dot(m.rows[0], p), dot(m.rows[1], p), dot(m.rows[2], p));
-    vec3 n = vec3(dot(m.rows[0].xyz, inNormal), dot(m.rows[1].xyz, inNormal),
-                  dot(m.rows[2].xyz, inNormal));
-    outNormal = n;
+#ifndef FROND_DEPTH_ONLY
+    outNormal = vec3(dot(m.rows[0].xyz, inNormal), dot(m.rows[1].xyz, inNormal), dot(m.rows[2].xyz, inNormal));
+    outWorld = world;
+#endif
     outColor = inColor;
     outUv = inUv;
-    outWorld = world;
     gl_Position = pc.viewProj * vec4(world, 1.0);
 }

@@ -10,15 +10,20 @@ layout(location = FROND_ATTR_NORMAL) in vec3 inNormal;
 layout(location = FROND_ATTR_COLOR) in vec4 inColor;
 layout(location = FROND_ATTR_UV) in vec2 inUv;
 
+// FROND_DEPTH_ONLY (the shadow pass, engine/gpu/shadow.h): only what shadow.frag reads.
+#ifndef FROND_DEPTH_ONLY
 layout(location = 0) out vec3 outNormal;
-layout(location = 1) out vec4 outColor;
 layout(location = 2) out vec3 outWorld;
+#endif
+layout(location = 1) out vec4 outColor;
 layout(location = 3) out vec2 outUv;
 
 void main() {
+#ifndef FROND_DEPTH_ONLY
     outNormal = inNormal;
+    outWorld = inPosition;
+#endif
     outColor = inColor;
     outUv = inUv;
-    outWorld = inPosition;
     gl_Position = pc.viewProj * vec4(inPosition, 1.0);
 }

@@ -169,6 +169,12 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
                        "view are not drawn (on the GPU path a compute pass culls and writes indirect "
                        "draws); off: every plant is drawn. Default: the scene's render.cull")
             ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");
+        app.add_option("--shadows", f.shadows,
+                       "on: the sun casts the plants' shadows on the ground and on each other (a shadow map "
+                       "drawn from the sun each frame, one level of detail coarser), and the leaves take "
+                       "the sky's light and glow lit from behind; off: one sun without shadows. Default: "
+                       "the scene's render.shadows, else on with a ground")
+            ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");
     }
     if (groups & kSimFlag)
         app.add_option("--sim", f.sim,
@@ -289,6 +295,7 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
         return Error{"--lod: expected auto, off, 0, 1, 2 or 3, got " + f.lod};
     if (f.lodPixels != 0.0f) scene.render.lodPixels = f.lodPixels;
     if (!f.cull.empty()) scene.render.cull = f.cull == "on";
+    if (!f.shadows.empty()) scene.render.shadows = f.shadows == "on" ? 1 : 0;
     if (f.seed >= 0) scene.plant.seed = uint32_t(f.seed);
     if (!f.size.empty()) {
         if (std::string e = parseSize(f.size, kMaxImageSide, scene.render.width, scene.render.height); !e.empty())

@@ -30,13 +30,13 @@ enum Flag : unsigned {
     kDeviceFlags = 1u << 11,  // --device, --validate
     kSamplesFlag = 1u << 12,  // --samples 1|2|4|8
     kSimFlag = 1u << 13,      // --sim cpu|gpu|scalar, --simd TARGET
-    kDrawFlags = 1u << 14,    // --lod auto|off|0..3, --lod-pixels PX, --cull on|off
+    kDrawFlags = 1u << 14,    // --lod auto|off|0..3, --lod-pixels PX, --cull on|off, --shadows on|off
     kForceFlags = 1u << 15,   // --push, --sphere (repeatable), --rain RATE
 };
 
 // What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
 struct SceneFlags {
-    std::string scene, model, size, pose, wind, sim, simd, lod, cull;
+    std::string scene, model, size, pose, wind, sim, simd, lod, cull, shadows;
     float lodPixels = 0.0f;
     std::string skinning = "gpu";
     int frames = 0, segments = 0, plants = 0, samples = 0;

@@ -77,6 +77,7 @@ gpu::DrawOptions drawOptions(const RenderDef& render) {
     d.lod = render.lod;
     d.lodPixels = render.lodPixels;
     d.cull = render.cull;
+    d.shadows = render.shadows;
     return d;
 }
 

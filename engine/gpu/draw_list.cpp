@@ -4,8 +4,11 @@
 #include <cstddef>
 #include <cstring>
 
+#include <glm/gtc/matrix_access.hpp>
+
 #include "engine/gpu/compute.h"
 #include "engine/gpu/renderer.h"
+#include "engine/gpu/shadow.h"
 #include "shaders/cull.comp.h"
 
 namespace frond::gpu {
@@ -18,7 +21,8 @@ static_assert(sizeof(CullPlant) == 32 && offsetof(CullPlant, mesh) == 16 && offs
               "CullPlant must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(CullMesh) == 64 && offsetof(CullMesh, firstInstance) == 48,
               "CullMesh must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(CullConstants) == 84 && offsetof(CullConstants, plants) == 80);
+static_assert(sizeof(CullConstants) == 112 && offsetof(CullConstants, plants) == 80 &&
+              offsetof(CullConstants, sweep) == 96);
 static_assert(kLodHysteresis == FROND_LOD_HYSTERESIS,
               "engine/camera/view_choice.h's choice must use cull.comp's hysteresis");
 static_assert(FROND_LOD_LEVELS == kViewLevels && FROND_LOD_NONE == kNoLevel);
@@ -30,9 +34,12 @@ constexpr VkBufferUsageFlags kStorage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
 void writeDescriptors(const Context& ctx, const DrawLists& d, DrawListSlot& slot) {
     static_assert(FROND_CULL_BINDING_PLANTS == 0 && FROND_CULL_BINDING_MESHES == 1 &&
                   FROND_CULL_BINDING_COMMANDS == 2 && FROND_CULL_BINDING_INSTANCES == 3 &&
-                  FROND_CULL_BINDING_LEVELS == 4);
-    const VkBuffer buffers[kBindings] = {d.plants.buffer, d.meshes.buffer, slot.commands.buffer,
-                                         slot.instances.buffer, d.levels.buffer};
+                  FROND_CULL_BINDING_LEVELS == 4 && FROND_CULL_BINDING_SHADOW_COMMANDS == 5 &&
+                  FROND_CULL_BINDING_SHADOW_INSTANCES == 6);
+    const VkBuffer buffers[kBindings] = {d.plants.buffer,        d.meshes.buffer,
+                                         slot.view.commands.buffer, slot.view.instances.buffer,
+                                         d.levels.buffer,        slot.shadow.commands.buffer,
+                                         slot.shadow.instances.buffer};
     slot.descriptors = allocateStorageSet(ctx, d.descriptorPool, d.setLayout, buffers);
 }
 
@@ -44,6 +51,7 @@ void layOutLists(Renderer& r, std::vector<CullMesh>& meshes) {
     d.firstCommand.assign(n * kViewLevels, 0);
     d.firstInstance.assign(n * kViewLevels, 0);
     d.cpuCount.assign(n * kViewLevels, 0);
+    d.shadowCount.assign(n * kViewLevels, 0);
     d.meshError.assign(n, {});
     d.commandTemplate.clear();
     meshes.assign(std::max<size_t>(n, 1), CullMesh{});
@@ -79,6 +87,7 @@ void createDrawLists(const Context& ctx, Renderer& r) {
     const size_t plants = r.geometry.instances.size();
     d.cpuLevel.assign(plants, kNoLevel);
     d.cpuDrawn.assign(plants, 0);
+    d.shadowDrawn.assign(plants, kNoLevel);
     std::vector<CullPlant> records(std::max<size_t>(plants, 1), CullPlant{});
     for (size_t i = 0; i < plants; ++i) {
         const Instance& inst = r.geometry.instances[i];
@@ -101,10 +110,13 @@ void createDrawLists(const Context& ctx, Renderer& r) {
     const VkDeviceSize listBytes = std::max<size_t>(plants, 1) * kViewLevels * sizeof(uint32_t);
     for (FrameSlot& frame : r.slots) {
         DrawListSlot& slot = frame.lists;
-        slot.commands = createBuffer(ctx, commandBytes, kStorage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
-                                     MemoryUse::Upload);
-        slot.instances = createBuffer(ctx, listBytes, kStorage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Device);
-        slot.cpuInstances = createBuffer(ctx, listBytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Upload);
+        for (DrawListBuffers* pass : {&slot.view, &slot.shadow}) {
+            pass->commands = createBuffer(ctx, commandBytes, kStorage | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT,
+                                          MemoryUse::Upload);
+            pass->instances = createBuffer(ctx, listBytes, kStorage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                           MemoryUse::Device);
+            pass->cpuInstances = createBuffer(ctx, listBytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, MemoryUse::Upload);
+        }
         writeDescriptors(ctx, d, slot);
     }
 }
@@ -112,8 +124,8 @@ void createDrawLists(const Context& ctx, Renderer& r) {
 void destroyDrawLists(const Context& ctx, Renderer& r) {
     DrawLists& d = r.lists;
     for (FrameSlot& frame : r.slots)
-        for (Buffer* b : {&frame.lists.commands, &frame.lists.instances, &frame.lists.cpuInstances})
-            destroyBuffer(ctx, *b);
+        for (DrawListBuffers* pass : {&frame.lists.view, &frame.lists.shadow})
+            for (Buffer* b : {&pass->commands, &pass->instances, &pass->cpuInstances}) destroyBuffer(ctx, *b);
     for (Buffer* b : {&d.plants, &d.meshes, &d.levels}) destroyBuffer(ctx, *b);
     if (d.descriptorPool) vkDestroyDescriptorPool(ctx.device, d.descriptorPool, nullptr);
     destroyStorageComputePipeline(ctx, d.setLayout, d.layout, d.pipeline);
@@ -122,12 +134,26 @@ void destroyDrawLists(const Context& ctx, Renderer& r) {
 
 namespace {
 
-void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const glm::mat4& viewProj, uint32_t height) {
+// The shadow casters' sweep in the CPU's choice: cull.comp's sweptVisible, the sphere at c moved
+// along d outside the frustum only if both ends are beyond one plane by its radius.
+bool sweptInFrustum(const glm::mat4& m, glm::vec3 c, float radius, glm::vec3 d) {
+    const glm::vec4 r0 = glm::row(m, 0), r1 = glm::row(m, 1), r2 = glm::row(m, 2), r3 = glm::row(m, 3);
+    const glm::vec4 planes[6] = {r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2};
+    for (const glm::vec4& p : planes) {
+        const float near = std::max(glm::dot(glm::vec3(p), c), glm::dot(glm::vec3(p), c + d)) + p.w;
+        if (near < -radius * glm::length(glm::vec3(p))) return false;
+    }
+    return true;
+}
+
+void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const PushConstants& push, uint32_t height) {
     DrawLists& d = r.lists;
     DrawListSlot& slot = frame.lists;
+    const glm::mat4& viewProj = push.viewProj;
     // The slot's previous frame is finished (acquireSlot): its commands may be written here.
-    std::memcpy(slot.commands.mapped, d.commandTemplate.data(),
-                d.commandTemplate.size() * sizeof(VkDrawIndexedIndirectCommand));
+    const size_t commandBytes = d.commandTemplate.size() * sizeof(VkDrawIndexedIndirectCommand);
+    std::memcpy(slot.view.commands.mapped, d.commandTemplate.data(), commandBytes);
+    if (r.shadows) std::memcpy(slot.shadow.commands.mapped, d.commandTemplate.data(), commandBytes);
     // Before: the previous frame's cull (the levels) must be done and visible, and this slot's
     // previous draws done reading its lists (write after read).
     VkMemoryBarrier2 before = {VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
@@ -147,7 +173,8 @@ void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const glm::m
     const CullConstants constants = {
         viewProj, float(height), r.options.draw.lodPixels,
         r.options.draw.lod == kLodAuto ? -1 : std::clamp(r.options.draw.lod, 0, kViewLevels - 1),
-        r.options.draw.cull ? 1u : 0u, plants};
+        r.options.draw.cull ? 1u : 0u, plants, r.shadows ? 1u : 0u, kShadowLevelShift, 0u,
+        shadowSweep(r, glm::vec3(push.sunDir))};
     vkCmdPushConstants(cmd, d.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
     vkCmdDispatch(cmd, (plants + FROND_CULL_GROUP_SIZE - 1) / FROND_CULL_GROUP_SIZE, 1, 1);
 
@@ -165,12 +192,16 @@ void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const glm::m
 }
 
 // The same choice on the CPU (engine/camera/view_choice.h); on the GPU path also the lists.
-void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const glm::mat4& viewProj, uint32_t height) {
+void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushConstants& push, uint32_t height) {
     DrawLists& d = r.lists;
     DrawListSlot& slot = frame.lists;
+    const glm::mat4& viewProj = push.viewProj;
     const bool lists = skinning == Skinning::Gpu;
-    auto* out = static_cast<uint32_t*>(slot.cpuInstances.mapped);
+    auto* out = static_cast<uint32_t*>(slot.view.cpuInstances.mapped);
+    auto* shadowOut = static_cast<uint32_t*>(slot.shadow.cpuInstances.mapped);
+    const glm::vec4 sweep = shadowSweep(r, glm::vec3(push.sunDir));
     std::fill(d.cpuCount.begin(), d.cpuCount.end(), 0u);
+    std::fill(d.shadowCount.begin(), d.shadowCount.end(), 0u);
     slot.cpuStats = {};
     for (size_t i = 0; i < r.geometry.instances.size(); ++i) {
         const Instance& inst = r.geometry.instances[i];
@@ -181,6 +212,16 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const glm::ma
             level = d.cpuLevel[i] = chooseLevel(d.meshError[inst.mesh], perMetre, d.cpuLevel[i], r.options.draw.lodPixels);
         } else {
             level = uint32_t(std::clamp(r.options.draw.lod, 0, kViewLevels - 1));
+        }
+        if (r.shadows) {  // as cull.comp: the sphere swept as far as its shadow may fall
+            const glm::vec3 drop = glm::vec3(sweep) * (2.0f * inst.sphere.w + sweep.w);
+            const bool casts = !r.options.draw.cull || sweptInFrustum(viewProj, centre, inst.sphere.w, drop);
+            const uint32_t coarser = std::min(level + kShadowLevelShift, uint32_t(kViewLevels - 1));
+            d.shadowDrawn[i] = casts ? coarser : kNoLevel;
+            if (casts && lists) {
+                const size_t key = size_t(inst.mesh) * kViewLevels + coarser;
+                shadowOut[d.firstInstance[key] + d.shadowCount[key]++] = inst.segmentBase;
+            }
         }
         const bool visible = !r.options.draw.cull || sphereInFrustum(viewProj, centre, inst.sphere.w);
         d.cpuDrawn[i] = visible ? level : kNoLevel;
@@ -199,18 +240,18 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const glm::ma
 
 void prepareDraws(VkCommandBuffer cmd, Renderer& r, FrameSlot& slot, Skinning skinning,
                   const PushConstants& constants, uint32_t height) {
-    const glm::mat4& viewProj = constants.viewProj;
     if (skinning == Skinning::Gpu && r.options.draw.gpuLists)
-        recordCull(cmd, r, slot, viewProj, height);
+        recordCull(cmd, r, slot, constants, height);
     else
-        chooseOnCpu(r, slot, skinning, viewProj, height);
+        chooseOnCpu(r, slot, skinning, constants, height);
+    recordShadowPass(cmd, r, slot, skinning, constants);
 }
 
 DrawStats drawStats(const Renderer& r, const FrameSlot& frame) {
     const DrawListSlot& slot = frame.lists;
     if (!slot.listedOnGpu) return slot.cpuStats;
     const DrawLists& d = r.lists;
-    const auto* commands = static_cast<const VkDrawIndexedIndirectCommand*>(slot.commands.mapped);
+    const auto* commands = static_cast<const VkDrawIndexedIndirectCommand*>(slot.view.commands.mapped);
     DrawStats stats;
     for (size_t m = 0; m < r.ranges.size(); ++m)
         for (size_t l = 0; l < size_t(kViewLevels); ++l) {

@@ -25,12 +25,15 @@ struct PushConstants;
 enum class Skinning;
 
 inline constexpr int kLodAuto = -1;  // DrawOptions::lod: chosen per plant
+inline constexpr int kShadowsAuto = -1;  // DrawOptions::shadows: on when the stage has a ground
 
 struct DrawOptions {
     int lod = kLodAuto;          // kLodAuto, or 0..3: every plant at that level (0: the mesh as made)
     bool cull = true;            // skip plants whose every-pose sphere is outside the frustum
     float lodPixels = kDefaultLodPixels;  // the screen-space error a level may make, pixels
     bool gpuLists = true;        // GPU path: cull.comp and indirect draws; false: chosen on the CPU
+    int shadows = kShadowsAuto;  // the sun's shadow map (engine/gpu/shadow.h): 0 off, 1 on, or
+                                 // kShadowsAuto; read once, by createRenderer
 };
 
 struct DrawStats {
@@ -38,11 +41,16 @@ struct DrawStats {
     uint64_t triangles = 0;  // drawn, all plants and levels
 };
 
-// Per frame in flight.
-struct DrawListSlot {
+// One pass's lists: the view's, or the shadow pass's casters (engine/gpu/shadow.h).
+struct DrawListBuffers {
     Buffer commands;      // mapped: VkDrawIndexedIndirectCommand per mesh, level and section
     Buffer instances;     // device-local: the instance lists cull.comp writes
     Buffer cpuInstances;  // mapped: the lists the CPU writes (GPU path with gpuLists off)
+};
+
+// Per frame in flight.
+struct DrawListSlot {
+    DrawListBuffers view, shadow;
     VkDescriptorSet descriptors = VK_NULL_HANDLE;
     bool listedOnGpu = false;  // its last frame's lists came from cull.comp (stats: commands)
     DrawStats cpuStats;        // else what the CPU chose
@@ -61,14 +69,19 @@ struct DrawLists {
     std::vector<uint32_t> cpuLevel;        // per instance: the CPU choice's hysteresis state
     std::vector<uint32_t> cpuDrawn;        // per instance: its level this frame, kNoLevel culled
     std::vector<uint32_t> cpuCount;        // per mesh * kViewLevels + level: instances listed
+    std::vector<uint32_t> shadowDrawn, shadowCount;  // the same for the shadow pass's casters
 };
+
+// Which lists a pass draws.
+enum class DrawPass { View, Shadow };
 
 // After the renderer's geometry and slots exist; allocates.
 void createDrawLists(const Context& ctx, Renderer& renderer);
 void destroyDrawLists(const Context& ctx, Renderer& renderer);
 
 // Chooses the frame's plants and levels for a target `height` pixels tall: records cull.comp's
-// dispatch and its barriers into `cmd` (GPU path, gpuLists), else chooses on the CPU. Outside
+// dispatch and its barriers into `cmd` (GPU path, gpuLists), else chooses on the CPU; with
+// shadows, also the casters, and then records the shadow pass (engine/gpu/shadow.h). Outside
 // any rendering, before recordDraws. No allocation.
 void prepareDraws(VkCommandBuffer cmd, Renderer& renderer, FrameSlot& slot, Skinning skinning,
                   const PushConstants& constants, uint32_t height);

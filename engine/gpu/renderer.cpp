@@ -8,13 +8,18 @@
 #include <cstring>
 
 #include "engine/gpu/scenery.h"
+#include "engine/gpu/shadow.h"
+#include "shaders/ground.frag.h"
 #include "shaders/scenery.frag.h"
 #include "shaders/scenery.vert.h"
 #include "shaders/sky.frag.h"
 #include "shaders/sky.vert.h"
 #include "shaders/plant.frag.h"
+#include "shaders/shadow.frag.h"
 #include "shaders/skin.vert.h"
+#include "shaders/skin_depth.vert.h"
 #include "shaders/static.vert.h"
+#include "shaders/static_depth.vert.h"
 
 namespace frond::gpu {
 
@@ -67,16 +72,16 @@ uint32_t defaultSamples(const Context& ctx) {
 
 namespace {
 
-// Set 0: the frame's segments; set 1: the material (engine/gpu/material.h).
+// Set 0: the frame's segments and shadow map (engine/gpu/shadow.h); set 1: the material
+// (engine/gpu/material.h).
 void createLayouts(const Context& ctx, Renderer& r) {
-    VkDescriptorSetLayoutBinding binding = {};
-    binding.binding = FROND_BINDING_SEGMENTS;
-    binding.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    binding.descriptorCount = 1;
-    binding.stageFlags = VK_SHADER_STAGE_VERTEX_BIT;
+    const VkDescriptorSetLayoutBinding bindings[3] = {
+        {FROND_BINDING_SEGMENTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+        {FROND_BINDING_SHADOW_MAP, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+        {FROND_BINDING_SHADOW, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
     VkDescriptorSetLayoutCreateInfo setInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    setInfo.bindingCount = 1;
-    setInfo.pBindings = &binding;
+    setInfo.bindingCount = 3;
+    setInfo.pBindings = bindings;
     VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &setInfo, nullptr, &r.setLayout));
 
     createMaterialLayout(ctx, r.materials);
@@ -137,12 +142,21 @@ struct ShaderCode {
     size_t bytes;
 };
 
+// Behind: drawn only where nothing else was (the sky): depth less-or-equal, no depth write.
+// Depth: the shadow pass (engine/gpu/shadow.h): no colour, one sample, a slope-scaled depth bias.
+enum class PipelineKind { Opaque, Behind, Depth };
+
+// The shadow map's depth bias: a texel's depth plus twice the surface's slope in it, so that a
+// surface at a grazing angle to the sun does not shadow itself where its depth rounds below
+// the texel's (acne). Both in depth units (the slope per texel is the rasteriser's).
+constexpr float kShadowBiasConstant = 4.0f, kShadowBiasSlope = 2.0f;
+
 // The plants' pipelines (skin or static vertex shader) and the scenery's (triangles or lines):
 // one layout, the same depth test and dynamic state.
-// `behind`: drawn only where nothing else was (the sky): depth less-or-equal, no depth write.
 VkPipeline createPipeline(const Context& ctx, const Renderer& r, ShaderCode vertCode, ShaderCode fragCode,
                           const VkPipelineVertexInputStateCreateInfo& vertexInput, VkPrimitiveTopology topology,
-                          bool behind = false) {
+                          PipelineKind kind = PipelineKind::Opaque) {
+    const bool behind = kind == PipelineKind::Behind, depthOnly = kind == PipelineKind::Depth;
     VkShaderModule vert = createShader(ctx, vertCode.code, vertCode.bytes);
     VkShaderModule frag = createShader(ctx, fragCode.code, fragCode.bytes);
 
@@ -171,9 +185,14 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, ShaderCode vert
     // in Vulkan's framebuffer coordinates.
     raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     raster.lineWidth = 1.0f;
+    if (depthOnly) {
+        raster.depthBiasEnable = VK_TRUE;
+        raster.depthBiasConstantFactor = kShadowBiasConstant;
+        raster.depthBiasSlopeFactor = kShadowBiasSlope;
+    }
     VkPipelineMultisampleStateCreateInfo multisample = {
         VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    multisample.rasterizationSamples = r.samples;
+    multisample.rasterizationSamples = depthOnly ? VK_SAMPLE_COUNT_1_BIT : r.samples;
     VkPipelineDepthStencilStateCreateInfo depth = {
         VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     depth.depthTestEnable = VK_TRUE;
@@ -183,7 +202,7 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, ShaderCode vert
     blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
     VkPipelineColorBlendStateCreateInfo blend = {VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    blend.attachmentCount = 1;
+    blend.attachmentCount = depthOnly ? 0 : 1;
     blend.pAttachments = &blendAttachment;
     // Cull mode is core dynamic state in Vulkan 1.3: one pipeline serves every material.
     const VkDynamicState dynamicStates[3] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
@@ -193,7 +212,7 @@ VkPipeline createPipeline(const Context& ctx, const Renderer& r, ShaderCode vert
     dynamic.pDynamicStates = dynamicStates;
 
     VkPipelineRenderingCreateInfo rendering = {VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    rendering.colorAttachmentCount = 1;
+    rendering.colorAttachmentCount = depthOnly ? 0 : 1;
     rendering.pColorAttachmentFormats = &r.options.colorFormat;
     rendering.depthAttachmentFormat = kDepthFormat;
 
@@ -370,8 +389,9 @@ void destroySlot(const Context& ctx, FrameSlot& slot) {
 
 // Refuses (OutOfMemory) a renderer whose buffers and images would not fit in the device's
 // memory, before any is allocated: per frame in flight the segment matrices, the CPU path's
-// skinned vertices, the draw lists (two lists of 4 levels per plant) and the images (colour and
-// depth at r.samples, the resolved image and its readback); once, the rest mesh (positions,
+// skinned vertices, the draw lists (two lists of 4 levels per plant, for the view and for the
+// shadow pass) and the images (colour and depth at r.samples, the resolved image and its
+// readback, the shadow map); once, the rest mesh (positions,
 // normals, tags and colours, uvs: 40 bytes a vertex) and its indices.
 void requireRendererMemory(const Context& ctx, const Renderer& r) {
     const Geometry& g = r.geometry;
@@ -384,8 +404,9 @@ void requireRendererMemory(const Context& ctx, const Renderer& r) {
     }
     const uint64_t pixels = uint64_t(r.options.size.width) * r.options.size.height;
     const uint64_t samples = uint64_t(r.samples);
-    uint64_t slot = uint64_t(g.segmentCount) * sizeof(SegmentMatrix) + g.instances.size() * 2 * kViewLevels * 4 +
+    uint64_t slot = uint64_t(g.segmentCount) * sizeof(SegmentMatrix) + g.instances.size() * 4 * kViewLevels * 4 +
                     pixels * 4 * samples * (samples > 1 ? 2 : 1);
+    if (r.shadows) slot += uint64_t(kShadowMapSize) * kShadowMapSize * 4;
     if (r.options.cpuPath) slot += worldVertices * 2 * sizeof(glm::vec3);
     if (r.options.offscreen) slot += pixels * 4 * (r.options.readback ? 2 : 1);
     const uint64_t total = slot * r.options.framesInFlight + vertices * 40 + indices * 4;
@@ -422,6 +443,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     r.options = options;
     r.geometry = std::move(geometry);
     r.samples = pickSamples(ctx, options.samples == 0 ? defaultSamples(ctx) : options.samples);
+    r.shadows = shadowsWanted(options.draw, r.geometry);
     requireRendererMemory(ctx, r);
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -429,11 +451,13 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     poolInfo.queueFamilyIndex = ctx.queueFamily;
     VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &r.pool));
 
-    VkDescriptorPoolSize poolSize = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, options.framesInFlight};
+    const VkDescriptorPoolSize poolSizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, options.framesInFlight},
+                                               {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, options.framesInFlight},
+                                               {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, options.framesInFlight}};
     VkDescriptorPoolCreateInfo dpInfo = {VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dpInfo.maxSets = options.framesInFlight;
-    dpInfo.poolSizeCount = 1;
-    dpInfo.pPoolSizes = &poolSize;
+    dpInfo.poolSizeCount = 3;
+    dpInfo.pPoolSizes = poolSizes;
     VK_CHECK(vkCreateDescriptorPool(ctx.device, &dpInfo, nullptr, &r.descriptorPool));
 
     createLayouts(ctx, r);
@@ -449,7 +473,14 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
                                     VK_PRIMITIVE_TOPOLOGY_LINE_LIST);
     const VkPipelineVertexInputStateCreateInfo noVertices = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     r.sky = createPipeline(ctx, r, {sky_vert, sizeof(sky_vert)}, {sky_frag, sizeof(sky_frag)}, noVertices,
-                           VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true);
+                           VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, PipelineKind::Behind);
+    r.ground = createPipeline(ctx, r, sceneryVert, {ground_frag, sizeof(ground_frag)}, sceneryInputState(),
+                              VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST);
+    const ShaderCode shadowFrag{shadow_frag, sizeof(shadow_frag)};
+    r.shadowSkin = createPipeline(ctx, r, {skin_depth_vert, sizeof(skin_depth_vert)}, shadowFrag,
+                                  vertexInputState(true), VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, PipelineKind::Depth);
+    r.shadowStatic = createPipeline(ctx, r, {static_depth_vert, sizeof(static_depth_vert)}, shadowFrag,
+                                    vertexInputState(false), VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, PipelineKind::Depth);
     createMaterials(ctx, r.pool, r.geometry.textures, r.geometry.materials, r.materials);
     r.geometry.textures.clear();  // their pixels belong to the caller and are on the GPU now
     uploadGeometry(ctx, r);
@@ -472,6 +503,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     }
     createDrawLists(ctx, r);
     createScenery(ctx, r);
+    createShadows(ctx, r);
     return r;
 }
 
@@ -480,6 +512,7 @@ void destroyRenderer(const Context& ctx, Renderer& r) {
     destroySimPass(ctx, r.sim);
     destroyDrawLists(ctx, r);
     destroyScenery(ctx, r);
+    destroyShadows(ctx, r);
     for (FrameSlot& slot : r.slots) destroySlot(ctx, slot);
     if (r.timestamps) vkDestroyQueryPool(ctx.device, r.timestamps, nullptr);
     for (Buffer* b : {&r.restPositions, &r.restNormals, &r.attributes, &r.indices,
@@ -491,6 +524,7 @@ void destroyRenderer(const Context& ctx, Renderer& r) {
     vkDestroyPipeline(ctx.device, r.sceneryTriangles, nullptr);
     vkDestroyPipeline(ctx.device, r.sceneryLines, nullptr);
     vkDestroyPipeline(ctx.device, r.sky, nullptr);
+    for (VkPipeline p : {r.ground, r.shadowSkin, r.shadowStatic}) vkDestroyPipeline(ctx.device, p, nullptr);
     vkDestroyPipelineLayout(ctx.device, r.pipelineLayout, nullptr);
     vkDestroyDescriptorSetLayout(ctx.device, r.setLayout, nullptr);
     vkDestroyDescriptorPool(ctx.device, r.descriptorPool, nullptr);
@@ -550,9 +584,10 @@ void placeStatic(const Context& ctx, Renderer& r, std::span<const glm::vec3> wor
 }
 
 void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, Skinning skinning,
-                 const PushConstants& constants) {
-    const bool gpu = skinning == Skinning::Gpu;
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, gpu ? r.skinPipeline : r.staticPipeline);
+                 const PushConstants& constants, DrawPass pass) {
+    const bool gpu = skinning == Skinning::Gpu, shadow = pass == DrawPass::Shadow;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                      shadow ? (gpu ? r.shadowSkin : r.shadowStatic) : gpu ? r.skinPipeline : r.staticPipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.pipelineLayout, 0, 1,
                             &slot.descriptors, 0, nullptr);
     vkCmdPushConstants(cmd, r.pipelineLayout,
@@ -564,6 +599,9 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
         if (material != bound) bindMaterial(cmd, r.pipelineLayout, r.materials, bound = material);
     };
     const DrawLists& lists = r.lists;
+    const DrawListBuffers& passLists = shadow ? slot.lists.shadow : slot.lists.view;
+    const std::vector<uint32_t>& cpuCount = shadow ? lists.shadowCount : lists.cpuCount;
+    const std::vector<uint32_t>& cpuDrawn = shadow ? lists.shadowDrawn : lists.cpuDrawn;
     if (gpu) {
         // Binding 3, the per-instance segment bases, is bound at each mesh level's list.
         const VkBuffer buffers[4] = {r.restPositions.buffer, r.restNormals.buffer, r.attributes.buffer,
@@ -572,12 +610,12 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
         static_assert(FROND_VERTEX_BINDING_UV == 4);
         vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
         vkCmdBindVertexBuffers(cmd, FROND_VERTEX_BINDING_UV, 1, &buffers[3], &offsets[3]);
-        const Buffer& list = slot.lists.listedOnGpu ? slot.lists.instances : slot.lists.cpuInstances;
+        const Buffer& list = slot.lists.listedOnGpu ? passLists.instances : passLists.cpuInstances;
         for (size_t m = 0; m < r.ranges.size(); ++m) {
             const MeshRange& range = r.ranges[m];
             for (size_t l = 0; l < size_t(kViewLevels); ++l) {
                 const size_t key = m * kViewLevels + l;
-                const uint32_t count = slot.lists.listedOnGpu ? 1 : lists.cpuCount[key];
+                const uint32_t count = slot.lists.listedOnGpu ? 1 : cpuCount[key];
                 if (range.instanceCount == 0 || count == 0) continue;
                 const VkDeviceSize at = VkDeviceSize(lists.firstInstance[key]) * sizeof(uint32_t);
                 vkCmdBindVertexBuffers(cmd, 3, 1, &list.buffer, &at);
@@ -586,7 +624,7 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
                     const MeshSection& s = r.sections[level.firstSection + k];
                     bind(s.material);
                     if (slot.lists.listedOnGpu)
-                        vkCmdDrawIndexedIndirect(cmd, slot.lists.commands.buffer,
+                        vkCmdDrawIndexedIndirect(cmd, passLists.commands.buffer,
                                                  VkDeviceSize(lists.firstCommand[key] + k) *
                                                      sizeof(VkDrawIndexedIndirectCommand),
                                                  1, sizeof(VkDrawIndexedIndirectCommand));
@@ -602,7 +640,7 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
     const Buffer& world = skinning == Skinning::Cpu ? slot.skinned : r.placedVertices;
     const VkDeviceSize normalsAt = VkDeviceSize(r.worldVertexCount) * sizeof(glm::vec3);
     for (size_t i = 0; i < r.geometry.instances.size(); ++i) {
-        if (lists.cpuDrawn[i] == kNoLevel) continue;
+        if (cpuDrawn[i] == kNoLevel) continue;
         const MeshRange& m = r.ranges[r.geometry.instances[i].mesh];
         const VkDeviceSize at = VkDeviceSize(r.instanceVertex[i]) * sizeof(glm::vec3);
         const VkBuffer buffers[3] = {world.buffer, world.buffer, r.attributes.buffer};
@@ -611,7 +649,7 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
         vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
         const VkDeviceSize uvOffset = VkDeviceSize(m.vertexOffset) * sizeof(glm::vec2);
         vkCmdBindVertexBuffers(cmd, FROND_VERTEX_BINDING_UV, 1, &r.uvs.buffer, &uvOffset);
-        const LevelRange& level = m.levels[lists.cpuDrawn[i]];
+        const LevelRange& level = m.levels[cpuDrawn[i]];
         for (uint32_t k = 0; k < level.sectionCount; ++k) {
             const MeshSection& s = r.sections[level.firstSection + k];
             bind(s.material);
@@ -664,6 +702,10 @@ void beginSlotRendering(VkCommandBuffer cmd, const Renderer& r, const FrameSlot&
     rendering.pColorAttachments = &color;
     rendering.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &rendering);
+    setFullViewport(cmd, extent);
+}
+
+void setFullViewport(VkCommandBuffer cmd, VkExtent2D extent) {
     const VkViewport viewport = {0, 0, float(extent.width), float(extent.height), 0, 1};
     const VkRect2D scissor = {{0, 0}, extent};
     vkCmdSetViewport(cmd, 0, 1, &viewport);

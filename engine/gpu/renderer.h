@@ -108,6 +108,8 @@ struct FrameSlot {
     DrawListSlot lists;         // what the frame draws (engine/gpu/draw_list.h)
     Buffer scenery;             // mapped: the frame's scenery vertices (engine/gpu/scenery.h)
     uint32_t sceneryTriangles = 0, sceneryLines = 0;  // vertices of each to draw
+    Image shadowMap;            // the sun's depth (engine/gpu/shadow.h); 1x1 without shadows
+    Buffer shadowConstants;     // mapped: ShadowConstants, read by the frame's fragment shaders
 };
 
 // A level of detail of a mesh as uploaded: its sections in Renderer::sections.
@@ -140,6 +142,12 @@ struct Renderer {
     VkPipeline skinPipeline = VK_NULL_HANDLE, staticPipeline = VK_NULL_HANDLE;
     VkPipeline sceneryTriangles = VK_NULL_HANDLE, sceneryLines = VK_NULL_HANDLE;  // scenery.h
     VkPipeline sky = VK_NULL_HANDLE;  // shaders/sky.vert: behind a stage with a ground
+    VkPipeline ground = VK_NULL_HANDLE;  // the ground receiving shadows (shaders/ground.frag)
+    VkPipeline shadowSkin = VK_NULL_HANDLE, shadowStatic = VK_NULL_HANDLE;  // depth only, the sun's view
+    bool shadows = false;             // shadowsWanted at creation (engine/gpu/shadow.h)
+    glm::vec4 shadowBounds{0.0f};     // the sphere the shadow map covers (centre, radius)
+    float groundRelief = 0.0f;        // the ground's highest point above its lowest, m
+    VkSampler shadowSampler = VK_NULL_HANDLE;
     Buffer restPositions, restNormals, attributes, indices, instanceBases, uvs;
     Buffer groundVertices, groundIndices;  // engine/gpu/scenery.h draws them; empty without a ground
     Materials materials;
@@ -194,8 +202,9 @@ void placeStatic(const Context& ctx, Renderer& renderer, std::span<const glm::ve
 
 // Records the draws of the field with the given path as prepareDraws (engine/gpu/draw_list.h)
 // chose them for this frame, inside a rendering the caller began, with viewport and scissor set.
+// DrawPass::Shadow: the casters, depth only (engine/gpu/shadow.h's pass).
 void recordDraws(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot,
-                 Skinning skinning, const PushConstants& constants);
+                 Skinning skinning, const PushConstants& constants, DrawPass pass = DrawPass::View);
 
 // Offscreen: begins the slot's command buffer, draws, resolves, copies to the readback buffer
 // (if options.readback), and submits.
@@ -206,6 +215,8 @@ void submitFrame(const Context& ctx, Renderer& renderer, FrameSlot& slot, Skinni
 // clears colour and depth; resolves into `target` when multisampled, else draws into it.
 void beginSlotRendering(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot,
                         VkImageView target, VkExtent2D extent);
+// The dynamic viewport and scissor over the whole of `extent`.
+void setFullViewport(VkCommandBuffer cmd, VkExtent2D extent);
 
 // GPU milliseconds of the slot's last finished frame (timestamp queries); negative when the
 // device has no timestamps or the slot was never submitted.

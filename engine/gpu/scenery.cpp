@@ -17,7 +17,8 @@ void recordScenery(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot
         vkCmdBindVertexBuffers(cmd, 0, 1, &r.groundVertices.buffer, &zero);
         vkCmdBindIndexBuffer(cmd, r.groundIndices.buffer, 0, VK_INDEX_TYPE_UINT32);
         vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.sceneryTriangles);
+        // shaders/ground.frag reads the frame's shadow map through set 0, which recordDraws bound.
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, r.ground);
         vkCmdPushConstants(cmd, r.pipelineLayout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof(PushConstants), &constants);
         vkCmdDrawIndexed(cmd, uint32_t(r.geometry.groundIndices.size()), 1, 0, 0, 0);

@@ -229,7 +229,7 @@ namespace {
 bool readRender(Reader& r, const json& j, Scene& scene) {
     const std::string p = "render";
     RenderDef& d = scene.render;
-    if (!(r.object(j, p, {"width", "height", "frames", "fps", "samples", "lod", "lod_pixels", "cull"}) &&
+    if (!(r.object(j, p, {"width", "height", "frames", "fps", "samples", "lod", "lod_pixels", "cull", "shadows"}) &&
           r.integer(j, "width", p, d.width, 1, kMaxImageSide) &&
           r.integer(j, "height", p, d.height, 1, kMaxImageSide) &&
           r.integer(j, "frames", p, d.frames, 1, kMaxFrames) &&
@@ -239,6 +239,11 @@ bool readRender(Reader& r, const json& j, Scene& scene) {
     if (j.contains("cull")) {
         if (!j["cull"].is_boolean()) return r.fail(p + ".cull", "expected true or false, got " + brief(j["cull"]));
         d.cull = j["cull"].get<bool>();
+    }
+    if (j.contains("shadows")) {
+        if (!j["shadows"].is_boolean())
+            return r.fail(p + ".shadows", "expected true or false, got " + brief(j["shadows"]));
+        d.shadows = j["shadows"].get<bool>() ? 1 : 0;
     }
     if (j.contains("lod")) {
         const json& l = j["lod"];

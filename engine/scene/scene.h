@@ -38,6 +38,7 @@ struct RenderDef {
                       // the meshes as made) to 3 (every plant at that level); engine/gpu/draw_list.h
     float lodPixels = 1.0f;  // auto: the deviation a level may project to, pixels
     bool cull = true;        // plants wholly outside the view are not drawn
+    int shadows = -1;        // the sun's shadow map: 1 on, 0 off, -1 on with a ground (gpu::kShadowsAuto)
 };
 
 // How a field's plants are set out: a jittered grid, or a blue-noise scatter (Poisson-disk:

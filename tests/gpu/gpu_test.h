@@ -39,12 +39,20 @@ protected:
     ImageRgba renderView(const Stage& stage, VkExtent2D size, gpu::Skinning skinning, uint32_t samples,
                          const gpu::DrawOptions& options, const glm::mat4& viewProj,
                          gpu::DrawStats* stats = nullptr) {
+        return renderGeometry(stage, gpu::stageGeometry(stage), size, skinning, samples, options, viewProj, {}, stats);
+    }
+
+    // The same of `geometry` (the stage's, or built from it) posed by the stage's matrices, lit
+    // by `lighting`.
+    ImageRgba renderGeometry(const Stage& stage, gpu::Geometry geometry, VkExtent2D size, gpu::Skinning skinning,
+                             uint32_t samples, const gpu::DrawOptions& options, const glm::mat4& viewProj,
+                             const gpu::Lighting& lighting, gpu::DrawStats* stats = nullptr) {
         gpu::RendererOptions ro;
         ro.size = size;
         ro.samples = samples;
         ro.framesInFlight = 1;
         ro.draw = options;
-        gpu::Renderer renderer = gpu::createRenderer(ctx, ro, gpu::stageGeometry(stage));
+        gpu::Renderer renderer = gpu::createRenderer(ctx, ro, std::move(geometry));
         gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderer, 0);
         if (skinning == gpu::Skinning::Static) {
             std::vector<glm::vec3> world(2 * size_t(renderer.worldVertexCount));
@@ -56,7 +64,7 @@ protected:
         if (skinning == gpu::Skinning::Cpu)
             app::skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), stage.matrices, &pool);
         gpu::writeSegments(renderer, slot, stage.matrices);
-        gpu::submitFrame(ctx, renderer, slot, skinning, gpu::makePushConstants(viewProj));
+        gpu::submitFrame(ctx, renderer, slot, skinning, gpu::makePushConstants(viewProj, lighting));
         gpu::acquireSlot(ctx, renderer, 0);
         const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);
         ImageRgba image{size.width, size.height, {pixels.begin(), pixels.end()}};
