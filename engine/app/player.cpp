@@ -43,6 +43,9 @@ int prepareComputeFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot
     const int cap = std::min(p.maxSteps, int(renderer.sim.maxSteps));
     const int steps = seconds > 0.0 ? takeFixedSteps(stage, seconds, cap) : 0;
     const std::span<glm::vec4> winds = gpu::prepareSimFrame(renderer.sim, slotIndex, uint32_t(steps));
+    // The field's law follows the wind's direction, which the viewer may have turned since the
+    // pass last read the stage (setStageWind): the device samples it as plantWind does.
+    renderer.sim.fieldLaw = stage.motion.fieldLaw;
     if (!writePlantWinds(stage, steps, winds)) {
         gpu::prepareSimFrame(renderer.sim, slotIndex, 0);
         return 0;
