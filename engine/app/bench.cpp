@@ -47,6 +47,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     const std::string error = player.stage.motion.error;
     const VkSampleCountFlagBits samples = renderer.samples;
     const bool computePass = renderer.sim.pipeline != VK_NULL_HANDLE;
+    const bool shadows = renderer.shadows;
     gpu::finishFrames(ctx, renderer);
     const gpu::DrawStats drawn = gpu::drawStats(renderer, renderer.slots[size_t(total - 1) % renderer.slots.size()]);
     gpu::destroyRenderer(ctx, renderer);
@@ -81,6 +82,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.samples = uint32_t(samples);
     p.lod = scene.render.lod;
     p.cull = scene.render.cull;
+    p.shadows = shadows;
     p.plantsDrawn = drawn.plants;
     p.trianglesDrawn = drawn.triangles;
     return p;
@@ -179,6 +181,7 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
         s.samples = runs.front().samples;
         s.lod = runs.front().lod;
         s.cull = runs.front().cull;
+        s.shadows = runs.front().shadows;
         s.plantsDrawn = runs.front().plantsDrawn;
         s.trianglesDrawn = runs.front().trianglesDrawn;
     }

@@ -24,6 +24,7 @@ struct PathFigures {
     uint32_t samples = 0;  // MSAA samples per pixel the renderer used
     int lod = -1;          // render.lod (-1 auto)
     bool cull = true;
+    bool shadows = false;  // the renderer drew the sun's shadow map (render.shadows, --shadows)
     uint32_t plantsDrawn = 0;     // in the last frame (the camera does not move)
     uint64_t trianglesDrawn = 0;  // likewise, every plant's level of detail counted
     std::string error;  // why the motion model stopped during the run; empty if it did not
@@ -42,6 +43,7 @@ struct PathSpread {
     uint32_t samples = 0;
     int lod = -1;
     bool cull = true;
+    bool shadows = false;
     uint32_t plantsDrawn = 0;     // the first repeat's
     uint64_t trianglesDrawn = 0;
     int repeats = 0;

@@ -285,6 +285,9 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
     } else if (!windFlagsGiven(f)) {
         scene.wind = defaultBreeze(scene.wind);
     }
+    if (!f.model.empty() && !scene.field.species.empty())
+        return Error{"--model " + f.model + ": the scene " + f.scene +
+                     " mixes species (field.species), each with its own plant; drop --model or the species"};
     if (!f.model.empty()) scene.model.file = f.model;
     if (f.frames != 0) scene.render.frames = f.frames;
     if (f.fps != 0.0f) scene.render.fps = f.fps;

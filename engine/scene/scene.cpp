@@ -409,6 +409,10 @@ bool readSpeciesList(Reader& r, const json& j, Scene& scene, const std::string& 
     if (j.contains("layout") && f.layout != FieldLayout::Scatter)
         return r.fail("field.layout", "field.species mixes a scatter only (set field.layout to \"scatter\" or leave it out)");
     f.layout = FieldLayout::Scatter;
+    // Each species has its own variants; a field-wide count would be ignored, so it is refused.
+    if (j.contains("variants"))
+        return r.fail("field.variants", "field.species sets each species' own variants (field.species[i].variants); "
+                                        "remove field.variants");
     double sum = 0.0;
     std::string weights;
     for (size_t i = 0; i < list.size(); ++i) {

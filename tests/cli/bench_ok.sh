@@ -23,7 +23,7 @@ for run in doc["runs"]:
     assert run["vertices"] > 0 and run["segments"] > 0
     for path in ("gpu", "cpu", "static"):
         p = run[path]
-        for key in figures + ("samples", "lod", "cull", "plants_drawn", "triangles_drawn", "repeats", "spread"):
+        for key in figures + ("samples", "lod", "cull", "shadows", "plants_drawn", "triangles_drawn", "repeats", "spread"):
             assert key in p, f"{path} lacks {key}"
         assert p["fps"] > 0, f"{path} fps {p['fps']}"
         assert p["repeats"] == 2, p["repeats"]
@@ -31,6 +31,7 @@ for run in doc["runs"]:
         assert p["samples"] in (1, 2, 4), p["samples"]
         assert p["app_cpu_ms"] >= 0, p["app_cpu_ms"]
         assert p["lod"] == "auto" and p["cull"] is True, (p["lod"], p["cull"])
+        assert p["shadows"] is False, p["shadows"]  # the default scene has no ground to shadow
         assert p["plants_drawn"] == run["plants"], p["plants_drawn"]  # the default camera frames them all
         assert p["triangles_drawn"] > 0, p["triangles_drawn"]
         for key in figures:
@@ -97,4 +98,15 @@ for path in ("gpu", "cpu", "static"):
     assert coarse[path]["triangles_drawn"] < off[path]["triangles_drawn"], (path, coarse[path], off[path])
 assert off["gpu"]["triangles_drawn"] == off["cpu"]["triangles_drawn"] == off["static"]["triangles_drawn"]
 print("ok: --lod and --cull reach every path")
+PY
+# --shadows reaches the JSON: asked for on, every path reports the shadow map drawn (the default
+# scene above, without a ground, reports none).
+FROND_VALIDATION=1 "$frond" bench --plants 1 --frames 2 --warmup 0 --size 64x48 --repeats 1 --samples 1 \
+  --shadows on --json "$work/shadows.json" >/dev/null
+python3 - "$work/shadows.json" <<'PY'
+import json, sys
+run = json.load(open(sys.argv[1]))["runs"][0]
+for path in ("gpu", "cpu", "static"):
+    assert run[path]["shadows"] is True, (path, run[path]["shadows"])
+print("ok: --shadows on is reported on every path")
 PY

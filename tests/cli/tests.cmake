@@ -78,6 +78,8 @@ frond_bad_input(scene_species_model_missing 2 "field.species[1].model.file: no s
 frond_bad_input(scene_species_scale_backwards 2 "field.species[0].scale: expected [lo, hi] with 0 < lo <= hi <= 100, got [1.2,0.8]" render --scene ${CLI_DIR}/data/species_scale_backwards.json)
 frond_bad_input(scene_species_scale_zero 2 "field.species[0].scale: expected [lo, hi] with 0 < lo" render --scene ${CLI_DIR}/data/species_scale_zero.json)
 frond_bad_input(scene_species_on_grid 2 "field.layout: field.species mixes a scatter only" render --scene ${CLI_DIR}/data/species_on_grid.json)
+frond_bad_input(scene_species_field_variants 2 "field.variants: field.species sets each species' own variants" render --scene ${CLI_DIR}/data/species_field_variants.json)
+frond_bad_input(scene_species_with_model 2 "mixes species (field.species), each with its own plant" render --scene ${CLI_DIR}/data/species_mixed.json --model ${PROJECT_SOURCE_DIR}/plants/herb.lsys)
 frond_bad_input(scene_field_density_missing 2 "no-such-density.png: cannot read density map: no such file" render --scene ${CLI_DIR}/data/density_missing.json)
 frond_bad_input(scene_field_density_corrupt 2 "malformed.json: density map: not a PNG" render --scene ${CLI_DIR}/data/density_corrupt.json)
 frond_bad_input(scene_field_density_black 2 "black everywhere" render --scene ${CLI_DIR}/data/density_black.json)
