@@ -30,4 +30,23 @@ private:
     std::string error_;
 };
 
+// A step that yields nothing but can fail. The one convention for "done or why not" across the
+// engine: `Status s = f(); if (!s) return Error{s.error()};` (Result<bool> and std::optional<Error>
+// were both used for this before; neither is).
+template <>
+class Result<void> {
+public:
+    Result() = default;
+    Result(Error error) : failed_(true), error_(std::move(error.message)) {}
+
+    explicit operator bool() const { return !failed_; }
+    const std::string& error() const { return error_; }
+
+private:
+    bool failed_ = false;
+    std::string error_;
+};
+
+using Status = Result<void>;
+
 }  // namespace frond
