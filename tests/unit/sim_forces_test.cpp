@@ -255,7 +255,7 @@ TEST_P(SimForces, RainIsTheSameForTheSameSeed) {
 TEST_P(SimForces, HundredThousandStepsOfHeavyRainStayFiniteAndBounded) {
     ForcesDef forces;
     forces.rain = {5000.0f, 0.5f, 3};
-    const SimState st = runTo(forces, 100000 * double(defaultSimDef().dt));
+    const SimState st = runTo(forces, test::kLongRunSteps * double(defaultSimDef().dt));
     for (size_t s = 1; s < st.parent.size(); ++s) {
         for (int a = 0; a < 3; ++a) ASSERT_TRUE(std::isfinite(st.shown[s][a])) << "segment " << s;
         ASSERT_LE(glm::length(segmentTipPosition(st, int(s))), 1.0f) << "segment " << s;  // the plant is 0.4 m tall

@@ -131,7 +131,7 @@ TEST_P(MotionRandomWind, HundredThousandStepsStayFiniteUnitAndBounded) {
     float lowestTip = 1e9f;
     bool finite = true, unit = true;
     PlantStepper step = test::stepper(state);
-    for (int i = 1; i <= 100000; ++i) {
+    for (int i = 1; i <= test::kLongRunSteps; ++i) {
         ASSERT_TRUE(step.step(sampleWind(wind, i * static_cast<double>(def.dt)), def.dt));
         if (i % 100 != 0) continue;
         for (const glm::quat& q : state.local) {

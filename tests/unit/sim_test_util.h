@@ -26,6 +26,18 @@
 
 namespace frond::test {
 
+// The length of the long stability runs (rain, the random walk): 100,000 steps, a tenth of that
+// under AddressSanitizer. A step costs about 15 times as much there (the two rain runs took 567 s
+// of the sanitizer suite's 960 s of test time); the sanitizers look for memory and undefined-
+// behaviour faults in the code a run executes, and a tenth of the run executes the same step,
+// rain and random-walk code. The full length, and the bounds after it, are held by the release
+// suite, which runs every one of these tests too.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr int kLongRunSteps = 10000;
+#else
+inline constexpr int kLongRunSteps = 100000;
+#endif
+
 // The CPU paths every behaviour test of the motion model runs on: a suite derived from
 // OnEveryCpuPath and instantiated with FROND_ON_EVERY_CPU_PATH runs each of its tests once per
 // path, and the helpers below (settleUnder, stepper, PathStepper, tracePath, StageStepper) step
