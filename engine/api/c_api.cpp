@@ -105,6 +105,7 @@ const char* frond_status_name(frond_status status) {
         case FROND_ERROR_MOTION_STOPPED: return "FROND_ERROR_MOTION_STOPPED";
         case FROND_ERROR_BUFFER_TOO_SMALL: return "FROND_ERROR_BUFFER_TOO_SMALL";
         case FROND_ERROR_INTERNAL: return "FROND_ERROR_INTERNAL";
+        case FROND_ERROR_SYSTEM: return "FROND_ERROR_SYSTEM";
     }
     return "(not a frond_status)";
 }

@@ -9,8 +9,9 @@
 #include <new>
 
 #include "engine/api/convert.h"
+#include "engine/api/field_impl.h"
+#include "engine/api/guard.h"
 #include "engine/app/trace_files.h"
-#include "engine/base/memory.h"
 #include "engine/stage/stage.h"
 
 namespace frond::api {
@@ -18,31 +19,6 @@ namespace frond::api {
 namespace {
 
 Error invalid(std::string message) { return Error{ErrorCode::InvalidArgument, std::move(message)}; }
-
-// The Error of an exception thrown below the API.
-Error caught(std::exception_ptr thrown) {
-    try {
-        std::rethrow_exception(thrown);
-    } catch (const OutOfMemory& e) {
-        return Error{ErrorCode::OutOfMemory, e.what()};
-    } catch (const std::bad_alloc&) {
-        return Error{ErrorCode::OutOfMemory, "out of memory"};
-    } catch (const std::exception& e) {
-        return Error{ErrorCode::Internal, std::string("internal error: ") + e.what()};
-    } catch (...) {
-        return Error{ErrorCode::Internal, "internal error: an unknown exception"};
-    }
-}
-
-// Runs `body`, turning anything it throws into an Error of the Expected it returns.
-template <class F>
-auto guarded(F&& body) -> decltype(body()) {
-    try {
-        return body();
-    } catch (...) {
-        return caught(std::current_exception());
-    }
-}
 
 Error outOfRange(const char* what, size_t index, size_t count) {
     return invalid(std::string(what) + ": " + std::to_string(index) + " is past the field's " +
@@ -68,12 +44,6 @@ FieldDesc defaultFieldDesc() {
     d.scalar = scene.sim == SimPath::Scalar;
     return d;
 }
-
-struct Field::Impl {
-    Scene scene;
-    Stage stage;
-    int64_t windSince = 0;  // the step from which the wind last set blows (sample's wind)
-};
 
 Field::Field(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Field::Field(Field&&) noexcept = default;

@@ -164,10 +164,20 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
         poseStage(p.stage, p.pose, p.time);
     }
     const Clock::time_point t1 = Clock::now();
-    if (p.skinning == gpu::Skinning::Cpu)
-        skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), p.stage.matrices, pool);
-    else if (!written)
-        gpu::writeSegments(renderer, slot, p.stage.matrices);
+    // A renderer that does not fit the stage (built before it was re-cut, or without the CPU
+    // path's buffers) stops the motion with the reason, as a refused step does.
+    Status drawn;
+    if (p.skinning == gpu::Skinning::Cpu) {
+        Result<gpu::CpuSkinTarget> target = gpu::cpuSkinTarget(renderer, slot);
+        if (target) skinOnCpu(renderer, *target, p.stage.matrices, pool);
+        else drawn = Error{target.error()};
+    } else if (!written) {
+        drawn = gpu::writeSegments(renderer, slot, p.stage.matrices);
+    }
+    if (!drawn) {
+        p.stage.motion.active = false;
+        p.stage.motion.error = drawn.error();
+    }
     scenery();
     work.simMs = msBetween(t0, t1);
     work.skinMs = msBetween(t1, Clock::now());

@@ -1,5 +1,12 @@
-// A value or the reason there is none. Errors that users can cause (files, flags, devices) are
-// carried as values to the edge of the program, which prints them; the engine never exits.
+// A value or the reason there is none: the engine's one error convention.
+// - What a user or a caller can cause (a file, a flag, a JSON field, a device that does not
+//   match, a count that does not fit the renderer) is a value: Result<T>, or Status for a step
+//   that yields nothing. It is carried to the edge of the program, which prints its one line.
+// - What the machine under us does (a failed Vulkan call, a lost device) is one exception type,
+//   SystemFailure (engine/base/failure.h); memory running out is OutOfMemory
+//   (engine/base/memory.h, a std::bad_alloc). Neither is caught inside the engine: the edges
+//   (tools/frond/main.cpp, engine/api's entry points) catch both and print or return one line.
+// The engine never aborts or exits; asserts state invariants of its own code, not of input.
 #pragma once
 
 #include <optional>

@@ -5,20 +5,22 @@
 #include <cstring>
 #include <string>
 
+#include "engine/base/failure.h"
 #include "engine/base/memory.h"
 
 namespace frond::gpu {
 
 void vkCheckFailed(const char* expr, const char* file, int line, VkResult result) {
-    // Memory a user can run out of by asking for a large field or image: an error for the
-    // command's edge to print, not an abort (engine/base/memory.h).
+    const std::string where = std::string(expr) + " at " + file + ":" + std::to_string(line) + " returned " +
+                              vkResultName(result);
+    // Memory a user can run out of by asking for a large field or image: the OutOfMemory that
+    // the edges already print (engine/base/memory.h).
     if (result == VK_ERROR_OUT_OF_DEVICE_MEMORY || result == VK_ERROR_OUT_OF_HOST_MEMORY)
-        throw OutOfMemory(std::string("out of ") +
-                          (result == VK_ERROR_OUT_OF_HOST_MEMORY ? "host" : "device") + " memory: " + expr +
-                          " at " + file + ":" + std::to_string(line) + " returned " + vkResultName(result));
-    std::fprintf(stderr, "frond: Vulkan call failed: %s at %s:%d returned %s\n", expr, file,
-                 line, vkResultName(result));
-    std::abort();
+        throw OutOfMemory(std::string("out of ") + (result == VK_ERROR_OUT_OF_HOST_MEMORY ? "host" : "device") +
+                          " memory: " + where);
+    // Anything else is the machine's (a lost device, a driver's refusal): thrown, not aborted,
+    // so that a host that links the renderer lives on (engine/base/result.h's convention).
+    throw SystemFailure("Vulkan call failed: " + where);
 }
 
 const char* vkResultName(VkResult result) {

@@ -13,9 +13,10 @@
 
 namespace frond::gpu {
 
-// Aborts with the expression, file:line and the VkResult's name, in every build type. For
-// results a user cannot cause; swapchain results are handled by their callers. Out of host or
-// device memory, which a user can cause, throws OutOfMemory (engine/base/memory.h) instead.
+// Throws SystemFailure (engine/base/failure.h) naming the expression, file:line and the
+// VkResult, in every build type: for results a user cannot cause (a lost device, a driver's
+// refusal); swapchain results are handled by their callers. Out of host or device memory, which
+// a user can cause, throws OutOfMemory (engine/base/memory.h) instead. Never aborts.
 #define VK_CHECK(call)                                                              \
     do {                                                                            \
         VkResult vkCheckResult_ = (call);                                           \

@@ -551,29 +551,25 @@ FrameSlot& acquireSlot(const Context& ctx, Renderer& r, uint32_t index) {
     return slot;
 }
 
-void writeSegments(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices) {
-    // A stage re-cut or re-laid without a new renderer would draw with stale tags: stop with the
-    // two counts rather than draw a wrong field or write past the buffer.
-    if (matrices.size() != r.geometry.segmentCount) {
-        std::fprintf(stderr, "frond: writeSegments: %zu segment matrices for a renderer built for %u; "
-                             "re-create the renderer after changing the stage\n",
-                     matrices.size(), r.geometry.segmentCount);
-        std::abort();
-    }
+Status writeSegments(Renderer& r, FrameSlot& slot, std::span<const SegmentMatrix> matrices) {
+    // A stage re-cut or re-laid without a new renderer would draw with stale tags: refuse with
+    // the two counts rather than draw a wrong field or write past the buffer.
+    if (matrices.size() != r.geometry.segmentCount)
+        return Error{"writeSegments: " + std::to_string(matrices.size()) + " segment matrices for a renderer built for " +
+                     std::to_string(r.geometry.segmentCount) + "; re-create the renderer after changing the stage"};
     std::memcpy(slot.segments.mapped, matrices.data(), matrices.size() * sizeof(SegmentMatrix));
+    return {};
 }
 
 std::span<SegmentMatrix> segmentTarget(Renderer& r, FrameSlot& slot) {
     return {static_cast<SegmentMatrix*>(slot.segments.mapped), r.geometry.segmentCount};
 }
 
-CpuSkinTarget cpuSkinTarget(Renderer& r, FrameSlot& slot) {
-    if (!r.options.cpuPath) {
-        std::fprintf(stderr, "frond: cpuSkinTarget: the renderer was created without the CPU path's buffers\n");
-        std::abort();
-    }
+Result<CpuSkinTarget> cpuSkinTarget(Renderer& r, FrameSlot& slot) {
+    if (!r.options.cpuPath)
+        return Error{"cpuSkinTarget: the renderer was created without the CPU path's buffers (RendererOptions::cpuPath)"};
     auto* positions = static_cast<glm::vec3*>(slot.skinned.mapped);
-    return {{positions, r.worldVertexCount}, {positions + r.worldVertexCount, r.worldVertexCount}};
+    return CpuSkinTarget{{positions, r.worldVertexCount}, {positions + r.worldVertexCount, r.worldVertexCount}};
 }
 
 void placeStatic(const Context& ctx, Renderer& r, std::span<const glm::vec3> world) {

@@ -181,9 +181,9 @@ void resizeRenderer(const Context& ctx, Renderer& renderer, VkExtent2D size);
 FrameSlot& acquireSlot(const Context& ctx, Renderer& renderer, uint32_t index);
 
 // The GPU path's side of a frame: the segment matrices into the slot's mapped buffer. Their
-// count must be the renderer's (Geometry::segmentCount); anything else is a programming error
-// that stops the program with both counts.
-void writeSegments(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices);
+// count must be the renderer's (Geometry::segmentCount); anything else is refused with both
+// counts, the slot unchanged.
+[[nodiscard]] Status writeSegments(Renderer& renderer, FrameSlot& slot, std::span<const SegmentMatrix> matrices);
 // The slot's mapped buffer itself (Geometry::segmentCount matrices; host-coherent), for a
 // caller that computes the matrices straight into it (advanceStage's target).
 std::span<SegmentMatrix> segmentTarget(Renderer& renderer, FrameSlot& slot);
@@ -194,7 +194,8 @@ std::span<SegmentMatrix> segmentTarget(Renderer& renderer, FrameSlot& slot);
 struct CpuSkinTarget {
     std::span<glm::vec3> positions, normals;  // worldVertexCount each
 };
-CpuSkinTarget cpuSkinTarget(Renderer& renderer, FrameSlot& slot);
+// An Error for a renderer created without the CPU path's buffers (RendererOptions::cpuPath).
+Result<CpuSkinTarget> cpuSkinTarget(Renderer& renderer, FrameSlot& slot);
 
 // The static path's world-space vertices (positions then normals, laid out as CpuSkinTarget),
 // uploaded once at load.

@@ -50,7 +50,7 @@ enum class SwapchainStatus {
 };
 
 // Acquires the next image; signals swapchain.imageAcquired[slot] when it is ready. Other
-// failures abort with VK_CHECK's message.
+// failures throw VK_CHECK's SystemFailure.
 SwapchainStatus acquireSwapchainImage(const Context& ctx, const Swapchain& swapchain,
                                       uint32_t slot, uint32_t& imageIndex);
 // Presents `imageIndex` once swapchain.renderFinished[imageIndex] is signalled.

@@ -26,7 +26,8 @@ typedef enum frond_status {
     FROND_ERROR_OUT_OF_MEMORY = 3,
     FROND_ERROR_MOTION_STOPPED = 4,   /* a step was refused; the field stays stopped */
     FROND_ERROR_BUFFER_TOO_SMALL = 5,
-    FROND_ERROR_INTERNAL = 6
+    FROND_ERROR_INTERNAL = 6,
+    FROND_ERROR_SYSTEM = 7            /* the machine failed (a Vulkan call): the renderer's; never the motion's */
 } frond_status;
 
 typedef struct frond_field frond_field;

@@ -30,6 +30,8 @@ enum class ErrorCode : int {
     MotionStopped = 4,    // a step was refused (a wind overflowed); the field stays stopped
     BufferTooSmall = 5,   // a caller's array shorter than the data
     Internal = 6,         // a bug in frond; the message says where
+    System = 7,           // the machine failed under frond (a Vulkan call, a lost device);
+                          // only the renderer (frond/renderer.hpp) meets it
 };
 
 struct Error {
@@ -209,6 +211,7 @@ public:
     Expected<TraceRow> sample(size_t plant) const;
 
 private:
+    friend class Renderer;  // frond/renderer.hpp draws the field's stage
     struct Impl;
     explicit Field(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;

@@ -179,7 +179,7 @@ TEST_F(DrawLists, SlowCameraMovesChangeLevelsWithoutFlicker) {
         gpu::DrawStats stats[2];
         for (size_t i = 0; i < 2; ++i) {
             gpu::FrameSlot& slot = gpu::acquireSlot(ctx, renderers[i], 0);
-            gpu::writeSegments(renderers[i], slot, stage.matrices);
+            EXPECT_TRUE(gpu::writeSegments(renderers[i], slot, stage.matrices));
             gpu::submitFrame(ctx, renderers[i], slot, gpu::Skinning::Gpu, constants);
             stats[i] = gpu::drawStats(renderers[i], gpu::acquireSlot(ctx, renderers[i], 0));
         }

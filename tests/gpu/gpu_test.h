@@ -61,9 +61,13 @@ protected:
                            stage.matrices, nullptr);
             gpu::placeStatic(ctx, renderer, world);
         }
-        if (skinning == gpu::Skinning::Cpu)
-            app::skinOnCpu(renderer, gpu::cpuSkinTarget(renderer, slot), stage.matrices, &pool);
-        gpu::writeSegments(renderer, slot, stage.matrices);
+        if (skinning == gpu::Skinning::Cpu) {
+            Result<gpu::CpuSkinTarget> target = gpu::cpuSkinTarget(renderer, slot);
+            EXPECT_TRUE(target) << target.error();
+            if (target) app::skinOnCpu(renderer, *target, stage.matrices, &pool);
+        }
+        const Status written = gpu::writeSegments(renderer, slot, stage.matrices);
+        EXPECT_TRUE(written) << written.error();
         gpu::submitFrame(ctx, renderer, slot, skinning, gpu::makePushConstants(viewProj, lighting));
         gpu::acquireSlot(ctx, renderer, 0);
         const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);

@@ -6,6 +6,7 @@
 
 #include "command.h"
 #include "engine/app/allocator.h"
+#include "engine/base/failure.h"
 
 namespace {
 
@@ -66,6 +67,9 @@ int main(int argc, char** argv) {
             const std::string what = e.what();
             return frond::cli::fail(name, what == std::bad_alloc().what() ? "out of memory (" + what + ")" : what,
                                     frond::cli::kExitFailure);
+        } catch (const frond::SystemFailure& e) {
+            // A failed Vulkan call or a lost device (engine/base/failure.h): one line, exit 1.
+            return frond::cli::fail(name, e.what(), frond::cli::kExitFailure);
         }
     }
     return frond::cli::kExitUsage;
