@@ -44,8 +44,15 @@ endif()
 # prints too.
 include(CMakePackageConfigHelpers)
 set(FROND_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/frond)
-install(DIRECTORY include/frond DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT motion)
+install(DIRECTORY include/frond DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT motion
+    PATTERN renderer.hpp EXCLUDE)
 install(EXPORT frondTargets NAMESPACE frond:: DESTINATION ${FROND_CMAKE_DIR} COMPONENT motion)
+# --component renderer: frond::renderer (engine/CMakeLists.txt) and its header, in an export
+# set of its own so that a prefix with motion alone still configures.
+if(FROND_BUILD_TOOLS)
+  install(FILES include/frond/renderer.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/frond COMPONENT renderer)
+  install(EXPORT frondRendererTargets NAMESPACE frond:: DESTINATION ${FROND_CMAKE_DIR} COMPONENT renderer)
+endif()
 configure_package_config_file(cmake/frondConfig.cmake.in ${PROJECT_BINARY_DIR}/frondConfig.cmake
     INSTALL_DESTINATION ${FROND_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/frondConfigVersion.cmake COMPATIBILITY SameMinorVersion)

@@ -65,6 +65,7 @@ endif()
 set_target_properties(frond_plant frond_sim frond_skin frond_model frond_lsys frond_camera frond_image
     frond_plot frond_scene frond_stage frond_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 file(GLOB API CONFIGURE_DEPENDS api/*.cpp)
+list(REMOVE_ITEM API ${CMAKE_CURRENT_SOURCE_DIR}/api/renderer.cpp)  # frond_renderer's, below
 add_library(frond_motion SHARED ${API})
 add_library(frond::motion ALIAS frond_motion)
 target_include_directories(frond_motion PUBLIC
@@ -78,3 +79,23 @@ set_target_properties(frond_motion PROPERTIES CXX_VISIBILITY_PRESET hidden VISIB
 install(TARGETS frond_motion EXPORT frondTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT motion
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# api: frond::renderer, the offscreen renderer a host draws a frond::api::Field with
+# (include/frond/renderer.hpp). A shared library over frond::motion (the Field, linked publicly)
+# with engine/gpu folded in as frond_motion folds its rooms: hidden, archives excluded, and
+# --as-needed so that the viewer's GLFW, which the offscreen path never calls, is not needed.
+# Its shaders are compiled into engine/gpu (build/generated/shaders/*.h), so nothing is read
+# from the build tree at run time.
+if(FROND_BUILD_TOOLS)
+  set_target_properties(frond_gpu PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_library(frond_renderer SHARED api/renderer.cpp)
+  add_library(frond::renderer ALIAS frond_renderer)
+  target_include_directories(frond_renderer PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(frond_renderer PUBLIC frond_motion PRIVATE frond_gpu frond_warnings)
+  target_link_options(frond_renderer PRIVATE -Wl,--exclude-libs,ALL -Wl,--as-needed)
+  set_target_properties(frond_renderer PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME renderer INSTALL_RPATH "$ORIGIN")
+  install(TARGETS frond_renderer EXPORT frondRendererTargets
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT renderer
+      INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

@@ -291,4 +291,12 @@ int validationMessages(const Context& ctx) {
     return ctx.log ? ctx.log->warnings + ctx.log->errors : 0;
 }
 
+VkImageFormatProperties imageFormatProperties(const Context& ctx, VkFormat format, VkImageType type,
+                                              VkImageUsageFlags usage) {
+    VkImageFormatProperties properties{};
+    VK_CHECK(vkGetPhysicalDeviceImageFormatProperties(ctx.physicalDevice, format, type, VK_IMAGE_TILING_OPTIMAL,
+                                                      usage, 0, &properties));
+    return properties;
+}
+
 }  // namespace frond::gpu

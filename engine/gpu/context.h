@@ -63,4 +63,10 @@ int validationMessages(const Context& context);
 
 const char* deviceTypeName(VkPhysicalDeviceType type);
 
+// What the device allows for an image of `format`, `type` and `usage`, optimal tiling (its
+// largest extent, its sample counts). A combination it cannot make throws SystemFailure
+// (VK_ERROR_FORMAT_NOT_SUPPORTED): asked for the images frond draws into, the machine's failure.
+VkImageFormatProperties imageFormatProperties(const Context& ctx, VkFormat format, VkImageType type,
+                                              VkImageUsageFlags usage);
+
 }  // namespace frond::gpu

@@ -12,25 +12,21 @@ namespace {
 
 // A query the driver must refuse and validation allows: no device renders into a compressed
 // 3D image, so VK_ERROR_FORMAT_NOT_SUPPORTED, an error code rather than undefined behaviour.
-VkResult unsupportedFormatQuery(const gpu::Context& ctx) {
-    VkImageFormatProperties properties{};
-    return vkGetPhysicalDeviceImageFormatProperties(ctx.physicalDevice, VK_FORMAT_BC1_RGB_UNORM_BLOCK,
-                                                    VK_IMAGE_TYPE_3D, VK_IMAGE_TILING_OPTIMAL,
-                                                    VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, 0, &properties);
-}
-
 TEST_F(GpuTest, AFailedVulkanCallThrowsSystemFailureNamingTheCall) {
-    ASSERT_EQ(unsupportedFormatQuery(ctx), VK_ERROR_FORMAT_NOT_SUPPORTED);
     try {
-        VK_CHECK(unsupportedFormatQuery(ctx));
+        gpu::imageFormatProperties(ctx, VK_FORMAT_BC1_RGB_UNORM_BLOCK, VK_IMAGE_TYPE_3D,
+                                   VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
         FAIL() << "VK_CHECK let a failed call through";
     } catch (const SystemFailure& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find("unsupportedFormatQuery(ctx)"), std::string::npos) << what;
+        EXPECT_NE(what.find("vkGetPhysicalDeviceImageFormatProperties"), std::string::npos) << what;
         EXPECT_NE(what.find("VK_ERROR_FORMAT_NOT_SUPPORTED"), std::string::npos) << what;
-        EXPECT_NE(what.find("failure_test.cpp"), std::string::npos) << what;
+        EXPECT_NE(what.find("context.cpp"), std::string::npos) << what;
     }
-    // The device still works after the throw: a frame renders.
+    // The process and the device live on: the renderer's own target is there, and a frame renders.
+    const VkImageFormatProperties rgba = gpu::imageFormatProperties(
+        ctx, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_TYPE_2D, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
+    EXPECT_GE(rgba.maxExtent.width, 4096u);  // Vulkan's required minimum of maxImageDimension2D
     Scene scene = defaultScene();
     Result<Stage> stage = buildStage(scene);
     ASSERT_TRUE(stage) << stage.error();

@@ -6,7 +6,9 @@
 # `frond --version`'s; under AddressSanitizer, tests/install/bad_input gets an error for every
 # bad call (null handles, a missing file, NaN winds, short arrays) and c_host one line for a
 # missing file and a NaN wind; examples/vulkan_host draws the plants it skins with frond's
-# matrices where the CPU skins them, with no validation message.
+# matrices where the CPU skins them, with no validation message; examples/render_host draws a
+# frame with frond::renderer (find_package COMPONENTS renderer) under validation; a prefix of
+# the motion component alone configures a motion host and refuses COMPONENTS renderer.
 #   install_ok.sh BUILD_DIR SOURCE_DIR FROND_BIN
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -20,8 +22,9 @@ cmake --install "$build" --prefix "$prefix" >/dev/null
 if leaks=$(grep -rlF "$build" "$prefix"); then
     echo "FAIL: installed files name the build tree $build:"; echo "$leaks"; exit 1
 fi
-for f in include/frond/frond.h include/frond/frond.hpp lib/cmake/frond/frondConfig.cmake \
-         lib/cmake/frond/frondConfigVersion.cmake lib/cmake/frond/frondTargets.cmake; do
+for f in include/frond/frond.h include/frond/frond.hpp include/frond/renderer.hpp lib/cmake/frond/frondConfig.cmake \
+         lib/cmake/frond/frondConfigVersion.cmake lib/cmake/frond/frondTargets.cmake \
+         lib/cmake/frond/frondRendererTargets.cmake; do
     [[ -f $prefix/$f ]] || { echo "FAIL: $f not installed"; exit 1; }
 done
 
@@ -41,6 +44,7 @@ asan=(-DCMAKE_C_FLAGS="-fsanitize=address -fno-omit-frame-pointer" -DCMAKE_EXE_L
 consumer c_host_asan "$source/examples/c_host" "${asan[@]}"
 consumer bad_input "$source/tests/install/bad_input" "${asan[@]}"
 consumer vulkan_host "$source/examples/vulkan_host"
+consumer render_host "$source/examples/render_host" -DCMAKE_CXX_FLAGS="-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror"
 
 version=$(sed -n 's/^-- frond_VERSION=//p' "$work/bad_input.log")
 expected=$("$frond" --version | awk '{print $2}')
@@ -65,6 +69,23 @@ if ! FROND_VALIDATION=1 "$work/vulkan_host/vulkan_host" "$work/vulkan_host.ppm" 
     echo "FAIL: vulkan_host:"; cat "$work/vulkan.txt"; exit 1
 fi
 
+# examples/render_host checks its own frame: the plant's share of the pixels, no validation message.
+if ! FROND_VALIDATION=1 "$work/render_host/render_host" "$work/render_host.png" >"$work/render.txt" 2>&1; then
+    echo "FAIL: render_host:"; cat "$work/render.txt"; exit 1
+fi
+[[ -s $work/render_host.png ]] || { echo "FAIL: render_host wrote no PNG"; exit 1; }
+
+# The motion component alone: a motion host configures against it; COMPONENTS renderer is refused.
+cmake --install "$build" --prefix "$work/motion_only" --component motion >/dev/null
+[[ ! -e $work/motion_only/include/frond/renderer.hpp ]] || { echo "FAIL: --component motion installed renderer.hpp"; exit 1; }
+cmake -S "$source/examples/cpp_host" -B "$work/motion_only_cpp" -G Ninja -DCMAKE_PREFIX_PATH="$work/motion_only" \
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$work/motion_only.log" 2>&1 ||
+    { echo "FAIL: cpp_host did not configure against the motion component alone:"; cat "$work/motion_only.log"; exit 1; }
+if cmake -S "$source/examples/render_host" -B "$work/motion_only_render" -G Ninja -DCMAKE_PREFIX_PATH="$work/motion_only" \
+      -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$work/motion_only.log" 2>&1; then
+    echo "FAIL: COMPONENTS renderer configured against a prefix without it"; exit 1
+fi
+
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 "$work/bad_input/bad_input" || { echo "FAIL: bad_input (above)"; exit 1; }
 expect_refusal() {  # TEXT ARGS...: c_host under ASan exits 2 with one line on stderr naming TEXT
@@ -77,4 +98,4 @@ expect_refusal() {  # TEXT ARGS...: c_host under ASan exits 2 with one line on s
 }
 expect_refusal "$work/no-such-plant.glb" 0.5 0 0 "$work/no-such-plant.glb"
 expect_refusal "wind.vector.x" nan 0 0
-echo "install_ok: the installed package builds both hosts, which agree with frond trace to the bit"
+echo "install_ok: the installed package builds every host; the C and C++ ones agree with frond trace to the bit"
