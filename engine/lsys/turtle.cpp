@@ -155,7 +155,7 @@ void levelLeft(State& s) {
     s.orientation = glm::normalize(glm::quat_cast(glm::dmat3(-l, h, u)));
 }
 
-Result<bool> addSurface(Walk& w, size_t index, const Module& m) {
+Status addSurface(Walk& w, size_t index, const Module& m) {
     const std::string& name = m.name < w.string.names.size() ? w.string.names[m.name] : std::string();
     DrawnSurface s;
     if (name == "leaf") {
@@ -177,10 +177,10 @@ Result<bool> addSurface(Walk& w, size_t index, const Module& m) {
     s.color = w.state.color;
     s.axis = growingFrom(w);
     if (w.countPart()) w.drawing.surfaces.push_back(s);
-    return true;
+    return {};
 }
 
-Result<bool> closePolygon(Walk& w, size_t index) {
+Status closePolygon(Walk& w, size_t index) {
     if (w.open.empty()) return moduleError(w, index, "a '}' without its '{'");
     OpenPolygon closed = std::move(w.open.back());
     w.open.pop_back();
@@ -191,10 +191,10 @@ Result<bool> closePolygon(Walk& w, size_t index) {
     if (w.countPart() && closed.polygon.points.size() == closed.vertices) {
         w.drawing.polygons.push_back(std::move(closed.polygon));
     }
-    return true;
+    return {};
 }
 
-Result<bool> checkParameters(const Walk& w, size_t index, const Module& m, int most) {
+Status checkParameters(const Walk& w, size_t index, const Module& m, int most) {
     if (m.count > most) {
         return moduleError(w, index, std::to_string(m.count) + " parameters (it takes at most " +
                                          std::to_string(most) + ")");
@@ -204,14 +204,14 @@ Result<bool> checkParameters(const Walk& w, size_t index, const Module& m, int m
             return moduleError(w, index, "parameter " + std::to_string(i + 1) + " is not a finite number");
         }
     }
-    return true;
+    return {};
 }
 
-Result<bool> step(Walk& w, size_t index) {
+Status step(Walk& w, size_t index) {
     const Module& m = w.string.modules[index];
     int most = maxParameters(m.symbol);
-    if (most < 0) return true;
-    if (Result<bool> ok = checkParameters(w, index, m, most); !ok) return ok;
+    if (most < 0) return {};
+    if (Status ok = checkParameters(w, index, m, most); !ok) return ok;
     bool given = m.count > 0;
     double p = given ? w.string.param(m, 0) : 0.0;
     double angle = given ? p : w.def.delta;
@@ -259,7 +259,7 @@ Result<bool> step(Walk& w, size_t index) {
         case '~': return addSurface(w, index, m);
         default: break;
     }
-    return true;
+    return {};
 }
 
 }  // namespace
@@ -283,7 +283,7 @@ Result<Drawing> walkTurtle(const ModuleString& string, const TurtleDef& def, con
         w.elasticity = def.elasticity;
     }
     for (size_t i = 0; i < string.size(); ++i) {
-        if (Result<bool> ok = step(w, i); !ok) return Error{ok.error()};
+        if (Status ok = step(w, i); !ok) return Error{ok.error()};
     }
     if (!w.open.empty()) {
         return Error{file + ": the derived string ends inside a polygon (a '{' without its '}')"};
