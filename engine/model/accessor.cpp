@@ -103,41 +103,39 @@ uint32_t readIndex(const uint8_t* p, int componentType) {
 }
 
 // Where `count` elements of `elementSize` bytes, `stride` apart, starting `offset` bytes into
-// buffer view `view` lie in memory; an error string when they do not fit.
+// buffer view `view` lie in memory; an error (without the file's name) when they do not fit.
 struct Span {
     const uint8_t* data = nullptr;
     size_t stride = 0;
 };
 
-std::string locate(const tinygltf::Model& gltf, int view, uint64_t offset, uint64_t count,
-                   uint64_t elementSize, uint64_t strideWanted, Span& span) {
+Result<Span> locate(const tinygltf::Model& gltf, int view, uint64_t offset, uint64_t count, uint64_t elementSize,
+                    uint64_t strideWanted) {
     if (view < 0 || view >= static_cast<int>(gltf.bufferViews.size()))
-        return "refers to bufferView " + std::to_string(view) + ", but there are " +
-               std::to_string(gltf.bufferViews.size());
+        return Error{"refers to bufferView " + std::to_string(view) + ", but there are " +
+                     std::to_string(gltf.bufferViews.size())};
     const tinygltf::BufferView& bv = gltf.bufferViews[static_cast<size_t>(view)];
     std::string viewName = "bufferViews[" + std::to_string(view) + "]";
     if (bv.buffer < 0 || bv.buffer >= static_cast<int>(gltf.buffers.size()))
-        return viewName + " refers to buffer " + std::to_string(bv.buffer) + ", but there are " +
-               std::to_string(gltf.buffers.size());
+        return Error{viewName + " refers to buffer " + std::to_string(bv.buffer) + ", but there are " +
+                     std::to_string(gltf.buffers.size())};
     const std::vector<unsigned char>& bytes = gltf.buffers[static_cast<size_t>(bv.buffer)].data;
     if (uint64_t(bv.byteOffset) + uint64_t(bv.byteLength) > bytes.size())
-        return viewName + " (" + std::to_string(bv.byteLength) + " bytes at offset " +
-               std::to_string(bv.byteOffset) + ") runs past the end of buffers[" + std::to_string(bv.buffer) +
-               "] (" + std::to_string(bytes.size()) + " bytes loaded)";
+        return Error{viewName + " (" + std::to_string(bv.byteLength) + " bytes at offset " +
+                     std::to_string(bv.byteOffset) + ") runs past the end of buffers[" +
+                     std::to_string(bv.buffer) + "] (" + std::to_string(bytes.size()) + " bytes loaded)"};
     uint64_t stride = strideWanted ? strideWanted : (bv.byteStride ? bv.byteStride : elementSize);
     if (stride < elementSize)
-        return viewName + " byteStride " + std::to_string(stride) + " is smaller than one element (" +
-               std::to_string(elementSize) + " bytes)";
+        return Error{viewName + " byteStride " + std::to_string(stride) + " is smaller than one element (" +
+                     std::to_string(elementSize) + " bytes)"};
     if (count > 0) {
         uint64_t end = offset + stride * (count - 1) + elementSize;
         if (end > bv.byteLength)
-            return "out of bounds of " + viewName + ": " + std::to_string(count) + " elements of " +
-                   std::to_string(elementSize) + " bytes at offset " + std::to_string(offset) + " need " +
-                   std::to_string(end) + " bytes, the view has " + std::to_string(bv.byteLength);
+            return Error{"out of bounds of " + viewName + ": " + std::to_string(count) + " elements of " +
+                         std::to_string(elementSize) + " bytes at offset " + std::to_string(offset) + " need " +
+                         std::to_string(end) + " bytes, the view has " + std::to_string(bv.byteLength)};
     }
-    span.data = bytes.data() + bv.byteOffset + offset;
-    span.stride = static_cast<size_t>(stride);
-    return {};
+    return Span{bytes.data() + bv.byteOffset + offset, static_cast<size_t>(stride)};
 }
 
 template <class T>
@@ -146,35 +144,31 @@ bool contains(const std::vector<T>& list, T v) {
 }
 
 // Replaces elements listed by a sparse accessor (glTF 2.0 section 3.6.2.3).
-std::string applySparse(const tinygltf::Model& gltf, const tinygltf::Accessor& acc, FloatArray& out) {
+Status applySparse(const tinygltf::Model& gltf, const tinygltf::Accessor& acc, FloatArray& out) {
     const auto& sparse = acc.sparse;
     if (sparse.count < 0 || static_cast<size_t>(sparse.count) > out.count)
-        return "sparse.count " + std::to_string(sparse.count) + " exceeds count " + std::to_string(out.count);
+        return Error{"sparse.count " + std::to_string(sparse.count) + " exceeds count " + std::to_string(out.count)};
     int indexType = sparse.indices.componentType;
     if (indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
         indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-        return "sparse.indices component type " + componentTypeName(indexType) +
-               " is not an unsigned integer";
+        return Error{"sparse.indices component type " + componentTypeName(indexType) + " is not an unsigned integer"};
     uint64_t n = static_cast<uint64_t>(sparse.count);
-    Span indices, values;
     size_t valueSize = componentSize(acc.componentType) * static_cast<size_t>(out.components);
-    std::string err =
-        locate(gltf, sparse.indices.bufferView, uint64_t(std::max(sparse.indices.byteOffset, 0)), n,
-               componentSize(indexType), componentSize(indexType), indices);
-    if (err.empty())
-        err = locate(gltf, sparse.values.bufferView, uint64_t(std::max(sparse.values.byteOffset, 0)), n,
-                     valueSize, valueSize, values);
-    if (!err.empty()) return "sparse: " + err;
+    Result<Span> indices = locate(gltf, sparse.indices.bufferView, uint64_t(std::max(sparse.indices.byteOffset, 0)),
+                                  n, componentSize(indexType), componentSize(indexType));
+    if (!indices) return Error{"sparse: " + indices.error()};
+    Result<Span> values =
+        locate(gltf, sparse.values.bufferView, uint64_t(std::max(sparse.values.byteOffset, 0)), n, valueSize, valueSize);
+    if (!values) return Error{"sparse: " + values.error()};
     size_t c = static_cast<size_t>(out.components), size = componentSize(acc.componentType);
     for (size_t i = 0; i < n; ++i) {
-        uint32_t target = readIndex(indices.data + i * indices.stride, indexType);
+        uint32_t target = readIndex(indices->data + i * indices->stride, indexType);
         if (target >= out.count)
-            return "sparse index " + std::to_string(target) + " is not below count " +
-                   std::to_string(out.count);
+            return Error{"sparse index " + std::to_string(target) + " is not below count " + std::to_string(out.count)};
         for (size_t k = 0; k < c; ++k)
             out.values[target * c + k] =
-                readComponent(values.data + i * values.stride + k * size, acc.componentType);
+                readComponent(values->data + i * values->stride + k * size, acc.componentType);
     }
     return {};
 }
@@ -207,17 +201,15 @@ Result<FloatArray> readFloatAccessor(const std::string& path, const tinygltf::Mo
     size_t c = static_cast<size_t>(out.components), size = componentSize(acc.componentType);
     out.values.assign(out.count * c, 0.0f);
     if (acc.bufferView >= 0) {  // without a view the elements are zeros (before sparse)
-        Span span;
-        std::string err = locate(gltf, acc.bufferView, acc.byteOffset, acc.count, c * size, 0, span);
-        if (!err.empty()) return Error{where + err};
+        Result<Span> span = locate(gltf, acc.bufferView, acc.byteOffset, acc.count, c * size, 0);
+        if (!span) return Error{where + span.error()};
         for (size_t i = 0; i < out.count; ++i)
             for (size_t k = 0; k < c; ++k)
                 out.values[i * c + k] =
-                    readComponent(span.data + i * span.stride + k * size, acc.componentType);
+                    readComponent(span->data + i * span->stride + k * size, acc.componentType);
     }
     if (acc.sparse.isSparse) {
-        std::string err = applySparse(gltf, acc, out);
-        if (!err.empty()) return Error{where + err};
+        if (Status sparse = applySparse(gltf, acc, out); !sparse) return Error{where + sparse.error()};
     }
     return out;
 }
@@ -239,11 +231,10 @@ Result<std::vector<uint32_t>> readIndexAccessor(const std::string& path, const t
     if (acc.sparse.isSparse) return Error{where + "sparse index accessors are not supported"};
     if (acc.bufferView < 0) return Error{where + "has no bufferView"};
     size_t size = componentSize(acc.componentType);
-    Span span;
-    std::string err = locate(gltf, acc.bufferView, acc.byteOffset, acc.count, size, 0, span);
-    if (!err.empty()) return Error{where + err};
+    Result<Span> span = locate(gltf, acc.bufferView, acc.byteOffset, acc.count, size, 0);
+    if (!span) return Error{where + span.error()};
     std::vector<uint32_t> out(acc.count);
-    for (size_t i = 0; i < acc.count; ++i) out[i] = readIndex(span.data + i * span.stride, acc.componentType);
+    for (size_t i = 0; i < acc.count; ++i) out[i] = readIndex(span->data + i * span->stride, acc.componentType);
     return out;
 }
 

@@ -73,23 +73,23 @@ struct LoadContext {
 std::string shownUri(const std::string& uri) { return "URI \"" + shownPrefix(uri, 60) + "\""; }
 
 // Why `uri` (percent-decoded, as tinygltf hands it over) does not name a file inside the model's
-// folder, or nothing when it does: no scheme (data: never reaches here), not absolute, no `..`
+// folder, or fine when it does: no scheme (data: never reaches here), not absolute, no `..`
 // climbing above the folder, and no symlink on the way that leads out of it.
-std::optional<std::string> outsideFolder(const LoadContext& ctx, const std::string& uri) {
+Status insideFolder(const LoadContext& ctx, const std::string& uri) {
     const std::string rule = " (a model reads only files inside its folder, and data: URIs)";
     size_t colon = uri.find(':');
     if (colon != std::string::npos && colon > 0 && std::isalpha(static_cast<unsigned char>(uri[0])) &&
         std::all_of(uri.begin(), uri.begin() + std::ptrdiff_t(colon), [](char c) {
             return std::isalnum(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.';
         }))
-        return shownUri(uri) + " names a scheme other than data:" + rule;
-    if (!uri.empty() && uri[0] == '/') return shownUri(uri) + " is an absolute path" + rule;
+        return Error{shownUri(uri) + " names a scheme other than data:" + rule};
+    if (!uri.empty() && uri[0] == '/') return Error{shownUri(uri) + " is an absolute path" + rule};
     int depth = 0;
     for (size_t start = 0; start <= uri.size();) {
         size_t end = std::min(uri.find('/', start), uri.size());
         std::string_view segment(uri.data() + start, end - start);
         if (segment == "..") {
-            if (--depth < 0) return shownUri(uri) + " climbs out of the model's folder" + rule;
+            if (--depth < 0) return Error{shownUri(uri) + " climbs out of the model's folder" + rule};
         } else if (!segment.empty() && segment != ".") {
             ++depth;
         }
@@ -97,11 +97,11 @@ std::optional<std::string> outsideFolder(const LoadContext& ctx, const std::stri
     }
     std::error_code ec;
     std::filesystem::path real = std::filesystem::weakly_canonical(ctx.realFolder / uri, ec);
-    if (ec) return std::nullopt;  // left to the read, which names the reason
+    if (ec) return {};  // left to the read, which names the reason
     if (std::mismatch(ctx.realFolder.begin(), ctx.realFolder.end(), real.begin(), real.end()).first !=
         ctx.realFolder.end())
-        return shownUri(uri) + " leads out of the model's folder through a symbolic link" + rule;
-    return std::nullopt;
+        return Error{shownUri(uri) + " leads out of the model's folder through a symbolic link" + rule};
+    return {};
 }
 
 // tinygltf's file system: every path it asks for is its base directory (the model's folder)
@@ -111,8 +111,8 @@ bool fileExists(const std::string& path, void* user) {
     LoadContext& ctx = *static_cast<LoadContext*>(user);
     const std::string prefix = ctx.folder.back() == '/' ? ctx.folder : ctx.folder + "/";
     if (path.size() <= prefix.size() || path.compare(0, prefix.size(), prefix) != 0) return false;
-    if (std::optional<std::string> why = outsideFolder(ctx, path.substr(prefix.size()))) {
-        ctx.refuse(*why);
+    if (Status inside = insideFolder(ctx, path.substr(prefix.size())); !inside) {
+        ctx.refuse(inside.error());
         return false;
     }
     std::error_code ec;
@@ -177,8 +177,8 @@ uint32_t readLe32(const unsigned char* p) {
 
 // Checks what tinygltf would otherwise report vaguely, or not at all: a .glb's header (its
 // version, lengths and first chunk); and finds the JSON text, which `json` is set to.
-Result<bool> checkContainer(const std::string& path, const std::string& bytes, bool& binary,
-                            std::string_view& json) {
+Status checkContainer(const std::string& path, const std::string& bytes, bool& binary,
+                      std::string_view& json) {
     const auto* header = reinterpret_cast<const unsigned char*>(bytes.data());
     const size_t size = bytes.size();
     binary = size >= 4 && std::memcmp(header, "glTF", 4) == 0;
@@ -187,7 +187,7 @@ Result<bool> checkContainer(const std::string& path, const std::string& bytes, b
                    [](unsigned char c) { return char(std::tolower(c)); });
     if (ext == ".glb" && !binary) return Error{path + ": not a binary glTF: it does not start with \"glTF\""};
     json = bytes;
-    if (!binary) return true;
+    if (!binary) return {};
     constexpr size_t kHeader = 20;
     if (size < kHeader)
         return Error{path + ": truncated: " + std::to_string(size) + " bytes, shorter than a .glb header"};
@@ -203,7 +203,7 @@ Result<bool> checkContainer(const std::string& path, const std::string& bytes, b
     if (readLe32(header + 16) != 0x4E4F534Au)
         return Error{path + ": the first chunk is not JSON (chunk type " + std::to_string(readLe32(header + 16)) + ")"};
     json = std::string_view(bytes).substr(kHeader, readLe32(header + 12));
-    return true;
+    return {};
 }
 
 Result<tinygltf::Model> parseFile(const std::string& path, const ModelOptions& options,
@@ -212,12 +212,12 @@ Result<tinygltf::Model> parseFile(const std::string& path, const ModelOptions& o
     if (!bytes) return Error{bytes.error()};
     bool binary = false;
     std::string_view json;
-    Result<bool> checked = checkContainer(path, *bytes, binary, json);
+    Status checked = checkContainer(path, *bytes, binary, json);
     if (!checked) return Error{checked.error()};
     // tinygltf parses extras recursively: the depth is bounded before it sees the text.
     if (std::optional<size_t> deep = findTooDeep(json))
         return Error{path + ": " + tooDeepMessage(*deep + size_t(json.data() - bytes->data()))};
-    if (std::optional<std::string> broken = checkGltfSchema(json)) return Error{path + ": " + *broken};
+    if (Status schema = checkGltfSchema(json); !schema) return Error{path + ": " + schema.error()};
     LoadContext ctx;
     ctx.folder = std::filesystem::path(path).parent_path().string();
     if (ctx.folder.empty()) ctx.folder = ".";
@@ -267,8 +267,8 @@ Result<std::optional<PartKind>> frondExtras(const std::string& path, const tinyg
 }
 
 // Primitive, then material, then mesh, then node: the most specific statement wins.
-Result<bool> applyExtras(const std::string& path, const tinygltf::Model& gltf, SourcePart& part,
-                         int material) {
+Status applyExtras(const std::string& path, const tinygltf::Model& gltf, SourcePart& part,
+                   int material) {
     const tinygltf::Mesh& mesh = gltf.meshes[part.mesh];
     std::vector<std::pair<const tinygltf::Value*, std::string>> places = {
         {&mesh.primitives[part.primitive].extras,
@@ -286,7 +286,7 @@ Result<bool> applyExtras(const std::string& path, const tinygltf::Model& gltf, S
             part.extrasWhere = where + ".extras.frond.part";
         }
     }
-    return true;
+    return {};
 }
 
 // ---- materials ----
@@ -296,8 +296,8 @@ struct MaterialUse {
     bool textured = false;  // it has a base colour texture
 };
 
-Result<bool> readMaterials(const std::string& path, const tinygltf::Model& gltf, SourceModel& out,
-                           std::vector<MaterialUse>& uses) {
+Status readMaterials(const std::string& path, const tinygltf::Model& gltf, SourceModel& out,
+                     std::vector<MaterialUse>& uses) {
     for (const tinygltf::Image& image : gltf.images) {
         ModelImage m;
         bool decoded = image.component == 4 && image.bits == 8 && image.width > 0 && image.height > 0 &&
@@ -355,7 +355,7 @@ Result<bool> readMaterials(const std::string& path, const tinygltf::Model& gltf,
         out.materials.push_back(std::move(m));
         uses.push_back(use);
     }
-    return true;
+    return {};
 }
 
 // ---- scene ----
@@ -500,8 +500,8 @@ bool isTriangleMode(int mode) {
 }
 
 // Refuses a model above the limits from the declared counts, before anything is read.
-Result<bool> checkLimits(const std::string& path, const tinygltf::Model& gltf,
-                         const std::vector<DrawnNode>& drawn, const ModelOptions& options) {
+Status checkLimits(const std::string& path, const tinygltf::Model& gltf,
+                   const std::vector<DrawnNode>& drawn, const ModelOptions& options) {
     uint64_t vertices = 0, indices = 0;
     for (const DrawnNode& d : drawn) {
         int mesh = gltf.nodes[d.node].mesh;
@@ -520,7 +520,7 @@ Result<bool> checkLimits(const std::string& path, const tinygltf::Model& gltf,
     if (indices > options.maxIndices)
         return Error{path + ": " + std::to_string(indices) + " indices, more than the limit of " +
                      std::to_string(options.maxIndices)};
-    return true;
+    return {};
 }
 
 // ---- primitives ----
@@ -680,7 +680,7 @@ int materialFor(PrimitiveContext& ctx, int material) {
     return ctx.defaultMaterial;
 }
 
-Result<bool> readPrimitive(PrimitiveContext& ctx, const DrawnNode& drawn, uint32_t meshIndex, uint32_t p) {
+Status readPrimitive(PrimitiveContext& ctx, const DrawnNode& drawn, uint32_t meshIndex, uint32_t p) {
     const tinygltf::Mesh& mesh = ctx.gltf.meshes[meshIndex];
     const tinygltf::Primitive& prim = mesh.primitives[p];
     std::string where = at("meshes", meshIndex) + "." + at("primitives", p);
@@ -689,7 +689,7 @@ Result<bool> readPrimitive(PrimitiveContext& ctx, const DrawnNode& drawn, uint32
     if (!isTriangleMode(prim.mode)) {
         ctx.out.warnings.push_back(where + ": points or lines (mode " + std::to_string(prim.mode) +
                                    ") are not drawn");
-        return false;
+        return {};
     }
     if (prim.material >= static_cast<int>(ctx.gltf.materials.size()))
         return Error{ctx.path + ": " + where + ".material " + std::to_string(prim.material) +
@@ -700,7 +700,7 @@ Result<bool> readPrimitive(PrimitiveContext& ctx, const DrawnNode& drawn, uint32
     if (!raw) return Error{raw.error()};
     if (raw->triangles.empty()) {
         ctx.out.warnings.push_back(where + ": no triangles");
-        return false;
+        return {};
     }
     SourcePart part =
         makeSourcePart(*raw, drawn.world, ctx.out.materials[static_cast<size_t>(material)].baseColorFactor);
@@ -719,10 +719,10 @@ Result<bool> readPrimitive(PrimitiveContext& ctx, const DrawnNode& drawn, uint32
     part.name = !node.name.empty() ? node.name : !mesh.name.empty() ? mesh.name : at("nodes", drawn.node);
     if (mesh.primitives.size() > 1)
         part.name += ":" + (part.materialName.empty() ? at("primitives", p) : part.materialName);
-    Result<bool> extras = applyExtras(ctx.path, ctx.gltf, part, prim.material);
+    Status extras = applyExtras(ctx.path, ctx.gltf, part, prim.material);
     if (!extras) return Error{extras.error()};
     ctx.out.parts.push_back(std::move(part));
-    return true;
+    return {};
 }
 
 }  // namespace
@@ -732,11 +732,11 @@ Result<SourceModel> readGltf(const std::string& path, const ModelOptions& option
     Result<tinygltf::Model> gltf = parseFile(path, options, out.warnings);
     if (!gltf) return Error{gltf.error()};
     std::vector<MaterialUse> uses;
-    Result<bool> materials = readMaterials(path, *gltf, out, uses);
+    Status materials = readMaterials(path, *gltf, out, uses);
     if (!materials) return Error{materials.error()};
     Result<std::vector<DrawnNode>> drawn = drawnNodes(path, *gltf);
     if (!drawn) return Error{drawn.error()};
-    Result<bool> limits = checkLimits(path, *gltf, *drawn, options);
+    Status limits = checkLimits(path, *gltf, *drawn, options);
     if (!limits) return Error{limits.error()};
     PrimitiveContext ctx{path, *gltf, uses, out};
     size_t primitives = 0;
@@ -752,7 +752,7 @@ Result<SourceModel> readGltf(const std::string& path, const ModelOptions& option
         }
         const tinygltf::Mesh& m = gltf->meshes[static_cast<size_t>(mesh)];
         for (size_t p = 0; p < m.primitives.size(); ++p, ++primitives) {
-            Result<bool> read = readPrimitive(ctx, d, static_cast<uint32_t>(mesh), static_cast<uint32_t>(p));
+            Status read = readPrimitive(ctx, d, static_cast<uint32_t>(mesh), static_cast<uint32_t>(p));
             if (!read) return Error{read.error()};
         }
     }

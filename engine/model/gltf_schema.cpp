@@ -137,18 +137,18 @@ struct Schema {
 
 }  // namespace
 
-std::optional<std::string> checkGltfSchema(std::string_view text) {
+Status checkGltfSchema(std::string_view text) {
     const json doc = json::parse(text.begin(), text.end(), nullptr, false);
-    if (doc.is_discarded()) return std::nullopt;  // malformed: tinygltf's parse says where
+    if (doc.is_discarded()) return {};  // malformed: tinygltf's parse says where
     Schema s;
-    if (!doc.is_object()) return "the glTF JSON is " + shown(doc) + ", expected an object";
+    if (!doc.is_object()) return Error{"the glTF JSON is " + shown(doc) + ", expected an object"};
     const auto asset = doc.find("asset");
-    if (asset == doc.end()) return std::string("asset is missing (every glTF has \"asset\": {\"version\": \"2.0\"})");
-    if (!asset->is_object()) return "asset is " + shown(*asset) + ", expected an object";
+    if (asset == doc.end()) return Error{"asset is missing (every glTF has \"asset\": {\"version\": \"2.0\"})"};
+    if (!asset->is_object()) return Error{"asset is " + shown(*asset) + ", expected an object"};
     const auto version = asset->find("version");
     if (version == asset->end() || !version->is_string())
-        return "asset.version is " + (version == asset->end() ? std::string("missing") : shown(*version)) +
-               ", expected a string such as \"2.0\"";
+        return Error{"asset.version is " + (version == asset->end() ? std::string("missing") : shown(*version)) +
+                     ", expected a string such as \"2.0\""};
     const bool ok =
         s.integer(doc, "scene", "$", 0) &&
         s.objects(doc, "accessors", [&](const json& a, const std::string& w) { return s.accessor(a, w); }) &&
@@ -160,9 +160,9 @@ std::optional<std::string> checkGltfSchema(std::string_view text) {
         s.objects(doc, "textures", [&](const json& t, const std::string& w) {
             return s.integer(t, "source", w, 0) && s.integer(t, "sampler", w, 0);
         });
-    if (ok) return std::nullopt;
-    if (s.error && s.error->rfind("$.", 0) == 0) return s.error->substr(2);
-    return s.error;
+    if (ok || !s.error) return {};
+    if (s.error->rfind("$.", 0) == 0) return Error{s.error->substr(2)};
+    return Error{*s.error};
 }
 
 }  // namespace frond

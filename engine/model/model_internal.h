@@ -35,10 +35,10 @@ struct SourcePart {
 
 // Why the glTF JSON `text` breaks the glTF 2.0 schema in a field that tinygltf reads (a count
 // that is not a positive integer, an attribute that is not an accessor index, a missing asset),
-// as "accessors[1].count is -1, expected an integer >= 1"; nothing when it does not, or when the
+// as "accessors[1].count is -1, expected an integer >= 1"; fine when it does not, or when the
 // text is not JSON at all (tinygltf then reports where). gltf_schema.cpp. The text's nesting must
 // already be bounded (findTooDeep).
-std::optional<std::string> checkGltfSchema(std::string_view text);
+Status checkGltfSchema(std::string_view text);
 
 struct SourceModel {
     std::vector<SourcePart> parts;

@@ -72,8 +72,8 @@ std::vector<Vec> toVectors(const FloatArray& a) {
     return out;
 }
 
-Result<bool> readPrimitive(const std::string& path, const tinygltf::Model& gltf, const tinygltf::Primitive& prim,
-                           const std::string& where, SkinnedFile& out) {
+Status readPrimitive(const std::string& path, const tinygltf::Model& gltf, const tinygltf::Primitive& prim,
+                     const std::string& where, SkinnedFile& out) {
     for (const char* name : {"POSITION", "JOINTS_0", "WEIGHTS_0"})
         if (!prim.attributes.count(name)) return Error{path + ": " + where + " has no " + name};
     Result<FloatArray> pos = readFloatAccessor(path, gltf, prim.attributes.at("POSITION"),
@@ -100,11 +100,11 @@ Result<bool> readPrimitive(const std::string& path, const tinygltf::Model& gltf,
     }
     out.primitiveKinds.push_back(kind);
     out.primitiveVertices.push_back(uint32_t(pos->count));
-    return true;
+    return {};
 }
 
-Result<bool> readSkin(const std::string& path, const tinygltf::Model& gltf, const tinygltf::Skin& skin,
-                      SkinnedFile& out) {
+Status readSkin(const std::string& path, const tinygltf::Model& gltf, const tinygltf::Skin& skin,
+                SkinnedFile& out) {
     const size_t n = skin.joints.size();
     std::vector<int> jointOfNode(gltf.nodes.size(), -1);
     for (size_t j = 0; j < n; ++j) {
@@ -139,14 +139,14 @@ Result<bool> readSkin(const std::string& path, const tinygltf::Model& gltf, cons
     // A joint's parent must come first for evaluateJoints' single pass; reorder-free files only.
     for (size_t j = 0; j < n; ++j)
         if (out.parent[j] >= int(j)) return Error{path + ": skins[0].joints lists a joint before its parent"};
-    return true;
+    return {};
 }
 
-Result<bool> readAnimation(const std::string& path, const tinygltf::Model& gltf, const tinygltf::Skin& skin,
-                           SkinnedFile& out) {
+Status readAnimation(const std::string& path, const tinygltf::Model& gltf, const tinygltf::Skin& skin,
+                     SkinnedFile& out) {
     out.rotationTracks.assign(skin.joints.size(), {});
     out.translationTracks.assign(skin.joints.size(), {});
-    if (gltf.animations.empty()) return true;
+    if (gltf.animations.empty()) return {};
     const tinygltf::Animation& animation = gltf.animations[0];
     for (size_t c = 0; c < animation.channels.size(); ++c) {
         const tinygltf::AnimationChannel& channel = animation.channels[c];
@@ -172,7 +172,7 @@ Result<bool> readAnimation(const std::string& path, const tinygltf::Model& gltf,
         }
         if (!track.times.empty()) out.duration = std::max(out.duration, track.times.back());
     }
-    return true;
+    return {};
 }
 
 // Index k with times[k] <= t < times[k + 1] and the fraction between them, clamped at the ends.
@@ -207,12 +207,12 @@ Result<SkinnedFile> readSkinnedGltf(const std::string& path) {
     const tinygltf::Mesh& mesh = gltf->meshes[size_t(node->mesh)];
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
         const std::string where = "meshes[" + std::to_string(node->mesh) + "].primitives[" + std::to_string(p) + "]";
-        Result<bool> ok = readPrimitive(path, *gltf, mesh.primitives[p], where, out);
+        Status ok = readPrimitive(path, *gltf, mesh.primitives[p], where, out);
         if (!ok) return Error{ok.error()};
     }
     const tinygltf::Skin& skin = gltf->skins[size_t(node->skin)];
-    if (Result<bool> ok = readSkin(path, *gltf, skin, out); !ok) return Error{ok.error()};
-    if (Result<bool> ok = readAnimation(path, *gltf, skin, out); !ok) return Error{ok.error()};
+    if (Status ok = readSkin(path, *gltf, skin, out); !ok) return Error{ok.error()};
+    if (Status ok = readAnimation(path, *gltf, skin, out); !ok) return Error{ok.error()};
     for (const glm::uvec4& j : out.joints)
         if (glm::any(glm::greaterThanEqual(j, glm::uvec4(uint32_t(out.parent.size())))))
             return Error{path + ": a JOINTS_0 index is past the skin's " + std::to_string(out.parent.size()) + " joints"};
