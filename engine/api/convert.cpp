@@ -15,7 +15,7 @@ Error invalid(const char* field, const char* range, double value) {
 
 // The scene format's ranges (engine/scene/scene.cpp readPlant and readField), so that a host
 // gets the limits a scene file has.
-std::optional<Error> checkDesc(const FieldDesc& d) {
+Expected<void> checkDesc(const FieldDesc& d) {
     struct Range {
         const char* field;
         double value, lo, hi;
@@ -40,13 +40,13 @@ std::optional<Error> checkDesc(const FieldDesc& d) {
     for (const Range& r : ranges)
         if (!(r.value >= r.lo && r.value <= r.hi)) return invalid(r.field, r.text, r.value);
     if (p.seed > 2147483647u) return invalid("plant.seed", "in [0, 2147483647]", double(p.seed));
-    return std::nullopt;
+    return {};
 }
 
 }  // namespace
 
 Expected<Scene> sceneOf(const FieldDesc& d) {
-    if (std::optional<Error> e = checkDesc(d)) return *e;
+    if (Expected<void> ok = checkDesc(d); !ok) return ok.error();
     Scene s = defaultScene();
     const GeneratedPlant& p = d.plant;
     s.plant.seed = p.seed;
@@ -78,10 +78,8 @@ Expected<Scene> sceneOf(const FieldDesc& d) {
     }
     // The engine's own checks name its fields (sim.dt, wind.vector.x, forces...): "FieldDesc:"
     // says whose they are.
-    if (std::optional<frond::Error> e = validateSimDef(s.motion)) return Error{ErrorCode::InvalidArgument, "FieldDesc: " + e->message};
-    if (std::optional<frond::Error> e = validateWindDef(s.wind)) return Error{ErrorCode::InvalidArgument, "FieldDesc: " + e->message};
-    if (std::optional<frond::Error> e = validateForcesDef(s.forces))
-        return Error{ErrorCode::InvalidArgument, "FieldDesc: " + e->message};
+    for (const Status& valid : {validateSimDef(s.motion), validateWindDef(s.wind), validateForcesDef(s.forces)})
+        if (!valid) return Error{ErrorCode::InvalidArgument, "FieldDesc: " + valid.error()};
     return s;
 }
 

@@ -59,7 +59,7 @@ Expected<Field> Field::create(const FieldDesc& desc) {
         Result<Stage> stage = buildStage(impl->scene);
         if (!stage) return Error{ErrorCode::Input, stage.error()};
         impl->stage = std::move(*stage);
-        if (Result<bool> ok = startMotion(impl->stage, impl->scene); !ok) return invalid(ok.error());
+        if (Status ok = startMotion(impl->stage, impl->scene); !ok) return invalid(ok.error());
         return Field(std::move(impl));
     });
 }
@@ -93,7 +93,7 @@ Expected<void> Field::setWind(Vec3 wind) {
     return guarded([&]() -> Expected<void> {
         WindDef def = impl_->stage.motion.windDef;
         def.vector = toGlm(wind);
-        if (std::optional<frond::Error> e = validateWindDef(def)) return invalid(e->message);
+        if (Status s = validateWindDef(def); !s) return invalid(s.error());
         setStageWind(impl_->stage, def);
         impl_->windSince = impl_->stage.motion.steps;
         return {};
@@ -106,7 +106,7 @@ Expected<void> Field::step(int count) {
         Stage& s = impl_->stage;
         for (int i = 0; i < count; ++i) {
             if (!s.motion.active) return Error{ErrorCode::MotionStopped, s.motion.error};
-            if (Result<bool> ok = stepStage(s); !ok) return Error{ErrorCode::MotionStopped, ok.error()};
+            if (Status ok = stepStage(s); !ok) return Error{ErrorCode::MotionStopped, ok.error()};
         }
         updateMatrices(s);
         return {};
@@ -181,7 +181,7 @@ Expected<std::vector<TraceRow>> trace(const FieldDesc& desc, double seconds, int
         if (!(std::isfinite(seconds) && seconds >= 0.0 && seconds <= app::kMaxTraceSeconds))
             return invalid("seconds: must be in [0, " + std::to_string(int(app::kMaxTraceSeconds)) + "], got " +
                            std::to_string(seconds));
-        if (std::string e = app::checkTraceLength(*scene, seconds); !e.empty()) return invalid(e);
+        if (Status s = app::checkTraceLength(*scene, seconds); !s) return invalid(s.error());
         if (plant >= desc.plants) return outOfRange("plant", size_t(plant), size_t(desc.plants));
         Result<app::SceneTrace> traced = plant < 0 ? app::traceScene(*scene, seconds)
                                                    : app::traceFieldPlant(*scene, seconds, plant);

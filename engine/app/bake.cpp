@@ -9,14 +9,14 @@ namespace frond::app {
 
 size_t bakedFrameCount(double seconds, double fps) { return size_t(std::floor(seconds * fps + 1e-9)) + 1; }
 
-std::string checkClipSize(double seconds, double fps, size_t joints) {
+Status checkClipSize(double seconds, double fps, size_t joints) {
     const double keys = double(bakedFrameCount(seconds, fps)) * double(joints);
     if (keys <= kMaxBakedKeys) return {};
     char buffer[200];
     std::snprintf(buffer, sizeof buffer,
                   "--bake %g at --fps %g is %zu frames x %zu joints = %.3g keyframes; at most %.0f",
                   seconds, fps, bakedFrameCount(seconds, fps), joints, keys, kMaxBakedKeys);
-    return buffer;
+    return Error{buffer};
 }
 
 Result<BakedClip> bakeMotion(Stage& stage, double seconds, double fps) {
@@ -35,7 +35,7 @@ Result<BakedClip> bakeMotion(Stage& stage, double seconds, double fps) {
         }
         const double t = double(k) / fps;
         while (stage.motion.time + 0.5 * dt <= t)
-            if (Result<bool> ok = stepStage(stage); !ok) return Error{ok.error()};
+            if (Status ok = stepStage(stage); !ok) return Error{ok.error()};
         syncPlantStates(stage);
         clip.local.insert(clip.local.end(), sim.local.begin(), sim.local.end());
     }

@@ -12,9 +12,9 @@ namespace frond::app {
 // Frames of a clip of `seconds` at `fps`: one at t = 0 and one every 1 / fps up to `seconds`.
 size_t bakedFrameCount(double seconds, double fps);
 
-// An empty string, or why a clip of `seconds` at `fps` over `joints` joints is too large
-// (more than kMaxBakedKeys keyframes).
-std::string checkClipSize(double seconds, double fps, size_t joints);
+// Why a clip of `seconds` at `fps` over `joints` joints is too large (more than kMaxBakedKeys
+// keyframes), if it is.
+Status checkClipSize(double seconds, double fps, size_t joints);
 
 // Frame k is the pose at t = k / fps: the simulation after the whole number of fixed steps
 // nearest to t (so at an fps that divides 1 / dt, exactly t). The stage's motion model must

@@ -35,8 +35,9 @@ std::string emptyValueError(const CLI::App& app) {
     return {};
 }
 
-std::string parseVec3(const std::string& flag, const std::string& text, float out[3]) {
-    const std::string bad = flag + " " + text + ": expected X,Y,Z of three finite numbers (for example 0.8,0,0)";
+Result<glm::vec3> parseVec3(const std::string& flag, const std::string& text) {
+    const Error bad{flag + " " + text + ": expected X,Y,Z of three finite numbers (for example 0.8,0,0)"};
+    glm::vec3 out(0.0f);
     size_t at = 0;
     for (int i = 0; i < 3; ++i) {
         const size_t comma = text.find(',', at);
@@ -52,14 +53,14 @@ std::string parseVec3(const std::string& flag, const std::string& text, float ou
         }
         at = comma + 1;
     }
-    return {};
+    return out;
 }
 
-std::string parseSize(const std::string& text, int maxSide, int& width, int& height) {
+Status parseSize(const std::string& text, int maxSide, int& width, int& height) {
     const size_t x = text.find('x');
     auto bad = [&] {
-        return "--size " + text + ": expected WxH with 1 <= W, H <= " + std::to_string(maxSide) +
-               " (for example 1280x720)";
+        return Error{"--size " + text + ": expected WxH with 1 <= W, H <= " + std::to_string(maxSide) +
+                     " (for example 1280x720)"};
     };
     if (x == std::string::npos || x == 0 || x + 1 >= text.size()) return bad();
     try {
@@ -76,7 +77,7 @@ std::string parseSize(const std::string& text, int maxSide, int& width, int& hei
     return {};
 }
 
-std::vector<int> parsePlantCounts(const std::string& text, std::string& error) {
+Result<std::vector<int>> parsePlantCounts(const std::string& text) {
     std::vector<int> counts;
     std::stringstream in(text);
     std::string item;
@@ -87,12 +88,11 @@ std::vector<int> parsePlantCounts(const std::string& text, std::string& error) {
             if (end != item.size() || n < 1 || n > kMaxPlants) throw std::out_of_range(item);
             counts.push_back(int(n));
         } catch (const std::exception&) {
-            error = "--plants " + text + ": expected a comma-separated list of counts in [1, " +
-                    std::to_string(kMaxPlants) + "], got '" + item + "'";
-            return {};
+            return Error{"--plants " + text + ": expected a comma-separated list of counts in [1, " +
+                         std::to_string(kMaxPlants) + "], got '" + item + "'"};
         }
     }
-    if (counts.empty()) error = "--plants: expected at least one plant count";
+    if (counts.empty()) return Error{"--plants: expected at least one plant count"};
     return counts;
 }
 
@@ -254,11 +254,11 @@ WindDef defaultBreeze(const WindDef& base) {
 
 namespace {
 
-std::string applyWind(const SceneFlags& f, WindDef& wind) {
+Status applyWind(const SceneFlags& f, WindDef& wind) {
     if (!f.wind.empty()) {
-        float v[3];
-        if (std::string error = parseVec3("--wind", f.wind, v); !error.empty()) return error;
-        wind.vector = glm::vec3(v[0], v[1], v[2]);
+        Result<glm::vec3> vector = parseVec3("--wind", f.wind);
+        if (!vector) return Error{vector.error()};
+        wind.vector = *vector;
     }
     if (f.randomWind) wind.randomised = true;
     if (f.cutAt >= 0.0) wind.cutAt = f.cutAt;
@@ -301,16 +301,16 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
     if (!f.shadows.empty()) scene.render.shadows = f.shadows == "on" ? 1 : 0;
     if (f.seed >= 0) scene.plant.seed = uint32_t(f.seed);
     if (!f.size.empty()) {
-        if (std::string e = parseSize(f.size, kMaxImageSide, scene.render.width, scene.render.height); !e.empty())
-            return Error{e};
+        if (Status s = parseSize(f.size, kMaxImageSide, scene.render.width, scene.render.height); !s)
+            return Error{s.error()};
     }
-    if (std::string e = applyWind(f, scene.wind); !e.empty()) return Error{e};
-    if (std::string e = applyForceFlags(f, scene.forces); !e.empty()) return Error{e};
+    if (Status s = applyWind(f, scene.wind); !s) return Error{s.error()};
+    if (Status s = applyForceFlags(f, scene.forces); !s) return Error{s.error()};
     scene.pose.kind = poseKind(f.pose, scene.pose.kind);
     if (!f.sim.empty() && !parseSimPath(f.sim, scene.sim)) return Error{"--sim: expected cpu, gpu or scalar, got " + f.sim};
     // Process-wide rather than part of the scene: the instruction set is the machine's, not the plant's.
     if (!f.simd.empty())
-        if (std::optional<Error> e = chooseSimdTarget(f.simd)) return *e;
+        if (Status s = chooseSimdTarget(f.simd); !s) return Error{s.error()};
     return scene;
 }
 

@@ -68,10 +68,10 @@ WindDef defaultBreeze(const WindDef& base);
 bool windFlagsGiven(const SceneFlags& flags);
 
 // --push, --sphere and --rain (engine/app/force_flags.cpp), and their values added to `forces`
-// (pushes and spheres after the scene's own; --rain replaces the rate). Empty string on
-// success, else one line naming the flag and the value.
+// (pushes and spheres after the scene's own; --rain replaces the rate), or one line naming the
+// flag and the value.
 void addForceFlags(CLI::App& app, SceneFlags& flags);
-std::string applyForceFlags(const SceneFlags& flags, ForcesDef& forces);
+Status applyForceFlags(const SceneFlags& flags, ForcesDef& forces);
 
 // The first option of `app` (a parsed command) given an empty value ("--size ''"), as one
 // line naming it and what it takes, or an empty string. An empty value is never taken for no
@@ -82,11 +82,11 @@ std::string emptyValueError(const CLI::App& app);
 // Rejects NaN and infinities, which CLI::Range lets through.
 CLI::Validator finiteNumber();
 
-// "X,Y,Z" of three finite numbers with |value| <= 100. Empty string on success, else the error.
-std::string parseVec3(const std::string& flag, const std::string& text, float out[3]);
-// "WxH" with 1 <= W, H <= maxSide. Empty string on success, else the error.
-std::string parseSize(const std::string& text, int maxSide, int& width, int& height);
-// "N,N,..." of plant counts in [1, kMaxPlants] (frond bench --plants). Empty `error` on success.
-std::vector<int> parsePlantCounts(const std::string& text, std::string& error);
+// "X,Y,Z" of three finite numbers with |value| <= 100, or the error naming `flag`.
+Result<glm::vec3> parseVec3(const std::string& flag, const std::string& text);
+// "WxH" with 1 <= W, H <= maxSide into `width` and `height` (untouched on an error).
+Status parseSize(const std::string& text, int maxSide, int& width, int& height);
+// "N,N,..." of plant counts in [1, kMaxPlants] (frond bench --plants), at least one.
+Result<std::vector<int>> parsePlantCounts(const std::string& text);
 
 }  // namespace frond::app

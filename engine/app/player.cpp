@@ -68,7 +68,7 @@ Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning, const Fi
         return Error{std::string("--sim gpu: the compute pass writes the matrices that GPU skinning reads; "
                                  "use --skinning gpu (got ") + gpu::skinningName(skinning) + "), or --sim cpu"};
     if (scene.pose.kind == PoseKind::Sim) {
-        if (Result<bool> started = startMotion(player.stage, scene); !started) return Error{started.error()};
+        if (Status started = startMotion(player.stage, scene); !started) return Error{started.error()};
     } else {
         poseStage(player.stage, player.pose, 0.0);
     }

@@ -33,7 +33,7 @@ Result<SceneTrace> traceSceneOnDevice(const gpu::Context& ctx, const Scene& scen
     Result<Stage> built = buildStage(one);
     if (!built) return Error{built.error()};
     Stage& stage = *built;
-    if (Result<bool> started = startMotion(stage, one); !started) return Error{started.error()};
+    if (Status started = startMotion(stage, one); !started) return Error{started.error()};
     Result<int64_t> steps = traceSteps(seconds, one.motion.dt);
     if (!steps) return Error{steps.error()};
     SceneTrace out;

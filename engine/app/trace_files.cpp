@@ -15,13 +15,13 @@ const char* const kTraceCsvHeader =
     "leaf_normal_x,leaf_normal_y,leaf_normal_z,restoring,oscillating,push_fx,push_fy,push_fz,max_penetration,"
     "max_penetration_after,rain_hits\n";
 
-std::string checkTraceLength(const Scene& scene, double seconds) {
+Status checkTraceLength(const Scene& scene, double seconds) {
     const double steps = std::ceil(seconds / double(scene.motion.dt) * (1.0 - 1e-7) - 1e-9);  // as traceSim
     if (steps <= kMaxTraceSteps) return {};
     char buffer[160];
     std::snprintf(buffer, sizeof buffer, "--seconds %g at --dt %g is %.3g steps; at most %.0f",
                   seconds, double(scene.motion.dt), steps, kMaxTraceSteps);
-    return buffer;
+    return Error{buffer};
 }
 
 Result<SceneTrace> traceScene(const Scene& scene, double seconds, const std::string& probe) {
@@ -62,7 +62,7 @@ Result<SceneTrace> traceFieldPlant(const Scene& scene, double seconds, int plant
         if (!segment) return Error{segment.error()};
         out.probe = *segment;
     }
-    if (Result<bool> ok = startMotion(stage, scene); !ok) return Error{ok.error()};
+    if (Status ok = startMotion(stage, scene); !ok) return Error{ok.error()};
     syncPlantStates(stage);
     StageMotion& m = stage.motion;
     SimState& state = m.sims[k];

@@ -19,8 +19,8 @@ extern const char* const kTraceCsvHeader;
 inline constexpr double kMaxTraceSeconds = 3600.0;
 inline constexpr double kMaxTraceSteps = 1e6;
 
-// An empty string, or why `seconds` at the scene's dt is more steps than kMaxTraceSteps.
-std::string checkTraceLength(const Scene& scene, double seconds);
+// Why `seconds` at the scene's dt is more steps than kMaxTraceSteps, if it is.
+Status checkTraceLength(const Scene& scene, double seconds);
 
 // What traceScene traced: one row per step, and the probed segment (-1: none).
 struct SceneTrace {

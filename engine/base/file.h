@@ -31,14 +31,14 @@
 namespace frond {
 
 // Why `path` may not be written: it is a symbolic link, or exists and is not a regular file.
-// Nothing when it is absent or a regular file. The error names the path.
-inline std::optional<Error> checkOutputPath(const std::string& path) {
+// Fine when it is absent or a regular file. The error names the path.
+inline Status checkOutputPath(const std::string& path) {
     struct stat st {};
     if (::lstat(path.c_str(), &st) != 0) {
-        if (errno == ENOENT) return std::nullopt;
+        if (errno == ENOENT) return {};
         return Error{path + ": cannot write (" + std::strerror(errno) + ")"};
     }
-    if (S_ISREG(st.st_mode)) return std::nullopt;
+    if (S_ISREG(st.st_mode)) return {};
     if (S_ISLNK(st.st_mode)) return Error{path + ": is a symbolic link; not writing through or replacing it"};
     return Error{path + ": is " + fileKind(st) + ", not a regular file; not replacing it"};
 }
@@ -75,7 +75,7 @@ inline Error cannotWrite(const std::string& path, int error) {
 // Writes `bytes` to a new temporary beside `path`; on any failure the temporary is removed and
 // the error names `path` and the reason. `path` itself is checked (checkOutputPath), not touched.
 inline Result<PendingFile> writeTemporaryFile(const std::string& path, std::string_view bytes) {
-    if (std::optional<Error> refused = checkOutputPath(path)) return *refused;
+    if (Status writable = checkOutputPath(path); !writable) return Error{writable.error()};
     PendingFile file{path, {}};
     const int fd = detail::createTemporary(path, file.temporary);
     if (fd < 0) return detail::cannotWrite(path, errno);
@@ -99,18 +99,17 @@ inline void discardFile(const PendingFile& file) { ::unlink(file.temporary.c_str
 
 // Renames the temporary over the target, after checking the target again and that no interrupt
 // was asked for; on failure the temporary is removed and the target left as it was.
-inline Result<bool> commitFile(const PendingFile& file) {
-    std::optional<Error> refused = checkOutputPath(file.path);
-    if (!refused && interruptSignal() != 0) refused = Error{file.path + ": not written (interrupted)"};
-    if (!refused && std::rename(file.temporary.c_str(), file.path.c_str()) != 0)
-        refused = detail::cannotWrite(file.path, errno);
-    if (!refused) return true;
-    discardFile(file);
-    return *refused;
+inline Status commitFile(const PendingFile& file) {
+    Status done = checkOutputPath(file.path);
+    if (done && interruptSignal() != 0) done = Error{file.path + ": not written (interrupted)"};
+    if (done && std::rename(file.temporary.c_str(), file.path.c_str()) != 0)
+        done = detail::cannotWrite(file.path, errno);
+    if (!done) discardFile(file);
+    return done;
 }
 
 // Writes `path` whole or not at all: writeTemporaryFile, then commitFile.
-inline Result<bool> writeFileAtomically(const std::string& path, std::string_view bytes) {
+inline Status writeFileAtomically(const std::string& path, std::string_view bytes) {
     Result<PendingFile> file = writeTemporaryFile(path, bytes);
     if (!file) return Error{file.error()};
     return commitFile(*file);
@@ -139,14 +138,14 @@ public:
     // Every target checked first, then each renamed into place in order. On a failure the files
     // this call already put in place are removed as well as every temporary: no partial set is
     // left (a file a commit replaced cannot come back). The error names the file.
-    Result<bool> commit() {
+    Status commit() {
         for (const PendingFile& f : files_)
-            if (std::optional<Error> refused = checkOutputPath(f.path)) {
+            if (Status writable = checkOutputPath(f.path); !writable) {
                 discard();
-                return *refused;
+                return writable;
             }
         for (size_t i = 0; i < files_.size(); ++i) {
-            Result<bool> ok = commitFile(files_[i]);
+            Status ok = commitFile(files_[i]);
             if (ok) continue;
             for (size_t j = 0; j < i; ++j) ::unlink(files_[j].path.c_str());
             for (size_t j = i + 1; j < files_.size(); ++j) discardFile(files_[j]);
@@ -154,7 +153,7 @@ public:
             return ok;
         }
         files_.clear();
-        return true;
+        return {};
     }
 
     void discard() {

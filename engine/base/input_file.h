@@ -54,33 +54,33 @@ inline Result<std::string> readInputFile(const std::string& path, uint64_t maxBy
     const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     if (fd < 0) return Error{fail + std::strerror(errno)};
     std::string bytes;
-    std::optional<Error> error;
+    Status read;
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        error = Error{fail + "it is " + fileKind(st) + ", not a regular file"};
+        read = Error{fail + "it is " + fileKind(st) + ", not a regular file"};
     } else if (uint64_t(st.st_size) > maxBytes) {
-        error = tooLarge(uint64_t(st.st_size));
+        read = tooLarge(uint64_t(st.st_size));
     } else {
         // The file may grow while it is read: read to the limit and one byte past it.
         bytes.resize(size_t(st.st_size) + 1);
         size_t got = 0;
-        while (!error) {
+        while (read) {
             if (got == bytes.size()) {
                 if (bytes.size() > maxBytes) {
-                    error = tooLarge(bytes.size());
+                    read = tooLarge(bytes.size());
                     break;
                 }
                 bytes.resize(size_t(std::min<uint64_t>(maxBytes + 1, uint64_t(bytes.size()) * 2)));
             }
             const ssize_t n = ::read(fd, bytes.data() + got, bytes.size() - got);
             if (n < 0 && errno == EINTR) continue;
-            if (n < 0) error = Error{fail + std::strerror(errno)};
+            if (n < 0) read = Error{fail + std::strerror(errno)};
             if (n <= 0) break;
             got += size_t(n);
         }
         bytes.resize(got);
     }
     ::close(fd);
-    if (error) return *error;
+    if (!read) return Error{read.error()};
     return bytes;
 }
 

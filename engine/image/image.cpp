@@ -35,7 +35,7 @@ Result<PendingFile> writePngTemporary(const std::string& path, const ImageRgba& 
     return writeTemporaryFile(path, *bytes);
 }
 
-Result<bool> writePng(const std::string& path, const ImageRgba& image) {
+Status writePng(const std::string& path, const ImageRgba& image) {
     Result<PendingFile> file = writePngTemporary(path, image);
     if (!file) return Error{file.error()};
     return commitFile(*file);

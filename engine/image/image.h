@@ -21,7 +21,7 @@ Result<std::string> encodePng(const ImageRgba& image);
 // a link or a target that is not a regular file is refused; every write checked).
 Result<PendingFile> writePngTemporary(const std::string& path, const ImageRgba& image);
 // writePngTemporary, then into place: whole or not at all (writeFileAtomically's rules).
-Result<bool> writePng(const std::string& path, const ImageRgba& image);
+Status writePng(const std::string& path, const ImageRgba& image);
 Result<ImageRgba> readPng(const std::string& path);
 
 // A greyscale map (a ground's heightmap): values 0 (black) to 65535 (white), rows top to bottom.

@@ -76,7 +76,7 @@ Value integer(size_t v) { return Value(int(v)); }
 
 // ---- input checks ----
 
-std::optional<Error> checkPlant(const ExportPlant& plant, const ExportOptions& options) {
+Status checkPlant(const ExportPlant& plant, const ExportOptions& options) {
     const std::string& path = options.path;
     if (!plant.mesh || !plant.skeleton) return Error{path + ": nothing to export (no mesh or skeleton)"};
     const PlantMesh& mesh = *plant.mesh;
@@ -119,7 +119,7 @@ std::optional<Error> checkPlant(const ExportPlant& plant, const ExportOptions& o
         if (double(clip->frames) * double(segments) > kMaxBakedKeys)
             return Error{path + ": the clip has more than " + std::to_string(size_t(kMaxBakedKeys)) + " keyframes"};
     }
-    return std::nullopt;
+    return {};
 }
 
 // ---- materials ----
@@ -433,7 +433,7 @@ void addAnimation(Builder& b, const ExportPlant& plant, const BakedClip& clip) {
 
 // ---- file ----
 
-Result<bool> writeAtomically(const std::string& path, const std::string& bytes) {
+Status writeAtomically(const std::string& path, const std::string& bytes) {
     return writeFileAtomically(path, bytes);
 }
 
@@ -453,9 +453,9 @@ Value sceneExtras(const ExportPlant& plant, const BakedClip* clip) {
 
 }  // namespace
 
-std::optional<Error> checkExportPath(const std::string& path) {
+Status checkExportPath(const std::string& path) {
     const std::string ext = lowerExtension(path);
-    if (ext == ".gltf" || ext == ".glb") return std::nullopt;
+    if (ext == ".gltf" || ext == ".glb") return {};
     return Error{path + ": unknown extension \"" + ext + "\"; expected .gltf or .glb"};
 }
 
@@ -463,9 +463,9 @@ glm::quat jointRotation(const Segment& segment, glm::quat local) {
     return glm::normalize(segment.frame * local * glm::inverse(segment.frame));
 }
 
-Result<bool> exportGltf(const ExportPlant& plant, const ExportOptions& options) {
-    if (std::optional<Error> e = checkExportPath(options.path)) return *e;
-    if (std::optional<Error> e = checkPlant(plant, options)) return *e;
+Status exportGltf(const ExportPlant& plant, const ExportOptions& options) {
+    if (Status s = checkExportPath(options.path); !s) return s;
+    if (Status s = checkPlant(plant, options); !s) return s;
     Builder b;
     b.gltf.asset.version = "2.0";
     b.gltf.asset.generator = options.generator;

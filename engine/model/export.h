@@ -78,13 +78,13 @@ struct ExportOptions {
 
 // An Error unless `path` ends in .gltf or .glb (any case): the one check on the path itself, so
 // that a command can reject a bad --out before any work.
-std::optional<Error> checkExportPath(const std::string& path);
+Status checkExportPath(const std::string& path);
 
 // Writes the file to path + ".tmp" and renames it into place, so that a failure leaves nothing
 // behind. Errors are one line naming the file: a bad path (checkExportPath), inconsistent
 // input (tags, colours or normals of the wrong size, a clip of another segment count), or a
 // file that cannot be written.
-Result<bool> exportGltf(const ExportPlant& plant, const ExportOptions& options);
+Status exportGltf(const ExportPlant& plant, const ExportOptions& options);
 
 // The animated rotation of a joint (axis-aligned joints, above) for local rotation q_s and
 // rest frame F_s: F_s q_s F_s^-1, normalised.

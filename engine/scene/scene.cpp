@@ -676,7 +676,7 @@ Result<Scene> parseScene(const std::string& text, const std::string& name) {
     if (ok && doc.contains("colliders")) ok = readColliders(r, doc["colliders"], scene);
     if (ok && doc.contains("rain")) ok = readRain(r, doc["rain"], scene);
     if (!ok) return Error{r.error};
-    if (std::optional<Error> e = validateForcesDef(scene.forces)) return Error{name + ": " + e->message};
+    if (Status s = validateForcesDef(scene.forces); !s) return Error{name + ": " + s.error()};
     return scene;
 }
 

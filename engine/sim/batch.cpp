@@ -268,16 +268,16 @@ std::vector<std::string> simdTargetNames() {
     return names;
 }
 
-std::optional<Error> chooseSimdTarget(const std::string& name) {
+Status chooseSimdTarget(const std::string& name) {
     if (name == "best") {
         kernel::restrictTargets(0);
-        return std::nullopt;
+        return {};
     }
     std::string choices = "best";
     for (int64_t target : kernel::availableTargets()) {
         if (lowerName(target) == name) {
             kernel::restrictTargets(target);
-            return std::nullopt;
+            return {};
         }
         choices += ", " + lowerName(target);
     }

@@ -123,6 +123,6 @@ std::vector<std::string> simdTargetNames();
 // set, or with "best" to the best this CPU has; process-wide. On an AVX-512 machine "avx2" runs
 // the code an AVX2 machine runs (not its speed: the cores, caches and memory stay this
 // machine's). An unknown or unavailable name is an Error listing the choices.
-std::optional<Error> chooseSimdTarget(const std::string& name);
+Status chooseSimdTarget(const std::string& name);
 
 }  // namespace frond

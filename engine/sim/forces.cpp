@@ -14,22 +14,22 @@ namespace frond {
 
 namespace {
 
-std::optional<Error> bad(const std::string& field, const char* rule, double value) {
+Error bad(const std::string& field, const char* rule, double value) {
     char buffer[256];
     std::snprintf(buffer, sizeof buffer, "%s: must be %s, got %g", field.c_str(), rule, value);
     return Error{buffer};
 }
 
-std::optional<Error> checkVec(const std::string& field, glm::vec3 v, float limit, const char* rule) {
+Status checkVec(const std::string& field, glm::vec3 v, float limit, const char* rule) {
     for (int i = 0; i < 3; ++i)
         if (!(std::isfinite(v[i]) && std::fabs(v[i]) <= limit))
             return bad(field + "[" + std::to_string(i) + "]", rule, v[i]);
-    return std::nullopt;
+    return {};
 }
 
 bool timeOk(double t) { return std::isfinite(t) && t >= 0.0 && t <= kMaxForceTime; }
 
-std::optional<Error> validatePush(const PushDef& p, const std::string& at) {
+Status validatePush(const PushDef& p, const std::string& at) {
     if (!timeOk(p.t0)) return bad(at + ".t0", "seconds in 0..1e6", p.t0);
     if (!timeOk(p.t1)) return bad(at + ".t1", "seconds in 0..1e6", p.t1);
     if (!(p.t1 > p.t0)) {
@@ -37,11 +37,11 @@ std::optional<Error> validatePush(const PushDef& p, const std::string& at) {
         std::snprintf(rule, sizeof rule, "after t0 (%g)", p.t0);
         return bad(at + ".t1", rule, p.t1);
     }
-    if (auto e = checkVec(at + ".point", p.point, kMaxForceCoordinate, "a finite number of metres within 1e4")) return e;
+    if (Status s = checkVec(at + ".point", p.point, kMaxForceCoordinate, "a finite number of metres within 1e4"); !s) return s;
     return checkVec(at + ".force", p.force, kMaxForce, "a finite number within 1000");
 }
 
-std::optional<Error> validateCollider(const ColliderDef& c, const std::string& at) {
+Status validateCollider(const ColliderDef& c, const std::string& at) {
     if (!(std::isfinite(c.radius) && c.radius > 0.0f && c.radius <= 1000.0f))
         return bad(at + ".radius", "a number of metres in (0, 1000]", c.radius);
     if (c.path.empty() || c.path.size() > kMaxColliderKeys)
@@ -54,11 +54,11 @@ std::optional<Error> validateCollider(const ColliderDef& c, const std::string& a
             std::snprintf(rule, sizeof rule, "after the previous key's t (%g)", c.path[k - 1].t);
             return bad(key + ".t", rule, c.path[k].t);
         }
-        if (auto e = checkVec(key + ".centre", c.path[k].centre, kMaxForceCoordinate,
-                              "a finite number of metres within 1e4"))
-            return e;
+        if (Status s = checkVec(key + ".centre", c.path[k].centre, kMaxForceCoordinate,
+                                "a finite number of metres within 1e4"); !s)
+            return s;
     }
-    return std::nullopt;
+    return {};
 }
 
 // Distance in the x-z plane from point q to the segment centre +- half.
@@ -288,19 +288,19 @@ void sizeScratch(const Forces& f, PlantForces& pf) {
 
 }  // namespace
 
-std::optional<Error> validateForcesDef(const ForcesDef& def) {
+Status validateForcesDef(const ForcesDef& def) {
     if (def.pushes.size() > kMaxPushes) return bad("pushes", "a list of at most 1000; its length", double(def.pushes.size()));
     for (size_t i = 0; i < def.pushes.size(); ++i)
-        if (auto e = validatePush(def.pushes[i], "pushes[" + std::to_string(i) + "]")) return e;
+        if (Status s = validatePush(def.pushes[i], "pushes[" + std::to_string(i) + "]"); !s) return s;
     if (def.colliders.size() > kMaxColliders)
         return bad("colliders", "a list of at most 1000; its length", double(def.colliders.size()));
     for (size_t i = 0; i < def.colliders.size(); ++i)
-        if (auto e = validateCollider(def.colliders[i], "colliders[" + std::to_string(i) + "]")) return e;
+        if (Status s = validateCollider(def.colliders[i], "colliders[" + std::to_string(i) + "]"); !s) return s;
     if (!(std::isfinite(def.rain.rate) && def.rain.rate >= 0.0f && def.rain.rate <= kMaxRainRate))
         return bad("rain.rate", "drops per second per square metre in 0..100000", def.rain.rate);
     if (!(std::isfinite(def.rain.impulse) && def.rain.impulse > 0.0f && def.rain.impulse <= kMaxRainImpulse))
         return bad("rain.impulse", "a number in (0, 100]", def.rain.impulse);
-    return std::nullopt;
+    return {};
 }
 
 glm::vec3 colliderCentre(const ColliderDef& c, double t) {

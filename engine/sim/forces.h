@@ -100,7 +100,7 @@ inline constexpr float kMaxForceCoordinate = 1e4f; // m
 inline constexpr size_t kMaxPushes = 1000, kMaxColliders = 1000, kMaxColliderKeys = 10000;
 
 // The first bad value, named by its JSON path, e.g. "pushes[0].t1: must be >= t0 (2), got 1".
-std::optional<Error> validateForcesDef(const ForcesDef& def);
+Status validateForcesDef(const ForcesDef& def);
 
 // Where the collider is at time t.
 glm::vec3 colliderCentre(const ColliderDef& def, double t);

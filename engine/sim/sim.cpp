@@ -27,13 +27,13 @@ uint32_t hashBits(uint32_t x) {
     return x;
 }
 
-std::optional<Error> fieldError(const char* field, const char* rule, double value) {
+Error fieldError(const char* field, const char* rule, double value) {
     char buffer[160];
     std::snprintf(buffer, sizeof buffer, "%s: must be %s, got %g", field, rule, value);
     return Error{buffer};
 }
 
-std::optional<Error> validateRigidity(const RigidityDef& def, const char* prefix) {
+Status validateRigidity(const RigidityDef& def, const char* prefix) {
     char field[64];
     for (int i = 0; i < 3; ++i) {
         std::snprintf(field, sizeof field, "%s.rigidity.%c", prefix, "xyz"[i]);
@@ -44,7 +44,7 @@ std::optional<Error> validateRigidity(const RigidityDef& def, const char* prefix
         std::snprintf(field, sizeof field, "%s.rootRatio", prefix);
         return fieldError(field, "a finite number > 0", def.rootRatio);
     }
-    return std::nullopt;
+    return {};
 }
 
 bool positiveFinite(float v) { return std::isfinite(v) && v > 0.0f; }
@@ -135,7 +135,7 @@ void copySkeleton(SimState& st, const Skeleton& skeleton, std::span<const Part> 
 
 // Skeleton errors are programming errors of the caller (segmentPlant makes valid ones) but are
 // still reported, not asserted, since a scene can supply the part list.
-std::optional<Error> validateSkeleton(const Skeleton& skeleton, std::span<const Part> parts) {
+Status validateSkeleton(const Skeleton& skeleton, std::span<const Part> parts) {
     if (skeleton.segments.empty()) return Error{"skeleton: has no anchor segment"};
     for (size_t s = 1; s < skeleton.segments.size(); ++s) {
         const Segment& seg = skeleton.segments[s];
@@ -152,7 +152,7 @@ std::optional<Error> validateSkeleton(const Skeleton& skeleton, std::span<const 
         std::snprintf(field, sizeof field, "parts[%zu].stiffness", p);
         return fieldError(field, "a finite number > 0", parts[p].stiffness);
     }
-    return std::nullopt;
+    return {};
 }
 
 }  // namespace
@@ -178,9 +178,9 @@ bool parseSimPath(const std::string& name, SimPath& out) {
     return false;
 }
 
-std::optional<Error> validateSimDef(const SimDef& def) {
-    if (auto e = validateRigidity(def.stem, "sim.stem")) return e;
-    if (auto e = validateRigidity(def.leaf, "sim.leaf")) return e;
+Status validateSimDef(const SimDef& def) {
+    if (Status s = validateRigidity(def.stem, "sim.stem"); !s) return s;
+    if (Status s = validateRigidity(def.leaf, "sim.leaf"); !s) return s;
     if (!(std::isfinite(def.gravity) && def.gravity >= 0.0f))
         return fieldError("sim.gravity", "a finite number >= 0", def.gravity);
     if (!positiveFinite(def.windResponseTime))
@@ -203,7 +203,7 @@ std::optional<Error> validateSimDef(const SimDef& def) {
         return fieldError("sim.oscillationCycles", "an integer in 1..100", def.oscillationCycles);
     if (!(std::isfinite(def.dt) && def.dt > 0.0f && def.dt <= kMaxDt))
         return fieldError("sim.dt", "in (0, 1/30] seconds", def.dt);
-    return std::nullopt;
+    return {};
 }
 
 // After a cut the wind stays zero, so no axis enters restoration again: each one restores for
@@ -215,8 +215,8 @@ float settleTime(const SimDef& def) {
 }
 
 Result<SimState> createSim(const Skeleton& skeleton, std::span<const Part> parts, const SimDef& def) {
-    if (auto e = validateSimDef(def)) return *e;
-    if (auto e = validateSkeleton(skeleton, parts)) return *e;
+    if (Status s = validateSimDef(def); !s) return Error{s.error()};
+    if (Status s = validateSkeleton(skeleton, parts); !s) return Error{s.error()};
     SimState st;
     copySkeleton(st, skeleton, parts, def);
     size_t n = st.parent.size();

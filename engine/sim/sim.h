@@ -60,7 +60,7 @@ SimDef defaultSimDef();
 
 // Names the first bad field and its value, e.g. "sim.leaf.rigidity.y: must be a finite number
 // > 0, got -1". Rejects non-positive or non-finite rigidity, dt outside (0, kMaxDt], and so on.
-std::optional<Error> validateSimDef(const SimDef& def);
+Status validateSimDef(const SimDef& def);
 
 // Seconds after a cut within which every segment-axis has left restoration and oscillation mode
 // and the plant is back at its rest shape: the longest restoration plus oscillation of any

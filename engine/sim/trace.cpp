@@ -86,8 +86,8 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     if (probe != -1 && (probe < 1 || static_cast<size_t>(probe) >= skeleton.segments.size()))
         return Error{"trace.probe: must be a segment index in 1.." + std::to_string(skeleton.segments.size() - 1) +
                      ", got " + std::to_string(probe)};
-    if (auto e = validateWindDef(windDef)) return *e;
-    if (auto e = validateForcesDef(forcesDef)) return *e;
+    if (Status s = validateWindDef(windDef); !s) return Error{s.error()};
+    if (Status s = validateForcesDef(forcesDef); !s) return Error{s.error()};
     Result<SimState> created = createSim(skeleton, parts, def);
     if (!created) return Error{created.error()};
     SimState& state = *created;

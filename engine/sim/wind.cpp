@@ -14,7 +14,7 @@ namespace frond {
 
 namespace {
 
-std::optional<Error> fieldError(const char* field, const char* rule, double value) {
+Error fieldError(const char* field, const char* rule, double value) {
     char buffer[160];
     std::snprintf(buffer, sizeof buffer, "%s: must be %s, got %g", field, rule, value);
     return Error{buffer};
@@ -47,7 +47,7 @@ glm::vec3 rampedBase(const WindDef& def, double t) {
 
 WindDef defaultWindDef() { return WindDef{}; }
 
-std::optional<Error> validateWindDef(const WindDef& def) {
+Status validateWindDef(const WindDef& def) {
     const char* names[3] = {"wind.vector.x", "wind.vector.y", "wind.vector.z"};
     for (int i = 0; i < 3; ++i) {
         if (!std::isfinite(def.vector[i])) return fieldError(names[i], "finite", def.vector[i]);
@@ -65,7 +65,7 @@ std::optional<Error> validateWindDef(const WindDef& def) {
     }
     if (!(std::isfinite(def.rampSeconds) && def.rampSeconds >= 0.0))
         return fieldError("wind.rampSeconds", "a finite number >= 0 (0: no ramp)", def.rampSeconds);
-    return std::nullopt;
+    return {};
 }
 
 Wind createWind(const WindDef& def) {

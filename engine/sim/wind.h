@@ -32,7 +32,7 @@ WindDef defaultWindDef();
 
 // Names the first bad field and its value, e.g. "wind.vector.x: must be finite, got nan".
 // Also rejects a non-finite rampTo and a negative or non-finite rampSeconds.
-std::optional<Error> validateWindDef(const WindDef& def);
+Status validateWindDef(const WindDef& def);
 
 // A wind source. The random walk advances in fixed ticks and is interpolated linearly between
 // them, so the wind at time t is the same for every simulation dt and every seed gives one

@@ -337,7 +337,7 @@ Result<Stage> buildStage(const Scene& scene, const FieldCheck& check) {
 }
 
 namespace {
-Result<bool> createSims(Stage& s);
+Status createSims(Stage& s);
 }  // namespace
 
 namespace {
@@ -370,7 +370,7 @@ void requireFieldMemory(const Stage& s, int segments, const FieldCheck& check) {
 
 }  // namespace
 
-Result<bool> resegmentStage(Stage& s, int segments, const FieldCheck& check) {
+Status resegmentStage(Stage& s, int segments, const FieldCheck& check) {
     for (PlantVariant& v : s.variants) {
         v.skeleton = segmentPlant(v.mesh, segments);
         tagVertices(v.mesh, v.skeleton, v.tags);
@@ -389,7 +389,7 @@ Result<bool> resegmentStage(Stage& s, int segments, const FieldCheck& check) {
     // A running motion model restarts from the new skeletons' rest shapes, keeping its time,
     // wind and definitions (the viewer re-tags live).
     if (s.motion.active) {
-        if (Result<bool> ok = createSims(s); !ok) {
+        if (Status ok = createSims(s); !ok) {
             s.motion.active = false;
             s.motion.sims.clear();
             s.motion.error = "motion stopped on re-cutting to " + std::to_string(segments) +
@@ -399,7 +399,7 @@ Result<bool> resegmentStage(Stage& s, int segments, const FieldCheck& check) {
         }
     }
     updateMatrices(s);
-    return true;
+    return {};
 }
 
 void poseStage(Stage& s, const PoseDef& pose, double t) {
@@ -534,7 +534,7 @@ Forces stageForces(Stage& s, bool always) {
 
 // One state per plant from the skeletons as they are now: each plant's drooped rest shape,
 // posed at rest. m.def must be valid.
-Result<bool> createSims(Stage& s) {
+Status createSims(Stage& s) {
     StageMotion& m = s.motion;
     std::vector<SimState> perVariant;
     for (const PlantVariant& v : s.variants) {
@@ -557,15 +557,15 @@ Result<bool> createSims(Stage& s) {
     }
     m.forces = stageForces(s, false);
     if (m.path == SimPath::Batched) buildBatches(s);
-    return true;
+    return {};
 }
 
 }  // namespace
 
-Result<bool> startMotion(Stage& s, const Scene& scene) {
-    if (std::optional<Error> e = validateSimDef(scene.motion)) return *e;
-    if (std::optional<Error> e = validateWindDef(scene.wind)) return *e;
-    if (std::optional<Error> e = validateForcesDef(scene.forces)) return *e;
+Status startMotion(Stage& s, const Scene& scene) {
+    if (Status valid = validateSimDef(scene.motion); !valid) return valid;
+    if (Status valid = validateWindDef(scene.wind); !valid) return valid;
+    if (Status valid = validateForcesDef(scene.forces); !valid) return valid;
     StageMotion& m = s.motion;
     m = StageMotion();
     m.def = scene.motion;
@@ -576,11 +576,11 @@ Result<bool> startMotion(Stage& s, const Scene& scene) {
     // A lone plant feels the mean wind as given, as under the gust front, so that it moves
     // exactly as `frond trace` traces it (traceSim knows no place).
     m.field.present = m.field.present && s.plants.size() > 1;
-    if (Result<bool> ok = createSims(s); !ok) return ok;
+    if (Status ok = createSims(s); !ok) return ok;
     m.active = true;
     setStageWind(s, scene.wind);
     updateMatrices(s);
-    return true;
+    return {};
 }
 
 void setStageWind(Stage& s, const WindDef& def) {
@@ -681,7 +681,7 @@ void stepBatchPlants(Stage& s, PlantBatch& b, int steps, int64_t firstStep, std:
 
 // Every plant by `steps` steps; on the Batched path each batch's matrices into `out` as well
 // (none when empty).
-Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool, std::span<SegmentMatrix> out) {
+Status stepAll(Stage& s, int steps, ThreadPool* pool, std::span<SegmentMatrix> out) {
     StageMotion& m = s.motion;
     const int64_t firstStep = m.steps;
     if (m.path == SimPath::Batched) {
@@ -702,12 +702,12 @@ Result<bool> stepAll(Stage& s, int steps, ThreadPool* pool, std::span<SegmentMat
         refuseWind(s, i, m.refusedAt[i]);
         return Error{m.error};
     }
-    return true;
+    return {};
 }
 
 }  // namespace
 
-Result<bool> stepStage(Stage& s) { return stepAll(s, 1, nullptr, {}); }
+Status stepStage(Stage& s) { return stepAll(s, 1, nullptr, {}); }
 
 int takeFixedSteps(Stage& s, double frameSeconds, int maxSteps) {
     StageMotion& m = s.motion;
@@ -731,7 +731,7 @@ Result<int> advanceStage(Stage& s, double frameSeconds, int maxSteps, ThreadPool
     if (!s.motion.active) return 0;
     const int steps = takeFixedSteps(s, frameSeconds, maxSteps);
     const std::span<SegmentMatrix> out = target.empty() ? std::span<SegmentMatrix>(s.matrices) : target;
-    Result<bool> ok(true);
+    Status ok;
     if (batched(s)) {
         ok = stepAll(s, steps, pool, out);  // the matrices too, even after no step: `out` may be
                                            // a frame slot's buffer that was not written yet

@@ -156,7 +156,7 @@ StageModel stageModelOf(const Stage& stage);
 // Re-cuts every variant into `segments` per part and re-tags every vertex; meshes untouched.
 // A running motion model restarts on the new skeletons; when it cannot (createSim refuses
 // them), the motion stops and the Error says why.
-Result<bool> resegmentStage(Stage& stage, int segments, const FieldCheck& check = {});
+Status resegmentStage(Stage& stage, int segments, const FieldCheck& check = {});
 
 // A deterministic test pose at time t seconds (see PoseDef), then the matrices from it.
 void poseStage(Stage& stage, const PoseDef& pose, double t);
@@ -168,7 +168,7 @@ void updateMatrices(Stage& stage, ThreadPool* pool = nullptr, std::span<SegmentM
 // Starts the motion model on every plant with the scene's motion, wind and gust definitions:
 // computes each plant's drooped rest shape and poses the stage in it. An invalid definition is
 // an Error naming the field and value.
-Result<bool> startMotion(Stage& stage, const Scene& scene);
+Status startMotion(Stage& stage, const Scene& scene);
 
 // Adds frameSeconds of real time and takes as many fixed steps as fit, at most maxSteps (after
 // a stall of more than that the rest of the accumulator is dropped, so that it cannot spiral),
@@ -228,7 +228,7 @@ bool writePlantWinds(Stage& stage, int steps, std::span<glm::vec4> out);
 void writePlantForces(Stage& stage, int steps, std::span<gpu::SimStep> out, std::span<ForceRecord> records);
 
 // One fixed step of every plant, without updating matrices; an Error as advanceStage.
-Result<bool> stepStage(Stage& stage);
+Status stepStage(Stage& stage);
 
 // Replaces the wind from now on (the viewer's controls); its random walk restarts from `def`.
 // `def` must pass validateWindDef.

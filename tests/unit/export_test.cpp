@@ -51,7 +51,7 @@ std::string exportTo(const Stage& stage, const std::string& name, const BakedCli
     ExportOptions options;
     options.path = test::testDirectory() + "/" + name;
     options.clip = clip;
-    Result<bool> ok = exportGltf(view(stage), options);
+    Status ok = exportGltf(view(stage), options);
     EXPECT_TRUE(ok) << ok.error();
     return options.path;
 }
@@ -199,7 +199,7 @@ TEST(ExportGltf, UnknownExtensionIsAnErrorAndWritesNothing) {
     const Stage stage = createStage(singlePlantScene(2));
     ExportOptions options;
     options.path = test::testDirectory() + "/plant.obj";
-    Result<bool> ok = exportGltf(view(stage), options);
+    Status ok = exportGltf(view(stage), options);
     ASSERT_FALSE(ok);
     EXPECT_NE(ok.error().find(".obj"), std::string::npos) << ok.error();
     EXPECT_TRUE(std::filesystem::is_empty(std::filesystem::path(options.path).parent_path()));
@@ -209,7 +209,7 @@ TEST(ExportGltf, UnwritableDirectoryIsAnErrorNamingTheFile) {
     const Stage stage = createStage(singlePlantScene(2));
     ExportOptions options;
     options.path = test::testDirectory() + "/no-such-dir/plant.glb";
-    Result<bool> ok = exportGltf(view(stage), options);
+    Status ok = exportGltf(view(stage), options);
     ASSERT_FALSE(ok);
     EXPECT_NE(ok.error().find("no-such-dir/plant.glb"), std::string::npos) << ok.error();
 }
@@ -223,7 +223,7 @@ TEST(ExportGltf, ClipOfAnotherSkeletonIsRefused) {
     ExportOptions options;
     options.path = test::testDirectory() + "/plant.glb";
     options.clip = &clip;
-    Result<bool> ok = exportGltf(view(stage), options);
+    Status ok = exportGltf(view(stage), options);
     ASSERT_FALSE(ok);
     EXPECT_FALSE(std::filesystem::exists(options.path));
 }

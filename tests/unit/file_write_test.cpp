@@ -72,48 +72,48 @@ struct InterruptRequested {
 
 TEST(FileWrite, AnAbsentPathOrARegularFileMayBeWritten) {
     const fs::path dir = test::testDirectory();
-    EXPECT_FALSE(checkOutputPath((dir / "absent.csv").string()));
+    EXPECT_TRUE(checkOutputPath((dir / "absent.csv").string()));
     writeText(dir / "regular.csv", "old");
-    EXPECT_FALSE(checkOutputPath((dir / "regular.csv").string()));
+    EXPECT_TRUE(checkOutputPath((dir / "regular.csv").string()));
 }
 
 TEST(FileWrite, ASymbolicLinkIsRefusedByName) {
     const fs::path dir = test::testDirectory();
     writeText(dir / "target.csv", "old");
     fs::create_symlink(dir / "target.csv", dir / "link.csv");
-    std::optional<Error> refused = checkOutputPath((dir / "link.csv").string());
-    ASSERT_TRUE(refused);
-    EXPECT_TRUE(contains(refused->message, (dir / "link.csv").string())) << refused->message;
-    EXPECT_TRUE(contains(refused->message, "symbolic link")) << refused->message;
+    Status refused = checkOutputPath((dir / "link.csv").string());
+    ASSERT_FALSE(refused);
+    EXPECT_TRUE(contains(refused.error(), (dir / "link.csv").string())) << refused.error();
+    EXPECT_TRUE(contains(refused.error(), "symbolic link")) << refused.error();
     // A dangling link is refused too: it is not an absent path.
     fs::create_symlink(dir / "nowhere.csv", dir / "dangling.csv");
-    EXPECT_TRUE(checkOutputPath((dir / "dangling.csv").string()));
+    EXPECT_FALSE(checkOutputPath((dir / "dangling.csv").string()));
 }
 
 TEST(FileWrite, ADirectoryIsRefusedByName) {
     const fs::path dir = test::testDirectory();
     fs::create_directory(dir / "frame.png");
-    std::optional<Error> refused = checkOutputPath((dir / "frame.png").string());
-    ASSERT_TRUE(refused);
-    EXPECT_TRUE(contains(refused->message, (dir / "frame.png").string())) << refused->message;
-    EXPECT_TRUE(contains(refused->message, "a directory")) << refused->message;
+    Status refused = checkOutputPath((dir / "frame.png").string());
+    ASSERT_FALSE(refused);
+    EXPECT_TRUE(contains(refused.error(), (dir / "frame.png").string())) << refused.error();
+    EXPECT_TRUE(contains(refused.error(), "a directory")) << refused.error();
 }
 
 TEST(FileWrite, AFifoIsRefusedByName) {
     const fs::path dir = test::testDirectory();
     ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0600), 0) << std::strerror(errno);
-    std::optional<Error> refused = checkOutputPath((dir / "pipe").string());
-    ASSERT_TRUE(refused);
-    EXPECT_TRUE(contains(refused->message, (dir / "pipe").string())) << refused->message;
-    EXPECT_TRUE(contains(refused->message, "a FIFO")) << refused->message;
+    Status refused = checkOutputPath((dir / "pipe").string());
+    ASSERT_FALSE(refused);
+    EXPECT_TRUE(contains(refused.error(), (dir / "pipe").string())) << refused.error();
+    EXPECT_TRUE(contains(refused.error(), "a FIFO")) << refused.error();
 }
 
 TEST(FileWrite, ACharacterDeviceIsRefusedByName) {
     for (const char* device : {"/dev/null", "/dev/full"}) {
-        std::optional<Error> refused = checkOutputPath(device);
-        ASSERT_TRUE(refused) << device;
-        EXPECT_TRUE(contains(refused->message, device)) << refused->message;
-        EXPECT_TRUE(contains(refused->message, "a character device")) << refused->message;
+        Status refused = checkOutputPath(device);
+        ASSERT_FALSE(refused) << device;
+        EXPECT_TRUE(contains(refused.error(), device)) << refused.error();
+        EXPECT_TRUE(contains(refused.error(), "a character device")) << refused.error();
     }
 }
 
@@ -121,7 +121,7 @@ TEST(FileWrite, WritingThroughALinkIsRefusedAndLeavesLinkAndTargetAsTheyWere) {
     const fs::path dir = test::testDirectory();
     writeText(dir / "target.csv", "old");
     fs::create_symlink(dir / "target.csv", dir / "link.csv");
-    Result<bool> ok = writeFileAtomically((dir / "link.csv").string(), "new");
+    Status ok = writeFileAtomically((dir / "link.csv").string(), "new");
     ASSERT_FALSE(ok);
     EXPECT_TRUE(contains(ok.error(), (dir / "link.csv").string())) << ok.error();
     ASSERT_TRUE(fs::is_symlink(dir / "link.csv"));
@@ -131,7 +131,7 @@ TEST(FileWrite, WritingThroughALinkIsRefusedAndLeavesLinkAndTargetAsTheyWere) {
 }
 
 TEST(FileWrite, WritingToDevFullIsRefusedAndLeavesTheDevice) {
-    Result<bool> ok = writeFileAtomically("/dev/full", "bytes");
+    Status ok = writeFileAtomically("/dev/full", "bytes");
     ASSERT_FALSE(ok);
     EXPECT_TRUE(contains(ok.error(), "/dev/full")) << ok.error();
     struct stat st {};
@@ -145,7 +145,7 @@ TEST(FileWrite, ADiskThatFillsMidWriteFailsNamingThePathAndKeepsTheOldFile) {
     const fs::path path = dir / "trace.csv";
     writeText(path, "old contents\n");
     const std::string bytes(64 * 1024, 'x');
-    Result<bool> ok = true;
+    Status ok;
     {
         FileSizeLimit limit(4096);  // the first 4 KB go, the next write fails with EFBIG
         ASSERT_TRUE(limit.ok()) << std::strerror(errno);
@@ -171,7 +171,7 @@ TEST(FileWrite, PendingFilesGoIntoPlaceTogether) {
         pending.add(std::move(*file));
     }
     EXPECT_FALSE(fs::exists(dir / "a.csv")) << "a pending file is in place before the commit";
-    Result<bool> ok = pending.commit();
+    Status ok = pending.commit();
     ASSERT_TRUE(ok) << ok.error();
     EXPECT_EQ(readText(dir / "a.csv"), "a.csv");
     EXPECT_EQ(readText(dir / "b.svg"), "b.svg");
@@ -188,7 +188,7 @@ TEST(FileWrite, PendingFilesWithOneBadTargetPutNoneInPlace) {
         pending.add(std::move(*file));
     }
     fs::create_directory(dir / "b.svg");  // takes the second file's place after it was written
-    Result<bool> ok = pending.commit();
+    Status ok = pending.commit();
     ASSERT_FALSE(ok);
     EXPECT_TRUE(contains(ok.error(), (dir / "b.svg").string())) << ok.error();
     EXPECT_EQ(readText(dir / "a.csv"), "old a") << "the first file went into place without the second";
@@ -215,7 +215,7 @@ TEST(FileWrite, AnInterruptBeforeTheRenameLeavesTheTargetAsItWas) {
     writeText(path, "old");
     Result<PendingFile> file = writeTemporaryFile(path.string(), "new");
     ASSERT_TRUE(file) << file.error();
-    Result<bool> ok = true;
+    Status ok;
     {
         InterruptRequested interrupt(SIGINT);
         ok = commitFile(*file);

@@ -35,7 +35,7 @@ Exported exportScene(const Scene& scene, const std::string& name) {
     for (const glm::vec3& inverse : sim->inverseRigidity) out.rigidity.push_back(1.0f / inverse);
     ExportOptions options;
     options.path = out.path;
-    Result<bool> ok = exportGltf({&v.mesh, &v.skeleton, v.tags, v.colors, v.model.get(), out.rigidity}, options);
+    Status ok = exportGltf({&v.mesh, &v.skeleton, v.tags, v.colors, v.model.get(), out.rigidity}, options);
     EXPECT_TRUE(ok) << ok.error();
     return out;
 }

@@ -32,7 +32,7 @@ TEST(PngWriter, WritesEveryFrameToItsOwnFileInOrder) {
         Result<int> written = writer.finish();
         ASSERT_TRUE(written) << written.error();
         EXPECT_EQ(*written, kFrames);
-        Result<bool> committed = writer.takeFiles().commit();
+        Status committed = writer.takeFiles().commit();
         ASSERT_TRUE(committed) << committed.error();
     }
     // Each file holds the pixels pushed for it, so no buffer of the ring was overwritten early;

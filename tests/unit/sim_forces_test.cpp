@@ -285,7 +285,7 @@ TEST(SimForcesPaths, BatchedMatchesScalarUnderPushSphereAndRain) {
 
 TEST(ForcesDef, BadValuesNameTheFieldAndValue) {
     const glm::vec3 p(0.0f), f(1.0f, 0.0f, 0.0f);
-    auto message = [](const ForcesDef& d) { return validateForcesDef(d).value_or(Error{""}).message; };
+    auto message = [](const ForcesDef& d) { return validateForcesDef(d).error(); };
     ForcesDef d;
     EXPECT_EQ(message(d), "");
     d.pushes = {{2.0, 1.0, p, f}};

@@ -238,43 +238,43 @@ TEST_P(SimRoll, QuaternionsStayUnitUnderStrongWind) {
 }
 
 TEST(SimValidation, DefaultsAreValid) {
-    EXPECT_FALSE(validateSimDef(defaultSimDef()).has_value());
-    EXPECT_FALSE(validateWindDef(defaultWindDef()).has_value());
+    EXPECT_TRUE(validateSimDef(defaultSimDef()));
+    EXPECT_TRUE(validateWindDef(defaultWindDef()));
 }
 
 TEST(SimValidation, NegativeRigidityIsRejected) {
     SimDef def = defaultSimDef();
     def.leaf.rigidity.y = -1.0f;
-    auto error = validateSimDef(def);
-    ASSERT_TRUE(error.has_value());
-    EXPECT_NE(error->message.find("sim.leaf.rigidity.y"), std::string::npos) << error->message;
-    EXPECT_NE(error->message.find("-1"), std::string::npos) << error->message;
+    Status error = validateSimDef(def);
+    ASSERT_FALSE(error);
+    EXPECT_NE(error.error().find("sim.leaf.rigidity.y"), std::string::npos) << error.error();
+    EXPECT_NE(error.error().find("-1"), std::string::npos) << error.error();
 }
 
 TEST(SimValidation, ZeroRigidityIsRejected) {
     SimDef def = defaultSimDef();
     def.stem.rigidity.x = 0.0f;
-    auto error = validateSimDef(def);
-    ASSERT_TRUE(error.has_value());
-    EXPECT_NE(error->message.find("sim.stem.rigidity.x"), std::string::npos) << error->message;
+    Status error = validateSimDef(def);
+    ASSERT_FALSE(error);
+    EXPECT_NE(error.error().find("sim.stem.rigidity.x"), std::string::npos) << error.error();
 }
 
 TEST(SimValidation, NonPositiveDtIsRejected) {
     for (float dt : {0.0f, -0.01f, std::numeric_limits<float>::quiet_NaN(), 0.5f}) {
         SimDef def = defaultSimDef();
         def.dt = dt;
-        auto error = validateSimDef(def);
-        ASSERT_TRUE(error.has_value()) << dt;
-        EXPECT_NE(error->message.find("sim.dt"), std::string::npos) << error->message;
+        Status error = validateSimDef(def);
+        ASSERT_FALSE(error) << dt;
+        EXPECT_NE(error.error().find("sim.dt"), std::string::npos) << error.error();
     }
 }
 
 TEST(SimValidation, NanWindIsRejected) {
     WindDef wind = defaultWindDef();
     wind.vector.y = std::numeric_limits<float>::quiet_NaN();
-    auto error = validateWindDef(wind);
-    ASSERT_TRUE(error.has_value());
-    EXPECT_NE(error->message.find("wind.vector.y"), std::string::npos) << error->message;
+    Status error = validateWindDef(wind);
+    ASSERT_FALSE(error);
+    EXPECT_NE(error.error().find("wind.vector.y"), std::string::npos) << error.error();
 }
 
 TEST(SimValidation, StepRefusesNanWindAndBadDtLeavingStateUntouched) {

@@ -77,9 +77,9 @@ TEST(WindSource, SeedSelectsTheSequence) {
 TEST(WindSource, ValidationNamesTheField) {
     WindDef def = defaultWindDef();
     def.randomStep = -0.1f;
-    auto error = validateWindDef(def);
-    ASSERT_TRUE(error.has_value());
-    EXPECT_NE(error->message.find("wind.randomStep"), std::string::npos) << error->message;
+    Status error = validateWindDef(def);
+    ASSERT_FALSE(error);
+    EXPECT_NE(error.error().find("wind.randomStep"), std::string::npos) << error.error();
 }
 
 constexpr float kRampTolerance = 1e-6f;
@@ -153,14 +153,14 @@ TEST(WindRamp, RandomWalkRidesOnTheRampedBase) {
 TEST(WindRamp, ValidationRejectsABadRamp) {
     WindDef def = defaultWindDef();
     def.rampSeconds = -1.0;
-    auto error = validateWindDef(def);
-    ASSERT_TRUE(error.has_value());
-    EXPECT_NE(error->message.find("wind.rampSeconds"), std::string::npos) << error->message;
+    Status error = validateWindDef(def);
+    ASSERT_FALSE(error);
+    EXPECT_NE(error.error().find("wind.rampSeconds"), std::string::npos) << error.error();
     def = defaultWindDef();
     def.rampTo.y = std::nanf("");
     error = validateWindDef(def);
-    ASSERT_TRUE(error.has_value());
-    EXPECT_NE(error->message.find("wind.rampTo.y"), std::string::npos) << error->message;
+    ASSERT_FALSE(error);
+    EXPECT_NE(error.error().find("wind.rampTo.y"), std::string::npos) << error.error();
 }
 
 TEST(WindRamp, SceneFileSetsTheRamp) {

@@ -140,7 +140,7 @@ TEST(Stage, ResegmentingReportsWhyTheMotionCannotRestart) {
     Stage stage = createStage(scene);
     ASSERT_TRUE(startMotion(stage, scene));
     stage.motion.def.dt = -1.0f;  // createSim refuses it on the new skeletons
-    Result<bool> ok = resegmentStage(stage, 10);
+    Status ok = resegmentStage(stage, 10);
     ASSERT_FALSE(ok);
     EXPECT_NE(ok.error().find("sim.dt"), std::string::npos) << ok.error();
     EXPECT_FALSE(stage.motion.active);

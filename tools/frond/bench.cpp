@@ -128,11 +128,11 @@ RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const Be
 int runBench(const BenchArgs& a) {
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
-    std::string error;
-    const std::vector<int> counts = app::parsePlantCounts(a.plants, error);
-    if (!error.empty()) return fail(kCmd, error, kExitUsage);
-    if (error = checkOutputFlag("--json", a.json); !error.empty()) return fail(kCmd, error, kExitFailure);
-    if (error = checkBenchPaths(a.paths); !error.empty()) return fail(kCmd, error, kExitUsage);
+    const Result<std::vector<int>> parsed = app::parsePlantCounts(a.plants);
+    if (!parsed) return fail(kCmd, parsed.error(), kExitUsage);
+    const std::vector<int>& counts = *parsed;
+    if (Status s = checkOutputFlag("--json", a.json); !s) return fail(kCmd, s.error(), kExitFailure);
+    if (Status s = checkBenchPaths(a.paths); !s) return fail(kCmd, s.error(), kExitUsage);
     if (a.paths == "grow") return runGrowBench(*scene, counts, a.repeats, a.json);
     StageModel model;
     if (!scene->model.file.empty()) {
@@ -143,7 +143,7 @@ int runBench(const BenchArgs& a) {
     }
     {
         Stage probe = model ? createModelStage(*scene, model) : createStage(*scene);
-        if (Result<bool> ok = startMotion(probe, *scene); !ok) return fail(kCmd, ok.error(), kExitUsage);
+        if (Status ok = startMotion(probe, *scene); !ok) return fail(kCmd, ok.error(), kExitUsage);
         printModelWarnings(kCmd, scene->model.file, probe);
     }
     Result<gpu::Context> created = gpu::createContext(contextOptions(a.flags));
@@ -158,8 +158,8 @@ int runBench(const BenchArgs& a) {
     std::vector<RunResult> runs;
     for (int n : counts) runs.push_back(measureRun(ctx, *scene, n, a, pool, model));
 
-    Result<bool> ok = a.json.empty() ? Result<bool>(true)
-                                     : writeFileAtomically(a.json, reportJson(ctx, *scene, a, pool.size(), runs).dump(2) + "\n");
+    Status ok = a.json.empty() ? Status()
+                               : writeFileAtomically(a.json, reportJson(ctx, *scene, a, pool.size(), runs).dump(2) + "\n");
     int code = ok ? kExitOk : fail(kCmd, "--json " + ok.error() + "; nothing written", kExitFailure);
     code = finishWithValidation(kCmd, ctx, code);
     gpu::destroyContext(ctx);

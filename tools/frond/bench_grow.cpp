@@ -30,7 +30,7 @@ struct GrowFigures {
 };
 
 // One plant alone, on this thread: derive and mesh (growPlant's own clocks), then the cut.
-Result<bool> measurePlant(const Scene& scene, const lsys::Grammar& grammar, GrowFigures& out) {
+Status measurePlant(const Scene& scene, const lsys::Grammar& grammar, GrowFigures& out) {
     Result<lsys::GrownPlant> grown = lsys::growPlant(grammar, scene.plant.seed, scene.segments);
     if (!grown) return Error{grown.error()};
     const auto start = Clock::now();
@@ -42,22 +42,22 @@ Result<bool> measurePlant(const Scene& scene, const lsys::Grammar& grammar, Grow
     out.mesh.push_back(grown->meshMs);
     out.segments = skeleton.segments.size() - 1;
     out.vertices = grown->model.plant.positions.size();
-    return true;
+    return {};
 }
 
 // The field as render builds it: the variants grown, laid out and cut (buildStage), then the
 // motion started (every plant's drooped rest shape and state, the batches), timed apart.
-Result<bool> measureField(const Scene& scene, GrowFigures& out) {
+Status measureField(const Scene& scene, GrowFigures& out) {
     const auto start = Clock::now();
     Result<Stage> stage = buildStage(scene);
     if (!stage) return Error{stage.error()};
     out.field.push_back(millisecondsSince(start));
     const auto motion = Clock::now();
-    if (Result<bool> ok = startMotion(*stage, scene); !ok) return ok;
+    if (Status ok = startMotion(*stage, scene); !ok) return ok;
     out.motion.push_back(millisecondsSince(motion));
     out.variants = stage->variants.size();
     out.fieldSegments = stage->matrices.size();
-    return true;
+    return {};
 }
 
 nlohmann::json spreadJson(const std::vector<double>& v) {
@@ -72,15 +72,16 @@ void printSpread(const char* name, const std::vector<double>& v) {
 
 }  // namespace
 
-std::string checkBenchPaths(const std::string& paths) {
+Status checkBenchPaths(const std::string& paths) {
     std::stringstream in(paths);
     bool grow = false, other = false;
     for (std::string path; std::getline(in, path, ',');) {
         if (path == "grow") grow = true;
         else if (path == "gpu" || path == "cpu" || path == "static" || path == "motion") other = true;
-        else return "--paths " + paths + ": '" + path + "' is not one of gpu, cpu, static, motion, grow";
+        else return Error{"--paths " + paths + ": '" + path + "' is not one of gpu, cpu, static, motion, grow"};
     }
-    if (grow && other) return "--paths " + paths + ": grow times building the field and draws nothing; give it alone";
+    if (grow && other)
+        return Error{"--paths " + paths + ": grow times building the field and draws nothing; give it alone"};
     return {};
 }
 
@@ -99,7 +100,7 @@ int runGrowBench(Scene scene, const std::vector<int>& counts, int repeats, const
         scene.field.plants = plants;
         GrowFigures f;
         for (int r = 0; r < repeats; ++r) {
-            Result<bool> ok = measurePlant(scene, *grammar, f);
+            Status ok = measurePlant(scene, *grammar, f);
             if (ok) ok = measureField(scene, f);
             if (!ok) return fail(kCmd, ok.error(), kExitUsage);
         }
@@ -122,7 +123,7 @@ int runGrowBench(Scene scene, const std::vector<int>& counts, int repeats, const
     const nlohmann::json doc = {{"model", scene.model.file}, {"seed", scene.plant.seed}, {"segments", scene.segments},
                                 {"repeats", repeats}, {"simd_target", batchTargetName()}, {"commit", kCommit},
                                 {"spread", "[min, median, max] ms"}, {"runs", runs}};
-    Result<bool> ok = writeFileAtomically(json, doc.dump(2) + "\n");
+    Status ok = writeFileAtomically(json, doc.dump(2) + "\n");
     return ok ? kExitOk : fail(kCmd, "--json " + ok.error() + "; nothing written", kExitFailure);
 }
 

@@ -8,8 +8,8 @@
 
 namespace frond::cli {
 
-// Why --paths is not a list of gpu, cpu, static, motion, grow (grow alone); empty when it is.
-std::string checkBenchPaths(const std::string& paths);
+// Why --paths is not a list of gpu, cpu, static, motion, grow (grow alone), if it is not.
+Status checkBenchPaths(const std::string& paths);
 
 // For each plant count: a single plant's derive, mesh and cut (one thread, from growPlant and
 // segmentPlant + tagVertices), the whole field built as render builds it (the model's

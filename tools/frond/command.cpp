@@ -12,10 +12,11 @@ int fail(const std::string& command, const std::string& message, int code) {
     return code;
 }
 
-std::string checkOutputFlag(const char* flag, const std::string& path) {
+Status checkOutputFlag(const char* flag, const std::string& path) {
     if (path.empty()) return {};
-    std::optional<Error> refused = checkOutputPath(path);
-    return refused ? std::string(flag) + " " + refused->message : std::string();
+    Status writable = checkOutputPath(path);
+    if (!writable) return Error{std::string(flag) + " " + writable.error()};
+    return {};
 }
 
 FieldCheck deviceFieldCheck(const app::SceneFlags& flags, std::optional<gpu::Context>& early) {

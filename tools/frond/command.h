@@ -27,8 +27,8 @@ inline constexpr int kExitValidation = 3;  // the Vulkan validation layer report
 int fail(const std::string& command, const std::string& message, int code);
 
 // Why `flag`'s file `path` may not be written (engine/base/file.h's checkOutputPath: a link, a
-// device, a directory): "FLAG PATH: is ..." or an empty string when it may, or `path` is empty.
-std::string checkOutputFlag(const char* flag, const std::string& path);
+// device, a directory): "FLAG PATH: is ..."; fine when it may, or `path` is empty.
+Status checkOutputFlag(const char* flag, const std::string& path);
 
 // A FieldCheck (engine/stage/stage.h) that refuses a field the device cannot draw before the
 // field is built (gpu::requireFieldOnDevice): for a field large enough to meet a device's

@@ -26,13 +26,13 @@ struct ExportArgs {
     double bake = 0.0;  // 0: no animation
 };
 
-std::string resolveExport(const ExportArgs& a, Scene& scene) {
+Status resolveExport(const ExportArgs& a, Scene& scene) {
     scene.field.plants = 1;  // one plant at the origin: its model space is the file's
     const double fps = double(scene.render.fps);
     if (a.bake > 0.0 && a.bake * fps < 1.0) {
         char buffer[160];
         std::snprintf(buffer, sizeof buffer, "--bake %g at --fps %g is less than one frame", a.bake, fps);
-        return buffer;
+        return Error{buffer};
     }
     return {};
 }
@@ -63,11 +63,11 @@ int interrupted(const char* during) {
 
 int run(const ExportArgs& a) {
     installInterruptHandlers();  // the bake stops at the next frame; nothing is put in place
-    if (std::optional<Error> e = checkExportPath(a.out)) return fail(kCmd, "--out " + e->message, kExitUsage);
-    if (std::string error = checkOutputFlag("--out", a.out); !error.empty()) return fail(kCmd, error, kExitFailure);
+    if (Status s = checkExportPath(a.out); !s) return fail(kCmd, "--out " + s.error(), kExitUsage);
+    if (Status s = checkOutputFlag("--out", a.out); !s) return fail(kCmd, s.error(), kExitFailure);
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
-    if (std::string error = resolveExport(a, *scene); !error.empty()) return fail(kCmd, error, kExitUsage);
+    if (Status s = resolveExport(a, *scene); !s) return fail(kCmd, s.error(), kExitUsage);
     Result<Stage> built = buildStage(*scene);
     if (!built) return fail(kCmd, built.error(), kExitUsage);
     Stage& stage = *built;
@@ -76,9 +76,9 @@ int run(const ExportArgs& a) {
     const double fps = double(scene->render.fps);
     BakedClip clip;
     if (a.bake > 0.0) {
-        if (std::string error = app::checkClipSize(a.bake, fps, plant.skeleton.segments.size()); !error.empty())
-            return fail(kCmd, error, kExitUsage);
-        Result<bool> started = startMotion(stage, *scene);
+        if (Status s = app::checkClipSize(a.bake, fps, plant.skeleton.segments.size()); !s)
+            return fail(kCmd, s.error(), kExitUsage);
+        Status started = startMotion(stage, *scene);
         if (!started) return fail(kCmd, started.error(), kExitUsage);
         int code = kExitFailure;
         Result<BakedClip> baked = scene->sim == SimPath::Compute ? bakeOnDevice(a, stage, fps, code)
@@ -97,7 +97,7 @@ int run(const ExportArgs& a) {
     std::vector<glm::vec3> rigidity;
     for (const glm::vec3& inverse : sim->inverseRigidity) rigidity.push_back(1.0f / inverse);
     const ExportPlant what{&plant.mesh, &plant.skeleton, plant.tags, plant.colors, plant.model.get(), rigidity};
-    Result<bool> ok = exportGltf(what, options);
+    Status ok = exportGltf(what, options);
     // commitFile refused the rename: nothing in place. A signal after it finds the work done.
     if (!ok && interruptSignal() != 0) return interrupted("while writing");
     if (!ok) return fail(kCmd, "--out " + ok.error() + "; nothing written", kExitFailure);

@@ -53,14 +53,14 @@ struct FrameFiles {
 };
 
 // Why the frames or the sheet cannot be written where asked (a link, a device, a directory in
-// a frame's place), before any work: an empty string, or the line naming the flag.
-std::string checkOutputs(const RenderArgs& a, int frames) {
-    if (std::string error = checkOutputFlag("--sheet", a.sheet); !error.empty()) return error;
+// a frame's place), before any work, as the line naming the flag.
+Status checkOutputs(const RenderArgs& a, int frames) {
+    if (Status s = checkOutputFlag("--sheet", a.sheet); !s) return s;
     std::error_code ec;
     if (std::filesystem::exists(a.out, ec) && !std::filesystem::is_directory(a.out, ec))
-        return "--out " + a.out + ": is not a directory";
+        return Error{"--out " + a.out + ": is not a directory"};
     for (int f = 0; f < frames; ++f)
-        if (std::optional<Error> e = checkOutputPath(framePath(a.out, f))) return "--out " + e->message;
+        if (Status s = checkOutputPath(framePath(a.out, f)); !s) return Error{"--out " + s.error()};
     return {};
 }
 
@@ -88,7 +88,7 @@ int commitOutputs(const RenderArgs& a, FrameFiles& files, const Stage& stage, in
         else error = "--sheet " + sheet.error();
     }
     if (error.empty() && interruptSignal() == 0) {
-        Result<bool> ok = pending.commit();
+        Status ok = pending.commit();
         if (ok) return kExitOk;  // in place: a signal from here on finds the work done
         error = (ok.error().rfind(a.sheet + ":", 0) == 0 && files.sheet ? "--sheet " : "--out ") + ok.error();
     }
@@ -123,10 +123,10 @@ int run(const RenderArgs& a) {
     std::optional<gpu::Context> early;  // made before a large field is built, to check it fits
     Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags), deviceFieldCheck(a.flags, early));
     const int frames = scene->render.frames;
-    std::string error = player ? checkOutputs(a, frames) : player.error();
-    if (!error.empty()) {
+    const Status ready = player ? checkOutputs(a, frames) : Status(Error{player.error()});
+    if (!ready) {
         if (early) gpu::destroyContext(*early);
-        return fail(kCmd, error, player ? kExitFailure : kExitUsage);
+        return fail(kCmd, ready.error(), player ? kExitFailure : kExitUsage);
     }
     printModelWarnings(kCmd, scene->model.file, player->stage);
     Result<gpu::Context> created = early ? Result<gpu::Context>(std::move(*early)) : gpu::createContext(contextOptions(a.flags));

@@ -25,15 +25,15 @@ struct TraceArgs {
     int plant = -1;         // --plant K: plant K of the field; negative: the plant alone
 };
 
-// The scene with trace's own flags applied, its length checked; an empty string or the error.
-std::string resolveTrace(const TraceArgs& a, Scene& scene, double& seconds) {
+// The scene with trace's own flags applied, its length checked, or the error.
+Status resolveTrace(const TraceArgs& a, Scene& scene, double& seconds) {
     if (a.dt != 0.0) scene.motion.dt = float(a.dt);
     seconds = a.seconds >= 0.0 ? a.seconds : double(scene.render.frames) / double(scene.render.fps);
-    if (std::string error = app::checkTraceLength(scene, seconds); !error.empty()) return error;
+    if (Status s = app::checkTraceLength(scene, seconds); !s) return s;
     const std::string& f = a.flags.scene.empty() ? a.flags.model : a.flags.scene;
     const std::string where = f.empty() ? std::string("default scene") : f;
-    if (std::optional<Error> e = validateSimDef(scene.motion)) return where + ": " + e->message;
-    if (std::optional<Error> e = validateWindDef(scene.wind)) return where + ": " + e->message;
+    if (Status s = validateSimDef(scene.motion); !s) return Error{where + ": " + s.error()};
+    if (Status s = validateWindDef(scene.wind); !s) return Error{where + ": " + s.error()};
     return {};
 }
 
@@ -62,25 +62,25 @@ Result<app::SceneTrace> traceOnDevice(const TraceArgs& a, const Scene& scene, do
 }
 
 // Why --csv or --svg cannot be written (a link, a device, a directory), before any work.
-std::string checkOutputs(const TraceArgs& a) {
-    std::string error = checkOutputFlag("--csv", a.csv);
-    return error.empty() ? checkOutputFlag("--svg", a.svg) : error;
+Status checkOutputs(const TraceArgs& a) {
+    if (Status s = checkOutputFlag("--csv", a.csv); !s) return s;
+    return checkOutputFlag("--svg", a.svg);
 }
 
-// The CSV and the plot in place together or neither; an empty string or the line naming the flag.
-std::string writeOutputs(const TraceArgs& a, const std::string& csv, const std::string& svg) {
+// The CSV and the plot in place together or neither, or the line naming the flag.
+Status writeOutputs(const TraceArgs& a, const std::string& csv, const std::string& svg) {
     PendingFiles pending;
     Result<PendingFile> csvFile = writeTemporaryFile(a.csv, csv);
-    if (!csvFile) return "--csv " + csvFile.error();
+    if (!csvFile) return Error{"--csv " + csvFile.error()};
     pending.add(std::move(*csvFile));
     if (!a.svg.empty()) {
         Result<PendingFile> svgFile = writeTemporaryFile(a.svg, svg);
-        if (!svgFile) return "--svg " + svgFile.error();
+        if (!svgFile) return Error{"--svg " + svgFile.error()};
         pending.add(std::move(*svgFile));
     }
-    Result<bool> ok = pending.commit();
+    Status ok = pending.commit();
     if (ok) return {};
-    return (ok.error().rfind(a.csv + ":", 0) == 0 ? "--csv " : "--svg ") + ok.error();
+    return Error{(ok.error().rfind(a.csv + ":", 0) == 0 ? "--csv " : "--svg ") + ok.error()};
 }
 
 int run(const TraceArgs& a) {
@@ -88,8 +88,8 @@ int run(const TraceArgs& a) {
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
     double seconds = 0.0;
-    if (std::string error = resolveTrace(a, *scene, seconds); !error.empty()) return fail(kCmd, error, kExitUsage);
-    if (std::string error = checkOutputs(a); !error.empty()) return fail(kCmd, error, kExitFailure);
+    if (Status s = resolveTrace(a, *scene, seconds); !s) return fail(kCmd, s.error(), kExitUsage);
+    if (Status s = checkOutputs(a); !s) return fail(kCmd, s.error(), kExitFailure);
     int messages = 0;
     if (a.plant >= 0 && scene->sim == SimPath::Compute)
         return fail(kCmd, "--plant with --sim gpu: the device traces the plant alone; use --sim cpu or scalar", kExitUsage);
@@ -98,19 +98,20 @@ int run(const TraceArgs& a) {
                                                                      : app::traceScene(*scene, seconds, a.probe);
     if (!trace) return fail(kCmd, trace.error(), trace.error().rfind(kNoDevice, 0) == 0 ? kExitFailure : kExitUsage);
     const std::vector<TraceRow>& rows = trace->rows;
-    std::string svg, error;
+    std::string svg;
+    Status written;
     const bool writing = interruptSignal() == 0;  // a signal before this point: nothing is written
     if (writing) {
         if (!a.svg.empty()) svg = plotSvg(app::tracePlot(rows, *scene, traceName(a.flags), trace->probe));
-        error = writeOutputs(a, app::traceCsv(rows, trace->probe >= 0), svg);
+        written = writeOutputs(a, app::traceCsv(rows, trace->probe >= 0), svg);
     }
-    if (const int signal = interruptSignal(); signal != 0 && (!writing || !error.empty())) {
+    if (const int signal = interruptSignal(); signal != 0 && (!writing || !written)) {
         char line[160];
         std::snprintf(line, sizeof line, "interrupted (%s) at t = %g s of %g s; nothing written",
                       interruptName(signal).c_str(), rows.back().t, seconds);
         return fail(kCmd, line, interruptExitCode(signal));
     }
-    if (!error.empty()) return fail(kCmd, error + "; nothing written", kExitFailure);
+    if (!written) return fail(kCmd, written.error() + "; nothing written", kExitFailure);
     std::printf("frond trace: %zu rows, %g s at dt %g s -> %s%s%s\n", rows.size(), seconds,
                 double(scene->motion.dt), a.csv.c_str(), a.svg.empty() ? "" : ", ", a.svg.c_str());
     if (messages > 0) return fail(kCmd, "the Vulkan validation layer reported messages (printed above)", kExitValidation);

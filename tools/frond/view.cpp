@@ -17,8 +17,8 @@ namespace {
 
 const std::string kCmd = "view";
 
-std::string noDisplay(const std::string& why) {
-    return "no display (" + why + "); use frond render for offscreen frames";
+Error noDisplay(const std::string& why) {
+    return Error{"no display (" + why + "); use frond render for offscreen frames"};
 }
 
 bool envSet(const char* name) {
@@ -26,20 +26,20 @@ bool envSet(const char* name) {
     return value && *value;
 }
 
-// Everything between the context and the first frame. Returns an empty string or the error.
-std::string setUp(ViewerState& st, const Scene& scene, app::Player player) {
+// Everything between the context and the first frame, or the error.
+Status setUp(ViewerState& st, const Scene& scene, app::Player player) {
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     st.window = glfwCreateWindow(scene.render.width, scene.render.height, "frond view", nullptr, nullptr);
-    if (!st.window) return "cannot create a window";
+    if (!st.window) return Error{"cannot create a window"};
     Result<VkSurfaceKHR> surface = gpu::createWindowSurface(*st.ctx, st.window);
-    if (!surface) return surface.error();
+    if (!surface) return Error{surface.error()};
     st.surface = *surface;
     int width = 0, height = 0;
     glfwGetFramebufferSize(st.window, &width, &height);
     const uint32_t framesInFlight = gpu::RendererOptions{}.framesInFlight;
     Result<gpu::Swapchain> swapchain =
         gpu::createSwapchain(*st.ctx, st.surface, {uint32_t(width), uint32_t(height)}, framesInFlight);
-    if (!swapchain) return swapchain.error();
+    if (!swapchain) return Error{swapchain.error()};
     st.swapchain = std::move(*swapchain);
 
     st.scene = scene;
@@ -95,7 +95,7 @@ void printSummary(ViewerState& st) {
     const glm::vec3 w = st.wind.vector;
     const glm::vec3 eye = cameraPosition(st.camera);
     std::printf("frond view: %llu frames %ux%u on %s, %s skinning, %s sim, %zu plants, %zu segments, "
-                "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, lod %s, cull %s, %u drawn, %.2f ms/frame%s, "
+                "wind %.2f %.2f %.2f%s, %d restoring, %d oscillating, lod %s, cull %s, shadows %s%s, %u drawn, %.2f ms/frame%s, "
                 "camera at %.2f %.2f %.2f%s\n",
                 static_cast<unsigned long long>(st.frame), st.swapchain.extent.width,
                 st.swapchain.extent.height, st.ctx->properties.deviceName,
@@ -108,8 +108,8 @@ void printSummary(ViewerState& st) {
                 forcesSummary(st).c_str(), double(eye.x), double(eye.y), double(eye.z), st.fly.on ? " (flying)" : "");
 }
 
-// GLFW and a Vulkan context that can present; an empty string, or the error and its exit code.
-std::string startWindowing(const ViewArgs& a, std::optional<gpu::Context>& ctx, int& code) {
+// GLFW and a Vulkan context that can present, or the error and its exit code.
+Status startWindowing(const ViewArgs& a, std::optional<gpu::Context>& ctx, int& code) {
     code = kExitUsage;
     if (!envSet("DISPLAY") && !envSet("WAYLAND_DISPLAY")) return noDisplay("DISPLAY is not set");
     if (!glfwInit()) {
@@ -118,12 +118,12 @@ std::string startWindowing(const ViewArgs& a, std::optional<gpu::Context>& ctx, 
         return noDisplay(description ? description : "GLFW cannot start");
     }
     code = kExitFailure;
-    if (!glfwVulkanSupported()) return "GLFW finds no Vulkan loader or no surface extension";
+    if (!glfwVulkanSupported()) return Error{"GLFW finds no Vulkan loader or no surface extension"};
     gpu::ContextOptions options = contextOptions(a.flags);
     options.instanceExtensions = gpu::windowInstanceExtensions();
     options.swapchain = true;
     Result<gpu::Context> created = gpu::createContext(options);
-    if (!created) return created.error();
+    if (!created) return Error{created.error()};
     ctx = std::move(*created);
     code = kExitOk;
     return {};
@@ -133,9 +133,8 @@ int run(const ViewArgs& a) {
     ViewPlan plan;
     Result<Scene> scene = app::sceneFromFlags(a.flags);
     if (!scene) return fail(kCmd, scene.error(), kExitUsage);
-    if (std::string error = resolveViewPlan(a, plan); !error.empty()) return fail(kCmd, error, kExitUsage);
-    if (std::string error = checkOutputFlag("--screenshot", a.screenshot); !error.empty())
-        return fail(kCmd, error, kExitFailure);
+    if (Status s = resolveViewPlan(a, plan); !s) return fail(kCmd, s.error(), kExitUsage);
+    if (Status s = checkOutputFlag("--screenshot", a.screenshot); !s) return fail(kCmd, s.error(), kExitFailure);
     // A bad model is bad input whether or not there is a display.
     std::optional<gpu::Context> probe;  // a large field is checked on the device before it is built
     Result<app::Player> player = app::createPlayer(*scene, skinningOf(a.flags), deviceFieldCheck(a.flags, probe));
@@ -144,14 +143,14 @@ int run(const ViewArgs& a) {
     printModelWarnings(kCmd, scene->model.file, player->stage);
     std::optional<gpu::Context> ctx;
     int code = kExitOk;
-    if (std::string error = startWindowing(a, ctx, code); !error.empty()) {
+    if (Status s = startWindowing(a, ctx, code); !s) {
         glfwTerminate();
-        return fail(kCmd, error, code);
+        return fail(kCmd, s.error(), code);
     }
     auto st = std::make_unique<ViewerState>();  // its address is the window's user pointer
     st->ctx = &*ctx;
-    if (std::string error = setUp(*st, *scene, std::move(*player)); !error.empty()) {
-        code = fail(kCmd, error, kExitFailure);
+    if (Status s = setUp(*st, *scene, std::move(*player)); !s) {
+        code = fail(kCmd, s.error(), kExitFailure);
     } else {
         createViewUi(*st);
         frameLoop(*st, plan);

@@ -39,7 +39,7 @@ void saveScreenshot(ViewerState& st, const gpu::Buffer& buffer, VkExtent2D exten
         image.pixels[i + 3] = 255;  // presentation ignores alpha; a PNG should not
     }
     const std::string path = screenshotName(st);
-    Result<bool> ok = writePng(path, image);
+    Status ok = writePng(path, image);
     st.message = ok ? "screenshot " + path : (st.screenshotPath.empty() ? "" : "--screenshot ") + ok.error();
     if (!ok) st.failed = true;
     std::fprintf(ok ? stdout : stderr, "frond view: %s\n", st.message.c_str());
@@ -67,11 +67,11 @@ void createViewSim(ViewerState& st) {
     Scene scene = st.scene;
     scene.motion = st.sim.def;
     scene.wind = viewWindDef(st);
-    if (std::optional<Error> bad = validateWindDef(scene.wind)) {
-        st.sim.error = bad->message;
+    if (Status valid = validateWindDef(scene.wind); !valid) {
+        st.sim.error = valid.error();
         return;
     }
-    Result<bool> started = startMotion(st.player.stage, scene);
+    Status started = startMotion(st.player.stage, scene);
     if (!started) {
         stopViewSim(st);
         st.sim.error = started.error();
@@ -131,7 +131,7 @@ void applyChanges(ViewerState& st) {
         if (c.segments) {
             st.scene.segments = c.segments;
             // Re-tags (the renderer's tags are stale); a skeleton the motion model refuses stops it.
-            if (Result<bool> ok = resegmentStage(stage, c.segments); !ok) st.sim.error = ok.error();
+            if (Status ok = resegmentStage(stage, c.segments); !ok) st.sim.error = ok.error();
         }
         createViewRenderer(st);
     }

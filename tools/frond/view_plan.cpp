@@ -33,14 +33,14 @@ int parseKey(const std::string& name, int& mods) {
 
 namespace {
 
-std::string resolvePresses(const ViewArgs& a, ViewPlan& plan) {
+Status resolvePresses(const ViewArgs& a, ViewPlan& plan) {
     for (const auto& [frame, name] : a.presses) {
         int mods = 0;
         const int key = parseKey(name, mods);
         if (key < 0)
-            return "--press-at " + std::to_string(frame) + " " + name +
-                   ": unknown key (a-z, shift+a-z, space, tab, f1, f12, [, ], -, =, left, right, up, down)";
-        if (frame < 0) return "--press-at " + std::to_string(frame) + ": expected a frame >= 0";
+            return Error{"--press-at " + std::to_string(frame) + " " + name +
+                         ": unknown key (a-z, shift+a-z, space, tab, f1, f12, [, ], -, =, left, right, up, down)"};
+        if (frame < 0) return Error{"--press-at " + std::to_string(frame) + ": expected a frame >= 0"};
         plan.presses.push_back({frame, key, mods});
     }
     std::stable_sort(plan.presses.begin(), plan.presses.end(),
@@ -50,7 +50,7 @@ std::string resolvePresses(const ViewArgs& a, ViewPlan& plan) {
 
 }  // namespace
 
-std::string resolveViewPlan(const ViewArgs& a, ViewPlan& plan) {
+Status resolveViewPlan(const ViewArgs& a, ViewPlan& plan) {
     plan.frames = a.frames;
     plan.screenshot = a.screenshot;
     if (!a.resize.empty()) {
@@ -59,10 +59,10 @@ std::string resolveViewPlan(const ViewArgs& a, ViewPlan& plan) {
             plan.resizeAt = std::stoi(a.resize[0], &end);
             if (end != a.resize[0].size() || plan.resizeAt < 0) throw std::invalid_argument("");
         } catch (const std::exception&) {
-            return "--resize-at " + a.resize[0] + ": expected a frame number >= 0";
+            return Error{"--resize-at " + a.resize[0] + ": expected a frame number >= 0"};
         }
-        std::string error = app::parseSize(a.resize[1], kMaxImageSide, plan.resizeWidth, plan.resizeHeight);
-        if (!error.empty()) return "--resize-at: " + error.substr(error.find(' ') + 1);
+        Status size = app::parseSize(a.resize[1], kMaxImageSide, plan.resizeWidth, plan.resizeHeight);
+        if (!size) return Error{"--resize-at: " + size.error().substr(size.error().find(' ') + 1)};
     }
     return resolvePresses(a, plan);
 }

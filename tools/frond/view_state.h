@@ -132,8 +132,8 @@ struct ViewPlan {
     std::vector<Press> presses;  // in the order given; each pressed before its frame
     size_t pressed = 0;
 };
-// Parses the hooks' flags; an empty string or the error.
-std::string resolveViewPlan(const ViewArgs& args, ViewPlan& plan);
+// Parses the hooks' flags, or the error.
+Status resolveViewPlan(const ViewArgs& args, ViewPlan& plan);
 // Before frame state.frame: the mid-run resize, the key presses, the last frame's screenshot.
 void applyViewPlan(ViewerState& state, ViewPlan& plan);
 
