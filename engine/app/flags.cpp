@@ -175,6 +175,10 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
                        "the sky's light and glow lit from behind; off: one sun without shadows. Default: "
                        "the scene's render.shadows, else on with a ground")
             ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");
+        app.add_flag("--wind-arrows", f.windArrows,
+                     "Draw the wind as arrows over the field: a 24 x 24 grid a little above the ground, "
+                     "each the wind at its place and time, longer and redder in a gust (frond view: "
+                     "the B key toggles them)");
     }
     if (groups & kSimFlag)
         app.add_option("--sim", f.sim,
@@ -299,6 +303,7 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
     if (f.lodPixels != 0.0f) scene.render.lodPixels = f.lodPixels;
     if (!f.cull.empty()) scene.render.cull = f.cull == "on";
     if (!f.shadows.empty()) scene.render.shadows = f.shadows == "on" ? 1 : 0;
+    if (f.windArrows) scene.render.windArrows = true;
     if (f.seed >= 0) scene.plant.seed = uint32_t(f.seed);
     if (!f.size.empty()) {
         if (Status s = parseSize(f.size, kMaxImageSide, scene.render.width, scene.render.height); !s)

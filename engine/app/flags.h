@@ -30,7 +30,7 @@ enum Flag : unsigned {
     kDeviceFlags = 1u << 11,  // --device, --validate
     kSamplesFlag = 1u << 12,  // --samples 1|2|4|8
     kSimFlag = 1u << 13,      // --sim cpu|gpu|scalar, --simd TARGET
-    kDrawFlags = 1u << 14,    // --lod auto|off|0..3, --lod-pixels PX, --cull on|off, --shadows on|off
+    kDrawFlags = 1u << 14,    // --lod auto|off|0..3, --lod-pixels PX, --cull on|off, --shadows on|off, --wind-arrows
     kForceFlags = 1u << 15,   // --push, --sphere (repeatable), --rain RATE
 };
 
@@ -44,6 +44,7 @@ struct SceneFlags {
     int64_t seed = -1, windSeed = -1;
     double cutAt = -1.0;
     bool randomWind = false;
+    bool windArrows = false;
     std::string device;
     bool validate = false;
     std::vector<std::string> pushes, spheres;  // as given, one entry per --push / --sphere

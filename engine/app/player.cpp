@@ -64,6 +64,7 @@ Result<Player> createPlayer(const Scene& scene, gpu::Skinning skinning, const Fi
     player.stage = std::move(*stage);
     player.pose = scene.pose;
     player.skinning = skinning;
+    player.windArrows = scene.render.windArrows;
     if (scene.pose.kind == PoseKind::Sim && scene.sim == SimPath::Compute && skinning != gpu::Skinning::Gpu)
         return Error{std::string("--sim gpu: the compute pass writes the matrices that GPU skinning reads; "
                                  "use --skinning gpu (got ") + gpu::skinningName(skinning) + "), or --sim cpu"};
@@ -117,6 +118,12 @@ void syncSimPass(const gpu::Context& ctx, const Player& p, gpu::Renderer& render
         gpu::attachSimPass(ctx, renderer, p.stage, computeMaxSteps(p.stage));
 }
 
+void releasePlayerRenderer(const gpu::Context& ctx, Player& p, gpu::Renderer& renderer) {
+    gpu::finishFrames(ctx, renderer);
+    if (usesComputePass(p) && renderer.sim.pipeline) gpu::readSimState(ctx, renderer.sim, p.stage);
+    gpu::destroyRenderer(ctx, renderer);
+}
+
 void setPlayerPaths(const gpu::Context& ctx, Player& p, gpu::Renderer& renderer, SimPath sim,
                     gpu::Skinning skinning) {
     if (sim == SimPath::Compute && skinning != gpu::Skinning::Gpu) sim = SimPath::Batched;
@@ -138,7 +145,7 @@ FrameWork advanceFrame(Player& p, gpu::Renderer& renderer, gpu::FrameSlot& slot,
     const Clock::time_point t0 = Clock::now();
     p.time += seconds;
     // The spheres and rain streaks at the time the frame shows (nothing without them).
-    auto scenery = [&] { gpu::setSceneryCounts(slot, buildScenery(p.stage, gpu::sceneryTarget(slot))); };
+    auto scenery = [&] { gpu::setSceneryCounts(slot, buildScenery(p.stage, gpu::sceneryTarget(slot), p.windArrows)); };
     if (usesComputePass(p) && renderer.sim.pipeline) {
         // The compute pass steps and writes the slot's matrices in the frame's submission.
         work.steps = prepareComputeFrame(p, renderer, slot, seconds);

@@ -23,6 +23,7 @@ struct Player {
     gpu::Skinning skinning = gpu::Skinning::Gpu;
     double time = 0.0;       // s of animation shown so far (what a test pose is evaluated at)
     int maxSteps = 1 << 20;  // fixed steps per frame at most; a stall past them drops the rest
+    bool windArrows = false; // draw the wind's arrows with the scenery (engine/stage/scenery.h)
 };
 
 // The stage of `scene` (its model file's, or generated plants) with its motion model started
@@ -50,6 +51,11 @@ void setPlayerPaths(const gpu::Context& ctx, Player& player, gpu::Renderer& rend
 // After the player's motion model (re)started (startMotion) on SimPath::Compute: its new
 // state to the device. Nothing on another path or before the renderer has slots.
 void syncSimPass(const gpu::Context& ctx, const Player& player, gpu::Renderer& renderer);
+
+// Destroys `renderer` so that a new one can be made with what a renderer fixes when it is
+// created (its shadows), the motion carried over: it waits for the frames in flight and reads a
+// compute pass's state back into the stage, which createPlayerRenderer uploads to the new one.
+void releasePlayerRenderer(const gpu::Context& ctx, Player& player, gpu::Renderer& renderer);
 
 // CPU time of one frame's work on the CPU, ms.
 struct FrameWork {

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "engine/plant/random.h"
+#include "engine/stage/wind_field.h"
 
 namespace frond {
 
@@ -47,9 +48,56 @@ float hashUnit(uint64_t a, uint64_t b, uint64_t c) {
     return rng.nextFloat();
 }
 
-}  // namespace
+// Blue at no wind, white at the mean wind's speed, red at twice it and more: white and red read
+// against grass, soil and sky alike.
+uint32_t arrowColor(float ratio) {
+    const float u = std::clamp(ratio * 0.5f, 0.0f, 1.0f);
+    const glm::vec3 calm(0.15f, 0.35f, 1.0f), mean(1.0f, 1.0f, 1.0f), strong(1.0f, 0.08f, 0.04f);
+    return packColor(u < 0.5f ? glm::mix(calm, mean, u * 2.0f) : glm::mix(mean, strong, u * 2.0f - 1.0f));
+}
 
-SceneryCounts buildScenery(const Stage& stage, std::span<SceneryVertex> out) {
+// The wind's arrows (kWindArrowVertices each) into `line`; how many vertices were written. Each
+// is the field's law at its place and the motion's time over the wind as set now: a plant feels
+// a change of the set wind when its front reaches it (its delay), the arrows show it at once.
+uint32_t writeWindArrows(const Stage& stage, SceneryVertex* line, size_t room) {
+    const StageMotion& m = stage.motion;
+    const glm::vec3 lo = stage.bounds.min, hi = stage.bounds.max;
+    const float cell = std::max(hi.x - lo.x, hi.z - lo.z) / float(kWindArrows);
+    const float meanSpeed = glm::length(m.wind);
+    if (!(cell > 0.0f) || meanSpeed <= 0.0f) return 0;
+    const glm::vec2 scroll = m.field.present ? windFieldScroll(m.field, m.time) : glm::vec2(0.0f);
+    uint32_t n = 0;
+    for (int j = 0; j < kWindArrows; ++j) {
+        for (int i = 0; i < kWindArrows; ++i) {
+            if (n + kWindArrowVertices > room) return n;
+            const float x = lo.x + (float(i) + 0.5f) * (hi.x - lo.x) / float(kWindArrows);
+            const float z = lo.z + (float(j) + 0.5f) * (hi.z - lo.z) / float(kWindArrows);
+            const glm::vec3 wind =
+                m.field.present ? sampleWindField(m.fieldLaw, glm::vec2(x, z), scroll, m.wind) : m.wind;
+            const float speed = glm::length(wind);
+            if (speed <= 0.0f) continue;
+            const float floorY = stage.ground.present ? groundHeight(stage.ground, x, z) : lo.y;
+            const glm::vec3 tail(x, floorY + kWindArrowLift, z);
+            const glm::vec3 shaft = wind * (kWindArrowScale * cell / meanSpeed);
+            const glm::vec3 head = tail + shaft;
+            // Barbs a quarter of the shaft back from the head, turned 25 degrees either side
+            // about the vertical (about x when the wind is vertical).
+            const glm::vec3 dir = shaft / glm::length(shaft);
+            glm::vec3 side = glm::cross(dir, glm::vec3(0, 1, 0));
+            if (glm::length(side) < 1e-3f) side = glm::vec3(1, 0, 0);
+            side = glm::normalize(side);
+            const float barb = 0.25f * glm::length(shaft);
+            const glm::vec3 back = -dir * (barb * 0.906f), out = side * (barb * 0.423f);
+            const uint32_t color = arrowColor(speed / meanSpeed);
+            for (glm::vec3 p : {tail, head, head, head + back + out, head, head + back - out})
+                line[n++] = {p, color};
+        }
+    }
+    return n;
+}
+
+// The colliders' spheres and the rain's streaks.
+SceneryCounts forceScenery(const Stage& stage, std::span<SceneryVertex> out) {
     SceneryCounts counts;
     const StageMotion& m = stage.motion;
     if (!m.forces.active) return counts;
@@ -84,6 +132,17 @@ SceneryCounts buildScenery(const Stage& stage, std::span<SceneryVertex> out) {
         *line++ = {glm::vec3(x, y, z), color};
     }
     counts.lineVertices = uint32_t(2 * streaks);
+    return counts;
+}
+
+}  // namespace
+
+SceneryCounts buildScenery(const Stage& stage, std::span<SceneryVertex> out, bool windArrows) {
+    SceneryCounts counts = forceScenery(stage, out);
+    if (windArrows && stage.motion.active) {
+        const size_t used = counts.triangleVertices + counts.lineVertices;
+        counts.lineVertices += writeWindArrows(stage, out.data() + used, out.size() - used);
+    }
     return counts;
 }
 

@@ -1,5 +1,6 @@
 // Scenery: what is drawn beside the plants: the colliders as shaded spheres and the rain as short
-// falling streaks (issue 10), as world-space triangles and lines with a colour per vertex,
+// falling streaks (issue 10), and on demand the wind's arrows (issue 20 part 3), as world-space
+// triangles and lines with a colour per vertex,
 // which engine/gpu/scenery.h draws after the plants, depth-tested against them. No Vulkan.
 #pragma once
 
@@ -38,8 +39,20 @@ struct SceneryCounts {
     uint32_t lineVertices = 0;      // then out[triangleVertices ..): lines
 };
 
-// The scenery of the stage's forces at its motion time (nothing when it has none). No
-// allocation; writes at most out.size() vertices.
-SceneryCounts buildScenery(const Stage& stage, std::span<SceneryVertex> out);
+// The wind's arrows: a kWindArrows x kWindArrows grid over the field's rest bounds, each arrow
+// the wind at its place and the stage's motion time (the wind field's law over the wind as set,
+// engine/stage/wind_field.h), kWindArrowLift above the ground (over the plants of a meadow,
+// which stand under half a metre), coloured from blue (calm) through white (the mean) to red
+// (twice the mean or more). An arrow's shaft is kWindArrowScale of a grid cell per unit of the
+// mean wind's speed, so a gust is seen as a band of longer, redder arrows rolling downwind.
+inline constexpr int kWindArrows = 24;
+inline constexpr uint32_t kWindArrowVertices = 6;  // shaft and two barbs, as lines
+inline constexpr float kWindArrowLift = 0.6f;      // m above the ground (or the bounds' floor)
+inline constexpr float kWindArrowScale = 0.6f;     // cells of shaft at the mean wind's speed
+
+// The scenery of the stage's forces at its motion time (nothing when it has none), and the
+// wind's arrows after the rain's streaks when `windArrows` (none when the motion is not running).
+// No allocation; writes at most out.size() vertices.
+SceneryCounts buildScenery(const Stage& stage, std::span<SceneryVertex> out, bool windArrows = false);
 
 }  // namespace frond

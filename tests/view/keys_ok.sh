@@ -23,7 +23,7 @@ fail() { echo "FAIL: $*"; echo "--- stderr:"; cat "$work/stderr"; exit 1; }
 line=$(grep '^frond view: 32 frames 400x300 on ' "$work/stdout") || fail "no summary line"
 echo "$line" | grep -q ', 2 plants, ' || fail "= did not double the plants"
 echo "$line" | grep -q ', wind 0.00 0.00 0.00, ' || fail "C did not cut the wind"
-echo "$line" | grep -q ', lod 1, cull off, 2 drawn, ' || fail "L, L and K did not set lod 1 and culling off"
+echo "$line" | grep -q ', lod 1, cull off, shadows off, 2 drawn, ' || fail "L, L and K did not set lod 1 and culling off"
 modes=$(echo "$line" | sed -E 's/.* ([0-9]+) restoring, ([0-9]+) oscillating.*/\1 \2/')
 read -r restoring oscillating <<<"$modes"
 [ $((restoring + oscillating)) -gt 0 ] || fail "no restoration or oscillation after the cut"

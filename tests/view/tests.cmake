@@ -19,11 +19,13 @@ add_test(NAME view.sim_gpu_keys_switch_paths COMMAND ${VIEW_DIR}/sim_gpu_ok.sh $
 add_test(NAME view.no_display_exits_2_in_one_line COMMAND ${VIEW_DIR}/no_display.sh ${FROND_BIN})
 add_test(NAME view.sphere_and_rain_keys COMMAND ${VIEW_DIR}/forces_ok.sh ${FROND_BIN})
 add_test(NAME view.fly_mode COMMAND ${VIEW_DIR}/fly_ok.sh ${FROND_BIN})
+add_test(NAME view.shadow_and_wind_arrow_keys
+         COMMAND ${VIEW_DIR}/shadow_arrows_ok.sh ${FROND_BIN} ${PROJECT_SOURCE_DIR}/scenes/hills.json)
 add_test(NAME view.screenshot_refuses_hostile_outputs COMMAND ${VIEW_DIR}/screenshot_refused.sh ${FROND_BIN})
 
 set_tests_properties(view.runs_resizes_and_screenshots view.cpu_skinning_field_window_grows
                      view.model_field_from_gltf view.grammar_field_grows
                      view.keys_drive_wind_field_and_pause view.sim_gpu_keys_switch_paths
                      view.no_display_exits_2_in_one_line view.sphere_and_rain_keys
-                     view.screenshot_refuses_hostile_outputs
+                     view.screenshot_refuses_hostile_outputs view.shadow_and_wind_arrow_keys
                      PROPERTIES LABELS view ENVIRONMENT FROND_VALIDATION=1 TIMEOUT 180)

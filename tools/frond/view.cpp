@@ -104,7 +104,8 @@ void printSummary(ViewerState& st) {
                 st.player.stage.matrices.size(),
                 double(w.x), double(w.y), double(w.z), st.wind.randomised ? " randomised" : "",
                 st.sim.modes.restoring, st.sim.modes.oscillating, lodName(st.scene.render.lod),
-                st.scene.render.cull ? "on" : "off", st.timings.drawn.plants, st.timings.frameMs,
+                st.scene.render.cull ? "on" : "off", st.renderer.shadows ? "on" : "off",
+                st.player.windArrows ? ", wind arrows" : "", st.timings.drawn.plants, st.timings.frameMs,
                 forcesSummary(st).c_str(), double(eye.x), double(eye.y), double(eye.z), st.fly.on ? " (flying)" : "");
 }
 

@@ -135,6 +135,12 @@ void pressKey(ViewerState& st, int key, int mods, bool repeat) {
     case GLFW_KEY_C: cutWind(st); break;
     case GLFW_KEY_L: st.scene.render.lod = st.scene.render.lod >= 3 ? -1 : st.scene.render.lod + 1; break;
     case GLFW_KEY_K: st.scene.render.cull = !st.scene.render.cull; break;
+    case GLFW_KEY_U:  // the renderer fixes its shadow map when it is made: a new one, the motion kept
+        st.scene.render.shadows = st.renderer.shadows ? 0 : 1;
+        app::releasePlayerRenderer(*st.ctx, st.player, st.renderer);
+        createViewRenderer(st);
+        break;
+    case GLFW_KEY_B: st.player.windArrows = st.scene.render.windArrows = !st.player.windArrows; break;
     case GLFW_KEY_SPACE: st.paused = !st.paused; break;
     case GLFW_KEY_N: st.stepOnce = st.paused; break;
     case GLFW_KEY_F: reframe(st); break;

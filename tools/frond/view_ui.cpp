@@ -86,6 +86,9 @@ void panelDraw(ViewerState& st) {
     ImGui::SliderFloat("lod pixels", &render.lodPixels, 0.1f, 20.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
     render.lod = lod - 1;
     ImGui::Checkbox("cull outside the view (K)", &render.cull);
+    ImGui::Checkbox("wind arrows (B)", &st.player.windArrows);
+    render.windArrows = st.player.windArrows;
+    ImGui::Text("sun's shadows (U): %s", st.renderer.shadows ? "on" : "off");
     ImGui::Text("drawn: %u plants, %llu triangles", st.timings.drawn.plants,
                 (unsigned long long)st.timings.drawn.triangles);
 }
@@ -105,6 +108,7 @@ void keyMap(ViewerState& st) {
         {"N", "step one frame (paused)"}, {"G", "GPU / CPU skinning"},
         {"M", "simulation in a compute shader / on the CPU"},
         {"L", "level of detail: auto, off, 1, 2, 3"}, {"K", "culling on / off"},
+        {"B", "the wind's arrows on / off"}, {"U", "the sun's shadows on / off"},
         {"[ / ]", "segments per part / 2, x 2"}, {"- / =", "plants / 2, x 2"},
         {"P or F12", "screenshot PNG"},   {"Tab", "panel on / off"},
         {"Shift + left drag", "push the plant where the ray meets it; release: it springs back"},
