@@ -80,16 +80,9 @@
 #define FROND_MATERIAL_UNLIT 1.0
 
 #ifdef __cplusplus
-#include <cstdint>
-
-#include <glm/glm.hpp>
+#include "glsl_types.h"
 
 namespace frond::gpu {
-using uint = uint32_t;
-using vec4 = glm::vec4;
-using ivec4 = glm::ivec4;
-using uvec4 = glm::uvec4;
-using mat4 = glm::mat4;
 #else
 // The C++ mirror is engine/skin/skin.h's (the skinning's output, Vulkan-free), pinned in
 // engine/gpu/renderer.cpp and by tools/gpu-layout.

@@ -19,16 +19,10 @@
 
 #ifdef __cplusplus
 #include <cmath>
-#include <cstdint>
 
-#include <glm/glm.hpp>
+#include "glsl_types.h"
 
 namespace frond::gpu {
-using uint = uint32_t;
-using vec2 = glm::vec2;
-using vec3 = glm::vec3;
-using vec4 = glm::vec4;
-using ivec2 = glm::ivec2;
 using glm::mix;  // floats have no ADL: name the overloads GLSL's built-ins resolve to
 using std::abs;
 using std::cos;
