@@ -11,6 +11,8 @@
 // With shadows it also lists the sun's casters (engine/gpu/shadow.h) for the shadow pass, a
 // level coarser: a plant outside the view still casts when its shadow may fall into it, so its
 // sphere is swept along the sun's rays down to the lowest ground it may shade.
+// With impostors (engine/gpu/impostor.h) a far plant is listed in its mesh's impostor list,
+// and one in the fade band in both, each entry carrying the fade in its top byte.
 
 layout(local_size_x = FROND_CULL_GROUP_SIZE) in;
 
@@ -64,27 +66,49 @@ uint chooseLevel(vec4 error, float pixelsPerMetre, uint previous) {
     return level;
 }
 
+// The fade toward the impostor (shared.h FROND_IMPOSTOR_BAND): 0 the mesh alone, FROND_FADE_STEPS
+// the impostor alone; draw_list.cpp's impostorFade is its twin.
+uint impostorFade(float error, float pixelsPerMetre) {
+    const float s = error * pixelsPerMetre / pc.impostorPixels;
+    return uint(floor(clamp((FROND_IMPOSTOR_BAND - s) / (FROND_IMPOSTOR_BAND - 1.0), 0.0, 1.0) * float(FROND_FADE_STEPS) + 0.5));
+}
+
 void main() {
     const uint i = gl_GlobalInvocationID.x;
     if (i >= pc.plants) return;
     const CullPlant p = plants[i];
     const CullMesh m = meshes[p.mesh];
     uint level;
+    uint fade = 0u;  // toward the impostor, 0..FROND_FADE_STEPS
     if (pc.forcedLevel >= 0) {
         level = uint(pc.forcedLevel);
     } else {
         // Projected size at the sphere's near side: clip w is the distance along the view axis.
         const float w = max(dot(row(3).xyz, p.sphere.xyz) + row(3).w - p.sphere.w, 1e-3);
-        level = chooseLevel(m.error, length(row(1).xyz) * 0.5 * pc.targetHeight * p.scale / w, levels[i]);
+        const float perMetre = length(row(1).xyz) * 0.5 * pc.targetHeight * p.scale / w;
+        level = chooseLevel(m.error, perMetre, levels[i]);
         levels[i] = level;
+        if (pc.impostorPixels > 0.0 && m.impostor.y != 0u) fade = impostorFade(m.impostorError.x, perMetre);
     }
+    const uint impostorBase = p.segmentBase | ((FROND_FADE_IMPOSTOR | fade) << FROND_FADE_SHIFT);
     if (pc.shadows != 0u) {
         // A shadow falls at most the sphere's height plus the ground's relief below its top.
         const vec3 sweep = pc.sweep.xyz * (2.0 * p.sphere.w + pc.sweep.w);
         const uint coarser = min(level + pc.shadowShift, FROND_LOD_LEVELS - 1);
-        if (pc.cull == 0u || sweptVisible(p.sphere.xyz, p.sphere.w, sweep))
-            APPEND(shadowCommands, shadowInstances, m, coarser, p.segmentBase)
+        // A caster is the impostor once the view's fade is past half: the shadow is not dithered.
+        if (pc.cull == 0u || sweptVisible(p.sphere.xyz, p.sphere.w, sweep)) {
+            if (2u * fade > FROND_FADE_STEPS) {
+                const uint at = atomicAdd(shadowCommands[m.impostor.x * 5 + 1], 1u);
+                shadowInstances[m.impostor.z + at] = p.segmentBase | ((FROND_FADE_IMPOSTOR | FROND_FADE_STEPS) << FROND_FADE_SHIFT);
+            } else {
+                APPEND(shadowCommands, shadowInstances, m, coarser, p.segmentBase)
+            }
+        }
     }
     if (pc.cull != 0u && !sweptVisible(p.sphere.xyz, p.sphere.w, vec3(0.0))) return;
-    APPEND(commands, instances, m, level, p.segmentBase)
+    if (fade > 0u) {
+        const uint at = atomicAdd(commands[m.impostor.x * 5 + 1], 1u);
+        instances[m.impostor.z + at] = impostorBase;
+    }
+    if (fade < FROND_FADE_STEPS) APPEND(commands, instances, m, level, p.segmentBase | (fade << FROND_FADE_SHIFT))
 }

@@ -23,6 +23,7 @@ layout(location = 0) in vec3 inNormal;
 layout(location = 1) in vec4 inColor;
 layout(location = 2) in vec3 inWorld;
 layout(location = 3) in vec2 inUv;
+layout(location = 4) flat in uint inFade;  // shared.h FROND_FADE_SHIFT: 0 draws every pixel
 
 layout(location = 0) out vec4 outColor;
 
@@ -38,7 +39,19 @@ vec3 skyAmbient(vec3 n) {
     return mix(pc.ambient.rgb * pc.ambient.w, sky, 0.5 + 0.5 * n.y);
 }
 
+// An 8x8 ordered-dither threshold (Bayer): 64 levels, neighbours far apart in it, so a fade of
+// q / 127 keeps an even scatter of the pixels rather than a growing blob.
+float ditherThreshold(uvec2 p) {
+    const uint x = p.x & 7u, xy = (p.x ^ p.y) & 7u;
+    const uint b = ((xy & 1u) << 5) | ((x & 1u) << 4) | ((xy & 2u) << 2) | ((x & 2u) << 1) | ((xy & 4u) >> 1) | ((x & 4u) >> 2);
+    return (float(b) + 0.5) / 64.0;
+}
+
 void main() {
+    if (inFade != 0u) {  // a plant between its mesh and its impostor: complementary screen doors
+        const bool keep = ditherThreshold(uvec2(gl_FragCoord.xy)) < float(inFade & FROND_FADE_STEPS) / float(FROND_FADE_STEPS);
+        if (keep != ((inFade & FROND_FADE_IMPOSTOR) != 0u)) discard;
+    }
     vec4 base = inColor * texture(baseColorTexture, inUv);
     if (base.a < material.alphaCutoff) discard;
     vec3 n = normalize(inNormal);

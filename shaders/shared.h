@@ -75,6 +75,18 @@
 // it keeps its level, so a camera drifting across a threshold does not flip it frame by frame.
 // engine/camera/view_choice.h kLodHysteresis, the CPU's choice (static_assert in draw_list.cpp).
 #define FROND_LOD_HYSTERESIS 0.7f
+// The impostor level (engine/gpu/impostor.h). A plant fades from its mesh to its impostor while
+// the impostor's error projects to between FROND_IMPOSTOR_BAND and 1 times the threshold: both
+// are drawn, screen-door dithered by the plant's fade, which its instance-list entry carries
+// in its top byte (FROND_FADE_SHIFT): bit 7 set for the impostor's draw, bits 0..6 the fade q
+// out of FROND_FADE_STEPS. With t a pixel's dither threshold in [0, 1), the mesh keeps the
+// pixels where t >= q / FROND_FADE_STEPS and the impostor the others, so the two never overlap
+// and never leave a hole. Entry 0 in the top byte: the whole mesh.
+#define FROND_IMPOSTOR_BAND 1.5f
+#define FROND_FADE_SHIFT 24u
+#define FROND_FADE_STEPS 127u
+#define FROND_FADE_IMPOSTOR 128u
+#define FROND_SEGMENT_BASE_MASK 0xffffffu
 
 // MaterialConstants::unlit.
 #define FROND_MATERIAL_UNLIT 1.0
@@ -251,6 +263,8 @@ struct CullMesh {
     uvec4 firstCommand;     // per level: its first draw command (one per section)
     uvec4 commandCount;     // per level: its sections
     uvec4 firstInstance;    // per level: where its instance list starts
+    uvec4 impostor;         // x first command, y commands (0: no impostor), z first instance
+    vec4 impostorError;     // x: the impostor's error, model metres; yzw unused
 };
 
 // cull.comp's push constants.
@@ -263,7 +277,7 @@ struct CullConstants {
     uint plants;
     uint shadows;           // 1: also list the shadow pass's casters
     uint shadowShift;       // a caster is drawn this many levels coarser than its view level
-    uint unused;
+    float impostorPixels;   // the screen-space error an impostor may make, pixels; 0: no impostors
     vec4 sweep;             // xyz: a shadow's offset per metre of drop (-sun / sun.y); w: the
                             // ground's relief, m (a shadow may drop that much below its root)
 };

@@ -20,17 +20,20 @@ layout(std430, set = FROND_SET_FRAME, binding = FROND_BINDING_SEGMENTS) readonly
 #ifndef FROND_DEPTH_ONLY
 layout(location = 0) out vec3 outNormal;
 layout(location = 2) out vec3 outWorld;
+layout(location = 4) flat out uint outFade;  // the entry's top byte (shared.h FROND_FADE_SHIFT)
 #endif
 layout(location = 1) out vec4 outColor;
 layout(location = 3) out vec2 outUv;
 
 void main() {
-    SegmentMatrix m = segments[inSegmentBase + inSegment];
+    // The instance list's entry: the segment base, and above it the plant's fade (impostor.h).
+    SegmentMatrix m = segments[(inSegmentBase & FROND_SEGMENT_BASE_MASK) + inSegment];
     vec4 p = vec4(inPosition, 1.0);
     vec3 world = vec3(dot(m.rows[0], p), dot(m.rows[1], p), dot(m.rows[2], p));
 #ifndef FROND_DEPTH_ONLY
     outNormal = vec3(dot(m.rows[0].xyz, inNormal), dot(m.rows[1].xyz, inNormal), dot(m.rows[2].xyz, inNormal));
     outWorld = world;
+    outFade = inSegmentBase >> FROND_FADE_SHIFT;
 #endif
     outColor = inColor;
     outUv = inUv;

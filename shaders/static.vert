@@ -14,6 +14,7 @@ layout(location = FROND_ATTR_UV) in vec2 inUv;
 #ifndef FROND_DEPTH_ONLY
 layout(location = 0) out vec3 outNormal;
 layout(location = 2) out vec3 outWorld;
+layout(location = 4) flat out uint outFade;  // always 0: these paths draw no impostors
 #endif
 layout(location = 1) out vec4 outColor;
 layout(location = 3) out vec2 outUv;
@@ -22,6 +23,7 @@ void main() {
 #ifndef FROND_DEPTH_ONLY
     outNormal = inNormal;
     outWorld = inPosition;
+    outFade = 0u;
 #endif
     outColor = inColor;
     outUv = inUv;

@@ -47,7 +47,7 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     const std::string error = player.stage.motion.error;
     const VkSampleCountFlagBits samples = renderer.samples;
     const bool computePass = renderer.sim.pipeline != VK_NULL_HANDLE;
-    const bool shadows = renderer.shadows;
+    const bool shadows = renderer.shadows, impostors = renderer.impostors;
     gpu::finishFrames(ctx, renderer);
     const gpu::DrawStats drawn = gpu::drawStats(renderer, renderer.slots[size_t(total - 1) % renderer.slots.size()]);
     gpu::destroyRenderer(ctx, renderer);
@@ -83,6 +83,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.lod = scene.render.lod;
     p.cull = scene.render.cull;
     p.shadows = shadows;
+    p.impostors = impostors;
+    p.impostorsDrawn = drawn.impostors;
     p.plantsDrawn = drawn.plants;
     p.trianglesDrawn = drawn.triangles;
     return p;
@@ -182,6 +184,8 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
         s.lod = runs.front().lod;
         s.cull = runs.front().cull;
         s.shadows = runs.front().shadows;
+        s.impostors = runs.front().impostors;
+        s.impostorsDrawn = runs.front().impostorsDrawn;
         s.plantsDrawn = runs.front().plantsDrawn;
         s.trianglesDrawn = runs.front().trianglesDrawn;
     }

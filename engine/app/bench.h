@@ -25,6 +25,8 @@ struct PathFigures {
     int lod = -1;          // render.lod (-1 auto)
     bool cull = true;
     bool shadows = false;  // the renderer drew the sun's shadow map (render.shadows, --shadows)
+    bool impostors = false;       // the renderer baked impostors (render.impostors, --impostors)
+    uint32_t impostorsDrawn = 0;  // plants drawn as impostors in the last frame
     uint32_t plantsDrawn = 0;     // in the last frame (the camera does not move)
     uint64_t trianglesDrawn = 0;  // likewise, every plant's level of detail counted
     std::string error;  // why the motion model stopped during the run; empty if it did not
@@ -44,6 +46,8 @@ struct PathSpread {
     int lod = -1;
     bool cull = true;
     bool shadows = false;
+    bool impostors = false;
+    uint32_t impostorsDrawn = 0;  // the first repeat's
     uint32_t plantsDrawn = 0;     // the first repeat's
     uint64_t trianglesDrawn = 0;
     int repeats = 0;

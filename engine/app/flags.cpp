@@ -175,6 +175,17 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
                        "the sky's light and glow lit from behind; off: one sun without shadows. Default: "
                        "the scene's render.shadows, else on with a ground")
             ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");
+        app.add_option("--impostors", f.impostors,
+                       "on: each plant variant is baked at load into a few textured cards seen from four "
+                       "sides, and with --lod auto on the GPU path a far plant is drawn as its cards, "
+                       "swaying with its stem, fading in by dither as the cards' error nears --impostor-pixels; "
+                       "off: meshes only. Default: the scene's render.impostors, else off")
+            ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");
+        app.add_option("--impostor-pixels", f.impostorPixels,
+                       "The screen-space error --impostors on allows: how many pixels the depth a plant's "
+                       "cards flatten may cover (it fades in from 1.5 times that). Default: the scene's "
+                       "render.impostor_pixels, 2")
+            ->check(finiteNumber() & CLI::Range(0.01f, 1000.0f))->option_text("PX");
         app.add_flag("--wind-arrows", f.windArrows,
                      "Draw the wind as arrows over the field: a 24 x 24 grid a little above the ground, "
                      "each the wind at its place and time, longer and redder in a gust (frond view: "
@@ -303,6 +314,8 @@ Result<Scene> sceneFromFlags(const SceneFlags& f) {
     if (f.lodPixels != 0.0f) scene.render.lodPixels = f.lodPixels;
     if (!f.cull.empty()) scene.render.cull = f.cull == "on";
     if (!f.shadows.empty()) scene.render.shadows = f.shadows == "on" ? 1 : 0;
+    if (!f.impostors.empty()) scene.render.impostors = f.impostors == "on";
+    if (f.impostorPixels != 0.0f) scene.render.impostorPixels = f.impostorPixels;
     if (f.windArrows) scene.render.windArrows = true;
     if (f.seed >= 0) scene.plant.seed = uint32_t(f.seed);
     if (!f.size.empty()) {

@@ -36,8 +36,8 @@ enum Flag : unsigned {
 
 // What the flags hold once parsed. Zero, negative or empty: not given (the scene decides).
 struct SceneFlags {
-    std::string scene, model, size, pose, wind, sim, simd, lod, cull, shadows;
-    float lodPixels = 0.0f;
+    std::string scene, model, size, pose, wind, sim, simd, lod, cull, shadows, impostors;
+    float lodPixels = 0.0f, impostorPixels = 0.0f;
     std::string skinning = "gpu";
     int frames = 0, segments = 0, plants = 0, samples = 0;
     float fps = 0.0f;

@@ -82,6 +82,8 @@ gpu::DrawOptions drawOptions(const RenderDef& render) {
     d.lodPixels = render.lodPixels;
     d.cull = render.cull;
     d.shadows = render.shadows;
+    d.impostors = render.impostors;
+    d.impostorPixels = render.impostorPixels;
     return d;
 }
 

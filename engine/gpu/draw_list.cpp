@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_access.hpp>
 
 #include "engine/gpu/compute.h"
+#include "engine/gpu/impostor.h"
 #include "engine/gpu/renderer.h"
 #include "engine/gpu/shadow.h"
 #include "shaders/cull.comp.h"
@@ -19,10 +20,10 @@ namespace {
 // build time, and these pin what this file relies on.
 static_assert(sizeof(CullPlant) == 32 && offsetof(CullPlant, mesh) == 16 && offsetof(CullPlant, scale) == 24,
               "CullPlant must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(CullMesh) == 64 && offsetof(CullMesh, firstInstance) == 48,
+static_assert(sizeof(CullMesh) == 96 && offsetof(CullMesh, firstInstance) == 48 && offsetof(CullMesh, impostor) == 64,
               "CullMesh must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(CullConstants) == 112 && offsetof(CullConstants, plants) == 80 &&
-              offsetof(CullConstants, sweep) == 96);
+              offsetof(CullConstants, impostorPixels) == 92 && offsetof(CullConstants, sweep) == 96);
 static_assert(kLodHysteresis == FROND_LOD_HYSTERESIS,
               "engine/camera/view_choice.h's choice must use cull.comp's hysteresis");
 static_assert(FROND_LOD_LEVELS == kViewLevels && FROND_LOD_NONE == kNoLevel);
@@ -43,33 +44,40 @@ void writeDescriptors(const Context& ctx, const DrawLists& d, DrawListSlot& slot
     slot.descriptors = allocateStorageSet(ctx, d.descriptorPool, d.setLayout, buffers);
 }
 
-// One list region per mesh and level, as long as the mesh has instances; one command per
-// section of each level.
+// One list region per mesh and level (the impostor's included), as long as the mesh has
+// instances; one command per section of each level.
 void layOutLists(Renderer& r, std::vector<CullMesh>& meshes) {
     DrawLists& d = r.lists;
     const size_t n = r.ranges.size();
-    d.firstCommand.assign(n * kViewLevels, 0);
-    d.firstInstance.assign(n * kViewLevels, 0);
-    d.cpuCount.assign(n * kViewLevels, 0);
-    d.shadowCount.assign(n * kViewLevels, 0);
+    d.firstCommand.assign(n * kDrawLevels, 0);
+    d.firstInstance.assign(n * kDrawLevels, 0);
+    d.cpuCount.assign(n * kDrawLevels, 0);
+    d.shadowCount.assign(n * kDrawLevels, 0);
     d.meshError.assign(n, {});
+    d.impostorError.assign(n, 0.0f);
     d.commandTemplate.clear();
     meshes.assign(std::max<size_t>(n, 1), CullMesh{});
     for (size_t m = 0; m < n; ++m) {
         const MeshRange& range = r.ranges[m];
         const MeshData& mesh = r.geometry.meshes[m];
-        for (size_t l = 0; l < size_t(kViewLevels); ++l) {
-            const size_t key = m * kViewLevels + l;
-            const float error = l == 0 ? 0.0f : mesh.levels.empty() ? 0.0f
-                                : mesh.levels[std::min(l, mesh.levels.size()) - 1].error;
-            d.meshError[m][l] = error;
+        for (size_t l = 0; l < size_t(kDrawLevels); ++l) {
+            const size_t key = m * kDrawLevels + l;
             d.firstCommand[key] = uint32_t(d.commandTemplate.size());
-            d.firstInstance[key] = kViewLevels * range.firstInstance + uint32_t(l) * range.instanceCount;
+            d.firstInstance[key] = kDrawLevels * range.firstInstance + uint32_t(l) * range.instanceCount;
             const LevelRange& level = range.levels[l];
             for (uint32_t k = 0; k < level.sectionCount; ++k) {
                 const MeshSection& s = r.sections[level.firstSection + k];
-                d.commandTemplate.push_back({s.indexCount, 0, s.firstIndex, range.vertexOffset, 0});
+                d.commandTemplate.push_back({s.indexCount, 0, s.firstIndex, level.vertexOffset, 0});
             }
+            if (l == size_t(kImpostorLevel)) {
+                d.impostorError[m] = m < r.geometry.impostors.size() ? r.geometry.impostors[m].error : 0.0f;
+                meshes[m].impostor = {d.firstCommand[key], level.sectionCount, d.firstInstance[key], 0};
+                meshes[m].impostorError = glm::vec4(d.impostorError[m], 0.0f, 0.0f, 0.0f);
+                continue;
+            }
+            const float error = l == 0 ? 0.0f : mesh.levels.empty() ? 0.0f
+                                : mesh.levels[std::min(l, mesh.levels.size()) - 1].error;
+            d.meshError[m][l] = error;
             meshes[m].error[int(l)] = error;
             meshes[m].firstCommand[int(l)] = d.firstCommand[key];
             meshes[m].commandCount[int(l)] = level.sectionCount;
@@ -87,6 +95,7 @@ void createDrawLists(const Context& ctx, Renderer& r) {
     const size_t plants = r.geometry.instances.size();
     d.cpuLevel.assign(plants, kNoLevel);
     d.cpuDrawn.assign(plants, 0);
+    d.cpuFade.assign(plants, 0);
     d.shadowDrawn.assign(plants, kNoLevel);
     std::vector<CullPlant> records(std::max<size_t>(plants, 1), CullPlant{});
     for (size_t i = 0; i < plants; ++i) {
@@ -107,7 +116,7 @@ void createDrawLists(const Context& ctx, Renderer& r) {
     d.descriptorPool = createStoragePool(ctx, uint32_t(r.slots.size()), kBindings);
     const VkDeviceSize commandBytes =
         std::max<size_t>(d.commandTemplate.size(), 1) * sizeof(VkDrawIndexedIndirectCommand);
-    const VkDeviceSize listBytes = std::max<size_t>(plants, 1) * kViewLevels * sizeof(uint32_t);
+    const VkDeviceSize listBytes = std::max<size_t>(plants, 1) * kDrawLevels * sizeof(uint32_t);
     for (FrameSlot& frame : r.slots) {
         DrawListSlot& slot = frame.lists;
         for (DrawListBuffers* pass : {&slot.view, &slot.shadow}) {
@@ -146,6 +155,16 @@ bool sweptInFrustum(const glm::mat4& m, glm::vec3 c, float radius, glm::vec3 d) 
     return true;
 }
 
+// CullConstants::impostorPixels: 0 where no impostor is drawn (none baked, or a forced level).
+float impostorPixels(const Renderer& r) {
+    return r.impostors && r.options.draw.lod == kLodAuto ? r.options.draw.impostorPixels : 0.0f;
+}
+
+// An instance list's entry (shaders/shared.h FROND_FADE_SHIFT): the segment base, the fade above.
+uint32_t listEntry(uint32_t segmentBase, uint32_t fade, bool impostor) {
+    return segmentBase | ((impostor ? FROND_FADE_IMPOSTOR | fade : fade) << FROND_FADE_SHIFT);
+}
+
 void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const PushConstants& push, uint32_t height) {
     DrawLists& d = r.lists;
     DrawListSlot& slot = frame.lists;
@@ -173,7 +192,7 @@ void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const PushCo
     const CullConstants constants = {
         viewProj, float(height), r.options.draw.lodPixels,
         r.options.draw.lod == kLodAuto ? -1 : std::clamp(r.options.draw.lod, 0, kViewLevels - 1),
-        r.options.draw.cull ? 1u : 0u, plants, r.shadows ? 1u : 0u, kShadowLevelShift, 0u,
+        r.options.draw.cull ? 1u : 0u, plants, r.shadows ? 1u : 0u, kShadowLevelShift, impostorPixels(r),
         shadowSweep(r, glm::vec3(push.sunDir))};
     vkCmdPushConstants(cmd, d.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
     vkCmdDispatch(cmd, (plants + FROND_CULL_GROUP_SIZE - 1) / FROND_CULL_GROUP_SIZE, 1, 1);
@@ -200,38 +219,52 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushCon
     auto* out = static_cast<uint32_t*>(slot.view.cpuInstances.mapped);
     auto* shadowOut = static_cast<uint32_t*>(slot.shadow.cpuInstances.mapped);
     const glm::vec4 sweep = shadowSweep(r, glm::vec3(push.sunDir));
+    const float threshold = impostorPixels(r);
     std::fill(d.cpuCount.begin(), d.cpuCount.end(), 0u);
     std::fill(d.shadowCount.begin(), d.shadowCount.end(), 0u);
     slot.cpuStats = {};
     for (size_t i = 0; i < r.geometry.instances.size(); ++i) {
         const Instance& inst = r.geometry.instances[i];
         const glm::vec3 centre(inst.sphere);
-        uint32_t level;
+        uint32_t level, fade = 0;  // fade toward the impostor, as cull.comp's
         if (r.options.draw.lod == kLodAuto) {
             const float perMetre = pixelsPerMetre(viewProj, float(height), centre, inst.sphere.w) * inst.scale;
             level = d.cpuLevel[i] = chooseLevel(d.meshError[inst.mesh], perMetre, d.cpuLevel[i], r.options.draw.lodPixels);
+            if (lists && threshold > 0.0f && r.ranges[inst.mesh].levels[kImpostorLevel].sectionCount > 0)
+                fade = impostorFade(d.impostorError[inst.mesh], perMetre, threshold);
         } else {
             level = uint32_t(std::clamp(r.options.draw.lod, 0, kViewLevels - 1));
         }
         if (r.shadows) {  // as cull.comp: the sphere swept as far as its shadow may fall
             const glm::vec3 drop = glm::vec3(sweep) * (2.0f * inst.sphere.w + sweep.w);
             const bool casts = !r.options.draw.cull || sweptInFrustum(viewProj, centre, inst.sphere.w, drop);
-            const uint32_t coarser = std::min(level + kShadowLevelShift, uint32_t(kViewLevels - 1));
+            const bool impostor = 2 * fade > FROND_FADE_STEPS;  // the caster, undithered
+            const uint32_t coarser = impostor ? uint32_t(kImpostorLevel)
+                                              : std::min(level + kShadowLevelShift, uint32_t(kViewLevels - 1));
             d.shadowDrawn[i] = casts ? coarser : kNoLevel;
             if (casts && lists) {
-                const size_t key = size_t(inst.mesh) * kViewLevels + coarser;
-                shadowOut[d.firstInstance[key] + d.shadowCount[key]++] = inst.segmentBase;
+                const size_t key = size_t(inst.mesh) * kDrawLevels + coarser;
+                shadowOut[d.firstInstance[key] + d.shadowCount[key]++] =
+                    listEntry(inst.segmentBase, impostor ? FROND_FADE_STEPS : 0, impostor);
             }
         }
         const bool visible = !r.options.draw.cull || sphereInFrustum(viewProj, centre, inst.sphere.w);
         d.cpuDrawn[i] = visible ? level : kNoLevel;
+        d.cpuFade[i] = fade;
         if (!visible) continue;
+        // Counted as drawStats counts the GPU's lists: a plant in the fade band in both.
+        const size_t key = size_t(inst.mesh) * kDrawLevels;
+        if (fade > 0) {
+            ++slot.cpuStats.plants;
+            ++slot.cpuStats.impostors;
+            slot.cpuStats.triangles += r.ranges[inst.mesh].levels[kImpostorLevel].triangles;
+            out[d.firstInstance[key + kImpostorLevel] + d.cpuCount[key + kImpostorLevel]++] =
+                listEntry(inst.segmentBase, fade, true);
+        }
+        if (fade == FROND_FADE_STEPS) continue;
         ++slot.cpuStats.plants;
         slot.cpuStats.triangles += r.ranges[inst.mesh].levels[level].triangles;
-        if (lists) {
-            const size_t key = size_t(inst.mesh) * kViewLevels + level;
-            out[d.firstInstance[key] + d.cpuCount[key]++] = inst.segmentBase;
-        }
+        if (lists) out[d.firstInstance[key + level] + d.cpuCount[key + level]++] = listEntry(inst.segmentBase, fade, false);
     }
     slot.listedOnGpu = false;
 }
@@ -254,11 +287,12 @@ DrawStats drawStats(const Renderer& r, const FrameSlot& frame) {
     const auto* commands = static_cast<const VkDrawIndexedIndirectCommand*>(slot.view.commands.mapped);
     DrawStats stats;
     for (size_t m = 0; m < r.ranges.size(); ++m)
-        for (size_t l = 0; l < size_t(kViewLevels); ++l) {
-            const size_t key = m * kViewLevels + l;
+        for (size_t l = 0; l < size_t(kDrawLevels); ++l) {
+            const size_t key = m * kDrawLevels + l;
             const LevelRange& level = r.ranges[m].levels[l];
             if (level.sectionCount == 0) continue;
             stats.plants += commands[d.firstCommand[key]].instanceCount;
+            if (l == size_t(kImpostorLevel)) stats.impostors += commands[d.firstCommand[key]].instanceCount;
             for (uint32_t k = 0; k < level.sectionCount; ++k)
                 stats.triangles += uint64_t(commands[d.firstCommand[key] + k].instanceCount) *
                                    (commands[d.firstCommand[key] + k].indexCount / 3);

@@ -26,6 +26,13 @@ enum class Skinning;
 
 inline constexpr int kLodAuto = -1;  // DrawOptions::lod: chosen per plant
 inline constexpr int kShadowsAuto = -1;  // DrawOptions::shadows: on when the stage has a ground
+// The impostor (engine/gpu/impostor.h) is each mesh's level after its coarsest: the lists hold
+// kDrawLevels per mesh, the last the impostor's.
+inline constexpr int kImpostorLevel = kViewLevels;
+inline constexpr int kDrawLevels = kViewLevels + 1;
+// The default DrawOptions::impostorPixels: a plant turns into its impostor once the depth its
+// cards flatten projects to at most 2 pixels (the fade starts at 3, FROND_IMPOSTOR_BAND).
+inline constexpr float kDefaultImpostorPixels = 2.0f;
 
 struct DrawOptions {
     int lod = kLodAuto;          // kLodAuto, or 0..3: every plant at that level (0: the mesh as made)
@@ -34,16 +41,20 @@ struct DrawOptions {
     bool gpuLists = true;        // GPU path: cull.comp and indirect draws; false: chosen on the CPU
     int shadows = kShadowsAuto;  // the sun's shadow map (engine/gpu/shadow.h): 0 off, 1 on, or
                                  // kShadowsAuto; read once, by createRenderer
+    bool impostors = false;      // bake impostors at creation (read once) and, with lod auto on
+                                 // the GPU path, draw far plants as them
+    float impostorPixels = kDefaultImpostorPixels;  // the screen-space error an impostor may make
 };
 
 struct DrawStats {
-    uint32_t plants = 0;     // drawn (not culled)
+    uint32_t plants = 0;     // drawn (not culled); one fading between mesh and impostor twice
+    uint32_t impostors = 0;  // of those, drawn as impostors (engine/gpu/impostor.h)
     uint64_t triangles = 0;  // drawn, all plants and levels
 };
 
 // One pass's lists: the view's, or the shadow pass's casters (engine/gpu/shadow.h).
 struct DrawListBuffers {
-    Buffer commands;      // mapped: VkDrawIndexedIndirectCommand per mesh, level and section
+    Buffer commands;      // mapped: VkDrawIndexedIndirectCommand per mesh, level (kDrawLevels) and section
     Buffer instances;     // device-local: the instance lists cull.comp writes
     Buffer cpuInstances;  // mapped: the lists the CPU writes (GPU path with gpuLists off)
 };
@@ -63,12 +74,14 @@ struct DrawLists {
     VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
     Buffer plants, meshes, levels;  // device-local: CullPlant[], CullMesh[], per plant its level
     std::vector<VkDrawIndexedIndirectCommand> commandTemplate;  // instanceCount 0
-    std::vector<uint32_t> firstCommand;    // per mesh * kViewLevels + level
+    std::vector<uint32_t> firstCommand;    // per mesh * kDrawLevels + level
     std::vector<uint32_t> firstInstance;   // likewise: where its instance list starts
     std::vector<std::array<float, kViewLevels>> meshError;  // per mesh, model metres
+    std::vector<float> impostorError;      // per mesh, model metres (engine/gpu/impostor.h)
     std::vector<uint32_t> cpuLevel;        // per instance: the CPU choice's hysteresis state
     std::vector<uint32_t> cpuDrawn;        // per instance: its level this frame, kNoLevel culled
-    std::vector<uint32_t> cpuCount;        // per mesh * kViewLevels + level: instances listed
+    std::vector<uint32_t> cpuFade;         // per instance: its fade this frame (0: mesh alone)
+    std::vector<uint32_t> cpuCount;        // per mesh * kDrawLevels + level: instances listed
     std::vector<uint32_t> shadowDrawn, shadowCount;  // the same for the shadow pass's casters
 };
 

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "engine/gpu/impostor.h"
 #include "engine/gpu/scenery.h"
 #include "engine/gpu/shadow.h"
 #include "shaders/ground.frag.h"
@@ -285,6 +286,7 @@ void uploadGeometry(const Context& ctx, Renderer& r) {
         LevelRange& made = range.levels[0];
         addSections(r, mesh.sections, range.firstIndex, range.indexCount, made.firstSection, made.sectionCount);
         made.triangles = range.indexCount / 3;
+        made.vertexOffset = range.vertexOffset;
         for (size_t l = 1; l < size_t(kViewLevels); ++l) {
             LevelRange& level = range.levels[l];
             if (l > mesh.levels.size()) {
@@ -296,7 +298,23 @@ void uploadGeometry(const Context& ctx, Renderer& r) {
             indices.insert(indices.end(), source.indices.begin(), source.indices.end());
             addSections(r, source.sections, first, count, level.firstSection, level.sectionCount);
             level.triangles = count / 3;
+            level.vertexOffset = range.vertexOffset;
         }
+    }
+    // The impostors' vertices after every mesh's: the CPU and static paths' world-space runs
+    // (MeshRange::vertexCount) leave them out. White, so the atlas gives the colour.
+    for (size_t m = 0; m < g.impostors.size() && m < g.meshes.size(); ++m) {
+        const ImpostorMesh& im = g.impostors[m];
+        LevelRange& level = r.ranges[m].levels[kImpostorLevel];
+        level.vertexOffset = int32_t(positions.size());
+        positions.insert(positions.end(), im.positions.begin(), im.positions.end());
+        normals.insert(normals.end(), im.normals.begin(), im.normals.end());
+        uvs.insert(uvs.end(), im.uvs.begin(), im.uvs.end());
+        for (uint32_t tag : im.tags) packed.insert(packed.end(), {tag, 0xffffffffu});
+        const uint32_t first = uint32_t(indices.size()), count = uint32_t(im.indices.size());
+        indices.insert(indices.end(), im.indices.begin(), im.indices.end());
+        addSections(r, {{0, count, g.impostorMaterial}}, first, count, level.firstSection, level.sectionCount);
+        level.triangles = count / 3;
     }
     r.instanceVertex.clear();
     uint32_t world = 0;
@@ -404,7 +422,7 @@ void requireRendererMemory(const Context& ctx, const Renderer& r) {
     }
     const uint64_t pixels = uint64_t(r.options.size.width) * r.options.size.height;
     const uint64_t samples = uint64_t(r.samples);
-    uint64_t slot = uint64_t(g.segmentCount) * sizeof(SegmentMatrix) + g.instances.size() * 4 * kViewLevels * 4 +
+    uint64_t slot = uint64_t(g.segmentCount) * sizeof(SegmentMatrix) + g.instances.size() * 4 * kDrawLevels * 4 +
                     pixels * 4 * samples * (samples > 1 ? 2 : 1);
     if (r.shadows) slot += uint64_t(kShadowMapSize) * kShadowMapSize * 4;
     if (r.options.cpuPath) slot += worldVertices * 2 * sizeof(glm::vec3);
@@ -444,7 +462,11 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     r.geometry = std::move(geometry);
     r.samples = pickSamples(ctx, options.samples == 0 ? defaultSamples(ctx) : options.samples);
     r.shadows = shadowsWanted(options.draw, r.geometry);
+    r.impostors = impostorsWanted(options.draw, r.geometry);
     requireRendererMemory(ctx, r);
+    Status baked;  // a renderer of its own, before the materials; its error is a warning below
+    if (r.impostors) baked = bakeImpostors(ctx, r);
+    r.impostors = r.impostors && baked;
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -482,6 +504,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     r.shadowStatic = createPipeline(ctx, r, {static_depth_vert, sizeof(static_depth_vert)}, shadowFrag,
                                     vertexInputState(false), VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, PipelineKind::Depth);
     createMaterials(ctx, r.pool, r.geometry.textures, r.geometry.materials, r.materials);
+    if (!baked) r.materials.warnings.push_back(baked.error() + "; drawn without impostors");
     r.geometry.textures.clear();  // their pixels belong to the caller and are on the GPU now
     uploadGeometry(ctx, r);
 
@@ -609,8 +632,8 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
         const Buffer& list = slot.lists.listedOnGpu ? passLists.instances : passLists.cpuInstances;
         for (size_t m = 0; m < r.ranges.size(); ++m) {
             const MeshRange& range = r.ranges[m];
-            for (size_t l = 0; l < size_t(kViewLevels); ++l) {
-                const size_t key = m * kViewLevels + l;
+            for (size_t l = 0; l < size_t(kDrawLevels); ++l) {
+                const size_t key = m * kDrawLevels + l;
                 const uint32_t count = slot.lists.listedOnGpu ? 1 : cpuCount[key];
                 if (range.instanceCount == 0 || count == 0) continue;
                 const VkDeviceSize at = VkDeviceSize(lists.firstInstance[key]) * sizeof(uint32_t);
@@ -625,7 +648,7 @@ void recordDraws(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, 
                                                      sizeof(VkDrawIndexedIndirectCommand),
                                                  1, sizeof(VkDrawIndexedIndirectCommand));
                     else
-                        vkCmdDrawIndexed(cmd, s.indexCount, count, s.firstIndex, range.vertexOffset, 0);
+                        vkCmdDrawIndexed(cmd, s.indexCount, count, s.firstIndex, level.vertexOffset, 0);
                 }
             }
         }
@@ -663,7 +686,7 @@ void beginSlotRendering(VkCommandBuffer cmd, const Renderer& r, const FrameSlot&
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     color.storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
     const glm::vec3 c = r.options.clearColor;
-    color.clearValue.color = {{c.r, c.g, c.b, 1.0f}};
+    color.clearValue.color = {{c.r, c.g, c.b, r.options.clearAlpha}};
     if (msaa) {
         color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
         color.resolveImageView = target;

@@ -50,6 +50,12 @@ struct MeshLevel {
     float error = 0.0f;                 // its largest deviation from the mesh, model metres
 };
 
+// A segment of the stem the impostor's cards are tagged to (engine/gpu/impostor.h).
+struct StemJoint {
+    uint32_t segment = 0;  // within the plant
+    float height = 0.0f;   // its rest origin's height, model metres
+};
+
 // One mesh in rest pose. tags[v] indexes the segments of one plant; colours are packed RGBA8
 // (linear, alpha included). Spans must stay valid for the renderer's lifetime (the CPU path
 // reads them).
@@ -62,6 +68,16 @@ struct MeshData {
     std::span<const glm::vec2> uvs;     // per vertex, or empty: all (0, 0)
     std::vector<MeshSection> sections;  // in index order; empty: all indices, material 0
     std::vector<MeshLevel> levels;      // levels 1 to 3 of detail; empty: level 0 at every level
+    std::vector<StemJoint> stem;        // the anchor up its tallest chain, rising; empty: the
+                                        // impostor is tagged to segment 0 and does not sway
+};
+
+// A mesh's impostor (engine/gpu/impostor.h): its own few vertices, after every mesh's.
+struct ImpostorMesh {
+    std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec2> uvs;
+    std::vector<uint32_t> tags, indices;
+    float error = 0.0f;  // the depth its cards flatten, model metres
 };
 
 struct Instance {
@@ -79,6 +95,11 @@ struct Geometry {
     std::vector<MaterialData> materials; // empty: one opaque, double-sided, lit, white material
     std::vector<SceneryVertex> groundVertices;  // the stage's ground, lit (stageGeometry); empty: none
     std::span<const uint32_t> groundIndices;    // its triangles
+    // With DrawOptions::impostors, createRenderer bakes these (engine/gpu/impostor.h): one per
+    // mesh, drawn with material impostorMaterial, whose texture is the atlas held here.
+    std::vector<ImpostorMesh> impostors;
+    std::vector<uint8_t> impostorAtlas;
+    uint32_t impostorMaterial = 0;
 };
 
 struct RendererOptions {
@@ -91,6 +112,7 @@ struct RendererOptions {
     bool readback = true;  // offscreen: copy each frame to a host buffer (readbackPixels)
     bool cpuPath = true;   // allocate the per-slot buffers the CPU path skins into
     glm::vec3 clearColor{0.62f, 0.74f, 0.86f};
+    float clearAlpha = 1.0f;  // 0: the impostors' bake, whose background must be transparent
     DrawOptions draw;      // culling and level of detail; may change between frames
 };
 
@@ -116,6 +138,7 @@ struct FrameSlot {
 struct LevelRange {
     uint32_t firstSection = 0, sectionCount = 0;
     uint32_t triangles = 0;
+    int32_t vertexOffset = 0;  // into the rest buffers: the mesh's, or its impostor's vertices
 };
 
 struct MeshRange {
@@ -123,7 +146,8 @@ struct MeshRange {
     int32_t vertexOffset = 0;  // into the rest buffers
     uint32_t vertexCount = 0;
     uint32_t firstInstance = 0, instanceCount = 0;
-    LevelRange levels[kViewLevels];  // [0] the mesh as made; a mesh without levels repeats it
+    LevelRange levels[kDrawLevels];  // [0] the mesh as made; a mesh without levels repeats it;
+                                     // [kImpostorLevel] the impostor (no sections without one)
 };
 
 struct Renderer {
@@ -145,6 +169,8 @@ struct Renderer {
     VkPipeline ground = VK_NULL_HANDLE;  // the ground receiving shadows (shaders/ground.frag)
     VkPipeline shadowSkin = VK_NULL_HANDLE, shadowStatic = VK_NULL_HANDLE;  // depth only, the sun's view
     bool shadows = false;             // shadowsWanted at creation (engine/gpu/shadow.h)
+    bool impostors = false;           // baked at creation (engine/gpu/impostor.h)
+    double impostorBakeMs = 0.0;      // what the bake took, wall clock
     glm::vec4 shadowBounds{0.0f};     // the sphere the shadow map covers (centre, radius)
     float groundRelief = 0.0f;        // the ground's highest point above its lowest, m
     VkSampler shadowSampler = VK_NULL_HANDLE;

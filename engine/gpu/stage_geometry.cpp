@@ -59,6 +59,24 @@ void placeSphere(Instance& instance, const PlantInstance& plant, float reach) {
     instance.sphere = glm::vec4(glm::vec3(plant.placement[3]), reach * instance.scale);
 }
 
+// The impostor's stem (engine/gpu/impostor.h): the chain from the anchor up to the segment whose
+// top end stands highest at rest, so its cards sway with what holds the plant's top.
+std::vector<StemJoint> stemOf(const Skeleton& skeleton) {
+    const std::vector<Segment>& segments = skeleton.segments;
+    int top = -1;
+    float best = 0.0f;
+    for (size_t i = 1; i < segments.size(); ++i) {
+        const Segment& s = segments[i];
+        const float end = s.origin.y + s.length * (s.frame * glm::vec3(0.0f, 0.0f, 1.0f)).y;
+        if (top < 0 || end > best) top = int(i), best = end;
+    }
+    std::vector<StemJoint> stem;
+    for (int i = top; i >= 0 && i < int(segments.size()) && stem.size() < segments.size(); i = segments[size_t(i)].parent)
+        stem.push_back({uint32_t(i), segments[size_t(i)].origin.y});
+    std::reverse(stem.begin(), stem.end());
+    return stem;
+}
+
 }  // namespace
 
 namespace {
@@ -99,6 +117,7 @@ Geometry stageGeometry(const Stage& stage) {
     int generatedMaterial = -1;  // shared by every generated variant
     for (const PlantVariant& v : stage.variants) {
         MeshData mesh{v.mesh.positions, v.mesh.normals, v.tags, v.colors, v.mesh.indices, {}, {}};
+        mesh.stem = stemOf(v.skeleton);
         if (v.model) {
             const uint32_t materialBase = uint32_t(g.materials.size());
             const int textureBase = int(g.textures.size());

@@ -229,12 +229,14 @@ namespace {
 bool readRender(Reader& r, const json& j, Scene& scene) {
     const std::string p = "render";
     RenderDef& d = scene.render;
-    if (!(r.object(j, p, {"width", "height", "frames", "fps", "samples", "lod", "lod_pixels", "cull", "shadows"}) &&
+    if (!(r.object(j, p, {"width", "height", "frames", "fps", "samples", "lod", "lod_pixels", "cull", "shadows",
+                           "impostors", "impostor_pixels"}) &&
           r.integer(j, "width", p, d.width, 1, kMaxImageSide) &&
           r.integer(j, "height", p, d.height, 1, kMaxImageSide) &&
           r.integer(j, "frames", p, d.frames, 1, kMaxFrames) &&
           r.number(j, "fps", p, d.fps, 0.1, 1000.0) &&
-          r.number(j, "lod_pixels", p, d.lodPixels, 0.01, 1000.0)))
+          r.number(j, "lod_pixels", p, d.lodPixels, 0.01, 1000.0) &&
+          r.number(j, "impostor_pixels", p, d.impostorPixels, 0.01, 1000.0)))
         return false;
     if (j.contains("cull")) {
         if (!j["cull"].is_boolean()) return r.fail(p + ".cull", "expected true or false, got " + brief(j["cull"]));
@@ -244,6 +246,11 @@ bool readRender(Reader& r, const json& j, Scene& scene) {
         if (!j["shadows"].is_boolean())
             return r.fail(p + ".shadows", "expected true or false, got " + brief(j["shadows"]));
         d.shadows = j["shadows"].get<bool>() ? 1 : 0;
+    }
+    if (j.contains("impostors")) {
+        if (!j["impostors"].is_boolean())
+            return r.fail(p + ".impostors", "expected true or false, got " + brief(j["impostors"]));
+        d.impostors = j["impostors"].get<bool>();
     }
     if (j.contains("lod")) {
         const json& l = j["lod"];

@@ -39,6 +39,8 @@ struct RenderDef {
     float lodPixels = 1.0f;  // auto: the deviation a level may project to, pixels
     bool cull = true;        // plants wholly outside the view are not drawn
     int shadows = -1;        // the sun's shadow map: 1 on, 0 off, -1 on with a ground (gpu::kShadowsAuto)
+    bool impostors = false;  // far plants drawn as baked cards (engine/gpu/impostor.h)
+    float impostorPixels = 2.0f;  // the depth an impostor's cards flatten may project to, pixels
     bool windArrows = false; // the wind's arrows over the field (--wind-arrows, view's B key; no
                              // scene key: a way of looking, not part of the scene)
 };

@@ -110,3 +110,19 @@ for path in ("gpu", "cpu", "static"):
     assert run[path]["shadows"] is True, (path, run[path]["shadows"])
 print("ok: --shadows on is reported on every path")
 PY
+# --impostors on: with a threshold no plant's cards exceed, every plant is drawn as its impostor,
+# 16 triangles each (engine/gpu/impostor.h); without, as its mesh, many more.
+for imp in on off; do
+  FROND_VALIDATION=1 "$frond" bench --plants 20 --frames 2 --warmup 1 --repeats 1 --size 64x48 --samples 1 \
+    --paths gpu --impostors "$imp" --impostor-pixels 1000 --json "$work/impostors-$imp.json" >/dev/null
+done
+python3 - "$work" <<'PY'
+import json, os, sys
+on, off = (json.load(open(os.path.join(sys.argv[1], f"impostors-{i}.json")))["runs"][0]["gpu"] for i in ("on", "off"))
+assert on["impostors"] is True and off["impostors"] is False, (on["impostors"], off["impostors"])
+assert on["impostors_drawn"] == on["plants_drawn"] == 20, on
+assert on["triangles_drawn"] == 16 * 20, on["triangles_drawn"]
+assert off["impostors_drawn"] == 0 and off["plants_drawn"] == 20, off
+assert off["triangles_drawn"] > 10 * on["triangles_drawn"], off["triangles_drawn"]
+print(f"ok: impostors draw 20 plants in {on['triangles_drawn']} triangles against {off['triangles_drawn']}")
+PY

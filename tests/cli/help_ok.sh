@@ -13,9 +13,9 @@ wind = ["--wind", "--random-wind", "--cut-at", "--wind-seed", "--sim", "--simd"]
 device = ["--device", "--validate"]
 forces = ["--push", "--sphere", "--rain"]
 expected = {
-    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples", "--lod", "--lod-pixels", "--cull", "--shadows", "--wind-arrows"] + wind + forces + device,
-    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples", "--lod", "--lod-pixels", "--cull", "--shadows", "--wind-arrows"] + wind + forces + device,
-    "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples", "--lod", "--lod-pixels", "--cull", "--shadows", "--wind-arrows"] + wind + device,
+    "render": scene + ["--frames", "--fps", "--size", "--plants", "--pose", "--skinning", "--out", "--sheet", "--samples", "--lod", "--lod-pixels", "--cull", "--shadows", "--impostors", "--impostor-pixels", "--wind-arrows"] + wind + forces + device,
+    "view": scene + ["--size", "--plants", "--skinning", "--frames", "--screenshot", "--resize-at", "--press-at", "--samples", "--lod", "--lod-pixels", "--cull", "--shadows", "--impostors", "--impostor-pixels", "--wind-arrows"] + wind + forces + device,
+    "bench": scene + ["--plants", "--frames", "--warmup", "--size", "--paths", "--threads", "--json", "--repeats", "--samples", "--lod", "--lod-pixels", "--cull", "--shadows", "--impostors", "--impostor-pixels", "--wind-arrows"] + wind + device,
     "trace": scene + ["--seconds", "--dt", "--csv", "--svg", "--probe", "--plant", "--plants"] + wind + forces + device,  # device: --sim gpu
     "export": scene + ["--fps", "--out", "--bake"] + wind + forces + device,
     "info": ["--scene", "--segments", "--seed", "--json", "--string", "--field", "--plants"],

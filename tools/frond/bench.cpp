@@ -47,7 +47,7 @@ nlohmann::json pathJson(const app::PathSpread& p) {
         {"app_cpu_ms", &p.appCpuMs}, {"gpu_ms", &p.gpuMs}, {"sim_ns_per_segment_step", &p.simNsPerSegmentStep},
         {"steps_per_frame", &p.stepsPerFrame}};
     nlohmann::json j = {{"samples", p.samples}, {"lod", lodName(p.lod)}, {"cull", p.cull}, {"shadows", p.shadows},
-                        {"plants_drawn", p.plantsDrawn},
+                        {"impostors", p.impostors}, {"impostors_drawn", p.impostorsDrawn}, {"plants_drawn", p.plantsDrawn},
                         {"triangles_drawn", p.trianglesDrawn}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
     for (const auto& [name, spread] : figures) {
         j[name] = spread->median >= 0 ? nlohmann::json(spread->median) : nlohmann::json(nullptr);
@@ -191,8 +191,8 @@ Command addBenchCommand(CLI::App& root) {
                     "warm-up, reduced to min, median and max")
         ->capture_default_str()->check(CLI::Range(1, 100))->option_text("N");
     app->add_option("--json", args->json, "Also write the figures as JSON: per run and path the medians over the repeats (fps, "
-                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame), samples, lod, "
-                    "cull, shadows, plants_drawn, triangles_drawn (last frame), repeats, and spread: each figure's [min, median, max]")
+                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame), samples, lod, cull, "
+                    "shadows, impostors, impostors_drawn, plants_drawn, triangles_drawn (last frame), repeats, and spread: each figure's [min, median, max]")
         ->option_text("FILE");
     return {app, [args] { return runBench(*args); }};
 }

@@ -1,0 +1,59 @@
+// Far plants for almost nothing (issue 20 part 5): each mesh's impostor, a level after its
+// coarsest (kImpostorLevel, engine/gpu/draw_list.h).
+//
+// The bake, once at createRenderer when DrawOptions::impostors asks: every mesh's rest pose is
+// drawn from kImpostorSides azimuths around its anchor, each orthographically into a tile of one
+// atlas (sRGB colour, alpha the coverage), all tiles in one frame of a throwaway renderer: each
+// tile's instance of the mesh gets segment matrices that carry its rest vertices straight into
+// the tile's rectangle of clip space. The frame is lit so that it keeps the base colour alone
+// (no sun, white ambient, no fog), and the impostor is lit when drawn, as a mesh is.
+//
+// The impostor is two crossed vertical planes through the anchor, each with two single-sided
+// faces, one per side it was baked from: 4 faces of 2 stacked quads each, 16 triangles in all,
+// alpha-tested at 0.5. Its vertices are the mesh's own kind (engine/gpu/renderer.h's buffers)
+// and are tagged to the stem's segments (MeshData::stem): the bottom row to the anchor, the
+// middle and top rows each to the stem segment whose rest origin lies nearest below it, so
+// skin.vert sways the cards with the plant's own matrices and the CPU does nothing per frame.
+// Its normal is the face's tilted up by kImpostorNormalLift: a leaf drawn double-sided turns its
+// normal toward the viewer, and so, on the whole, does the card.
+//
+// Its error, the depth its cards flatten, is the mesh's horizontal reach about its anchor times
+// sin(180 / kImpostorSides degrees): a point that far from its card, seen from the azimuth
+// halfway between two baked sides, lies that far off where the card shows it. cull.comp (and
+// draw_list.cpp's CPU twin) draws a plant as its impostor where that error projects to at most
+// DrawOptions::impostorPixels, as its mesh alone where it projects to more than
+// FROND_IMPOSTOR_BAND times that, and between the two both, dithered by complementary screen
+// doors by a fade proportional to where it stands in the band (shaders/shared.h), so nothing
+// pops. The shadow pass takes the impostor once the fade is past half, undithered.
+//
+// Only the GPU path with --lod auto draws impostors: the CPU and static paths draw world-space
+// vertices that the caller skins (the impostor's are not among them), and a forced level means
+// every plant at that level. A field of more than FROND_SEGMENT_BASE_MASK segments has no room
+// for the fade beside its segment bases and is drawn without.
+#pragma once
+
+#include <cstdint>
+
+#include "engine/gpu/renderer.h"
+
+namespace frond::gpu {
+
+inline constexpr uint32_t kImpostorSides = 4;      // azimuths baked, 90 degrees apart
+inline constexpr uint32_t kImpostorTile = 128;     // texels a tile's side (fewer if the atlas would
+                                                   // not fit the device)
+inline constexpr float kImpostorNormalLift = 0.5f; // the card normal's rise per unit of its face's
+
+// Whether createRenderer bakes impostors for `geometry` drawn with `draw`.
+bool impostorsWanted(const DrawOptions& draw, const Geometry& geometry);
+
+// Fills renderer.geometry's impostors, atlas and impostorMaterial (adding the atlas to its
+// textures and a material), and impostorBakeMs. Before createMaterials reads them. An error
+// (the throwaway renderer refused its matrices) leaves the geometry without impostors.
+Status bakeImpostors(const Context& ctx, Renderer& renderer);
+
+// The fade toward the impostor, 0 (the mesh alone) to FROND_FADE_STEPS (the impostor alone), of
+// an impostor of `error` model metres at `pixelsPerMetre` (model) under `threshold` pixels:
+// cull.comp's impostorFade.
+uint32_t impostorFade(float error, float pixelsPerMetre, float threshold);
+
+}  // namespace frond::gpu

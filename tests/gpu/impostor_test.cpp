@@ -1,0 +1,259 @@
+// Impostors (engine/gpu/impostor.h): a far plant drawn as its baked cards covers nearly the
+// pixels its mesh does, sways with it, is chosen beyond its distance and never nearer, on the
+// GPU's lists and the CPU's alike, and fades in across the band without a pop; culling and the
+// shadow pass still drop nothing that shows. One sample, validation on, as in every GpuTest.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "engine/camera/camera.h"
+#include "engine/camera/view_choice.h"
+#include "engine/gpu/impostor.h"
+#include "engine/stage/stage.h"
+#include "tests/gpu/gpu_test.h"
+
+namespace frond::test {
+namespace {
+
+// Where a frame differs from its clear colour (the default scene has no ground or sky).
+std::vector<bool> mask(const ImageRgba& image) {
+    const glm::vec3 c = gpu::RendererOptions{}.clearColor;
+    const int clear[3] = {int(std::lround(c.r * 255)), int(std::lround(c.g * 255)), int(std::lround(c.b * 255))};
+    std::vector<bool> m(image.pixels.size() / 4);
+    for (size_t i = 0; i < m.size(); ++i)
+        for (int k = 0; k < 3; ++k) m[i] = m[i] || std::abs(int(image.pixels[4 * i + size_t(k)]) - clear[k]) > 2;
+    return m;
+}
+
+size_t count(const std::vector<bool>& m) { return size_t(std::count(m.begin(), m.end(), true)); }
+
+double intersectionOverUnion(const std::vector<bool>& a, const std::vector<bool>& b) {
+    size_t both = 0, either = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        both += a[i] && b[i];
+        either += a[i] || b[i];
+    }
+    return either == 0 ? 0.0 : double(both) / double(either);
+}
+
+// The mean column of a mask's pixels.
+double centroidX(const std::vector<bool>& m, uint32_t width) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t i = 0; i < m.size(); ++i)
+        if (m[i]) sum += double(i % width), ++n;
+    return n ? sum / double(n) : 0.0;
+}
+
+// Pixels whose colour moved by more than 16 in some channel between two frames.
+size_t changed(const ImageRgba& a, const ImageRgba& b) {
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); i += 4)
+        for (size_t k = 0; k < 3; ++k)
+            if (std::abs(int(a.pixels[i + k]) - int(b.pixels[i + k])) > 16) {
+                ++n;
+                break;
+            }
+    return n;
+}
+
+// Threshold values that force each side: the impostor's error then projects to far more (mesh
+// alone) or far less (impostor alone) than the threshold.
+constexpr float kMeshAlone = 1e-6f, kImpostorAlone = 1e6f;
+
+class Impostors : public GpuTest {
+protected:
+    gpu::Renderer make(const Stage& stage, VkExtent2D size, bool gpuLists = true, int shadows = 0) {
+        gpu::RendererOptions ro;
+        ro.size = size;
+        ro.samples = 1;
+        ro.framesInFlight = 1;
+        ro.draw.lod = gpu::kLodAuto;
+        ro.draw.gpuLists = gpuLists;
+        ro.draw.shadows = shadows;
+        ro.draw.impostors = true;
+        gpu::Renderer r = gpu::createRenderer(ctx, ro, gpu::stageGeometry(stage));
+        EXPECT_TRUE(r.impostors);
+        EXPECT_TRUE(r.materials.warnings.empty());
+        return r;
+    }
+    ImageRgba frame(gpu::Renderer& r, const Stage& stage, const glm::mat4& viewProj, float impostorPixels,
+                    gpu::DrawStats* stats = nullptr) {
+        r.options.draw.impostorPixels = impostorPixels;
+        gpu::FrameSlot& slot = gpu::acquireSlot(ctx, r, 0);
+        EXPECT_TRUE(gpu::writeSegments(r, slot, stage.matrices));
+        gpu::submitFrame(ctx, r, slot, gpu::Skinning::Gpu, gpu::makePushConstants(viewProj));
+        gpu::acquireSlot(ctx, r, 0);
+        if (stats) *stats = gpu::drawStats(r, slot);
+        const std::span<const uint8_t> pixels = gpu::readbackPixels(slot);
+        return {r.options.size.width, r.options.size.height, {pixels.begin(), pixels.end()}};
+    }
+};
+
+// The default scene's potted plant at rest, its centre in view from `yaw`, `distance` metres
+// off, the vertical field of view `fovY`.
+glm::mat4 view(const Stage& stage, float yaw, float distance, float fovY, float aspect = 1.0f) {
+    Camera c;
+    c.target = 0.5f * (stage.bounds.min + stage.bounds.max);
+    c.yaw = yaw;
+    c.pitch = 0.1f;
+    c.distance = distance;
+    c.fovY = fovY;
+    c.farPlane = 2.0f * distance + 10.0f;
+    return viewProjection(c, aspect);
+}
+
+// Far off through a narrow lens (nearly orthographic, the plant 150 pixels tall): the cards'
+// pixels against the mesh's, from a baked side and from halfway between two. At a baked side
+// the card is the mesh's own picture, resampled: only its outline may differ, where a texel
+// straddles a leaf's edge (a pixel at each side of every thin leaf: IoU above 0.8). Halfway the
+// two crossed cards each show their side's picture squeezed by cos 45: the outline departs by up
+// to the plant's depth times sin 45, which for this plant's broad leaves still leaves half the
+// union shared (IoU above 0.5), and the area within a quarter of the mesh's.
+TEST_F(Impostors, CoverNearlyTheMeshesPixels) {
+    Stage stage = createStage(defaultScene());
+    updateMatrices(stage);
+    gpu::Renderer r = make(stage, {160, 160});
+    const float height = stage.bounds.max.y - stage.bounds.min.y, distance = 40.0f;
+    const float fovY = 2.0f * std::atan(0.55f * height / distance);
+    for (float yaw : {0.0f, 0.5f * float(M_PI), 0.25f * float(M_PI)}) {
+        const glm::mat4 vp = view(stage, yaw, distance, fovY);
+        gpu::DrawStats meshStats, cardStats;
+        const std::vector<bool> mesh = mask(frame(r, stage, vp, kMeshAlone, &meshStats));
+        const std::vector<bool> card = mask(frame(r, stage, vp, kImpostorAlone, &cardStats));
+        EXPECT_EQ(meshStats.impostors, 0u);
+        EXPECT_EQ(cardStats.impostors, 1u);
+        EXPECT_EQ(cardStats.triangles, 16u) << "four faces of two quads";
+        const double iou = intersectionOverUnion(mesh, card), area = double(count(card)) / double(count(mesh));
+        std::printf("yaw %.2f: mesh %zu pixels, impostor %zu, IoU %.3f\n", yaw, count(mesh), count(card), iou);
+        EXPECT_GT(count(mesh), size_t(2000)) << "the plant should fill much of the frame";
+        const bool baked = yaw < 0.5f * float(M_PI) + 1e-3f && std::fmod(yaw, 0.5f * float(M_PI)) < 1e-3f;
+        EXPECT_GT(iou, baked ? 0.8 : 0.5) << "yaw " << yaw;
+        EXPECT_NEAR(area, 1.0, baked ? 0.15 : 0.25) << "yaw " << yaw;
+    }
+    gpu::destroyRenderer(ctx, r);
+}
+
+// In a wind across the view the impostor's pixels move as the mesh's do: its cards are tagged
+// to the stem's segments, so the same matrices sway both.
+TEST_F(Impostors, SwayWithTheStem) {
+    Scene scene = defaultScene();
+    Stage stage = createStage(scene);
+    updateMatrices(stage);
+    gpu::Renderer r = make(stage, {160, 160});
+    const float height = stage.bounds.max.y - stage.bounds.min.y, distance = 40.0f;
+    const glm::mat4 vp = view(stage, 0.0f, distance, 2.0f * std::atan(0.6f * height / distance));
+    const std::vector<bool> meshStill = mask(frame(r, stage, vp, kMeshAlone));
+    const std::vector<bool> cardStill = mask(frame(r, stage, vp, kImpostorAlone));
+    scene.wind.vector = glm::vec3(1.2f, 0.0f, 0.0f);  // yaw 0 looks along -Z: +X is the frame's right
+    scene.wind.randomised = false;
+    ASSERT_TRUE(startMotion(stage, scene));
+    advanceStage(stage, 1.5, 1 << 20, &pool);
+    const std::vector<bool> meshWindy = mask(frame(r, stage, vp, kMeshAlone));
+    const std::vector<bool> cardWindy = mask(frame(r, stage, vp, kImpostorAlone));
+    const double meshShift = centroidX(meshWindy, 160) - centroidX(meshStill, 160);
+    const double cardShift = centroidX(cardWindy, 160) - centroidX(cardStill, 160);
+    std::printf("centroid moved downwind: mesh %.2f px, impostor %.2f px; IoU of the impostor still and windy %.3f\n",
+                meshShift, cardShift, intersectionOverUnion(cardStill, cardWindy));
+    EXPECT_GT(meshShift, 2.0) << "the wind should bend the plant visibly";
+    // The cards bend at two joints where the mesh bends at every segment: their shift within
+    // half the mesh's either way.
+    EXPECT_GT(cardShift, 0.5 * meshShift);
+    EXPECT_LT(cardShift, 1.5 * meshShift);
+    EXPECT_LT(intersectionOverUnion(cardStill, cardWindy), 0.9) << "the impostor's pixels should move";
+    gpu::destroyRenderer(ctx, r);
+}
+
+// A camera dollying out from near to far: the impostor never while its error projects to more
+// than FROND_IMPOSTOR_BAND times the threshold, only the impostor once it projects to at most the
+// threshold, both between; the GPU's choice and the CPU's alike, frame by frame.
+TEST_F(Impostors, ChosenBeyondTheirDistanceAndNeverNearer) {
+    Stage stage = createStage(defaultScene());
+    updateMatrices(stage);
+    std::vector<gpu::Renderer> renderers;
+    for (bool gpuLists : {true, false}) renderers.push_back(make(stage, {160, 120}, gpuLists));
+    const gpu::Instance& plant = renderers[0].geometry.instances[0];
+    const float error = renderers[0].geometry.impostors[0].error, threshold = gpu::kDefaultImpostorPixels;
+    int alone = 0, fading = 0, mesh = 0;
+    for (float distance = 1.0f; distance < 60.0f; distance *= 1.08f) {
+        const glm::mat4 vp = view(stage, 0.3f, distance, 0.6f, 160.0f / 120.0f);
+        const float s = error * pixelsPerMetre(vp, 120.0f, glm::vec3(plant.sphere), plant.sphere.w) * plant.scale / threshold;
+        gpu::DrawStats stats[2];
+        for (size_t i = 0; i < 2; ++i) frame(renderers[i], stage, vp, threshold, &stats[i]);
+        EXPECT_EQ(stats[0].plants, stats[1].plants) << "at " << distance << " m";
+        EXPECT_EQ(stats[0].impostors, stats[1].impostors) << "at " << distance << " m";
+        EXPECT_EQ(stats[0].triangles, stats[1].triangles) << "at " << distance << " m";
+        const float margin = 0.01f;  // the fade's rounding to 1 / FROND_FADE_STEPS of the band
+        if (s > FROND_IMPOSTOR_BAND + margin) {
+            EXPECT_EQ(stats[0].impostors, 0u) << "an impostor nearer than its band, at " << distance << " m";
+            EXPECT_EQ(stats[0].plants, 1u);
+            ++mesh;
+        } else if (s < 1.0f - margin) {
+            EXPECT_EQ(stats[0].impostors, 1u) << "beyond the band, at " << distance << " m";
+            EXPECT_EQ(stats[0].plants, 1u) << "the mesh drawn beyond the band, at " << distance << " m";
+            EXPECT_EQ(stats[0].triangles, 16u);
+            ++alone;
+        } else if (s > 1.0f + margin && s < FROND_IMPOSTOR_BAND - margin) {
+            EXPECT_EQ(stats[0].impostors, 1u) << "in the band, at " << distance << " m";
+            EXPECT_EQ(stats[0].plants, 2u) << "in the band both are drawn, at " << distance << " m";
+            ++fading;
+        }
+    }
+    EXPECT_GT(mesh, 0);
+    EXPECT_GT(fading, 0);
+    EXPECT_GT(alone, 0);
+    for (gpu::Renderer& r : renderers) gpu::destroyRenderer(ctx, r);
+}
+
+// A camera moving slowly out through the band: the frame changes by a small step each time.
+// The pop a hard switch would make is the difference between the mesh and the impostor at one
+// camera; the dither spreads it over the band's frames, so no frame may change by more than the
+// same path without impostors does (the plant shrinking as the camera leaves) plus four times
+// the pop's share of one band frame, and the largest step must stay well below the pop itself.
+TEST_F(Impostors, FadeAcrossTheBandWithoutAPop) {
+    Stage stage = createStage(defaultScene());
+    updateMatrices(stage);
+    gpu::Renderer r = make(stage, {160, 160});
+    const float height = stage.bounds.max.y - stage.bounds.min.y;
+    const float fovY = 0.05f, threshold = 12.0f;  // a band where the plant is large: the dither is seen
+    // From where the plant's error projects to 1.7 times the threshold to 0.85 times.
+    const float near = height / (2.0f * std::tan(0.5f * fovY)) * 0.55f;
+    std::vector<ImageRgba> cards, meshes;
+    std::vector<gpu::DrawStats> stats;
+    float distance = near;  // 1.8 times the plant's height in view: moved out to 1.7 below
+    const gpu::Instance& plant = r.geometry.instances[0];
+    const float error = r.geometry.impostors[0].error;
+    auto ratio = [&](float d) {
+        const glm::mat4 vp = view(stage, 0.3f, d, fovY);
+        return error * pixelsPerMetre(vp, 160.0f, glm::vec3(plant.sphere), plant.sphere.w) * plant.scale / threshold;
+    };
+    while (ratio(distance) > 1.7f) distance *= 1.01f;
+    size_t bandFrames = 0, pop = 0;
+    while (ratio(distance) > 0.85f) {
+        const glm::mat4 vp = view(stage, 0.3f, distance, fovY);
+        stats.emplace_back();
+        cards.push_back(frame(r, stage, vp, threshold, &stats.back()));
+        meshes.push_back(frame(r, stage, vp, kMeshAlone));
+        if (stats.back().plants == 2) {
+            ++bandFrames;
+            pop = std::max(pop, changed(meshes.back(), frame(r, stage, vp, kImpostorAlone)));
+        }
+        distance *= 1.015f;
+    }
+    size_t worst = 0, baseline = 0;
+    for (size_t f = 1; f < cards.size(); ++f) {
+        worst = std::max(worst, changed(cards[f - 1], cards[f]));
+        baseline = std::max(baseline, changed(meshes[f - 1], meshes[f]));
+    }
+    std::printf("%zu frames, %zu in the band; largest step %zu pixels (%zu without impostors), pop %zu\n",
+                cards.size(), bandFrames, worst, baseline, pop);
+    ASSERT_GE(bandFrames, size_t(10)) << "the band should span many frames of this slow camera";
+    EXPECT_GT(pop, size_t(100)) << "mesh and impostor should differ, or the test shows nothing";
+    EXPECT_LE(worst, baseline + 4 * pop / bandFrames);
+    EXPECT_LT(worst, pop / 2) << "a step as large as a pop";
+    gpu::destroyRenderer(ctx, r);
+}
+
+}  // namespace
+}  // namespace frond::test
