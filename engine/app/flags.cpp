@@ -21,7 +21,7 @@ CLI::Validator finiteNumber() {
         "FINITE");
 }
 
-std::string emptyValueError(const CLI::App& app) {
+Status checkEmptyValues(const CLI::App& app) {
     for (const CLI::Option* opt : app.get_options()) {
         if (opt->get_type_size_max() == 0) continue;  // a flag: it takes no value
         for (const std::string& value : opt->results()) {
@@ -29,7 +29,8 @@ std::string emptyValueError(const CLI::App& app) {
             std::string takes = opt->get_option_text();
             if (takes.empty()) takes = opt->get_type_name();
             if (takes.rfind("TEXT:", 0) == 0) takes = takes.substr(5);  // TEXT:{a,b}: the choices
-            return opt->get_name() + ": empty value" + (takes.empty() ? std::string() : " (expected " + takes + ")");
+            return Error{opt->get_name() + ": empty value" +
+                         (takes.empty() ? std::string() : " (expected " + takes + ")")};
         }
     }
     return {};

@@ -75,10 +75,10 @@ void addForceFlags(CLI::App& app, SceneFlags& flags);
 Status applyForceFlags(const SceneFlags& flags, ForcesDef& forces);
 
 // The first option of `app` (a parsed command) given an empty value ("--size ''"), as one
-// line naming it and what it takes, or an empty string. An empty value is never taken for no
-// flag: every option that takes a value refuses it, new ones included, without a check of
+// line naming it and what it takes; fine when there is none. An empty value is never taken for
+// no flag: every option that takes a value refuses it, new ones included, without a check of
 // their own.
-std::string emptyValueError(const CLI::App& app);
+Status checkEmptyValues(const CLI::App& app);
 
 // Rejects NaN and infinities, which CLI::Range lets through.
 CLI::Validator finiteNumber();

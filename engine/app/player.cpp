@@ -109,8 +109,9 @@ void syncSimPass(const gpu::Context& ctx, const Player& p, gpu::Renderer& render
     if (!usesComputePass(p) || renderer.slots.empty()) return;
     // A device whose queue cannot run the pass steps on the CPU instead (advanceFrame without a
     // pass), and says so.
-    if (std::string why = gpu::simPassUnsupported(ctx); !why.empty()) {
-        std::fprintf(stderr, "frond: --sim gpu: %s; stepping on the CPU (plant by plant, as --sim scalar) instead\n", why.c_str());
+    if (Status runs = gpu::checkSimPass(ctx); !runs) {
+        std::fprintf(stderr, "frond: --sim gpu: %s; stepping on the CPU (plant by plant, as --sim scalar) instead\n",
+                     runs.error().c_str());
         return;
     }
     const gpu::SimPass& pass = renderer.sim;

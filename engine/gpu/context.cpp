@@ -117,23 +117,23 @@ struct Candidate {
     VkPhysicalDeviceProperties properties{};
 };
 
-// Empty string: the device is usable. Otherwise the reason it is not.
-std::string rejectReason(VkPhysicalDevice device, const ContextOptions& options,
-                         const std::string& wanted, Candidate& out) {
+// Whether the device is usable, or the reason it is not.
+Status checkDevice(VkPhysicalDevice device, const ContextOptions& options, const std::string& wanted,
+                   Candidate& out) {
     VkPhysicalDeviceProperties props;
     vkGetPhysicalDeviceProperties(device, &props);
     out.device = device;
     out.properties = props;
     if (!wanted.empty() && std::strstr(props.deviceName, wanted.c_str()) == nullptr)
-        return "name does not contain \"" + wanted + "\"";
-    if (props.apiVersion < VK_API_VERSION_1_3) return "supports Vulkan below 1.3";
+        return Error{"name does not contain \"" + wanted + "\""};
+    if (props.apiVersion < VK_API_VERSION_1_3) return Error{"supports Vulkan below 1.3"};
     VkPhysicalDeviceVulkan13Features f13 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     VkPhysicalDeviceFeatures2 features = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
     vkGetPhysicalDeviceFeatures2(device, &features);
     if (!f13.dynamicRendering || !f13.synchronization2)
-        return "lacks dynamicRendering or synchronization2";
+        return Error{"lacks dynamicRendering or synchronization2"};
     if (options.swapchain && !hasDeviceExtension(device, VK_KHR_SWAPCHAIN_EXTENSION_NAME))
-        return "lacks VK_KHR_swapchain";
+        return Error{"lacks VK_KHR_swapchain"};
     uint32_t familyCount = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(device, &familyCount, nullptr);
     std::vector<VkQueueFamilyProperties> families(familyCount);
@@ -144,7 +144,7 @@ std::string rejectReason(VkPhysicalDevice device, const ContextOptions& options,
             return {};
         }
     }
-    return "has no graphics queue";
+    return Error{"has no graphics queue"};
 }
 
 Result<Candidate> pickDevice(VkInstance instance, const ContextOptions& options) {
@@ -163,10 +163,8 @@ Result<Candidate> pickDevice(VkInstance instance, const ContextOptions& options)
     std::string reasons;
     for (VkPhysicalDevice device : devices) {
         Candidate c;
-        std::string reason = rejectReason(device, options, wanted, c);
-        if (!reason.empty()) {
-            reasons += std::string(reasons.empty() ? "" : "; ") + c.properties.deviceName +
-                       ": " + reason;
+        if (Status usable = checkDevice(device, options, wanted, c); !usable) {
+            reasons += std::string(reasons.empty() ? "" : "; ") + c.properties.deviceName + ": " + usable.error();
             continue;
         }
         if (!best.device || typeRank(c.properties.deviceType) < typeRank(best.properties.deviceType))

@@ -184,13 +184,13 @@ void writeSlotDescriptors(const Context& ctx, SimPass& pass, SimSlot& slot, cons
 
 }  // namespace
 
-std::string simPassUnsupported(const Context& ctx) {
+Status checkSimPass(const Context& ctx) {
     uint32_t count = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &count, nullptr);
     std::vector<VkQueueFamilyProperties> families(count);
     vkGetPhysicalDeviceQueueFamilyProperties(ctx.physicalDevice, &count, families.data());
     if (ctx.queueFamily >= count || !(families[ctx.queueFamily].queueFlags & VK_QUEUE_COMPUTE_BIT))
-        return std::string(ctx.properties.deviceName) + "'s graphics queue cannot run compute shaders";
+        return Error{std::string(ctx.properties.deviceName) + "'s graphics queue cannot run compute shaders"};
     return {};
 }
 

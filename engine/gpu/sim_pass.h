@@ -60,8 +60,8 @@ struct SimPass {
 // plants * 18.75 KiB at that many.
 inline constexpr uint32_t kDefaultSimMaxSteps = 240;
 
-// An empty string when the context's queue can run the pass, else why not (one line).
-std::string simPassUnsupported(const Context& ctx);
+// Whether the context's queue can run the pass, or why not (one line).
+Status checkSimPass(const Context& ctx);
 
 // Creates the pipeline and buffers for the stage's running motion model (stage.motion.active,
 // startMotion done) and uploads its state. `outputs` are the buffers of segment matrices the

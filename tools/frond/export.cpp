@@ -43,8 +43,9 @@ Result<BakedClip> bakeOnDevice(const ExportArgs& a, Stage& stage, double fps, in
     Result<gpu::Context> created = gpu::createContext(contextOptions(a.flags));
     code = kExitFailure;
     if (!created) return Error{"--sim gpu: " + created.error()};
-    Result<BakedClip> baked = Error{"--sim gpu: " + gpu::simPassUnsupported(*created) + "; use --sim cpu"};
-    if (gpu::simPassUnsupported(*created).empty()) baked = app::bakeMotionOnDevice(*created, stage, a.bake, fps);
+    const Status runs = gpu::checkSimPass(*created);
+    Result<BakedClip> baked = Error{"--sim gpu: " + runs.error() + "; use --sim cpu"};
+    if (runs) baked = app::bakeMotionOnDevice(*created, stage, a.bake, fps);
     else code = kExitUsage;
     if (baked && gpu::validationMessages(*created) > 0) {
         code = kExitValidation;

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
         for (const CLI::App* sub : app.get_subcommands()) {
             where += " " + sub->get_name();
             // A choice's validator meets an empty value first; say what was wrong with it.
-            if (std::string empty = frond::app::emptyValueError(*sub); !empty.empty()) why = empty;
+            if (frond::Status given = frond::app::checkEmptyValues(*sub); !given) why = given.error();
         }
         std::fprintf(stderr, "%s: %s (see '%s --help')\n", where.c_str(), why.c_str(), where.c_str());
         return frond::cli::kExitUsage;
@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
     for (const frond::cli::Command& c : commands) {
         if (!c.app->parsed()) continue;
         const std::string name = c.app->get_name();
-        if (std::string empty = frond::app::emptyValueError(*c.app); !empty.empty())
-            return frond::cli::fail(name, empty + " (see 'frond " + name + " --help')", frond::cli::kExitUsage);
+        if (frond::Status given = frond::app::checkEmptyValues(*c.app); !given)
+            return frond::cli::fail(name, given.error() + " (see 'frond " + name + " --help')", frond::cli::kExitUsage);
         try {
             return c.run();
         } catch (const std::bad_alloc& e) {

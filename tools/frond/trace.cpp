@@ -51,9 +51,9 @@ const std::string kNoDevice = "--sim gpu: ";
 Result<app::SceneTrace> traceOnDevice(const TraceArgs& a, const Scene& scene, double seconds, int& messages) {
     Result<gpu::Context> created = gpu::createContext(contextOptions(a.flags));
     if (!created) return Error{kNoDevice + created.error()};
-    if (std::string why = gpu::simPassUnsupported(*created); !why.empty()) {
+    if (Status runs = gpu::checkSimPass(*created); !runs) {
         gpu::destroyContext(*created);
-        return Error{"--sim gpu: " + why + "; use --sim cpu"};  // exit 2
+        return Error{"--sim gpu: " + runs.error() + "; use --sim cpu"};  // exit 2
     }
     Result<app::SceneTrace> trace = app::traceSceneOnDevice(*created, scene, seconds, a.probe);
     messages = gpu::validationMessages(*created);
