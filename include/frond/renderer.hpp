@@ -48,8 +48,8 @@ struct Image {
 FROND_API Expected<void> writePng(const Image& image, const std::string& path);
 
 // An offscreen renderer for one field: the field's plants as they were when it was created
-// (create it again after making another field), which must outlive it. Move-only; one thread
-// at a time.
+// (create it again after making another field), which must outlive it. Move-only (a moved-from
+// renderer may only be assigned or destroyed); one thread at a time.
 class FROND_API Renderer {
 public:
     // The device, the image and the field's meshes uploaded. An Error for a size or sample count
