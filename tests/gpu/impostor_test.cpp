@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "engine/camera/camera.h"
 #include "engine/camera/view_choice.h"
 #include "engine/gpu/impostor.h"
@@ -253,6 +255,54 @@ TEST_F(Impostors, FadeAcrossTheBandWithoutAPop) {
     EXPECT_LE(worst, baseline + 4 * pop / bandFrames);
     EXPECT_LT(worst, pop / 2) << "a step as large as a pop";
     gpu::destroyRenderer(ctx, r);
+}
+
+// A field of 100 plants with the sun's shadow, seen closely from one side so that many are
+// outside the frame, under a threshold that puts the median plant in the band: some plants are
+// cards, some fading, some meshes. Culling still changes no pixel (a culled plant, card or
+// mesh, would have drawn nothing, and a plant outside the view still casts its shadow into
+// it), and the device's lists draw what the CPU's do, within the few pixels where two surfaces
+// meet at one depth and the lists' order decides (draw_list_test's bound).
+TEST_F(Impostors, CullingAndShadowsDropNothingThatShows) {
+    Scene scene = defaultScene();
+    scene.field.plants = 100;
+    scene.render.width = 320;
+    scene.render.height = 240;
+    scene.wind.vector = glm::vec3(1.0f, 0.0f, 0.4f);
+    Stage stage = createStage(scene);
+    ASSERT_TRUE(startMotion(stage, scene));
+    advanceStage(stage, 1.0, 1 << 20, &pool);
+    glm::mat4 vp = glm::scale(glm::mat4(1.0f), glm::vec3(2.0f, 2.0f, 1.0f)) * stageViewProjection(stage, scene);
+    glm::mat4 shift(1.0f);
+    shift[3][0] = 1.5f;  // an off-axis view: clip x += 1.5 w
+    vp = shift * vp;
+    std::vector<gpu::Renderer> renderers;
+    for (bool gpuLists : {true, false}) renderers.push_back(make(stage, {320, 240}, gpuLists, 1));
+    ASSERT_TRUE(renderers[0].shadows);
+    std::vector<float> projected;
+    for (const gpu::Instance& p : renderers[0].geometry.instances)
+        projected.push_back(renderers[0].geometry.impostors[p.mesh].error * p.scale *
+                            pixelsPerMetre(vp, 240.0f, glm::vec3(p.sphere), p.sphere.w));
+    std::nth_element(projected.begin(), projected.begin() + 50, projected.end());
+    const float threshold = projected[50] / 1.25f;
+    gpu::DrawStats stats[2];
+    ImageRgba culled[2];
+    for (size_t i = 0; i < 2; ++i) {
+        renderers[i].options.draw.cull = false;
+        const ImageRgba all = frame(renderers[i], stage, vp, threshold);
+        renderers[i].options.draw.cull = true;
+        culled[i] = frame(renderers[i], stage, vp, threshold, &stats[i]);
+        EXPECT_EQ(compareImages(all, culled[i], 0).differingFraction, 0.0) << (i == 0 ? "GPU lists" : "CPU lists");
+    }
+    std::printf("%u plants drawn, %u as impostors\n", stats[0].plants, stats[0].impostors);
+    EXPECT_GT(stats[0].impostors, 0u);
+    EXPECT_GT(stats[0].plants, stats[0].impostors) << "some meshes should be drawn too";
+    EXPECT_LT(stats[0].plants, 200u) << "the view should cull some plants";
+    EXPECT_EQ(stats[0].plants, stats[1].plants);
+    EXPECT_EQ(stats[0].impostors, stats[1].impostors);
+    EXPECT_EQ(stats[0].triangles, stats[1].triangles);
+    EXPECT_LE(compareImages(culled[0], culled[1], 8).differingFraction, 1e-4);
+    for (gpu::Renderer& r : renderers) gpu::destroyRenderer(ctx, r);
 }
 
 }  // namespace
