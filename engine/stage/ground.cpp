@@ -56,10 +56,13 @@ glm::vec3 groundColor(float slope, float height01, float variation) {
     return c * (1.0f + 0.12f * variation);
 }
 
-// A plain around the grid out to kSkirtReach times its size, at the height of the edge it leaves
-// from (groundHeight's value outside the grid), so that a sized ground does not end in a cliff
-// against the sky: the fog covers it long before its end. Each edge vertex gets a far twin
-// straight outward (corners: diagonally), and the ring between is two triangles a cell.
+// A plain around the grid out to kSkirtReach times its size, so that a sized ground does not end
+// in a cliff against the sky: the fog covers it long before its end. Each edge vertex gets a far
+// twin straight outward (corners: diagonally), and the ring between is two triangles a cell. The
+// far ring lies at one height, the edge's mean, so the plain slopes gently from each edge to one
+// level horizon (over 6 sizes: a summit on the edge 0.4 of a size high slopes 4 degrees); a far
+// ring at each edge's own height drew a high edge's plateau out to the horizon as a step
+// against the sky (docs/images/hillside.png before this).
 void addSkirt(Ground& g) {
     const int n = g.cells + 1;
     const float far = kSkirtReach * g.size;
@@ -80,8 +83,13 @@ void addSkirt(Ground& g) {
     // The far ring takes the edge's mean colour: the edge's per-vertex variation stretched over
     // the plain would streak.
     glm::vec3 mean(0.0f);
-    for (const auto& [i, j] : ring) mean += g.colors[size_t(j) * size_t(n) + size_t(i)];
+    float level = 0.0f;
+    for (const auto& [i, j] : ring) {
+        mean += g.colors[size_t(j) * size_t(n) + size_t(i)];
+        level += g.positions[size_t(j) * size_t(n) + size_t(i)].y;
+    }
     mean /= float(ring.size());
+    level /= float(ring.size());
     // Its inner ring copies the edge's positions with the plain's one colour and an upward
     // normal, so that nothing of the edge's shading is stretched outward either.
     const uint32_t inner = uint32_t(g.positions.size()), outer = inner + uint32_t(ring.size());
@@ -91,7 +99,7 @@ void addSkirt(Ground& g) {
         g.colors.push_back(mean);
     }
     for (const auto& [i, j] : ring) {
-        g.positions.push_back(outward(i, j));
+        g.positions.push_back(glm::vec3(outward(i, j).x, level, outward(i, j).z));
         g.normals.push_back(glm::vec3(0, 1, 0));
         g.colors.push_back(mean);
     }

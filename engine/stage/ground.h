@@ -42,8 +42,8 @@ Ground createGround(const GroundDef& def, float fieldHalfExtent);
 float mapValue(const ImageGrey16& map, float u, float v);
 
 // The drawn surface's height at (x, z): the grid's triangle under the point interpolated
-// linearly, so a root placed here touches the triangles the renderer draws. Outside the grid:
-// the nearest edge's height. 0 without a ground.
+// linearly, so a root placed here touches the triangles the renderer draws. Outside the grid (on
+// the skirt, where no plant stands): the nearest edge's height. 0 without a ground.
 float groundHeight(const Ground& ground, float x, float z);
 
 }  // namespace frond

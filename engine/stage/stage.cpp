@@ -854,7 +854,14 @@ size_t stageVertexCount(const Stage& s) {
 }
 
 Camera stageCamera(const Stage& s, const Scene& scene) {
-    return frameBounds(s.bounds, scene.camera, float(scene.render.width) / float(scene.render.height));
+    Camera c = frameBounds(s.bounds, scene.camera, float(scene.render.width) / float(scene.render.height));
+    c.farPlane = std::max(c.farPlane, groundReach(s, c.distance));
+    return c;
+}
+
+float groundReach(const Stage& s, float distance) {
+    if (!s.ground.present) return 0.0f;
+    return distance + (kSkirtReach + 0.5f) * s.ground.size * std::numbers::sqrt2_v<float>;  // to a far corner
 }
 
 glm::mat4 stageViewProjection(const Stage& s, const Scene& scene) {

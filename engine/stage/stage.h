@@ -254,4 +254,10 @@ glm::mat4 stageViewProjection(const Stage& stage, const Scene& scene);
 // The camera stageViewProjection looks through: the scene's camera framing the field's bounds.
 Camera stageCamera(const Stage& stage, const Scene& scene);
 
+// How deep a view from `distance` metres off the field's centre must reach to take in the whole
+// of the ground's skirt (0 without a ground): the far plane of a framed view of a landscape, so
+// that the ground ends at the skirt's level far ring, the horizon, not where a far plane fitted
+// to the field cuts the relief (a raised step against the sky where the edge is high).
+float groundReach(const Stage& stage, float distance);
+
 }  // namespace frond

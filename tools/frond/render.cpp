@@ -105,7 +105,7 @@ std::vector<gpu::PushConstants> frameConstants(const Scene& scene, const Stage& 
     const float aspect = float(scene.render.width) / float(scene.render.height);
     if (scene.camera.path.empty())
         return {gpu::makePushConstants(stageViewProjection(stage, scene), gpu::stageLighting(stage, stageCamera(stage, scene).distance))};
-    const float farPlane = std::max(100.0f, 4.0f * stage.ground.size);
+    const float farPlane = std::max(100.0f, groundReach(stage, stage.ground.size));  // a camera within a ground size of the centre
     std::vector<gpu::PushConstants> out;
     for (int f = 0; f < frames; ++f) {
         const Camera camera = cameraOnPath(scene.camera.path, double(f) / double(scene.render.fps),

@@ -54,7 +54,7 @@ void toggleFly(ViewerState& st) {
     Camera& c = st.camera;
     if (st.fly.on) {  // deep enough for the whole ground, near enough to pass between plants
         c.nearPlane = 0.01f;
-        c.farPlane = std::max(100.0f, 4.0f * st.player.stage.ground.size);
+        c.farPlane = std::max(100.0f, groundReach(st.player.stage, st.player.stage.ground.size));
         st.fly.speed = std::clamp(0.25f * c.distance, 0.1f, 50.0f);
     } else {
         reframe(st);

@@ -31,7 +31,7 @@ void fitClipPlanes(ViewerState& st) {
     const float radius = std::max(0.5f * glm::length(b.max - b.min), 1e-4f) * 1.5f;
     const float d = glm::length(cameraPosition(c) - centre);
     c.nearPlane = std::max(d - radius, 0.01f * c.distance);
-    c.farPlane = std::max(d + radius, c.nearPlane * 2.0f);
+    c.farPlane = std::max({d + radius, c.nearPlane * 2.0f, groundReach(st.player.stage, d)});
 }
 
 void orbit(ViewerState& st, float dx, float dy) {
@@ -183,6 +183,7 @@ void installCallbacks(ViewerState& st) {
 
 void reframe(ViewerState& st) {
     st.camera = frameBounds(st.player.stage.bounds, st.scene.camera, aspectRatio(st));
+    st.camera.farPlane = std::max(st.camera.farPlane, groundReach(st.player.stage, st.camera.distance));
 }
 
 }  // namespace frond::cli
