@@ -69,6 +69,17 @@ FieldDesc describe(const py::kwargs& kw) {
         else if (key == "wind") d.wind = vec3(v.cast<std::vector<double>>(), "wind");
         else if (key == "gust_strength") d.gustStrength = v.cast<float>();
         else if (key == "scalar") d.scalar = v.cast<bool>();
+        else if (key == "random_wind") d.randomWind = v.cast<bool>();
+        else if (key == "wind_seed") {
+            // Range-checked here: a negative int would not cast to uint32_t (a TypeError, not
+            // frond's Error naming the keyword).
+            const long long seed = v.cast<long long>();
+            if (seed < 0 || seed > 2147483647)
+                raise(Error{ErrorCode::InvalidArgument,
+                            "wind_seed: must be in [0, 2147483647], got " + std::to_string(seed)});
+            d.windSeed = uint32_t(seed);
+        } else if (key == "cut_at") d.cutAt = v.cast<double>();
+        else if (key == "rain_rate") d.rainRate = v.cast<float>();
         else if (key == "pushes") {
             for (py::handle p : v) {
                 const auto t = p.cast<std::vector<double>>();
@@ -96,7 +107,8 @@ FieldDesc describe(const py::kwargs& kw) {
             raise(Error{ErrorCode::InvalidArgument, "unknown keyword \"" + key +
                                                         "\" (frond.Field and frond.trace take: plant_file, "
                                                         "segments, plants, layout, spacing, field_seed, seed, "
-                                                        "leaves, dt, wind, gust_strength, scalar, pushes, spheres)"});
+                                                        "leaves, dt, wind, random_wind, wind_seed, cut_at, "
+                                                        "gust_strength, scalar, pushes, spheres, rain_rate)"});
         }
     }
     return d;
@@ -200,8 +212,9 @@ PYBIND11_MODULE(frond, m) {
         .def(py::init([](const py::kwargs& kw) { return take(Field::create(describe(kw))); }),
              "Field(**desc): grows or loads the plant, cuts it, lays out the field, starts the motion at rest.\n"
              "Keywords (frond's defaults otherwise): plant_file, segments, plants, layout ('grid' or 'scatter'),\n"
-             "spacing, field_seed, seed, leaves, dt, wind (x, y, z), gust_strength, scalar,\n"
-             "pushes [(t0, t1, x, y, z, fx, fy, fz)], spheres [(t0, x0, y0, z0, t1, x1, y1, z1, r)].")
+             "spacing, field_seed, seed, leaves, dt, wind (x, y, z), random_wind, wind_seed, cut_at (s; -1 never),\n"
+             "gust_strength, scalar, pushes [(t0, t1, x, y, z, fx, fy, fz)],\n"
+             "spheres [(t0, x0, y0, z0, t1, x1, y1, z1, r)], rain_rate (drops/s/m^2).")
         .def_property_readonly("plant_count", &Field::plantCount)
         .def_property_readonly("segment_count", &Field::segmentCount)
         .def_property_readonly("dt", &Field::dt)
@@ -220,7 +233,8 @@ PYBIND11_MODULE(frond, m) {
              },
              "Plant's placement, model to world, as a 4x4 numpy array (row, column).")
         .def("set_wind", [](Field& f, const std::vector<double>& w) { take(f.setWind(vec3(w, "wind"))); },
-             "The steady wind from the next step on (wind units, world directions).")
+             "The wind from the next step on (wind units, world directions): steady, or the centre of the\n"
+             "random walk with random_wind.")
         .def("step", [](Field& f, int count) { take(f.step(count)); }, py::arg("count") = 1)
         .def("matrices",
              [](const Field& f) {

@@ -57,6 +57,10 @@ api::FieldDesc toApi(const frond_field_desc& d) {
         if (s.t1 > s.t0) sphere.path.push_back({s.t1, toApi(s.centre1)});
         out.spheres.push_back(std::move(sphere));
     }
+    out.randomWind = d.random_wind != 0;
+    out.windSeed = d.wind_seed;
+    out.cutAt = d.cut_at;
+    out.rainRate = d.rain_rate;
     return out;
 }
 
@@ -120,7 +124,8 @@ frond_status frond_field_desc_default(frond_field_desc* out) {
                             p.leafLength, p.leafWidth,  p.potHeight,    p.potRadius,   p.leafStart,
                             d.segments,   d.plants,     int(d.layout),  d.spacing,     d.fieldSeed,
                             d.dt,         toC(d.wind),  d.gustStrength, d.scalar ? 1 : 0,
-                            nullptr,      0,            nullptr,        0};
+                            nullptr,      0,            nullptr,        0,
+                            d.randomWind ? 1 : 0,       d.windSeed,     d.cutAt,       d.rainRate};
     return FROND_OK;
 }
 

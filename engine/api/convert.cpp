@@ -36,6 +36,11 @@ Expected<void> checkDesc(const FieldDesc& d) {
         {"spacing", double(d.spacing), 0.0, 1e4, "in [0, 10000] m"},
         {"gustStrength", double(d.gustStrength), 0.0, 1e3, "in [0, 1000]"},
         {"layout", double(int(d.layout)), 0, 1, "Grid (0) or Scatter (1)"},
+        {"windSeed", double(d.windSeed), 0, 2147483647.0, "in [0, 2147483647]"},
+        // The scene format's cut_at (-1: never), without its in-between negatives: a host
+        // that asks for a cut at -0.5 s has made a mistake, not asked for none.
+        {"cutAt", d.cutAt == -1.0 ? 0.0 : d.cutAt, 0.0, 1e6, "-1 (never) or in [0, 1e6] s"},
+        {"rainRate", double(d.rainRate), 0.0, double(kMaxRainRate), "in [0, 100000] drops/s/m^2"},
     };
     for (const Range& r : ranges)
         if (!(r.value >= r.lo && r.value <= r.hi)) return invalid(r.field, r.text, r.value);
@@ -66,6 +71,9 @@ Expected<Scene> sceneOf(const FieldDesc& d) {
     s.field.seed = d.fieldSeed;
     s.motion.dt = d.dt;
     s.wind.vector = toGlm(d.wind);
+    s.wind.randomised = d.randomWind;
+    s.wind.seed = d.windSeed;
+    s.wind.cutAt = d.cutAt;
     s.gust.strength = d.gustStrength;
     s.sim = d.scalar ? SimPath::Scalar : SimPath::Batched;
     for (const Push& push : d.pushes)
@@ -76,6 +84,7 @@ Expected<Scene> sceneOf(const FieldDesc& d) {
         for (const SphereKey& key : sphere.path) c.path.push_back(ColliderKey{key.t, toGlm(key.centre)});
         s.forces.colliders.push_back(std::move(c));
     }
+    s.forces.rain.rate = d.rainRate;  // as --rain: the rate alone, the drop's impulse and seed frond's
     // The engine's own checks name its fields (sim.dt, wind.vector.x, forces...): "FieldDesc:"
     // says whose they are.
     for (const Status& valid : {validateSimDef(s.motion), validateWindDef(s.wind), validateForcesDef(s.forces)})

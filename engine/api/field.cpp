@@ -40,8 +40,12 @@ FieldDesc defaultFieldDesc() {
     d.fieldSeed = scene.field.seed;
     d.dt = scene.motion.dt;
     d.wind = fromGlm(scene.wind.vector);
+    d.randomWind = scene.wind.randomised;
+    d.windSeed = uint32_t(scene.wind.seed);
+    d.cutAt = scene.wind.cutAt;
     d.gustStrength = scene.gust.strength;
     d.scalar = scene.sim == SimPath::Scalar;
+    d.rainRate = scene.forces.rain.rate;
     return d;
 }
 

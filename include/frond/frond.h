@@ -71,6 +71,14 @@ typedef struct frond_field_desc {
     size_t push_count;
     const frond_sphere* spheres;
     size_t sphere_count;
+    /* Appended after the first release's members, so that those keep their offsets. The struct
+     * still grew: a host built against an older frond.h passes a shorter desc, which this
+     * library would read past; rebuild the host with the library's own header (frond_version()
+     * names it). */
+    int random_wind;    /* nonzero: a seeded random walk around `wind` (paper 5.1.1) */
+    uint32_t wind_seed; /* the random walk's seed, 0 .. 2147483647 */
+    double cut_at;      /* s: the wind is zero from then on, 0 .. 1e6; -1: never */
+    float rain_rate;    /* drops per second per square metre of ground, 0 .. 100000; 0: none */
 } frond_field_desc;
 
 /* The first three rows of a segment's affine 4x4, row-major: rest model space to world. */

@@ -113,13 +113,21 @@ struct FieldDesc {
     float spacing;          // m between plants (a scatter's least distance); 0: from the plant's size
     uint32_t fieldSeed;     // the layout's turns, scales and jitter
     float dt;               // the fixed timestep, s, (0, 1/30]
-    Vec3 wind;              // the steady wind from t = 0, wind units (the paper's 0.5 to 1.2)
+    Vec3 wind;              // the wind from t = 0, wind units (the paper's 0.5 to 1.2): steady,
+                            // or the centre of the random walk
+    bool randomWind;        // a seeded random walk of small bounded steps around `wind` (paper
+                            // 5.1.1; frond's --random-wind)
+    uint32_t windSeed;      // the random walk's seed, 0 .. 2147483647 (--wind-seed)
+    double cutAt;           // s: the wind is zero from then on (paper 4.1's closed window;
+                            // --cut-at), 0 .. 1e6; -1: never
     float gustStrength;     // how much the gust front crossing a field of several plants varies
                             // the wind, 0 .. ; 0: every plant feels the same wind
     bool scalar;            // step plant by plant rather than in SIMD batches (the same motion
                             // to rounding: frond's --sim scalar)
     std::vector<Push> pushes;
     std::vector<Sphere> spheres;
+    float rainRate;         // seeded drops per second per square metre of ground, 0 .. 100000;
+                            // 0: no rain (--rain; a drop's impulse and seed are frond's defaults)
 };
 
 FROND_API FieldDesc defaultFieldDesc();
@@ -193,8 +201,9 @@ public:
     int64_t steps() const;  // fixed steps taken
     double time() const;    // s: steps() * dt() as frond counts it
 
-    // The steady wind from the next step on (wind units, world directions). Not finite: an
-    // Error, and the wind stays as it was.
+    // The wind from the next step on (wind units, world directions): steady, or the centre of
+    // a random walk that starts there when the field's desc had randomWind; a cutAt still to
+    // come stays. Not finite: an Error, and the wind stays as it was.
     Expected<void> setWind(Vec3 wind);
     // `count` fixed steps (>= 0), then every segment's matrix. No allocation. A step refused
     // (MotionStopped) stops the field for good.

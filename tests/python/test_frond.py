@@ -53,6 +53,27 @@ def test_trace_with_a_push_and_a_grammar_plant_equals_the_cli(tmp_path):
     assert rows["push_fx"].max() == pytest.approx(3.0)
 
 
+# Each wind and force option of FieldDesc reaches the trace as its flag does: bit for bit the
+# CSV, and unlike the trace without it (so the option is not dropped on the way).
+@pytest.mark.parametrize("desc,flags,differs", [
+    (dict(random_wind=True, wind_seed=7), ["--random-wind", "--wind-seed", "7"], "wind_z"),
+    (dict(cut_at=0.4), ["--cut-at", "0.4"], "wind_x"),
+    (dict(rain_rate=3000.0), ["--rain", "3000"], "rain_hits"),
+])
+def test_wind_and_force_options_equal_their_flags(tmp_path, desc, flags, differs):
+    rows = frond.trace(0.6, wind=(0.8, 0.0, 0.2), **desc)
+    assert_same_as_csv(rows, cli_trace(tmp_path, "--wind", "0.8,0,0.2", "--seconds", "0.6", *flags))
+    plain = frond.trace(0.6, wind=(0.8, 0.0, 0.2))
+    assert not np.array_equal(rows[differs], plain[differs]), differs
+
+
+def test_the_wind_seed_chooses_the_random_walk():
+    one = frond.trace(0.5, random_wind=True, wind=(0.8, 0.0, 0.0))  # the default seed, 1
+    seven = frond.trace(0.5, random_wind=True, wind_seed=7, wind=(0.8, 0.0, 0.0))
+    assert not np.array_equal(one["wind_x"], seven["wind_x"])
+    np.testing.assert_array_equal(one, frond.trace(0.5, random_wind=True, wind_seed=1, wind=(0.8, 0.0, 0.0)))
+
+
 def test_matrices_have_one_3x4_per_segment_and_move_in_wind():
     field = frond.Field(plants=4, wind=(1.0, 0.0, 0.0))
     still = field.matrices()
@@ -123,6 +144,11 @@ def test_a_wind_set_mid_run_reaches_the_next_step():
     (dict(pushes=[(0, 1, 0, 0)]), "pushes"),
     (dict(spheres=[(0, 0, 0, 0, 1, 0, 0, 0, -0.1)]), "radius"),
     (dict(bogus=1), "bogus"),
+    (dict(cut_at=math.nan), "cutAt"),
+    (dict(cut_at=-0.5), "cutAt"),
+    (dict(rain_rate=-1.0), "rainRate"),
+    (dict(rain_rate=math.nan), "rainRate"),
+    (dict(wind_seed=-1), "wind_seed"),
 ])
 def test_bad_input_raises_frond_error_naming_it(desc, text):
     with pytest.raises(frond.Error, match=text) as caught:
