@@ -2,11 +2,17 @@
 // field stepped by the host moves as frond's trace of the same plant, its matrices and rest
 // data mean what the header says, and bad input is an Error, never a throw.
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include <frond/frond.h>
 #include <frond/frond.hpp>
 
 namespace {
@@ -217,6 +223,165 @@ TEST(Api, AnOverflowingWindStopsTheFieldWithAnError) {
     EXPECT_EQ(stepped.error().code, ErrorCode::MotionStopped);
     EXPECT_NE(stepped.error().message.find("not finite"), std::string::npos) << stepped.error().message;
     EXPECT_EQ(field.step(1).error().code, ErrorCode::MotionStopped);
+}
+
+// Each wind and force option of FieldDesc that frond trace has as a flag, with the flags.
+struct WindOption {
+    const char* name;
+    void (*apply)(FieldDesc&);
+    const char* flags;
+};
+const WindOption kWindOptions[] = {
+    {"randomWind", [](FieldDesc& d) { d.randomWind = true, d.windSeed = 7; }, "--random-wind --wind-seed 7"},
+    {"cutAt", [](FieldDesc& d) { d.cutAt = 0.4; }, "--cut-at 0.4"},
+    {"rainRate", [](FieldDesc& d) { d.rainRate = 3000.0f; }, "--rain 3000"},
+};
+
+FieldDesc breeze() {
+    FieldDesc d = defaultFieldDesc();
+    d.wind = {0.8f, 0.0f, 0.2f};
+    return d;
+}
+
+bool sameRows(const std::vector<TraceRow>& a, const std::vector<TraceRow>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t k = 0; k < a.size(); ++k)
+        if (std::memcmp(&a[k].wind, &b[k].wind, sizeof(Vec3)) != 0 ||
+            std::memcmp(&a[k].stemTip, &b[k].stemTip, sizeof(Vec3)) != 0 || a[k].rainHits != b[k].rainHits)
+            return false;
+    return true;
+}
+
+// A field the host steps with each option moves as the trace with it, which is not the trace
+// without it (the option is not dropped on the way to the stage).
+TEST(Api, AFieldWithEachWindAndForceOptionMovesAsItsTrace) {
+    Expected<std::vector<TraceRow>> plain = trace(breeze(), 0.6, 0);
+    ASSERT_TRUE(plain) << plain.error().message;
+    for (const WindOption& option : kWindOptions) {
+        FieldDesc d = breeze();
+        option.apply(d);
+        Expected<std::vector<TraceRow>> rows = trace(d, 0.6, 0);
+        ASSERT_TRUE(rows) << option.name << ": " << rows.error().message;
+        EXPECT_FALSE(sameRows(*rows, *plain)) << option.name;
+        Field field = create(d);
+        expectSameRow(*field.sample(0), (*rows)[0], 0);
+        for (size_t k = 1; k < rows->size(); ++k) {
+            ASSERT_TRUE(field.step(1));
+            expectSameRow(*field.sample(0), (*rows)[k], k);
+            EXPECT_EQ(field.sample(0)->rainHits, (*rows)[k].rainHits) << option.name << ", step " << k;
+        }
+    }
+}
+
+#ifdef FROND_BIN
+// frond trace --csv's rows: its 21 columns as text.
+std::vector<std::vector<std::string>> cliTrace(const std::string& flags) {
+    const std::string path = ::testing::TempDir() + "frond_api_trace.csv";
+    const std::string command = std::string(FROND_BIN) + " trace --seconds 0.6 --wind 0.8,0,0.2 " + flags +
+                                " --csv " + path + " > /dev/null";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    std::ifstream in(path);
+    std::vector<std::vector<std::string>> rows;
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+        std::stringstream cells(line);
+        rows.emplace_back();
+        for (std::string cell; std::getline(cells, cell, ',');) rows.back().push_back(cell);
+    }
+    return rows;
+}
+
+// The CSV prints floats and t to 9 significant digits, which read back to the same float: a
+// row's every column printed so equals the CSV's text, bit for bit rather than within a tolerance.
+std::vector<std::string> printed(const TraceRow& r) {
+    std::vector<std::string> out;
+    auto number = [&](double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.9g", v);
+        out.push_back(text);
+    };
+    number(r.t);
+    for (Vec3 v : {r.wind, r.stemTip, r.leafTip, r.leafNormal}) number(v.x), number(v.y), number(v.z);
+    out.push_back(std::to_string(r.restoring));
+    out.push_back(std::to_string(r.oscillating));
+    number(r.push.x), number(r.push.y), number(r.push.z);
+    number(r.maxPenetration), number(r.maxPenetrationAfter);
+    out.push_back(std::to_string(r.rainHits));
+    return out;
+}
+
+TEST(Api, TheTraceWithEachWindAndForceOptionIsFrondTraceWithItsFlag) {
+    for (const WindOption& option : kWindOptions) {
+        FieldDesc d = breeze();
+        option.apply(d);
+        Expected<std::vector<TraceRow>> rows = trace(d, 0.6);
+        ASSERT_TRUE(rows) << option.name << ": " << rows.error().message;
+        const std::vector<std::vector<std::string>> csv = cliTrace(option.flags);
+        ASSERT_EQ(csv.size(), rows->size()) << option.name;
+        for (size_t k = 0; k < csv.size(); ++k) ASSERT_EQ(printed((*rows)[k]), csv[k]) << option.name << ", row " << k;
+    }
+}
+#endif
+
+TEST(Api, ABadWindOrForceOptionIsAnErrorNamingIt) {
+    const struct {
+        const char* member;
+        void (*apply)(FieldDesc&);
+    } bad[] = {
+        {"windSeed", [](FieldDesc& d) { d.windSeed = 2147483648u; }},
+        {"cutAt", [](FieldDesc& d) { d.cutAt = NAN; }},
+        {"cutAt", [](FieldDesc& d) { d.cutAt = -0.5; }},  // only -1 means never
+        {"cutAt", [](FieldDesc& d) { d.cutAt = 2e6; }},
+        {"rainRate", [](FieldDesc& d) { d.rainRate = NAN; }},
+        {"rainRate", [](FieldDesc& d) { d.rainRate = -1.0f; }},
+        {"rainRate", [](FieldDesc& d) { d.rainRate = 2e5f; }},
+    };
+    for (const auto& b : bad) {
+        FieldDesc d = breeze();
+        b.apply(d);
+        Expected<Field> field = Field::create(d);
+        ASSERT_FALSE(field) << b.member;
+        EXPECT_EQ(field.error().code, ErrorCode::InvalidArgument);
+        EXPECT_NE(field.error().message.find(b.member), std::string::npos) << field.error().message;
+        EXPECT_EQ(trace(d, 0.1).error().code, ErrorCode::InvalidArgument) << b.member;
+    }
+    FieldDesc never = breeze();
+    never.cutAt = -1.0;
+    EXPECT_TRUE(Field::create(never)) << "-1: no cut";
+}
+
+// frond.h's desc carries the options to the same trace, and a bad one is a status and message.
+TEST(Api, TheCDescCarriesTheWindAndForceOptions) {
+    frond_field_desc c;
+    ASSERT_EQ(frond_field_desc_default(&c), FROND_OK);
+    const FieldDesc defaults = defaultFieldDesc();
+    EXPECT_EQ(c.random_wind != 0, defaults.randomWind);
+    EXPECT_EQ(c.wind_seed, defaults.windSeed);
+    EXPECT_EQ(c.cut_at, -1.0);
+    EXPECT_EQ(c.rain_rate, 0.0f);
+    c.wind = {0.8f, 0.0f, 0.2f};
+    c.random_wind = 1;
+    c.wind_seed = 7;
+    c.cut_at = 0.4;
+    c.rain_rate = 3000.0f;
+    std::vector<frond_trace_row> rows(200);
+    size_t written = 0;
+    ASSERT_EQ(frond_trace(&c, 0.6, 0, rows.data(), rows.size(), &written), FROND_OK) << frond_last_error();
+    FieldDesc d = breeze();
+    for (const WindOption& option : kWindOptions) option.apply(d);
+    Expected<std::vector<TraceRow>> expected = trace(d, 0.6, 0);
+    ASSERT_TRUE(expected) << expected.error().message;
+    ASSERT_EQ(written, expected->size());
+    for (size_t k = 0; k < written; ++k) {
+        EXPECT_EQ(std::memcmp(&rows[k].stem_tip, &(*expected)[k].stemTip, sizeof(Vec3)), 0) << "row " << k;
+        EXPECT_EQ(rows[k].rain_hits, (*expected)[k].rainHits) << "row " << k;
+    }
+    c.rain_rate = NAN;
+    frond_field* field = nullptr;
+    EXPECT_EQ(frond_field_create(&c, &field), FROND_ERROR_INVALID_ARGUMENT);
+    EXPECT_EQ(field, nullptr);
+    EXPECT_NE(std::string(frond_last_error()).find("rainRate"), std::string::npos) << frond_last_error();
 }
 
 TEST(Api, VersionIsTheProjects) { EXPECT_STREQ(version(), FROND_EXPECTED_VERSION); }

@@ -4,6 +4,11 @@ add_executable(frond_api_tests ${CMAKE_CURRENT_LIST_DIR}/api_test.cpp)
 target_link_libraries(frond_api_tests PRIVATE frond_motion frond::gtest_main frond_warnings)
 target_compile_definitions(frond_api_tests PRIVATE FROND_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants"
     FROND_EXPECTED_VERSION="${PROJECT_VERSION}")
+# With the frond program built, its trace --csv is what the API's trace is checked against.
+if(TARGET frond)
+  target_compile_definitions(frond_api_tests PRIVATE FROND_BIN="$<TARGET_FILE:frond>")
+  add_dependencies(frond_api_tests frond)
+endif()
 gtest_discover_tests(frond_api_tests TEST_PREFIX api. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The public renderer (include/frond/renderer.hpp) through frond::renderer alone, on the Vulkan
