@@ -137,8 +137,11 @@ void finishStage(Stage& s, const Scene& scene, const FieldCheck& check) {
 
 Stage createStage(const Scene& scene, const FieldCheck& check) {
     if (!scene.field.species.empty()) {
+        // A species' file that cannot be read is the user's error, which buildStage (or
+        // loadStageModel, then createModelStage) returns; here it can only be a caller that
+        // skipped them, a bug in frond, not input.
         Result<StageModel> model = loadStageModel(scene);
-        if (!model) throw std::invalid_argument(model.error());
+        if (!model) throw std::logic_error("createStage: a field of species is built by buildStage, which reports: " + model.error());
         return createModelStage(scene, *model, check);
     }
     Stage s;

@@ -110,8 +110,10 @@ using FieldCheck = std::function<void(uint64_t plants, uint64_t segments)>;
 // scene.field.seed. Ignores scene.model. A field whose poses and motion would not fit in the
 // memory left (engine/base/memory.h), or that `check` refuses, throws OutOfMemory before its
 // arrays are allocated; so do buildStage, createModelStage and resegmentStage. A field of
-// species (scene.field.species) is built as buildStage builds it; a species' model file that
-// cannot be read throws std::invalid_argument with buildStage's Error (buildStage reports it).
+// species (scene.field.species) is built as buildStage builds it, but its files are read here
+// unchecked: a caller with a scene from a user goes through buildStage (or loadStageModel and
+// createModelStage), which return a file that cannot be read as an Error; one that reaches
+// createStage is a bug of the caller's (std::logic_error).
 Stage createStage(const Scene& scene, const FieldCheck& check = {});
 
 // The stage of a scene: its model file's plant when scene.model.file is set (every plant of the

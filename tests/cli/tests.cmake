@@ -75,6 +75,12 @@ frond_bad_input(scene_species_weight_negative 2 "field.species[0].weight: expect
 frond_bad_input(scene_species_spacing_zero 2 "field.species[1].spacing: expected the least distance" render --scene ${CLI_DIR}/data/species_spacing_zero.json)
 frond_bad_input(scene_species_spacing_negative 2 "got -0.2" render --scene ${CLI_DIR}/data/species_spacing_negative.json)
 frond_bad_input(scene_species_model_missing 2 "field.species[1].model.file: no such file:" render --scene ${CLI_DIR}/data/species_model_missing.json)
+# A species file that exists but cannot be read: every command that builds the field says so
+# (bench read it only when building, outside its error path, and aborted).
+frond_bad_input(scene_species_model_corrupt_render 2 "field.species[1].model.file: " render --scene ${CLI_DIR}/data/species_model_corrupt.json)
+add_test(NAME cli.bad_input.scene_species_model_corrupt_bench
+         COMMAND ${CLI_DIR}/trace_expect_error.sh ${FROND_BIN} 2 "field.species[1].model.file: " --
+                 bench --paths motion --frames 2 --json @OUT@/bench.json --scene ${CLI_DIR}/data/species_model_corrupt.json)
 frond_bad_input(scene_species_scale_backwards 2 "field.species[0].scale: expected [lo, hi] with 0 < lo <= hi <= 100, got [1.2,0.8]" render --scene ${CLI_DIR}/data/species_scale_backwards.json)
 frond_bad_input(scene_species_scale_zero 2 "field.species[0].scale: expected [lo, hi] with 0 < lo" render --scene ${CLI_DIR}/data/species_scale_zero.json)
 frond_bad_input(scene_species_on_grid 2 "field.layout: field.species mixes a scatter only" render --scene ${CLI_DIR}/data/species_on_grid.json)

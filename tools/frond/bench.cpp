@@ -135,7 +135,7 @@ int runBench(const BenchArgs& a) {
     if (Status s = checkBenchPaths(a.paths); !s) return fail(kCmd, s.error(), kExitUsage);
     if (a.paths == "grow") return runGrowBench(*scene, counts, a.repeats, a.json);
     StageModel model;
-    if (!scene->model.file.empty()) {
+    if (!scene->model.file.empty() || !scene->field.species.empty()) {  // read once, errors as exit 2
         scene->field.plants = *std::max_element(counts.begin(), counts.end());  // a grammar grows this many variants
         Result<StageModel> loaded = loadStageModel(*scene);
         if (!loaded) return fail(kCmd, loaded.error(), kExitUsage);
