@@ -16,9 +16,10 @@ vec3 skyColor(vec3 dir) {
 }
 
 // How much of the haze covers a point `eyeDistance` metres away: none before the fog's start,
-// rising smoothly to most of it at its end.
+// rising smoothly to all of it at its end, so the far ground and its skirt melt into
+// kSkyHorizon, the sky's own colour at eye level, and the ground has no edge against the sky.
 float fogAmount(float eyeDistance) {
     if (pc.sunColor.w <= 0.0) return 0.0;
     float t = clamp((eyeDistance - pc.sunDir.w) / (pc.sunColor.w - pc.sunDir.w), 0.0, 1.0);
-    return 0.85 * t * t * (3.0 - 2.0 * t);
+    return t * t * (3.0 - 2.0 * t);
 }
