@@ -74,9 +74,13 @@ Result<SceneTrace> traceFieldPlant(const Scene& scene, double seconds, int plant
     // The inner loop of the stage's own stepPlants (stage.cpp), for this plant alone.
     for (int64_t step = 0; step < steps && interruptSignal() == 0; ++step) {
         const glm::vec3 w = plantWind(stage, k, step);
-        applyForces(m.forces, k, state, step, m.def.dt);
-        if (!stepper.step(w, m.def.dt)) return Error{"--plant " + std::to_string(plant) + ": the wind at t = " +
-                                                     std::to_string(stepStartTime(step, m.def.dt)) + " s is not finite"};
+        const float share = plantStepShare(stage, k, step);
+        applyForces(m.forces, k, state, step, m.def.dt, share);
+        const glm::vec3 after = share < 1.0f ? plantWind(stage, k, step, share) : w;
+        if (!stepInParts(m.forces, k, state, m.def.dt, share, w, after,
+                         [&](glm::vec3 wi, float h) { return stepper.step(wi, h); }))
+            return Error{"--plant " + std::to_string(plant) + ": the wind at t = " +
+                         std::to_string(stepStartTime(step, m.def.dt)) + " s is not finite"};
         state.time = stepStartTime(step + 1, m.def.dt);
         if (resolveColliders(m.forces, k, state, state.time, m.def.dt)) stepper.reload();
         TraceRow row = traceRow(state, w, out.probe);

@@ -318,8 +318,19 @@ glm::vec3 colliderCentre(const ColliderDef& c, double t) {
 glm::vec3 pushSum(const ForcesDef& def, double t, float dt) {
     glm::vec3 sum(0.0f);
     for (const PushDef& p : def.pushes)
-        if (stepCovered(t, dt, p.t0, p.t1)) sum += p.force;
+        if (actsFrom(t, dt, 0.0f, p.t0, p.t1)) sum += p.force;
     return sum;
+}
+
+float pushShare(const Forces& f, size_t plant, double t, float dt) {
+    if (!f.active) return 1.0f;
+    const PlantForces& pf = f.plants[plant];
+    float share = 1.0f;
+    for (size_t j = 0; j < f.def.pushes.size() && j < pf.pushSegment.size(); ++j) {
+        if (pf.pushSegment[j] < 0) continue;
+        share = std::min({share, eventShare(t, dt, f.def.pushes[j].t0), eventShare(t, dt, f.def.pushes[j].t1)});
+    }
+    return share;
 }
 
 Forces createForces(const ForcesDef& def, std::span<SimState> sims, std::span<const glm::mat4> placements,
@@ -467,20 +478,29 @@ SegmentPick pickSegment(const Forces& f, glm::vec3 origin, glm::vec3 direction, 
 
 namespace {
 
-ForceRecord forceRecord(uint32_t segment, ForceKind kind, glm::vec3 force) {
-    return {glm::vec4(force, 0.0f), {segment, uint32_t(kind), 0u, 0u}};
+ForceRecord forceRecord(uint32_t segment, ForceKind kind, glm::vec3 force, uint32_t parts) {
+    return {glm::vec4(force, 0.0f), {segment, uint32_t(kind), 0u, parts}};
+}
+
+// The parts of the step [t, t + dt), split at `share` (1: not split), in which [from, to) acts.
+uint32_t partsActing(double t, float dt, float share, double from, double to) {
+    const uint32_t first = actsFrom(t, dt, 0.0f, from, to) ? kFirstPart : 0u;
+    return first | (share < 1.0f && actsFrom(t, dt, share, from, to) ? kSecondPart : 0u);
 }
 
 // The pushes' records of the step [t, t + dt) (forceRecords), from out[0]; returns how many.
-uint32_t pushRecords(const Forces& f, const PlantForces& pf, double t, float dt, std::span<ForceRecord> out) {
+uint32_t pushRecords(const Forces& f, const PlantForces& pf, double t, float dt, float share,
+                     std::span<ForceRecord> out) {
     uint32_t n = 0;
     for (size_t j = 0; j < f.def.pushes.size() && j < pf.pushSegment.size(); ++j) {
         const int32_t pushed = pf.pushSegment[j];
         const PushDef& p = f.def.pushes[j];
-        if (pushed < 0 || !stepCovered(t, dt, p.t0, p.t1 + f.settle)) continue;
-        if (stepCovered(t, dt, p.t0, p.t1) && n < out.size())
-            out[n++] = forceRecord(uint32_t(pushed), ForceKind::Chain, pf.directionToModel * p.force);
-        if (n < out.size()) out[n++] = forceRecord(uint32_t(pushed), ForceKind::Riders, glm::vec3(0.0f));
+        const uint32_t riding = partsActing(t, dt, share, p.t0, p.t1 + f.settle);
+        if (pushed < 0 || riding == 0u) continue;
+        const uint32_t pushing = partsActing(t, dt, share, p.t0, p.t1);
+        if (pushing != 0u && n < out.size())
+            out[n++] = forceRecord(uint32_t(pushed), ForceKind::Chain, pf.directionToModel * p.force, pushing);
+        if (n < out.size()) out[n++] = forceRecord(uint32_t(pushed), ForceKind::Riders, glm::vec3(0.0f), riding);
     }
     return n;
 }
@@ -492,12 +512,12 @@ glm::vec3 rainForce(const Forces& f, size_t plant) {
 }
 
 uint32_t forceRecords(Forces& f, size_t plant, const SimState& st, int64_t step, float dt,
-                      std::span<ForceRecord> out) {
+                      std::span<ForceRecord> out, float share) {
     if (!f.active) return 0;
     PlantForces& pf = f.plants[plant];
     reserveDrops(f, pf);
     const double t = stepStartTime(step, dt);
-    uint32_t n = pushRecords(f, pf, t, dt, out);
+    uint32_t n = pushRecords(f, pf, t, dt, share, out);
     if (f.def.rain.rate > 0.0f) {
         rainStep(pf, f.def.rain, st, step, dt, t);
         const glm::vec3 down = rainForce(f, plant);
@@ -506,15 +526,16 @@ uint32_t forceRecords(Forces& f, size_t plant, const SimState& st, int64_t step,
         for (const RainHit& h : pf.hits)
             if (n < out.size())
                 out[n++] = forceRecord(uint32_t(h.segment), ForceKind::LeafChain,
-                                       down * stepShare(t, dt, h.until - double(kRainPulse), h.until));
+                                       down * stepShare(t, dt, h.until - double(kRainPulse), h.until), kBothParts);
     }
     return n;
 }
 
-uint32_t deviceForceRecords(Forces& f, size_t plant, int64_t step, float dt, std::span<ForceRecord> out) {
+uint32_t deviceForceRecords(Forces& f, size_t plant, int64_t step, float dt, std::span<ForceRecord> out,
+                            float share) {
     if (!f.active) return 0;
     const PlantForces& pf = f.plants[plant];
-    uint32_t n = pushRecords(f, pf, stepStartTime(step, dt), dt, out);
+    uint32_t n = pushRecords(f, pf, stepStartTime(step, dt), dt, share, out);
     if (!(f.def.rain.rate > 0.0f)) return n;
     Rng rng(0);
     const uint32_t count = dropCount(pf, f.def.rain, step, dt, rng);  // rainStep's drops, in its order
@@ -541,14 +562,18 @@ uint32_t pulseRecords(const Forces& f, int64_t step, float dt, std::span<ForceRe
     return n;
 }
 
-void applyRecords(SimState& st, std::span<const ForceRecord> records) {
+void applyRecords(SimState& st, std::span<const ForceRecord> records, uint32_t part) {
     const size_t n = st.parent.size();
     std::fill(st.external.begin(), st.external.end(), glm::vec3(0.0f));
     std::fill(st.ride.begin(), st.ride.end(), uint8_t(0));
     for (const ForceRecord& r : records) {
         const auto segment = int32_t(r.info[0]);
         const glm::vec3 force(r.force);
-        switch (ForceKind(r.info[1])) {
+        const auto kind = ForceKind(r.info[1]);
+        if ((kind == ForceKind::Chain || kind == ForceKind::LeafChain || kind == ForceKind::Riders) &&
+            (r.info[3] & part) == 0u)
+            continue;
+        switch (kind) {
         case ForceKind::Chain:
             for (int32_t k = segment; k > 0; k = st.parent[size_t(k)]) st.external[size_t(k)] += force;
             break;
@@ -576,12 +601,18 @@ bool rainFalls(const Forces& f, size_t plant, int64_t step, float dt) {
     return dropCount(f.plants[plant], f.def.rain, step, dt, rng) > 0;
 }
 
-void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt) {
+void applyForces(Forces& f, size_t plant, SimState& st, int64_t step, float dt, float share) {
     if (!f.active) return;
     PlantForces& pf = f.plants[plant];
     sizeScratch(f, pf);  // before forceRecords, which writes into pf.records
-    const uint32_t n = forceRecords(f, plant, st, step, dt, pf.records);
-    applyRecords(st, std::span<const ForceRecord>(pf.records.data(), n));
+    pf.recordCount = forceRecords(f, plant, st, step, dt, pf.records, share);
+    applyRecords(st, std::span<const ForceRecord>(pf.records.data(), pf.recordCount), kFirstPart);
+}
+
+void applySecondPart(Forces& f, size_t plant, SimState& st) {
+    if (!f.active) return;
+    const PlantForces& pf = f.plants[plant];
+    applyRecords(st, std::span<const ForceRecord>(pf.records.data(), pf.recordCount), kSecondPart);
 }
 
 uint32_t sphereRecords(Forces& f, size_t plant, double t, float dt, std::span<ForceRecord> out) {

@@ -24,9 +24,10 @@
 //     leaf segment (as the leaf stands at the step) pushes it and the leaf's segments below it
 //     down for kRainPulse seconds, a small push whose end the leaf takes up through restoration
 //     and oscillation.
-// A push's start and end take effect at the step edge nearest their time (stepCovered, wind.h),
-// and a drop's pulse acts for the share of a step it covers (stepShare), so that its impulse
-// does not depend on dt.
+// A push's start and end take effect at their time: the step holding one is split there
+// (eventShare, wind.h; stepInParts below), as a wind's cut is, so that its end is one drop at
+// its time; a drop's pulse acts for the share of a step it covers (stepShare), so that its
+// impulse does not depend on dt.
 // Positions are world metres; each plant takes them into its model frame by its placement.
 #pragma once
 
@@ -45,7 +46,7 @@
 namespace frond {
 
 struct PushDef {
-    double t0 = 0.0, t1 = 0.0;   // s: acts from t0 to t1, each moved to the nearest step edge
+    double t0 = 0.0, t1 = 0.0;   // s: acts from t0 to t1 (the step holding either is split there)
     glm::vec3 point{0.0f};       // world metres: the nearest segment of any plant (at rest) takes it
     glm::vec3 force{0.0f};       // wind units, world directions
 };
@@ -105,7 +106,7 @@ Status validateForcesDef(const ForcesDef& def);
 // Where the collider is at time t.
 glm::vec3 colliderCentre(const ColliderDef& def, double t);
 
-// The sum of the pushes acting in the step [t, t + dt) (stepCovered; world, wind units).
+// The sum of the pushes acting at the start of the step [t, t + dt) (actsFrom; world, wind units).
 glm::vec3 pushSum(const ForcesDef& def, double t, float dt);
 
 // What acts on one plant in one step, as records that applyRecords (or the compute shader)
@@ -116,9 +117,13 @@ glm::vec3 pushSum(const ForcesDef& def, double t, float dt);
 enum class ForceKind : uint32_t { Chain = 0, LeafChain = 1, Riders = 2, Sphere = 3, Drop = 4, Pulse = 5 };
 struct ForceRecord {
     glm::vec4 force{0.0f};       // xyz model-space force, wind units
-    uint32_t info[4] = {};       // x the segment, y its ForceKind
+    uint32_t info[4] = {};       // x the segment, y its ForceKind; Chain, LeafChain and Riders: w the
+                                 // parts of the step it acts in (kFirstPart, kSecondPart)
     glm::vec4 start{0.0f};       // Sphere: xyz its centre at the step's start
 };
+// The parts of a step split at an event (stepInParts): the first is the whole step when it is
+// not split.
+inline constexpr uint32_t kFirstPart = 1u, kSecondPart = 2u, kBothParts = kFirstPart | kSecondPart;
 inline constexpr uint32_t kMaxForceRecords = uint32_t(2 * kMaxPushes) + kMaxRainHits;  // per plant and step, at most
 
 struct RainHit {
@@ -135,6 +140,7 @@ struct PlantForces {
     std::vector<int32_t> pushSegment;  // per push: the segment of this plant that takes it, or -1
     std::vector<RainHit> hits;   // capacity kMaxRainHits
     std::vector<ForceRecord> records;  // applyForces' scratch: two a push, kMaxRainHits in rain
+    uint32_t recordCount = 0;          // how many of them the last applyForces wrote
     std::vector<float> radius;             // per segment: its capsule's radius (model metres,
                                            // Segment::radius; 0: its centre line)
     std::vector<float> compliance;         // per segment: 1 / rigidity, pitch and yaw averaged
@@ -209,9 +215,33 @@ struct SegmentPick {
 SegmentPick pickSegment(const Forces& forces, glm::vec3 origin, glm::vec3 direction, float radius);
 
 // Before plant `plant`'s step k (starting at t = stepStartTime(k, dt)): its external forces and
-// riders for that step, with step k's drops (which depend only on the seed, the plant and k),
-// caught by the leaves as `state` poses them. No allocation.
-void applyForces(Forces& forces, size_t plant, SimState& state, int64_t step, float dt);
+// riders for that step (for its first part when split at `share` < 1), with step k's drops
+// (which depend only on the seed, the plant and k), caught by the leaves as `state` poses them.
+// No allocation.
+void applyForces(Forces& forces, size_t plant, SimState& state, int64_t step, float dt, float share = 1.0f);
+// Between the two parts of a split step: the forces of its second part, from the records the
+// last applyForces wrote (the drops stay the step's). No allocation.
+void applySecondPart(Forces& forces, size_t plant, SimState& state);
+
+// The share of plant `plant`'s step [t, t + dt) before the first start or end of a push on it
+// that lies inside the step (eventShare), 1 when none does.
+float pushShare(const Forces& forces, size_t plant, double t, float dt);
+
+// One step of a plant, split at `share` (1: whole; the least of cutShare and pushShare): `step`
+// (stepSim's signature, bool(glm::vec3 wind, float dt)) over share * dt with `wind`, then over
+// the rest with `after` (the wind once the cut acts, stepWind) and the second part's forces. So
+// the law steps a part as it steps any dt (followFactor, the timers and the oscillation's
+// integral are exact at any dt), and the drop detector sees the event at its time. applyForces
+// with the same share must have run for the step. False where `step` refused.
+template <class Step>
+bool stepInParts(Forces& forces, size_t plant, SimState& state, float dt, float share, glm::vec3 wind,
+                 glm::vec3 after, Step&& step) {
+    if (!(share < 1.0f)) return step(wind, dt);
+    const float first = share * dt;
+    if (!step(wind, first)) return false;
+    applySecondPart(forces, plant, state);
+    return step(after, dt - first);
+}
 
 // Whether drops fall on plant `plant` in step k (then applyForces reads the state's pose: a
 // path whose state lags must bring it up first). No allocation.
@@ -225,8 +255,9 @@ bool collidersNear(Forces& forces, size_t plant, double t, float dt);
 // the order applyRecords sums them); returns how many. Advances the plant's rain to step k, so
 // call it once per step, in order, instead of applyForces. No allocation.
 uint32_t forceRecords(Forces& forces, size_t plant, const SimState& state, int64_t step, float dt,
-                      std::span<ForceRecord> out);
-void applyRecords(SimState& state, std::span<const ForceRecord> records);
+                      std::span<ForceRecord> out, float share = 1.0f);
+// Spreads the records that act in `part` of the step (kFirstPart or kSecondPart) over the segments.
+void applyRecords(SimState& state, std::span<const ForceRecord> records, uint32_t part = kFirstPart);
 
 // The compute shader's sphere records for the step ending at t (ForceKind::Sphere: centre at the
 // step's end and radius in the plant's model frame, the centre at its start in `start`, the
@@ -244,7 +275,8 @@ bool resolveColliders(Forces& forces, size_t plant, SimState& state, double t, f
 // then step k's drops (ForceKind::Drop: force.xy the model x-z point, force.z the catch radius),
 // which the shader catches on the leaves as it poses them. Reads no state; at most out.size().
 // No allocation.
-uint32_t deviceForceRecords(Forces& forces, size_t plant, int64_t step, float dt, std::span<ForceRecord> out);
+uint32_t deviceForceRecords(Forces& forces, size_t plant, int64_t step, float dt, std::span<ForceRecord> out,
+                            float share = 1.0f);
 
 // Step k's pulse table, shared by every plant (none without rain): one ForceKind::Pulse record
 // per age of a drop that still pushes in step k (0, the drop of step k, first), force.x the

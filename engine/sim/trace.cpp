@@ -106,11 +106,14 @@ Result<std::vector<TraceRow>> traceSim(const Skeleton& skeleton, std::span<const
     rows.reserve(static_cast<size_t>(steps) + 1);
     rows.push_back(traceRow(state, sampleWind(wind, 0.0), probe));
     for (int64_t k = 0; k < steps && interruptSignal() == 0; ++k) {
-        // Step k blows with the wind at its start (the one clock, sim.h), for the share of it
-        // before a cut (stepWind): a cut takes effect at its time for every dt.
-        glm::vec3 w = stepWind(wind, stepStartTime(k, def.dt), def.dt);
-        applyForces(forces, 0, state, k, def.dt);
-        stepper.step(w, def.dt);  // cannot fail: the wind and dt were validated
+        // Step k blows with the wind at its start (the one clock, sim.h), split at a cut or a
+        // push's start or end inside it (stepInParts): each takes effect at its time for every dt.
+        const double t = stepStartTime(k, def.dt);
+        const float share = std::min(cutShare(wind, t, def.dt), pushShare(forces, 0, t, def.dt));
+        const glm::vec3 w = stepWind(wind, t, def.dt), after = stepWind(wind, t, def.dt, share);
+        applyForces(forces, 0, state, k, def.dt, share);
+        // cannot fail: the wind and dt were validated
+        stepInParts(forces, 0, state, def.dt, share, w, after, [&](glm::vec3 wi, float h) { return stepper.step(wi, h); });
         state.time = stepStartTime(k + 1, def.dt);
         if (resolveColliders(forces, 0, state, state.time, def.dt)) stepper.reload();
         TraceRow row = traceRow(state, w, probe);

@@ -65,7 +65,8 @@ void traceForces(TraceRow& row, const Forces& forces, double stepStart, float dt
 // Creates a sim and a wind from the definitions and steps it for `seconds` at def.dt,
 // ceil(seconds / dt) steps (with a relative slack of 1e-7, so that a dt rounded to float adds
 // no step); rows receives steps + 1 rows. Step k blows with the wind at stepStartTime(k, dt)
-// (sim.h), weighted by its share before a cut (stepWind), as the stage does. `probe` is a segment index from resolveProbe, or -1. An invalid
+// (sim.h), split at a cut or a push's start or end inside it (stepInParts, forces.h), as the
+// stage does. `probe` is a segment index from resolveProbe, or -1. An invalid
 // definition, a probe out of range, or a negative or non-finite `seconds` is an error naming
 // the field.
 // `path` is the CPU implementation that steps it (SimPath::Compute is engine/gpu's: refused).

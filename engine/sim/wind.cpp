@@ -116,14 +116,23 @@ float stepShare(double t, float dt, double from, double to) {
     return static_cast<float>(std::fmax(0.0, partBefore(t, step, to, snap) - partBefore(t, step, from, snap)) / step);
 }
 
-bool stepCovered(double t, float dt, double from, double to) {
-    const double step = static_cast<double>(dt), half = 0.5 * step;
-    return partBefore(t, step, to, half) - partBefore(t, step, from, half) > 0.0;
+float eventShare(double t, float dt, double event) {
+    const double step = static_cast<double>(dt), part = partBefore(t, step, event, 1e-3 * step);
+    return part > 0.0 && part < step ? static_cast<float>(part / step) : 1.0f;
 }
 
-glm::vec3 stepWind(Wind& wind, double t, float dt) {
+bool actsFrom(double t, float dt, float share, double from, double to) {
+    const double step = static_cast<double>(dt), at = t + static_cast<double>(share) * step + 1e-3 * step;
+    return from <= at && at < to;
+}
+
+float cutShare(const Wind& wind, double t, float dt) {
+    return wind.def.cutAt < 0.0 ? 1.0f : eventShare(t, dt, wind.def.cutAt);
+}
+
+glm::vec3 stepWind(Wind& wind, double t, float dt, float share) {
     const glm::vec3 w = sampleWind(wind, t);
-    if (wind.def.cutAt < 0.0 || stepCovered(t, dt, -INFINITY, wind.def.cutAt)) return w;
+    if (wind.def.cutAt < 0.0 || !actsFrom(t, dt, share, wind.def.cutAt, INFINITY)) return w;
     return glm::vec3(0.0f);
 }
 

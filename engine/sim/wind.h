@@ -62,15 +62,26 @@ glm::vec3 sampleWind(Wind& wind, double t);
 // dt's grid by about that much over a long run). No allocation.
 float stepShare(double t, float dt, double from, double to);
 
-// Whether the step [t, t + dt) lies in [from, to) once both edges are moved to the nearest step
-// edge: a wind's cut or a push's start and end between two steps takes effect at the step
-// edge nearest its time, at most half a step off, rather than at the next step (up to a whole
-// step late). Not weighted by the share: a step of part of the force is a second drop to the
-// drop detector (sim.h), which restarts restoration (docs/motion-model.md has the figures).
-bool stepCovered(double t, float dt, double from, double to);
+// Events between steps (a wind's cut, a push's start and end) take effect at their time: the
+// step holding one is split there, the plant stepping share * dt under what acted at the step's
+// start and then the rest under what acts from the event on (docs/motion-model.md, "Between
+// steps"), so that the drop detector (sim.h) sees one drop at the event's time. An event within a
+// thousandth of a step of an edge falls on that edge, as in stepShare.
+//
+// The share of the step [t, t + dt) before `event` when it lies inside the step, else 1 (no
+// split). No allocation.
+float eventShare(double t, float dt, double event);
 
-// The wind that the step [t, t + dt) blows with: sampled at its start, or zero once the cut
-// has taken effect (stepCovered). Calls as sampleWind.
-glm::vec3 stepWind(Wind& wind, double t, float dt);
+// Whether [from, to) acts in the part of the step [t, t + dt) that starts at t + share * dt (share
+// 0: the step's start, or its first part), its edges snapped as eventShare's. No allocation.
+bool actsFrom(double t, float dt, float share, double from, double to);
+
+// eventShare of the wind's cut, 1 when it has none.
+float cutShare(const Wind& wind, double t, float dt);
+
+// The wind that the part of the step [t, t + dt) from t + share * dt blows with: the wind sampled
+// at the step's start (one sample a step, whatever its split), or zero once the cut acts
+// (actsFrom). Calls as sampleWind.
+glm::vec3 stepWind(Wind& wind, double t, float dt, float share = 0.0f);
 
 }  // namespace frond

@@ -605,12 +605,13 @@ double plantTime(const Stage& s, size_t i, int64_t step) {
     return std::max(0.0, stepStartTime(step, s.motion.def.dt) - double(s.motion.delay[i]));
 }
 
-// Plant i's wind in step `step` before a wind field (world): its own wind at its delay, scaled
-// by the gust front when there is no field.
-glm::vec3 meanWind(Stage& s, size_t i, int64_t step) {
+// Plant i's wind in the part of step `step` from `share` of it (0: its start) before a wind
+// field (world): its own wind at its delay, zero once its cut acts (stepWind), scaled by the
+// gust front when there is no field.
+glm::vec3 meanWind(Stage& s, size_t i, int64_t step, float share = 0.0f) {
     StageMotion& m = s.motion;
     const double local = plantTime(s, i, step);
-    glm::vec3 wind = stepWind(m.winds[i], local, m.def.dt);  // a cut at the step edge nearest it
+    glm::vec3 wind = stepWind(m.winds[i], local, m.def.dt, share);
     if (!m.field.present && s.plants.size() > 1 && m.gust.strength > 0.0f)
         wind *= 1.0f + m.gust.strength * float(std::sin(2.0 * std::numbers::pi * local / double(m.gust.period)));
     return wind;
@@ -618,12 +619,18 @@ glm::vec3 meanWind(Stage& s, size_t i, int64_t step) {
 
 }  // namespace
 
-glm::vec3 plantWind(Stage& s, size_t i, int64_t step) {
+glm::vec3 plantWind(Stage& s, size_t i, int64_t step, float share) {
     StageMotion& m = s.motion;
-    glm::vec3 wind = meanWind(s, i, step);
+    glm::vec3 wind = meanWind(s, i, step, share);
     if (m.field.present)  // the field scrolls on the one clock; the mean arrives at its delay
         wind = sampleWindField(m.fieldLaw, m.place[i], windFieldScroll(m.field, stepStartTime(step, m.def.dt)), wind);
     return m.toModel[i] * wind;
+}
+
+float plantStepShare(Stage& s, size_t i, int64_t step) {
+    StageMotion& m = s.motion;
+    return std::min(cutShare(m.winds[i], plantTime(s, i, step), m.def.dt),
+                    pushShare(m.forces, i, stepStartTime(step, m.def.dt), m.def.dt));
 }
 
 namespace {
@@ -635,8 +642,14 @@ void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstSte
     StageMotion& m = s.motion;
     for (size_t i = first; i < last; ++i) {
         for (int k = 0; k < steps; ++k) {
-            applyForces(m.forces, i, m.sims[i], firstStep + k, m.def.dt);
-            if (!stepSim(m.sims[i], plantWind(s, i, firstStep + k), m.def.dt)) {
+            SimState& st = m.sims[i];
+            const int64_t step = firstStep + k;
+            const float share = plantStepShare(s, i, step);
+            applyForces(m.forces, i, st, step, m.def.dt, share);
+            const glm::vec3 w = plantWind(s, i, step);
+            const glm::vec3 after = share < 1.0f ? plantWind(s, i, step, share) : w;
+            if (!stepInParts(m.forces, i, st, m.def.dt, share, w, after,
+                             [&](glm::vec3 wi, float h) { return stepSim(st, wi, h); })) {
                 m.refusedAt[i] = plantTime(s, i, firstStep + k);
                 break;
             }
@@ -651,24 +664,48 @@ void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstSte
 void stepBatchPlants(Stage& s, PlantBatch& b, int steps, int64_t firstStep, std::span<SegmentMatrix> out) {
     StageMotion& m = s.motion;
     glm::vec3 winds[kBatchLanes];
+    float shares[kBatchLanes];
     for (int k = 0; k < steps; ++k) {
-        for (uint32_t l = 0; l < b.sim.lanes; ++l) winds[l] = plantWind(s, b.plants[l], firstStep + k);
+        const int64_t step = firstStep + k;
+        bool split = false;
+        for (uint32_t l = 0; l < b.sim.lanes; ++l) {
+            winds[l] = plantWind(s, b.plants[l], step);
+            shares[l] = plantStepShare(s, b.plants[l], step);
+            split = split || shares[l] < 1.0f;
+        }
         // Forces reach a lane through its plant's SimState, which carries their arrays (the rest
         // of it lags the lane on this path; applyForces reads the pose only when drops fall,
         // which are caught by the leaves where they are: the lane goes out first).
         if (m.forces.active) {
             for (uint32_t l = 0; l < b.sim.lanes; ++l) {
-                if (rainFalls(m.forces, b.plants[l], firstStep + k, m.def.dt)) storeLane(b.sim, l, m.sims[b.plants[l]]);
-                applyForces(m.forces, b.plants[l], m.sims[b.plants[l]], firstStep + k, m.def.dt);
+                if (rainFalls(m.forces, b.plants[l], step, m.def.dt)) storeLane(b.sim, l, m.sims[b.plants[l]]);
+                applyForces(m.forces, b.plants[l], m.sims[b.plants[l]], step, m.def.dt, shares[l]);
                 loadLaneForces(b.sim, l, m.sims[b.plants[l]]);
             }
+        }
+        // A lane whose step holds an event goes out to its plant's state, is stepped there in
+        // the step's two parts (stepInParts, the one-lane kernel: the same law), and comes back
+        // over what the batch made of it, so the batched kernel itself steps whole steps alone.
+        for (uint32_t l = 0; split && l < b.sim.lanes; ++l) {
+            if (!(shares[l] < 1.0f)) continue;
+            const size_t i = b.plants[l];
+            SimState& st = m.sims[i];
+            storeLane(b.sim, l, st);
+            const double end = b.sim.time[l] + double(m.def.dt);  // as stepBatch advances the lane
+            const glm::vec3 after = plantWind(s, i, step, shares[l]);
+            if (!stepInParts(m.forces, i, st, m.def.dt, shares[l], winds[l], after,
+                             [&](glm::vec3 wi, float h) { return stepSim(st, wi, h); }))
+                shares[l] = 1.0f;  // refused: stepBatch refuses the same wind below
+            st.time = end;
         }
         const int refused = stepBatch(b.sim, std::span<const glm::vec3>(winds, b.sim.lanes), m.def.dt);
         if (refused >= 0) {
             const uint32_t i = b.plants[refused];
-            m.refusedAt[i] = plantTime(s, i, firstStep + k);
+            m.refusedAt[i] = plantTime(s, i, step);
             break;
         }
+        for (uint32_t l = 0; split && l < b.sim.lanes; ++l)
+            if (shares[l] < 1.0f) loadLane(b.sim, l, m.sims[b.plants[l]]);
         // A collider works on a plant's current frames: a lane it reaches goes out to the
         // plant's state and, if a segment was turned, back.
         const double end = stepStartTime(firstStep + k + 1, m.def.dt);

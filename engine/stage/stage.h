@@ -207,11 +207,15 @@ int takeFixedSteps(Stage& stage, double frameSeconds, int maxSteps = 16);
 void advanceClock(Stage& stage, int steps);
 
 // The wind plant `plant` blows with in step `step` of the one clock, in its model frame: its
-// own wind sampled at its gust delay (cut at the step edge nearest the cut: stepWind), scaled
+// own wind sampled at its gust delay (zero in the part of the step `share` on once its cut acts: stepWind), scaled
 // by the gust front, or with a wind field (motion.field) the field's law over it at the
 // plant's place (shaders/wind_field.h). Calls for one plant must come
 // with non-decreasing steps (the random walk only moves forward). No allocation.
-glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step);
+glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step, float share = 0.0f);
+// The share of plant `plant`'s step before its first event inside it (its cut at its gust
+// delay, a push's start or end: cutShare, pushShare), 1 when none: where stepInParts (forces.h)
+// splits it. The part from `share` on blows with plantWind(stage, plant, step, share).
+float plantStepShare(Stage& stage, size_t plant, int64_t step);
 
 // The winds of the next `steps` steps of every plant (plantWind from step motion.steps on), plant
 // p's step k into out[p * steps + k] (w zero), for a path that steps elsewhere (the compute

@@ -3,8 +3,8 @@
 // stem's radius, a blade's half-width), so a sphere at a blade's edge turns the blade; a touch
 // bends the chain below it too; max_penetration is measured before the resolve and
 // max_penetration_after after it. And the timing of forces between steps: drops are caught by
-// the leaves where they are, a drop's pulse gives the same impulse at every dt, and a cut or a
-// push's end off the step grid takes effect at the nearest step edge.
+// the leaves where they are, and a drop's pulse gives the same impulse at every dt (a cut or a
+// push's end off the step grid: sim_split_test.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -284,32 +284,6 @@ TEST(RainPulse, ADropGivesTheSameImpulseAtEveryDt) {
             ++complete;
         }
         EXPECT_GT(complete, 5) << "dt " << dt;
-    }
-}
-
-// A wind cut and a push's end between two steps take effect at the nearest step edge. At dt 1/30
-// a cut at 1 s (30 steps of the nominal 1/30, a microsecond past the float dt's 30th step) landed
-// a step late; one at 1.0125 s landed at 1.0333 s instead of 1 s.
-TEST(StepEdges, ACutAndAPushEndOffTheGridTakeEffectAtTheNearestStepEdge) {
-    const float dt = 1.0f / 30.0f;
-    for (double cut : {1.0, 1.0125, 1.025}) {
-        WindDef w = still();
-        w.vector = glm::vec3(1, 0, 0);
-        w.cutAt = cut;
-        Wind wind = createWind(w);
-        const double nearest = std::round(cut / double(dt)) * double(dt);
-        for (int64_t k = 0; k < 40; ++k) {
-            const double t = stepStartTime(k, dt);
-            const bool blows = t < nearest - 0.5 * double(dt);
-            EXPECT_EQ(stepWind(wind, t, dt).x, blows ? 1.0f : 0.0f) << "cut " << cut << ", step at " << t;
-        }
-        ForcesDef forces;
-        forces.pushes = {{0.5, cut, glm::vec3(0.0f), glm::vec3(1, 0, 0)}};
-        for (int64_t k = 0; k < 40; ++k) {
-            const double t = stepStartTime(k, dt);
-            const bool pushes = t > 0.5 - 0.5 * double(dt) && t < nearest - 0.5 * double(dt);
-            EXPECT_EQ(pushSum(forces, t, dt).x, pushes ? 1.0f : 0.0f) << "push end " << cut << ", step at " << t;
-        }
     }
 }
 
