@@ -55,13 +55,16 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     // Drop the warm-up. A frame's interval is from its start to the next frame's start.
     const double segments = double(player.stage.matrices.size());
     std::vector<double> frameMs, simMs, skinMs, cpuMs, gpuMs, nsPerSegmentStep, steps;
+    std::vector<double> passMs[4];  // GpuTimes' sim, cull, shadow, view
     for (int f = warmup; f < total; ++f) {
         const FrameRecord& r = records[size_t(f)];
         if (f + 1 < total) frameMs.push_back(records[size_t(f) + 1].startMs - r.startMs);
         simMs.push_back(r.work.simMs);
         skinMs.push_back(r.work.skinMs);
         cpuMs.push_back(r.cpuMs);
-        gpuMs.push_back(r.gpuMs);
+        gpuMs.push_back(r.gpu.total);
+        const double passes[4] = {r.gpu.sim, r.gpu.cull, r.gpu.shadow, r.gpu.view};
+        for (size_t k = 0; k < 4; ++k) passMs[k].push_back(passes[k]);
         steps.push_back(double(r.work.steps));
         if (r.work.steps > 0) nsPerSegmentStep.push_back(r.work.simMs * 1e6 / (segments * double(r.work.steps)));
     }
@@ -72,6 +75,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.skinMs = median(skinMs);
     p.appCpuMs = median(cpuMs);
     p.gpuMs = timestamps ? median(gpuMs) : -1.0;
+    double* const passFigures[4] = {&p.gpuSimMs, &p.cullMs, &p.shadowMs, &p.viewMs};
+    for (size_t k = 0; k < 4; ++k) *passFigures[k] = timestamps ? median(passMs[k]) : -1.0;
     // On the compute path the step runs on the device (inside gpu_ms); sim_ms is only the
     // CPU's share (the winds), so no per-segment-step figure is made of it.
     const bool onDevice = player.stage.motion.path == SimPath::Compute && computePass;
@@ -177,6 +182,10 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
     s.skinMs = spread(&PathFigures::skinMs);
     s.appCpuMs = spread(&PathFigures::appCpuMs);
     s.gpuMs = spread(&PathFigures::gpuMs);
+    s.gpuSimMs = spread(&PathFigures::gpuSimMs);
+    s.cullMs = spread(&PathFigures::cullMs);
+    s.shadowMs = spread(&PathFigures::shadowMs);
+    s.viewMs = spread(&PathFigures::viewMs);
     s.simNsPerSegmentStep = spread(&PathFigures::simNsPerSegmentStep);
     s.stepsPerFrame = spread(&PathFigures::stepsPerFrame);
     if (!runs.empty()) {

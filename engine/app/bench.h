@@ -15,11 +15,14 @@ namespace frond::app {
 
 // Medians per frame of one measurement. appCpuMs is the CPU's own work on a frame on the
 // thread that drives it (simulation, skinning or upload, recording, submission), apart from
-// the device's time (gpuMs, timestamps; < 0: the device has none).
+// the device's time (gpuMs, timestamps; < 0: the device has none), which the passes' device
+// times (gpu::GpuTimes, each a median of its own) divide: the compute pass, culling, the
+// sun's shadow map and the view (plants, ground and sky).
 // simNsPerSegmentStep is simMs over the segments times the steps the frame took (frames
 // without a step left out; < 0 when no frame stepped), stepsPerFrame the steps' median.
 struct PathFigures {
     double fps = 0, frameMs = 0, simMs = 0, skinMs = 0, appCpuMs = 0, gpuMs = -1;
+    double gpuSimMs = -1, cullMs = -1, shadowMs = -1, viewMs = -1;
     double simNsPerSegmentStep = -1, stepsPerFrame = 0;
     uint32_t samples = 0;  // MSAA samples per pixel the renderer used
     int lod = -1;          // render.lod (-1 auto)
@@ -42,6 +45,7 @@ struct Spread {
 // timestamps.
 struct PathSpread {
     Spread fps, frameMs, simMs, skinMs, appCpuMs, gpuMs, simNsPerSegmentStep, stepsPerFrame;
+    Spread gpuSimMs, cullMs, shadowMs, viewMs;
     uint32_t samples = 0;
     int lod = -1;
     bool cull = true;

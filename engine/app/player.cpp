@@ -200,7 +200,7 @@ int playOffscreen(const gpu::Context& ctx, Player& player, gpu::Renderer& render
                   const std::function<void(int, gpu::FrameSlot&)>& finished) {
     const int inFlight = int(renderer.slots.size());
     auto done = [&](int f, gpu::FrameSlot& slot) {
-        if (!records.empty()) records[size_t(f)].gpuMs = gpu::gpuMilliseconds(ctx, renderer, uint32_t(f));
+        if (!records.empty()) records[size_t(f)].gpu = gpu::gpuTimes(ctx, renderer, uint32_t(f));
         if (finished) finished(f, slot);
     };
     const Clock::time_point start = Clock::now();

@@ -75,7 +75,7 @@ struct FrameRecord {
     double startMs = 0.0;  // since the first frame's start
     FrameWork work;
     double cpuMs = 0.0;    // this thread's work on the frame: advanceFrame, recording, submission
-    double gpuMs = -1.0;   // device time (timestamps); negative when the device has none
+    gpu::GpuTimes gpu;     // device time (timestamps), whole and by pass; negative when none
 };
 
 // Renders `frames` frames offscreen, frame 0 at the current pose and each later one

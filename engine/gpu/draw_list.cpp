@@ -277,7 +277,9 @@ void prepareDraws(VkCommandBuffer cmd, Renderer& r, FrameSlot& slot, Skinning sk
         recordCull(cmd, r, slot, constants, height);
     else
         chooseOnCpu(r, slot, skinning, constants, height);
+    writeTimestamp(cmd, r, slot, Stamp::Culled);
     recordShadowPass(cmd, r, slot, skinning, constants);
+    writeTimestamp(cmd, r, slot, Stamp::Shadowed);
 }
 
 DrawStats drawStats(const Renderer& r, const FrameSlot& frame) {

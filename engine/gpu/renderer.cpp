@@ -515,7 +515,7 @@ Renderer createRenderer(const Context& ctx, const RendererOptions& options, Geom
     if (families[ctx.queueFamily].timestampValidBits > 0) {
         VkQueryPoolCreateInfo q = {VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
         q.queryType = VK_QUERY_TYPE_TIMESTAMP;
-        q.queryCount = 2 * options.framesInFlight;
+        q.queryCount = uint32_t(Stamp::Count) * options.framesInFlight;
         VK_CHECK(vkCreateQueryPool(ctx.device, &q, nullptr, &r.timestamps));
     }
 
@@ -731,14 +731,14 @@ void setFullViewport(VkCommandBuffer cmd, VkExtent2D extent) {
     vkCmdSetScissor(cmd, 0, 1, &scissor);
 }
 
-void writeTimestamp(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, bool end) {
+void writeTimestamp(VkCommandBuffer cmd, const Renderer& r, const FrameSlot& slot, Stamp stamp) {
     if (!r.timestamps) return;
-    const uint32_t first = 2 * uint32_t(&slot - r.slots.data());
-    if (!end) {
-        vkCmdResetQueryPool(cmd, r.timestamps, first, 2);
+    const uint32_t first = uint32_t(Stamp::Count) * uint32_t(&slot - r.slots.data());
+    if (stamp == Stamp::Start) {
+        vkCmdResetQueryPool(cmd, r.timestamps, first, uint32_t(Stamp::Count));
         vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, r.timestamps, first);
-    } else {
-        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, r.timestamps, first + 1);
+    } else {  // once all the work recorded before it has finished
+        vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, r.timestamps, first + uint32_t(stamp));
     }
 }
 
@@ -748,8 +748,9 @@ VkCommandBuffer beginFrameCommands(Renderer& r, FrameSlot& slot) {
     VkCommandBufferBeginInfo begin = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-    writeTimestamp(cmd, r, slot, false);
+    writeTimestamp(cmd, r, slot, Stamp::Start);
     recordSimPass(cmd, r.sim, uint32_t(&slot - r.slots.data()));
+    writeTimestamp(cmd, r, slot, Stamp::Simmed);
     return cmd;
 }
 
@@ -798,7 +799,7 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skin
         dep.pMemoryBarriers = &hostBarrier;
         vkCmdPipelineBarrier2(cmd, &dep);
     }
-    writeTimestamp(cmd, r, slot, true);
+    writeTimestamp(cmd, r, slot, Stamp::End);
     VK_CHECK(vkEndCommandBuffer(cmd));
 
     VkCommandBufferSubmitInfo cmdInfo = {VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
@@ -811,14 +812,18 @@ void submitFrame(const Context& ctx, Renderer& r, FrameSlot& slot, Skinning skin
     slot.submitted = true;
 }
 
-double gpuMilliseconds(const Context& ctx, const Renderer& r, uint32_t index) {
-    if (!r.timestamps || !r.slots[index % r.slots.size()].submitted) return -1.0;
-    uint64_t ticks[2] = {};
-    const uint32_t first = 2 * (index % uint32_t(r.slots.size()));
-    if (vkGetQueryPoolResults(ctx.device, r.timestamps, first, 2, sizeof(ticks), ticks,
-                              sizeof(uint64_t), VK_QUERY_RESULT_64_BIT) != VK_SUCCESS)
-        return -1.0;
-    return double(ticks[1] - ticks[0]) * ctx.properties.limits.timestampPeriod * 1e-6;
+GpuTimes gpuTimes(const Context& ctx, const Renderer& r, uint32_t index) {
+    if (!r.timestamps || !r.slots[index % r.slots.size()].submitted) return {};
+    constexpr uint32_t kCount = uint32_t(Stamp::Count);
+    uint64_t ticks[kCount] = {};
+    if (vkGetQueryPoolResults(ctx.device, r.timestamps, kCount * (index % uint32_t(r.slots.size())), kCount,
+                              sizeof(ticks), ticks, sizeof(uint64_t), VK_QUERY_RESULT_64_BIT) != VK_SUCCESS)
+        return {};
+    auto ms = [&](Stamp from, Stamp to) {
+        return double(ticks[uint32_t(to)] - ticks[uint32_t(from)]) * ctx.properties.limits.timestampPeriod * 1e-6;
+    };
+    return {ms(Stamp::Start, Stamp::End),        ms(Stamp::Start, Stamp::Simmed),  ms(Stamp::Simmed, Stamp::Culled),
+            ms(Stamp::Culled, Stamp::Shadowed),  ms(Stamp::Shadowed, Stamp::End)};
 }
 
 PushConstants makePushConstants(const glm::mat4& viewProj, const Lighting& l) {

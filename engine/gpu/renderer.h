@@ -245,20 +245,42 @@ void beginSlotRendering(VkCommandBuffer cmd, const Renderer& renderer, const Fra
 // The dynamic viewport and scissor over the whole of `extent`.
 void setFullViewport(VkCommandBuffer cmd, VkExtent2D extent);
 
-// GPU milliseconds of the slot's last finished frame (timestamp queries); negative when the
-// device has no timestamps or the slot was never submitted.
-double gpuMilliseconds(const Context& ctx, const Renderer& renderer, uint32_t index);
+// The timestamps a frame writes, in the order its passes run: each pass's device time is the
+// interval from the stamp before it to its own. Every frame writes every stamp (offscreen and
+// swapchain alike), so a slot's results are all available once its fence has signalled. None
+// lies inside a rendering instance: lavapipe bins a rendering's draws and rasterises them at
+// its end, so a stamp between two draws times their binning, not their pixels.
+enum class Stamp : uint32_t {
+    Start,     // beginFrameCommands
+    Simmed,    // after the compute pass (--sim gpu), if any
+    Culled,    // after cull.comp or the CPU's choice, before the shadow pass (prepareDraws)
+    Shadowed,  // after the shadow pass, if any
+    End,       // after the view (plants, ground, sky, arrows), the overlay and any copy
+    Count
+};
+
+// Device milliseconds of the slot's last finished frame (timestamp queries): the whole frame
+// and each pass between two stamps; all negative when the device has no timestamps or the slot
+// was never submitted.
+struct GpuTimes {
+    double total = -1, sim = -1, cull = -1, shadow = -1, view = -1;
+};
+GpuTimes gpuTimes(const Context& ctx, const Renderer& renderer, uint32_t index);
+inline double gpuMilliseconds(const Context& ctx, const Renderer& renderer, uint32_t index) {
+    return gpuTimes(ctx, renderer, index).total;
+}
 // Resets and begins the slot's command buffer (one-time submit), writes the frame's first
 // timestamp and records the compute pass's dispatch when one was prepared for the slot (its
 // matrices then reach the draws through recordSimPass's barrier); returns the command buffer.
-// The frame ends with writeTimestamp(..., true).
+// The frame ends with writeTimestamp(..., Stamp::End).
 VkCommandBuffer beginFrameCommands(Renderer& renderer, FrameSlot& slot);
 
 // Creates the compute pass for the stage's running motion model, writing into the slots'
 // segment buffers (engine/gpu/sim_pass.h); destroyRenderer destroys it.
 void attachSimPass(const Context& ctx, Renderer& renderer, const Stage& stage,
                    uint32_t maxSteps = kDefaultSimMaxSteps);
-void writeTimestamp(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot, bool end);
+// Writes `stamp` of the slot's frame (Stamp::Start first resets the slot's queries).
+void writeTimestamp(VkCommandBuffer cmd, const Renderer& renderer, const FrameSlot& slot, Stamp stamp);
 
 // The one sun and the sky/ground ambient of every frond image.
 struct Lighting {

@@ -109,7 +109,7 @@ void recordSwapchainFrame(Renderer& r, FrameSlot& slot, const Swapchain& swapcha
     if (overlay) ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd);
     vkCmdEndRenderPass(cmd);
     if (copy) recordSwapchainCopy(cmd, swapchain, image, *copy);
-    writeTimestamp(cmd, r, slot, true);
+    writeTimestamp(cmd, r, slot, Stamp::End);
     VK_CHECK(vkEndCommandBuffer(cmd));
 }
 

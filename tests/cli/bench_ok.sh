@@ -100,15 +100,30 @@ assert off["gpu"]["triangles_drawn"] == off["cpu"]["triangles_drawn"] == off["st
 print("ok: --lod and --cull reach every path")
 PY
 # --shadows reaches the JSON: asked for on, every path reports the shadow map drawn (the default
-# scene above, without a ground, reports none).
-FROND_VALIDATION=1 "$frond" bench --plants 1 --frames 2 --warmup 0 --size 64x48 --repeats 1 --samples 1 \
+# scene above, without a ground, reports none). The device time by pass: one timed frame, so each
+# pass's figure is that frame's and they add up to its gpu_ms; the shadow pass is timed where it
+# runs, and without a shadow map (one.json above) the same interval holds only two timestamps.
+FROND_VALIDATION=1 "$frond" bench --plants 1 --frames 1 --warmup 1 --size 64x48 --repeats 1 --samples 1 \
   --shadows on --json "$work/shadows.json" >/dev/null
-python3 - "$work/shadows.json" <<'PY'
+python3 - "$work/shadows.json" "$work/one.json" <<'PY'
 import json, sys
-run = json.load(open(sys.argv[1]))["runs"][0]
+doc = json.load(open(sys.argv[1]))
+run = doc["runs"][0]
+passes = ("gpu_sim_ms", "cull_ms", "shadow_ms", "view_ms")
+if "llvmpipe" in doc["device"]:  # lavapipe has timestamps: a missing stamp leaves them all null
+    assert run["gpu"]["gpu_ms"] is not None, run["gpu"]
 for path in ("gpu", "cpu", "static"):
-    assert run[path]["shadows"] is True, (path, run[path]["shadows"])
-print("ok: --shadows on is reported on every path")
+    p = run[path]
+    assert p["shadows"] is True, (path, p["shadows"])
+    if p["gpu_ms"] is None:  # a device without timestamps: no pass is timed either
+        assert all(p[k] is None for k in passes), (path, p)
+        continue
+    assert all(p[k] >= 0 for k in passes), (path, p)
+    total = sum(p[k] for k in passes)
+    assert abs(total - p["gpu_ms"]) <= 1e-3 * p["gpu_ms"] + 1e-6, (path, total, p["gpu_ms"])
+    unshadowed = json.load(open(sys.argv[2]))["runs"][0]["gpu"]
+    assert unshadowed["shadows"] is False and unshadowed["shadow_ms"] < p["shadow_ms"], (unshadowed, p)
+print("ok: --shadows on is reported on every path; the passes' device times add up to gpu_ms")
 PY
 # --impostors on: with a threshold no plant's cards exceed, every plant is drawn as its impostor,
 # 16 triangles each (engine/gpu/impostor.h); without, as its mesh, many more.

@@ -45,7 +45,8 @@ nlohmann::json pathJson(const app::PathSpread& p) {
     const std::pair<const char*, const app::Spread*> figures[] = {
         {"fps", &p.fps}, {"frame_ms", &p.frameMs}, {"sim_ms", &p.simMs}, {"skin_ms", &p.skinMs},
         {"app_cpu_ms", &p.appCpuMs}, {"gpu_ms", &p.gpuMs}, {"sim_ns_per_segment_step", &p.simNsPerSegmentStep},
-        {"steps_per_frame", &p.stepsPerFrame}};
+        {"steps_per_frame", &p.stepsPerFrame}, {"gpu_sim_ms", &p.gpuSimMs}, {"cull_ms", &p.cullMs},
+        {"shadow_ms", &p.shadowMs}, {"view_ms", &p.viewMs}};
     nlohmann::json j = {{"samples", p.samples}, {"lod", lodName(p.lod)}, {"cull", p.cull}, {"shadows", p.shadows},
                         {"impostors", p.impostors}, {"impostors_drawn", p.impostorsDrawn}, {"plants_drawn", p.plantsDrawn},
                         {"triangles_drawn", p.trianglesDrawn}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
@@ -71,10 +72,8 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
                           {"device_type", gpu::deviceTypeName(ctx.properties.deviceType)},
                           {"size", {scene.render.width, scene.render.height}},
                           {"commit", kCommit},
-                          {"frames", a.frames}, {"warmup", a.warmup},
-                          {"repeats", a.repeats}, {"cpu_threads", threads},
-                          {"sim", simPathName(scene.sim)},
-                          {"simd_target", batchTargetName()},
+                          {"frames", a.frames}, {"warmup", a.warmup}, {"repeats", a.repeats}, {"cpu_threads", threads},
+                          {"sim", simPathName(scene.sim)}, {"simd_target", batchTargetName()},
                           {"runs", nlohmann::json::array()}};
     for (const RunResult& r : runs) {
         nlohmann::json j = {{"plants", r.plants}, {"vertices", r.vertices}, {"segments", r.segments}};
@@ -191,8 +190,9 @@ Command addBenchCommand(CLI::App& root) {
                     "warm-up, reduced to min, median and max")
         ->capture_default_str()->check(CLI::Range(1, 100))->option_text("N");
     app->add_option("--json", args->json, "Also write the figures as JSON: per run and path the medians over the repeats (fps, "
-                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame), samples, lod, cull, "
-                    "shadows, impostors, impostors_drawn, plants_drawn, triangles_drawn (last frame), repeats, and spread: each figure's [min, median, max]")
+                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame; gpu_ms by pass: gpu_sim_ms, "
+                    "cull_ms, shadow_ms, view_ms), samples, lod, cull, shadows, impostors, impostors_drawn, plants_drawn, "
+                    "triangles_drawn (last frame), repeats, and spread: each figure's [min, median, max]")
         ->option_text("FILE");
     return {app, [args] { return runBench(*args); }};
 }
