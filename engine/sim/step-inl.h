@@ -290,11 +290,16 @@ HWY_INLINE void restoreAxis(D d, Axis<D>& a, Vec<D> target, const AxisK<D>& k, M
     const Mask<D> goesOn = hn::And(hn::Lt(move, remaining),
                                    hn::And(hn::Eq(span, k.dt), hn::Lt(Add(a.timer, k.dt), k.restoreTime)));
     const Mask<D> arrives = hn::Ge(move, remaining);
-    const Vec<D> q = Div(remaining, d0);
-    const Vec<D> tcArrive = hn::Min(
-        Div(Mul(two, q), Add(speed, hn::Sqrt(Add(Mul(speed, speed), Mul(Mul(two, k.growth), q))))), span);
     // reached: tc = 0, the base stays; arriving: tc at the crossing, the base at the target.
-    const Vec<D> tc = IfThenElse(reached, zero, IfThenElse(arrives, tcArrive, span));
+    // The crossing's root (two divisions and a square root) only when a restoring lane arrives
+    // in this step, once in its restoration; tc is read for no other lane.
+    Vec<D> tc = IfThenElse(reached, zero, span);
+    if (!hn::AllFalse(d, hn::And(hn::AndNot(reached, arrives), restoring))) {
+        const Vec<D> q = Div(remaining, d0);
+        const Vec<D> tcArrive = hn::Min(
+            Div(Mul(two, q), Add(speed, hn::Sqrt(Add(Mul(speed, speed), Mul(Mul(two, k.growth), q))))), span);
+        tc = IfThenElse(reached, zero, IfThenElse(arrives, tcArrive, span));
+    }
     const Vec<D> moved = Add(a.base, Mul(sign, move));
     const Vec<D> base = IfThenElse(reached, a.base, IfThenElse(arrives, target, moved));
     const Mask<D> switches = hn::AndNot(goesOn, restoring);  // restoring lanes that leave restoration
@@ -367,7 +372,10 @@ HWY_INLINE Vec<D> updateAxis(D d, Axis<D>& a, Vec<D> target, Vec<D> rest, const 
 // pass as the only chain of dependent work. With forces (kForced) a segment blows with the wind
 // plus its own external force, detects a drop of that force as the plant does of the wind,
 // takes a collider's release as a drop too, and a segment riding a push takes gravity at rest.
-template <bool kForced, class D, class Store>
+//
+// kLeaf is st.isLeaf(s), as a template argument so that the axis loops unroll and the leaf's
+// roll and flutter are settled at compile time (stepSegments dispatches on it).
+template <bool kForced, bool kLeaf, class D, class Store>
 HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alpha, float dt, size_t s,
                             const Vec<D> windIn[3], const Vec<D> wave[4], Mask<D> dropped) {
     using namespace sim_layout;
@@ -375,7 +383,7 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
     const Quat<D> relative = broadcast(d, relativeFrame);
     const Mat3<D> r = toMatrix(d, mul(st.previousFrame(d, st.parent(s)), relative));
     const glm::vec3 invRigidity = st.inverseRigidity(s);
-    const bool leaf = st.isLeaf(s);
+    constexpr bool leaf = kLeaf;
     // The plant's wind times the leaf load the segment carries (1 on leaves and bare stems:
     // exact), before any force of the segment's own is added.
     const Vec<D> gain = hn::Set(d, st.windGain(s));
@@ -399,7 +407,7 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
         }
     }
     Vec<D> target[3];
-    if (leaf && law.flutter != 0.0f) {
+    if (kLeaf && law.flutter != 0.0f) {
         Vec<D> windSize;
         computeTargets(d, r, wind, gravity, law.segmentFraction, invRigidity, leaf, target, &windSize);
         addFlutter(d, wave, st.flutterPhase(s), hn::Mul(hn::Set(d, law.flutter), windSize), target);
@@ -407,32 +415,29 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
         computeTargets(d, r, wind, gravity, law.segmentFraction, invRigidity, leaf, target);
     }
 
-    const int kind = leaf ? 1 : 0;
-    const int axes = leaf ? 3 : 2;  // stems do not roll
+    constexpr int kind = kLeaf ? 1 : 0;
+    constexpr int axes = kLeaf ? 3 : 2;  // stems do not roll
     Vec<D> shown[3] = {hn::Zero(d), hn::Zero(d), hn::Zero(d)};
-    // When every lane follows on every axis and none dropped (in a steady breeze, always), each
-    // axis only follows: updateAxis's selects would pick exactly this, so skipping the modes'
-    // bookkeeping changes no bit.
-    Vec<D> busy = hn::Max(st.load(d, s, kMode), st.load(d, s, kMode + 1));
-    if (leaf) busy = hn::Max(busy, st.load(d, s, kMode + 2));
-    if (hn::AllFalse(d, dropped) && hn::AllFalse(d, hn::Gt(busy, hn::Zero(d)))) {
-        const Vec<D> follow = hn::Set(d, alpha);
-        for (int i = 0; i < axes; ++i) {
-            const size_t o = size_t(i);
+    // An axis on which every lane follows, when none dropped (in a steady breeze, every axis),
+    // only follows: updateAxis's selects would pick exactly this, so skipping the modes'
+    // bookkeeping changes no bit. Taken per axis: a plant that oscillates after a drop does so
+    // on some of its axes, and the others stay on this path.
+    const bool anyDropped = !hn::AllFalse(d, dropped);
+    const Vec<D> follow = hn::Set(d, alpha);
+    for (int i = 0; i < axes; ++i) {
+        const size_t o = size_t(i);
+        const Vec<D> mode = st.load(d, s, kMode + o);
+        if (!anyDropped && hn::AllFalse(d, hn::Gt(mode, hn::Zero(d)))) {
             const Vec<D> base = st.load(d, s, kDeflection + o);
             shown[i] = hn::Add(base, hn::Mul(hn::Sub(target[i], base), follow));
             st.store(d, s, kDeflection + o, shown[i]);
-        }
-    } else {
-        const glm::vec3 rest = st.rest(s);
-        for (int i = 0; i < axes; ++i) {
-            const size_t o = size_t(i);
+        } else {
+            const glm::vec3 rest = st.rest(s);
             const AxisK<D> k{hn::Set(d, law.restorationThreshold), hn::Set(d, law.restorationStart),
                              hn::Set(d, law.growth[kind][i]),      hn::Set(d, law.restoreTime[kind][i]),
                              hn::Set(d, law.speed[kind][i]),       hn::Set(d, law.totalTime[kind][i]),
                              hn::Set(d, alpha),                    hn::Set(d, dt)};
-            Axis<D> axis{st.load(d, s, kMode + o), st.load(d, s, kDeflection + o), st.load(d, s, kTimer + o),
-                         st.load(d, s, kForce + o)};
+            Axis<D> axis{mode, st.load(d, s, kDeflection + o), st.load(d, s, kTimer + o), st.load(d, s, kForce + o)};
             shown[i] = updateAxis(d, axis, target[i], hn::Set(d, rest[i]), k, dropped);
             st.store(d, s, kMode + o, axis.mode);
             st.store(d, s, kDeflection + o, axis.base);

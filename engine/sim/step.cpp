@@ -139,7 +139,10 @@ struct LaneStore {
 template <bool kForced, class D, class Store>
 HWY_INLINE void stepSegments(D d, Store& st, size_t segments, const StepConstants& law, float alpha, float dt,
                              const Vec<D> wind[3], const Vec<D> wave[4], Mask<D> dropped) {
-    for (size_t s = 1; s < segments; ++s) stepSegment<kForced>(d, st, law, alpha, dt, s, wind, wave, dropped);
+    for (size_t s = 1; s < segments; ++s) {
+        if (st.isLeaf(s)) stepSegment<kForced, true>(d, st, law, alpha, dt, s, wind, wave, dropped);
+        else stepSegment<kForced, false>(d, st, law, alpha, dt, s, wind, wave, dropped);
+    }
 }
 
 // stepSim: pass 1 (stepSegment) from the frames of the previous step, then the forward pass,
