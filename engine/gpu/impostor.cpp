@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <mutex>
 #include <numbers>
 
 namespace frond::gpu {
@@ -13,6 +15,13 @@ constexpr uint32_t kTilePad = 2;  // transparent texels around each tile's pictu
                                   // at a tile's edge reads no neighbour
 constexpr uint32_t kAtlasColumns = 8;
 constexpr float kAlphaCutoff = 0.5f;
+// The alpha of a transparent texel. A mip's texel averages the texels below it, and a feature
+// smaller than it (a daisy's head, a stem, a blade's tip) covers a small share c of them: with
+// transparent texels at 0 it passes the cut only where c >= 0.5, so far cards lost every small
+// bright thing on them. With a floor f it passes where c + (1 - c) f >= 0.5, c >= (0.5 - f) /
+// (1 - f): 85 (f = 1/3) keeps what covers a quarter of a texel, and moves an outline at the
+// full-size picture out by a quarter texel (where the bilinear filter crosses 0.5).
+constexpr uint8_t kAlphaFloor = 85;
 
 // The rectangle the cards span in model space: `reach` either side of the anchor's vertical,
 // from `bottom` to `top`.
@@ -42,6 +51,9 @@ glm::vec3 sideDirection(uint32_t k) {
 
 // The screen's right for a camera at `d` looking back at the anchor, up +Y.
 glm::vec3 sideRight(glm::vec3 d) { return glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), d); }
+
+// The card normal of the face toward side direction `d`.
+glm::vec3 cardNormal(glm::vec3 d) { return glm::normalize(d + glm::vec3(0.0f, kImpostorNormalLift, 0.0f)); }
 
 // The stem segment whose rest origin lies nearest below `height` (the anchor below them all).
 uint32_t stemTag(const MeshData& mesh, float height) {
@@ -94,7 +106,7 @@ SegmentMatrix tileMatrix(const Atlas& atlas, uint32_t t, const Card& c, uint32_t
 // columns by 3 rows of vertices, wound counter-clockwise seen from side k.
 void addFace(ImpostorMesh& out, const MeshData& mesh, const Atlas& atlas, uint32_t t, const Card& c, uint32_t k) {
     const glm::vec3 d = sideDirection(k), right = sideRight(d);
-    const glm::vec3 normal = glm::normalize(d + glm::vec3(0.0f, kImpostorNormalLift, 0.0f));
+    const glm::vec3 normal = cardNormal(d);
     const glm::vec2 o = atlas.origin(t);
     const float inner = atlas.inner();
     const uint32_t first = uint32_t(out.positions.size());
@@ -117,8 +129,78 @@ void addFace(ImpostorMesh& out, const MeshData& mesh, const Atlas& atlas, uint32
     }
 }
 
+// plant.frag's light on a lit surface facing `n` in full sun, the base colour's multiplier
+// (its twin: a change to the one is a change to the other). `shadows`: the renderer's sky
+// ambient and translucency with the shadow map, else the plain hemisphere's.
+glm::vec3 lightOn(glm::vec3 n, const Lighting& l, bool shadows) {
+    const glm::vec3 sun = glm::normalize(l.sunDirection);
+    const float direct = std::max(glm::dot(n, sun), 0.0f), behind = std::max(-glm::dot(n, sun), 0.0f);
+    const float hemi = 0.5f + 0.5f * n.y;
+    if (!shadows)
+        return glm::mix(l.skyAmbient * l.groundAmbient, l.skyAmbient, hemi) + l.sunColor * (direct + 0.25f * behind);
+    const glm::vec3 horizon(0.50f, 0.62f, 0.78f), zenith(0.10f, 0.24f, 0.56f);  // shaders/sky.glsl
+    const glm::vec3 sky = 0.7f * glm::mix(horizon, zenith, 0.5f * std::clamp(n.y, 0.0f, 1.0f));
+    return glm::mix(l.skyAmbient * l.groundAmbient, sky, hemi) + l.sunColor * (direct + 0.4f * behind);
+}
+
+// What tile k's colours are multiplied by so that the card, lit by its one normal, shows the
+// mean light the mesh's surfaces take seen from side k: the light on each triangle as
+// plant.frag gives it (a double-sided leaf's normal turned toward the viewer; single-sided
+// faces turned away culled; unlit ones lit by their gradient alone) weighted by the area it
+// shows that side, over the light on the card's normal. Without it the card, whose normal faces
+// the viewer and the sky, is brighter than the leaves it stands for, which face every way
+// (issue 20 part 5: 3 to 10 percent on scenes/meadow.json's species). The default sun, the one
+// every caller lights with; no self-shadowing (the shadow map darkens mesh and card alike).
+glm::vec3 lightRatio(const MeshData& mesh, const std::vector<MaterialData>& materials, glm::vec3 d, glm::vec3 card,
+                     bool shadows) {
+    const Lighting l;
+    glm::dvec3 sum(0.0);
+    double area = 0.0;
+    auto add = [&](uint32_t first, uint32_t count, uint32_t material) {
+        const MaterialData m = material < materials.size() ? materials[material] : MaterialData{};
+        for (uint32_t i = first; i + 2 < first + count && i + 2 < mesh.indices.size(); i += 3) {
+            const uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
+            const glm::vec3 cross = glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
+            const float facing = glm::dot(cross, d);  // twice the area it shows side k, signed
+            if (facing == 0.0f || (facing < 0.0f && !m.doubleSided)) continue;
+            glm::vec3 n = mesh.normals[a] + mesh.normals[b] + mesh.normals[c];
+            if (glm::dot(n, n) == 0.0f) continue;
+            n = glm::normalize(n) * (facing < 0.0f ? -1.0f : 1.0f);
+            const glm::vec3 lit = m.unlit ? glm::vec3(glm::mix(0.8f, 1.0f, 0.5f + 0.5f * n.y)) : lightOn(n, l, shadows);
+            sum += glm::dvec3(lit) * double(std::abs(facing));
+            area += std::abs(facing);
+        }
+    };
+    if (mesh.sections.empty()) add(0, uint32_t(mesh.indices.size()), 0);
+    for (const MeshSection& s : mesh.sections) add(s.firstIndex, s.indexCount, s.material);
+    if (area == 0.0) return glm::vec3(1.0f);
+    return glm::vec3(sum / area) / lightOn(card, l, shadows);
+}
+
+// Tile t's opaque texels times `ratio` (linear light), and from the bake's encoding (plant.frag's
+// power of 1 / 2.2) to the atlas's sRGB, which the sampler decodes with the sRGB curve: left as
+// baked, a dark green's red and blue (encoded 0.2, 0.0290 linear) would come back as 0.0331.
+void scaleTile(std::vector<uint8_t>& rgba, const Atlas& atlas, size_t t, glm::vec3 ratio) {
+    const uint32_t w = atlas.width();
+    const uint32_t x0 = uint32_t(t % atlas.columns) * atlas.tile, y0 = uint32_t(t / atlas.columns) * atlas.tile;
+    auto srgb = [](float linear) {
+        const float c = std::clamp(linear, 0.0f, 1.0f);
+        return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    };
+    uint8_t table[3][256];
+    for (int i = 0; i < 3; ++i)
+        for (int v = 0; v < 256; ++v)
+            table[i][v] = uint8_t(std::lround(255.0f * srgb(std::pow(float(v) / 255.0f, 2.2f) * ratio[i])));
+    for (uint32_t y = y0; y < y0 + atlas.tile; ++y)
+        for (uint32_t x = x0; x < x0 + atlas.tile; ++x) {
+            uint8_t* p = &rgba[(size_t(y) * w + x) * 4];
+            if (p[3] == 0) continue;
+            for (int i = 0; i < 3; ++i) p[i] = table[i][p[i]];
+        }
+}
+
 // Transparent texels take their tile's mean opaque colour, so that filtering and mipmaps blend
-// a leaf's edge toward its own colour rather than toward black.
+// a leaf's edge toward its own colour rather than toward black, and kAlphaFloor's alpha.
 void fillBackground(std::vector<uint8_t>& rgba, const Atlas& atlas, size_t tiles) {
     const uint32_t w = atlas.width();
     for (size_t t = 0; t < tiles; ++t) {
@@ -136,10 +218,61 @@ void fillBackground(std::vector<uint8_t>& rgba, const Atlas& atlas, size_t tiles
         for (uint32_t y = y0; y < y0 + atlas.tile; ++y)
             for (uint32_t x = x0; x < x0 + atlas.tile; ++x) {
                 uint8_t* p = &rgba[(size_t(y) * w + x) * 4];
-                if (p[3] == 0)
-                    for (int i = 0; i < 3; ++i) p[i] = uint8_t(sum[i] / double(n) + 0.5);
+                if (p[3] != 0) continue;
+                for (int i = 0; i < 3; ++i) p[i] = uint8_t(sum[i] / double(n) + 0.5);
+                p[3] = kAlphaFloor;
             }
     }
+}
+
+// What a bake yields from what it reads: every mesh's vertices, indices, sections and stem,
+// the materials and textures, the atlas's layout and whether the renderer has shadows (which
+// light lightRatio matches). FNV-1a over their bytes.
+struct Hash {
+    uint64_t h = 14695981039346656037ull;
+    void bytes(const void* data, size_t n) {
+        const auto* b = static_cast<const uint8_t*>(data);
+        for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    }
+    template <class T>
+    void span(std::span<const T> v) {
+        const uint64_t n = v.size();
+        bytes(&n, sizeof n);
+        bytes(v.data(), v.size_bytes());
+    }
+    template <class T>
+    void value(const T& v) { bytes(&v, sizeof v); }
+};
+
+uint64_t bakeKey(const Geometry& g, const Atlas& atlas, bool shadows) {
+    Hash h;
+    h.value(atlas.tile), h.value(atlas.columns), h.value(shadows), h.value(g.meshes.size());
+    for (const MeshData& m : g.meshes) {
+        h.span(m.positions), h.span(m.normals), h.span(m.tags), h.span(m.colors), h.span(m.indices), h.span(m.uvs);
+        for (const MeshSection& x : m.sections) h.value(x.firstIndex), h.value(x.indexCount), h.value(x.material);
+        for (const StemJoint& j : m.stem) h.value(j.segment), h.value(j.height);
+    }
+    for (const MaterialData& m : g.materials) h.value(m.texture), h.value(m.alphaCutoff), h.value(m.doubleSided), h.value(m.unlit);
+    for (const TextureData& t : g.textures) h.value(t.width), h.value(t.height), h.span(t.rgba);
+    return h.h;
+}
+
+// The last bake, kept for the next renderer of the same geometry and options: the viewer makes
+// a new renderer for the same stage when the shadows are turned (U), and its 20 meshes' bake
+// took 0.9 s on lavapipe. One entry, a few MB (the meadow's atlas is 5 MB); process-wide, so a
+// mutex, as renderers may be made on several threads.
+struct BakeCache {
+    std::mutex mutex;
+    uint64_t key = 0;
+    bool held = false;
+    std::vector<uint8_t> atlas;
+    std::vector<ImpostorMesh> impostors;
+    uint64_t bakes = 0;
+};
+
+BakeCache& bakeCache() {
+    static BakeCache cache;
+    return cache;
 }
 
 }  // namespace
@@ -154,11 +287,12 @@ uint32_t impostorFade(float error, float pixelsPerMetre, float threshold) {
     return uint32_t(std::floor(f * float(FROND_FADE_STEPS) + 0.5f));
 }
 
-Status bakeImpostors(const Context& ctx, Renderer& r) {
-    const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// The bake itself: fills g.impostorAtlas and g.impostors.
+Status bakeAtlas(const Context& ctx, Renderer& r, const Atlas& atlas) {
     Geometry& g = r.geometry;
     const size_t meshes = g.meshes.size(), tiles = meshes * kImpostorSides;
-    const Atlas atlas = layOutAtlas(ctx, tiles);
 
     // The throwaway renderer: every mesh once per side, with its own run of matrices.
     Geometry bake;
@@ -204,7 +338,54 @@ Status bakeImpostors(const Context& ctx, Renderer& r) {
     const std::span<const uint8_t> pixels = readbackPixels(slot);
     g.impostorAtlas.assign(pixels.begin(), pixels.end());
     destroyRenderer(ctx, baker);
+    for (uint32_t m = 0; m < meshes; ++m)
+        for (uint32_t k = 0; k < kImpostorSides; ++k)
+            scaleTile(g.impostorAtlas, atlas, m * kImpostorSides + k,
+                      lightRatio(g.meshes[m], g.materials, sideDirection(k), cardNormal(sideDirection(k)), r.shadows));
     fillBackground(g.impostorAtlas, atlas, tiles);
+
+    const float flatten = std::sin(std::numbers::pi_v<float> / float(kImpostorSides));
+    g.impostors.assign(meshes, {});
+    for (uint32_t m = 0; m < meshes; ++m) {
+        ImpostorMesh& out = g.impostors[m];
+        for (uint32_t k = 0; k < kImpostorSides; ++k) addFace(out, g.meshes[m], atlas, m * kImpostorSides + k, cards[m], k);
+        out.error = cards[m].reach * flatten;
+    }
+    return {};
+}
+
+}  // namespace
+
+uint64_t impostorBakes() {
+    BakeCache& cache = bakeCache();
+    const std::lock_guard<std::mutex> lock(cache.mutex);
+    return cache.bakes;
+}
+
+Status bakeImpostors(const Context& ctx, Renderer& r) {
+    const auto start = std::chrono::steady_clock::now();
+    Geometry& g = r.geometry;
+    const Atlas atlas = layOutAtlas(ctx, g.meshes.size() * kImpostorSides);
+    const uint64_t key = bakeKey(g, atlas, r.shadows);
+    BakeCache& cache = bakeCache();
+    bool kept = false;
+    {
+        const std::lock_guard<std::mutex> lock(cache.mutex);
+        if (cache.held && cache.key == key) {
+            g.impostorAtlas = cache.atlas;
+            g.impostors = cache.impostors;
+            kept = true;
+        }
+    }
+    if (!kept) {
+        if (Status baked = bakeAtlas(ctx, r, atlas); !baked) return baked;
+        const std::lock_guard<std::mutex> lock(cache.mutex);
+        cache.key = key;
+        cache.held = true;
+        cache.atlas = g.impostorAtlas;
+        cache.impostors = g.impostors;
+        ++cache.bakes;
+    }
 
     if (g.materials.empty()) g.materials.push_back({});  // the meshes' default stays material 0
     MaterialData card;
@@ -214,14 +395,6 @@ Status bakeImpostors(const Context& ctx, Renderer& r) {
     g.textures.push_back({atlas.width(), atlas.height(), g.impostorAtlas});
     g.impostorMaterial = uint32_t(g.materials.size());
     g.materials.push_back(card);
-
-    const float flatten = std::sin(std::numbers::pi_v<float> / float(kImpostorSides));
-    g.impostors.assign(meshes, {});
-    for (uint32_t m = 0; m < meshes; ++m) {
-        ImpostorMesh& out = g.impostors[m];
-        for (uint32_t k = 0; k < kImpostorSides; ++k) addFace(out, g.meshes[m], atlas, m * kImpostorSides + k, cards[m], k);
-        out.error = cards[m].reach * flatten;
-    }
     r.impostorBakeMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return {};
 }

@@ -6,7 +6,12 @@
 // atlas (sRGB colour, alpha the coverage), all tiles in one frame of a throwaway renderer: each
 // tile's instance of the mesh gets segment matrices that carry its rest vertices straight into
 // the tile's rectangle of clip space. The frame is lit so that it keeps the base colour alone
-// (no sun, white ambient, no fog), and the impostor is lit when drawn, as a mesh is.
+// (no sun, white ambient, no fog), and the impostor is lit when drawn, as a mesh is. But a card
+// lit by its one normal, toward the viewer and the sky, is not its leaves, which face every way:
+// each tile's colours are then scaled by the mean light plant.frag gives the mesh's surfaces
+// seen from that side over the light on the card's normal (impostor.cpp's lightRatio, for the
+// default sun), so that the card is as bright as its mesh. Transparent texels carry a floor of
+// alpha under the cut (kAlphaFloor), so that a mip keeps a feature smaller than its texels.
 //
 // The impostor is two crossed vertical planes through the anchor, each with two single-sided
 // faces, one per side it was baked from: 4 faces of 2 stacked quads each, 16 triangles in all,
@@ -48,8 +53,13 @@ bool impostorsWanted(const DrawOptions& draw, const Geometry& geometry);
 
 // Fills renderer.geometry's impostors, atlas and impostorMaterial (adding the atlas to its
 // textures and a material), and impostorBakeMs. Before createMaterials reads them. An error
-// (the throwaway renderer refused its matrices) leaves the geometry without impostors.
+// (the throwaway renderer refused its matrices) leaves the geometry without impostors. The last
+// bake is kept, process-wide, and reused for a renderer whose meshes, materials, textures,
+// atlas layout and shadows are the same bytes (the viewer's new renderer for the same stage).
 Status bakeImpostors(const Context& ctx, Renderer& renderer);
+
+// How many bakes this process has drawn (not counting those reused).
+uint64_t impostorBakes();
 
 // The fade toward the impostor, 0 (the mesh alone) to FROND_FADE_STEPS (the impostor alone), of
 // an impostor of `error` model metres at `pixelsPerMetre` (model) under `threshold` pixels:

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -12,6 +13,7 @@
 #include "engine/camera/camera.h"
 #include "engine/camera/view_choice.h"
 #include "engine/gpu/impostor.h"
+#include "engine/scene/scene.h"
 #include "engine/stage/stage.h"
 #include "tests/gpu/gpu_test.h"
 
@@ -303,6 +305,114 @@ TEST_F(Impostors, CullingAndShadowsDropNothingThatShows) {
     EXPECT_EQ(stats[0].triangles, stats[1].triangles);
     EXPECT_LE(compareImages(culled[0], culled[1], 8).differingFraction, 1e-4);
     for (gpu::Renderer& r : renderers) gpu::destroyRenderer(ctx, r);
+}
+
+// The mean display luminance (Rec. 709 weights on the 8-bit values) of a mask's pixels.
+double meanLuma(const ImageRgba& image, const std::vector<bool>& m) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t i = 0; i < m.size(); ++i)
+        if (m[i]) {
+            const uint8_t* p = &image.pixels[4 * i];
+            sum += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+            ++n;
+        }
+    return n ? sum / double(n) : 0.0;
+}
+
+// A stage of one plant of species `s` of scenes/meadow.json, its first variant at scale 1 and
+// unturned (so that the baked sides are the azimuths 0, 90, 180 and 270 degrees), at rest.
+Stage meadowPlant(const Scene& meadow, size_t s) {
+    Scene scene = meadow;
+    scene.ground.present = false;
+    scene.field.density.clear();
+    scene.field.densityMap.reset();
+    scene.field.plants = 1;
+    scene.field.yawDegrees = 0.0f;
+    scene.field.species = {meadow.field.species[s]};
+    scene.field.species[0].variants = 1;
+    scene.field.species[0].scaleLo = scene.field.species[0].scaleHi = 1.0f;
+    Stage stage = createStage(scene);
+    updateMatrices(stage);
+    return stage;
+}
+
+Result<Scene> meadowScene() {
+    return loadScene((std::filesystem::path(__FILE__).parent_path() / "../../scenes/meadow.json").string());
+}
+
+// Each species of the meadow in its light (the sun and its shadow), as mesh and as cards at the
+// same place and distance: 150 pixels tall (the bake's own size) and 28 (a daisy's height where
+// the default --impostor-pixels 2 draws it as cards: its reach, 0.05 m, times sin 45 makes 2
+// pixels), from the four baked sides and from the four halfway between. Over the plant's
+// pixels the cards' mean brightness stays within kNear (kFar) of the mesh's. Before the
+// tiles were scaled by the mesh's light (impostor.cpp's lightRatio) the cards were up to 11.3
+// percent brighter near (wheat halfway; 9.1 grass, 7.2 daisy, 3.8 herb, 9.5 wheat, 0.2 the
+// plant at the baked sides); after, at most 8.7 (grass halfway): what is left is that estimate's,
+// which counts every triangle's light with neither occlusion nor the plant's own shadow. Far,
+// the daisies and the wheat drew nothing at all from halfway (a mip's texel of a head or an ear
+// under the alpha cut) before kAlphaFloor; now their cards draw at least half the mesh's pixels
+// (kCovered), and their brightness stays within kFar, wider than kNear because one sample hits
+// the mesh's thin stems only here and there while the cards draw them whole (the daisy's stem
+// dims its mean by 12 percent from the baked sides).
+TEST_F(Impostors, AsBrightAsTheirMeshes) {
+    const Result<Scene> meadow = meadowScene();
+    ASSERT_TRUE(meadow) << meadow.error();
+    const char* names[] = {"grass", "daisy", "herb", "wheat", "plant"};
+    ASSERT_EQ(meadow->field.species.size(), std::size(names));
+    constexpr double kNear = 0.10, kFar = 0.15, kCovered = 0.5;
+    for (size_t s = 0; s < std::size(names); ++s) {
+        Stage stage = meadowPlant(*meadow, s);
+        gpu::Renderer r = make(stage, {160, 160}, true, 1);
+        const float height = stage.bounds.max.y - stage.bounds.min.y, distance = 40.0f * height;
+        for (float tall : {150.0f, 28.0f}) {
+            const float fovY = 2.0f * std::atan(0.5f * height / distance * 160.0f / tall);
+            for (float offset : {0.0f, 0.25f * float(M_PI)}) {
+                double mesh = 0.0, card = 0.0, cover = 0.0;
+                constexpr int kYaws = 4;
+                for (int y = 0; y < kYaws; ++y) {
+                    const glm::mat4 vp = view(stage, 0.5f * float(M_PI) * float(y) + offset, distance, fovY);
+                    const ImageRgba meshImage = frame(r, stage, vp, kMeshAlone);
+                    const ImageRgba cardImage = frame(r, stage, vp, kImpostorAlone);
+                    const std::vector<bool> meshMask = mask(meshImage), cardMask = mask(cardImage);
+                    mesh += meanLuma(meshImage, meshMask) / kYaws;
+                    card += meanLuma(cardImage, cardMask) / kYaws;
+                    cover += double(count(cardMask)) / double(std::max<size_t>(count(meshMask), 1)) / kYaws;
+                }
+                const char* from = offset > 0.0f ? "halfway" : "baked";
+                std::printf("%-6s %3.0f px %-7s mesh luma %.1f, cards %.1f (%+.1f%%), cards' pixels %.2f of the mesh's\n",
+                            names[s], tall, from, mesh, card, 100.0 * (card / mesh - 1.0), cover);
+                const bool far = tall < 100.0f;
+                EXPECT_NEAR(card / mesh, 1.0, far ? kFar : kNear) << names[s] << " " << tall << " px " << from;
+                if (far) {
+                    EXPECT_GT(cover, kCovered) << names[s] << " " << from;
+                }
+            }
+        }
+        gpu::destroyRenderer(ctx, r);
+    }
+}
+
+// The viewer makes a new renderer of the same stage when the shadows are turned (U): the bake
+// is kept for the same geometry and options, and drawn again for other ones (the shadows change
+// the light the tiles are scaled to).
+TEST_F(Impostors, BakeKeptForTheSameGeometry) {
+    const Result<Scene> meadow = meadowScene();
+    ASSERT_TRUE(meadow) << meadow.error();
+    Stage stage = meadowPlant(*meadow, 1);
+    Stage other = meadowPlant(*meadow, 3);
+    const uint64_t before = gpu::impostorBakes();
+    gpu::Renderer first = make(stage, {64, 64}, true, 1);
+    gpu::Renderer again = make(stage, {64, 64}, true, 1);
+    EXPECT_EQ(gpu::impostorBakes(), before + 1) << "the second renderer should reuse the bake";
+    EXPECT_EQ(first.geometry.impostorAtlas, again.geometry.impostorAtlas);
+    std::printf("bake %.1f ms, kept %.2f ms\n", first.impostorBakeMs, again.impostorBakeMs);
+    gpu::Renderer unshadowed = make(stage, {64, 64}, true, 0);
+    EXPECT_EQ(gpu::impostorBakes(), before + 2) << "other shadows, another light: baked again";
+    EXPECT_NE(first.geometry.impostorAtlas, unshadowed.geometry.impostorAtlas);
+    gpu::Renderer wheat = make(other, {64, 64}, true, 1);
+    EXPECT_EQ(gpu::impostorBakes(), before + 3) << "another mesh: baked again";
+    for (gpu::Renderer* r : {&first, &again, &unshadowed, &wheat}) gpu::destroyRenderer(ctx, *r);
 }
 
 }  // namespace
