@@ -49,6 +49,8 @@
 #define FROND_FORCE_SPHERE 3u         // a collider: force.xyz its centre, force.w its radius
 #define FROND_FORCE_DROP 4u           // a drop falling this step: force.xy its model x-z, force.z the catch radius
 #define FROND_FORCE_PULSE 5u          // a drop's pulse at its age: force.x the share of the step it pushes
+#define FROND_FIRST_PART 1u          // a force record acts in the step's first part (its whole, unsplit)
+#define FROND_SECOND_PART 2u         // and in its second part, after the split
 // engine/sim/forces.h's contact constants (static_assert in sim_pass.cpp).
 #define FROND_CONTACT_YIELD 1.0f      // kContactYield
 #define FROND_SWEEP_SPACING 0.5f      // kSweepSpacing
@@ -196,6 +198,16 @@ struct SimStep {
     vec4 flutterWave;       // engine/sim flutterWave at the step's start, this plant's clock
     vec4 fieldScroll;       // the wind field's scrolls at the step's start (wind_field.h
                             // windFieldAt; engine/stage windFieldScroll); zw unused
+    // A step holding an event (a cut, a push's start or end) is taken in two parts, split at it
+    // (engine/sim/forces.h stepInParts): the plant's segments step firstDt, then secondDt.
+    vec4 secondFlutterWave; // flutterWave at the split, this plant's clock
+    float split;            // the share of the step before the split; 0: not split
+    uint cutAfterSplit;     // 1: the wind is cut from the split on (the second part blows with 0)
+    float firstDt;          // s: split * dt, as the CPU steps it (dt when not split)
+    float secondDt;         // s: dt - firstDt; 0 when not split
+    float firstAlpha;       // followFactor of firstDt and of secondDt, as stepSim computes them
+    float secondAlpha;
+    uint splitPad0, splitPad1;
 };
 
 // forces.h ForceRecord as the shader reads it (static_assert in sim_pass.cpp).
@@ -204,7 +216,8 @@ struct SimForceRecord {
     uint segment;
     uint kind;              // FROND_FORCE_*
     float contactMargin;    // FROND_FORCE_SPHERE: the contact margin, model m
-    uint unused;
+    uint parts;             // CHAIN, LEAF_CHAIN, RIDERS: the parts of the step it acts in
+                            // (FROND_FIRST_PART, FROND_SECOND_PART: forces.h kFirstPart, ...)
     vec4 start;             // FROND_FORCE_SPHERE: xyz its centre at the step's start
 };
 

@@ -224,18 +224,19 @@ float updateAxis(inout Axis a, float target, float rest, AxisConstants k, float 
 }
 
 // sim.cpp's detectWindDrop.
-bool detectWindDrop(uint p, float windMagnitude, float dropThreshold) {
+bool detectWindDrop(uint p, float windMagnitude, float dropThreshold, float alpha) {
     float heldWind = plantInfo[p].heldWind;
-    float held = heldWind + (windMagnitude - heldWind) * sc.alpha;
+    float held = heldWind + (windMagnitude - heldWind) * alpha;
     held = max(held, windMagnitude);
     bool dropped = held - windMagnitude > dropThreshold;
     plantInfo[p].heldWind = dropped ? windMagnitude : held;
     return dropped;
 }
 
-// Pass 1 of stepSim for segment s (state index g, constants index c); with forces, sim.cpp's
-// stepSegments<true>: the segment's own force added to the wind, its drop, its contact.
-void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropped, bool forced) {
+// Pass 1 of stepSim for segment s (state index g, constants index c) over dt, following by
+// alpha (followFactor of dt); with forces, sim.cpp's stepSegments<true>: the segment's own force
+// added to the wind, its drop, its contact.
+void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropped, bool forced, float dt, float alpha) {
     int parent = constants[c].parent;
     vec4 tracker = quatMul(state[first + uint(parent)].worldFrame, constants[c].relativeFrame);
     bool dropped = windDropped;
@@ -245,7 +246,7 @@ void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropp
         vec3 pushed = state[g].externalForce.xyz;
         float heldExternal = state[g].heldExternal;
         float magnitude = length(pushed);
-        float held = max(heldExternal + (magnitude - heldExternal) * sc.alpha, magnitude);
+        float held = max(heldExternal + (magnitude - heldExternal) * alpha, magnitude);
         bool externalDropped = held - magnitude > variants[v].restorationWindDrop;
         state[g].heldExternal = externalDropped ? magnitude : held;
         dropped = dropped || externalDropped || state[g].contact != 0u;
@@ -261,9 +262,9 @@ void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropp
     for (int i = 0; i < axes; ++i) {
         AxisConstants k = AxisConstants(variants[v].restorationThreshold, variants[v].restorationStart,
                                         variants[v].growth[kind][i], variants[v].restoreTime[kind][i],
-                                        variants[v].speed[kind][i], variants[v].totalTime[kind][i], sc.alpha);
+                                        variants[v].speed[kind][i], variants[v].totalTime[kind][i], alpha);
         Axis a = Axis(st.mode[i], st.deflection[i], st.timer[i], st.force[i]);
-        shown[i] = updateAxis(a, target[i], constants[c].restDeflection[i], k, sc.dt, dropped);
+        shown[i] = updateAxis(a, target[i], constants[c].restDeflection[i], k, dt, dropped);
         st.mode[i] = a.mode;
         st.deflection[i] = a.base;
         st.timer[i] = a.timer;
@@ -279,8 +280,9 @@ void updateSegment(uint g, uint c, uint first, uint v, vec3 wind, bool windDropp
     state[g].local = st.local;
 }
 
-// forces.cpp's applyRecords: the step's records spread over the plant's segments.
-void applyRecords(uint first, uint count, uint constantBase, uint firstRecord, uint recordCount) {
+// forces.cpp's applyRecords: the step's records that act in `part` of it (FROND_FIRST_PART,
+// FROND_SECOND_PART) spread over the plant's segments.
+void applyRecords(uint first, uint count, uint constantBase, uint firstRecord, uint recordCount, uint part) {
     for (uint s = 1u; s < count; ++s) {
         state[first + s].externalForce.xyz = vec3(0.0);
         state[first + s].ride = 0u;
@@ -290,6 +292,7 @@ void applyRecords(uint first, uint count, uint constantBase, uint firstRecord, u
         uint kind = records[r].kind;
         vec3 force = records[r].force.xyz;
         if (kind == FROND_FORCE_SPHERE || kind == FROND_FORCE_DROP) continue;  // after the step; rainStep
+        if ((records[r].parts & part) == 0u) continue;
         if (kind == FROND_FORCE_RIDERS) {  // parents come before children
             for (uint s = uint(segment) + 1u; s < count; ++s) {
                 int up = constants[constantBase + s].parent;
@@ -344,6 +347,21 @@ int catchDrop(uint first, uint count, uint constantBase, vec2 q, float catchRadi
     return best;
 }
 
+// The pushes of the drops still pushing (rainStep's hits), each by its age's share, added down
+// its leaf: in both parts of a split step alike, as forceRecords' LeafChain records act.
+void rainForces(uint p, uint first, uint constantBase, SimStep stepInput) {
+    uint hitBase = p * FROND_SIM_RAIN_HITS, hitCount = plantInfo[p].hitCount;
+    vec3 down = plantInfo[p].rainForce.xyz;
+    for (uint h = 0u; h < hitCount; ++h) {
+        SimRainHit hit = rainHits[hitBase + h];
+        vec3 force = down * records[stepInput.firstPulse + hit.age].force.x;
+        for (int k = hit.segment; k > 0; k = constants[constantBase + uint(k)].parent) {
+            if (constants[constantBase + uint(k)].isLeaf == 0u) break;
+            state[first + uint(k)].externalForce.xyz += force;
+        }
+    }
+}
+
 // forces.cpp's rainStep and the records forceRecords makes of its drops, on the device: the
 // drops older than the step's pulse table let go, the step's drops (FROND_FORCE_DROP records,
 // drawn on the CPU from the same seeded stream) caught by the leaves as they stand at the
@@ -372,15 +390,7 @@ void rainStep(uint p, uint first, uint count, uint constantBase, SimStep stepInp
         plantInfo[p].rainHits += 1u;
     }
     plantInfo[p].hitCount = hitCount;
-    vec3 down = plantInfo[p].rainForce.xyz;
-    for (uint h = 0u; h < hitCount; ++h) {
-        SimRainHit hit = rainHits[hitBase + h];
-        vec3 force = down * records[stepInput.firstPulse + hit.age].force.x;
-        for (int k = hit.segment; k > 0; k = constants[constantBase + uint(k)].parent) {
-            if (constants[constantBase + uint(k)].isLeaf == 0u) break;
-            state[first + uint(k)].externalForce.xyz += force;
-        }
-    }
+    rainForces(p, first, constantBase, stepInput);
 }
 
 // forces.cpp's segmentDistance.
@@ -732,6 +742,23 @@ vec3 fieldWind(uint p, vec3 mean, vec2 scroll) {
     return applyWindField(mean, vec4(turbulence, f.w));
 }
 
+// stepSim over dt (a whole step or one part of a split one): the drop of the wind, pass 1 and
+// the forward pass.
+void stepPart(uint p, uint first, uint count, uint constantBase, uint v, vec3 wind, bool forced, float dt, float alpha) {
+    bool windDropped = detectWindDrop(p, length(wind), variants[v].restorationWindDrop, alpha);
+    for (uint s = 1u; s < count; ++s)
+        updateSegment(first + s, constantBase + s, first, v, wind, windDropped, forced, dt, alpha);
+    for (uint s = 1u; s < count; ++s) {
+        uint c = constantBase + s;
+        vec4 chainRotation = quatMul(constants[c].relativeFrame, state[first + s].local);
+        uint parent = uint(constants[c].parent);
+        state[first + s].worldFrame = renormalise(quatMul(state[first + parent].worldFrame, chainRotation));
+    }
+}
+
+// A step holding an event is taken in two parts, split at it (forces.h stepInParts): the same
+// stepPart over firstDt with what acts at the step's start, then over secondDt with the second
+// part's forces (the drops caught at the start keep pushing) and the wind cut or not.
 void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint step) {
     SimStep stepInput = steps[p * sc.steps + step];
     vec3 wind = stepInput.wind.xyz;
@@ -739,18 +766,16 @@ void stepPlant(uint p, uint first, uint count, uint constantBase, uint v, uint s
     stepFlutterWave = stepInput.flutterWave;
     uint firstRecord = stepInput.firstRecord, recordCount = stepInput.recordCount;
     bool forced = plantInfo[p].forced != 0u;
-    if (forced) applyRecords(first, count, constantBase, firstRecord, recordCount);
+    if (forced) applyRecords(first, count, constantBase, firstRecord, recordCount, FROND_FIRST_PART);
     if (forced && stepInput.pulseCount > 0u) rainStep(p, first, count, constantBase, stepInput);
-    bool windDropped = detectWindDrop(p, length(wind), variants[v].restorationWindDrop);
-    for (uint s = 1u; s < count; ++s) {
-        if (forced) state[first + s].startShown = state[first + s].shown;  // where a swept step starts
-        updateSegment(first + s, constantBase + s, first, v, wind, windDropped, forced);
-    }
-    for (uint s = 1u; s < count; ++s) {
-        uint c = constantBase + s;
-        vec4 chainRotation = quatMul(constants[c].relativeFrame, state[first + s].local);
-        uint parent = uint(constants[c].parent);
-        state[first + s].worldFrame = renormalise(quatMul(state[first + parent].worldFrame, chainRotation));
+    for (uint s = 1u; forced && s < count; ++s) state[first + s].startShown = state[first + s].shown;  // where a swept step starts
+    stepPart(p, first, count, constantBase, v, wind, forced, stepInput.firstDt, stepInput.firstAlpha);
+    if (stepInput.split > 0.0) {
+        if (forced) applyRecords(first, count, constantBase, firstRecord, recordCount, FROND_SECOND_PART);
+        if (forced && stepInput.pulseCount > 0u) rainForces(p, first, constantBase, stepInput);
+        stepFlutterWave = stepInput.secondFlutterWave;
+        vec3 after = stepInput.cutAfterSplit != 0u ? vec3(0.0) : wind;
+        stepPart(p, first, count, constantBase, v, after, forced, stepInput.secondDt, stepInput.secondAlpha);
     }
     if (!forced) return;
     bool spheres = false;

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "engine/gpu/compute.h"
+#include "engine/sim/step.h"
 #include "shaders/shared.h"
 #include "shaders/sim.comp.h"
 
@@ -23,7 +24,9 @@ static_assert(sizeof(SimVariant) == 160 && offsetof(SimVariant, growth) == 32 &&
 static_assert(sizeof(SimPlant) == 160 && offsetof(SimPlant, placement) == 16 && offsetof(SimPlant, heldWind) == 80 &&
                   offsetof(SimPlant, rainForce) == 96 && offsetof(SimPlant, windPlace) == 144,
               "SimPlant must keep its std430 layout (shaders/shared.h)");
-static_assert(sizeof(SimStep) == 64 && offsetof(SimStep, firstRecord) == 16 && offsetof(SimStep, fieldScroll) == 48,
+static_assert(sizeof(SimStep) == 112 && offsetof(SimStep, firstRecord) == 16 && offsetof(SimStep, fieldScroll) == 48 &&
+                  offsetof(SimStep, secondFlutterWave) == 64 && offsetof(SimStep, split) == 80 &&
+                  offsetof(SimStep, secondAlpha) == 100,
               "SimStep: std430 (shaders/shared.h)");
 static_assert(sizeof(SimSegmentState) == 208 && offsetof(SimSegmentState, mode) == 64 &&
                   offsetof(SimSegmentState, local) == 80 && offsetof(SimSegmentState, externalForce) == 144 &&
@@ -32,17 +35,21 @@ static_assert(sizeof(SimSegmentState) == 208 && offsetof(SimSegmentState, mode) 
               "SimSegmentState must keep its std430 layout (shaders/shared.h)");
 static_assert(sizeof(SimConstants) == 64 && offsetof(SimConstants, fieldAxis) == 32);
 // writePlantForces writes forces.h's ForceRecords into the buffer the shader reads as
-// SimForceRecords: info[0] the segment, info[1] the kind, info[2] a sphere's margin's bits.
+// SimForceRecords: info[0] the segment, info[1] the kind, info[2] a sphere's margin's bits,
+// info[3] the parts of a split step a chain or riders record acts in.
 static_assert(sizeof(ForceRecord) == sizeof(SimForceRecord) && offsetof(ForceRecord, force) == offsetof(SimForceRecord, force) &&
                   offsetof(ForceRecord, info) == offsetof(SimForceRecord, segment) &&
                   offsetof(ForceRecord, info) + sizeof(uint32_t) == offsetof(SimForceRecord, kind) &&
                   offsetof(ForceRecord, info) + 2 * sizeof(uint32_t) == offsetof(SimForceRecord, contactMargin) &&
+                  offsetof(ForceRecord, info) + 3 * sizeof(uint32_t) == offsetof(SimForceRecord, parts) &&
                   offsetof(ForceRecord, start) == offsetof(SimForceRecord, start),
               "ForceRecord (engine/sim/forces.h) must match SimForceRecord in shaders/shared.h");
 static_assert(uint32_t(ForceKind::Chain) == FROND_FORCE_CHAIN && uint32_t(ForceKind::LeafChain) == FROND_FORCE_LEAF_CHAIN &&
                   uint32_t(ForceKind::Riders) == FROND_FORCE_RIDERS && uint32_t(ForceKind::Sphere) == FROND_FORCE_SPHERE &&
                   uint32_t(ForceKind::Drop) == FROND_FORCE_DROP && uint32_t(ForceKind::Pulse) == FROND_FORCE_PULSE,
               "ForceKind (engine/sim/forces.h) must match FROND_FORCE_* in shaders/shared.h");
+static_assert(kFirstPart == FROND_FIRST_PART && kSecondPart == FROND_SECOND_PART,
+              "the parts of a split step (engine/sim/forces.h) must match shaders/shared.h's");
 static_assert(kContactYield == FROND_CONTACT_YIELD && kSweepSpacing == FROND_SWEEP_SPACING &&
                   kMaxSweepSteps == FROND_MAX_SWEEP_STEPS && kMaxRainHits == FROND_SIM_RAIN_HITS,
               "the contact's constants (engine/sim/forces.h) must match shaders/shared.h's");
@@ -162,12 +169,24 @@ void writeSteps(const SimPass& pass, SimSlot& slot) {
         for (uint32_t p = 0; p < pass.plantCount; ++p)
             out[size_t(p) * slot.steps + k].fieldScroll = glm::vec4(scroll, 0.0f, 0.0f);
     }
+    // The parts of a step split at an event (writePlantForces wrote `split`), in the CPU's float
+    // arithmetic (stepInParts) and with its followFactor.
+    for (size_t i = 0; i < n; ++i) {
+        SimStep& st = out[i];
+        st.firstDt = st.split > 0.0f ? st.split * pass.dt : pass.dt;
+        st.secondDt = st.split > 0.0f ? pass.dt - st.firstDt : 0.0f;
+        st.firstAlpha = st.split > 0.0f ? followFactor(st.firstDt, pass.responseTime) : pass.alpha;
+        st.secondAlpha = st.split > 0.0f ? followFactor(st.secondDt, pass.responseTime) : 0.0f;
+    }
     if (!pass.flutters) return;
-    // Flutter's phase per plant and step, in double on the CPU as stepSim takes it.
+    // Flutter's phase per plant and step (and at a split, from the clock the first part left), in
+    // double on the CPU as stepSim takes it.
     for (uint32_t p = 0; p < pass.plantCount; ++p) {
         for (uint32_t k = 0; k < slot.steps; ++k) {
+            SimStep& st = out[size_t(p) * slot.steps + k];
             const double t = pass.flutterClock + double(pass.flutterSteps + k) * double(pass.dt);
-            out[size_t(p) * slot.steps + k].flutterWave = flutterWave(t, pass.flutterOffset[p]);
+            st.flutterWave = flutterWave(t, pass.flutterOffset[p]);
+            if (st.split > 0.0f) st.secondFlutterWave = flutterWave(t + double(st.firstDt), pass.flutterOffset[p]);
         }
     }
 }
@@ -203,6 +222,7 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     pass.colliders = stage.motion.forces.active && !stage.motion.forces.def.colliders.empty();
     // As stepSim computes it, on the CPU, so that both paths follow with the same alpha.
     pass.alpha = 1.0f - std::exp(-pass.dt / stage.motion.def.windResponseTime);
+    pass.responseTime = stage.motion.def.windResponseTime;
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;

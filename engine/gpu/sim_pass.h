@@ -41,6 +41,7 @@ struct SimPass {
     uint32_t plantCount = 0, segmentCount = 0;
     uint32_t maxSteps = 0;                       // steps one frame can take (the winds' capacity)
     float dt = 0.0f, alpha = 0.0f;
+    float responseTime = 0.1f;     // SimDef::windResponseTime: the parts of a split step follow by it
     bool colliders = false;                      // the stage has colliders: sweeps to dispatch
     // Flutter's clock (engine/sim flutterWave): the time of the next step when uploadSimState
     // ran, the steps dispatched since, and each plant's SimState::flutterOffset.

@@ -814,6 +814,18 @@ bool writePlantWinds(Stage& s, int steps, std::span<glm::vec4> out) {
 
 void writePlantForces(Stage& s, int steps, std::span<gpu::SimStep> out, std::span<ForceRecord> records) {
     StageMotion& m = s.motion;
+    // Where each plant's step holding an event splits (plantStepShare), and whether its wind is
+    // cut from there on, as stepPlants steps it (none on a stage whose caller writes the winds
+    // itself and has no winds of its own, as the device law tests' one-plant stages).
+    for (size_t i = 0; i < s.plants.size() && m.winds.size() == s.plants.size(); ++i) {
+        for (int k = 0; k < steps; ++k) {
+            gpu::SimStep& st = out[i * size_t(steps) + size_t(k)];
+            const float share = plantStepShare(s, i, m.steps + k);
+            const double cut = m.winds[i].def.cutAt;
+            st.split = share < 1.0f ? share : 0.0f;
+            st.cutAfterSplit = share < 1.0f && cut >= 0.0 && actsFrom(plantTime(s, i, m.steps + k), m.def.dt, share, cut, INFINITY);
+        }
+    }
     if (!m.forces.active) return;
     size_t used = 0;
     for (int k = 0; k < steps; ++k) {  // the pulse tables, one a step for every plant
@@ -827,7 +839,8 @@ void writePlantForces(Stage& s, int steps, std::span<gpu::SimStep> out, std::spa
     for (size_t i = 0; i < s.plants.size(); ++i) {
         for (int k = 0; k < steps; ++k) {
             const std::span<ForceRecord> open = records.subspan(used);
-            uint32_t n = deviceForceRecords(m.forces, i, m.steps + k, m.def.dt, open);
+            const float share = out[i * size_t(steps) + size_t(k)].split;
+            uint32_t n = deviceForceRecords(m.forces, i, m.steps + k, m.def.dt, open, share > 0.0f ? share : 1.0f);
             n += sphereRecords(m.forces, i, stepStartTime(m.steps + k + 1, m.def.dt), m.def.dt, open.subspan(n));
             out[i * size_t(steps) + size_t(k)].firstRecord = uint32_t(used);
             out[i * size_t(steps) + size_t(k)].recordCount = n;

@@ -228,9 +228,10 @@ bool writePlantWinds(Stage& stage, int steps, std::span<glm::vec4> out);
 // The forces of the next `steps` steps of every plant as records for the compute pass (forces.h
 // pulseRecords, deviceForceRecords and sphereRecords), into `records` from its start: each
 // step's pulse table, then plant p's step k's records, whose ranges go into the record fields
-// of out[p * steps + k] (the wind is writePlantWinds'). Records past the span's end are
-// dropped. Call once per frame's steps, before advanceClock. No allocation; nothing when the
-// stage has no forces.
+// of out[p * steps + k] (the wind is writePlantWinds'), and each step's split at an event
+// (SimStep::split, cutAfterSplit; plantStepShare), forces or not. Records past the span's end
+// are dropped. Call once per frame's steps, before advanceClock. No allocation; no records
+// when the stage has no forces.
 void writePlantForces(Stage& stage, int steps, std::span<gpu::SimStep> out, std::span<ForceRecord> records);
 
 // One fixed step of every plant, without updating matrices; an Error as advanceStage.

@@ -125,6 +125,36 @@ TEST_F(SimCompute, FieldWithGustsTipsMatchCpu) {
     EXPECT_LE(worst, kTipTolerance);
 }
 
+// A cut and a push's start and end between steps (issue 18 part 3): the step holding each is
+// split there on the device as on the CPU (the plants' gust delays put each plant's cut at its
+// own place in its step), every segment's tip within the scenes' bound.
+TEST_F(SimCompute, ACutAndAPushOffTheStepGridMatchCpuOnEverySegment) {
+    Scene scene = computeScene(3);
+    scene.wind.randomised = false;
+    scene.wind.cutAt = 1.0125;  // half way through a step of 1/120
+    Stage probe = createStage(scene);
+    const glm::vec3 anchor(probe.plants[1].placement[3]);
+    scene.forces.pushes.push_back({0.3042, 0.8021, anchor + glm::vec3(0, 0.26f, 0), glm::vec3(0, 0, 2.5f)});
+    start(scene);
+    int splits = 0;
+    for (int64_t k = 0; k < 240; ++k)
+        for (size_t i = 0; i < 3; ++i) splits += plantStepShare(reference, i, k) < 1.0f ? 1 : 0;
+    EXPECT_GE(splits, 5) << "the events fell on step edges, so no split was compared";
+    float worst = 0.0f;
+    for (int f = 0; f < 60; ++f) {  // 2 s at 30 frames per second, 4 steps a frame
+        frame(1.0 / 30.0, 1 << 20);
+        gpu::readSimState(ctx, renderer.sim, player.stage);
+        for (size_t i = 0; i < reference.motion.sims.size(); ++i) {
+            const SimState& a = reference.motion.sims[i];
+            const SimState& b = player.stage.motion.sims[i];
+            for (size_t s = 1; s < a.worldFrame.size(); ++s)
+                worst = std::max(worst, glm::length(segmentTipPosition(a, int(s)) - segmentTipPosition(b, int(s))));
+        }
+    }
+    EXPECT_LE(worst, kTipTolerance);
+    std::printf("off-grid cut and push: worst segment tip %.3g m over %d splits\n", worst, splits);
+}
+
 // Pushes and rain through the frame player, several steps a frame, on a field: the device takes
 // each plant's force records and its tips stay with the scalar reference's.
 TEST_F(SimCompute, FieldWithPushesAndRainTipsMatchCpu) {
