@@ -13,6 +13,7 @@
 #include "engine/sim/forces.h"
 #include "engine/sim/sim.h"
 #include "engine/sim/trace.h"
+#include "engine/stage/stage.h"
 #include "tests/unit/sim_test_util.h"
 
 namespace frond {
@@ -143,6 +144,42 @@ TEST(StepSplitTimes, TheShareIsTheEventsPlaceInTheStepAndTheWindIsCutInTheSecond
     ForcesDef forces = pushUntil(t + 0.375 * double(dt));
     EXPECT_EQ(pushSum(forces, t, dt).x, 2.0f);
     EXPECT_EQ(pushSum(forces, t + double(dt), dt).x, 0.0f);
+}
+
+// On the stage each plant's cut comes at its gust delay, so in one step some lanes of a batch
+// split and others do not: the batched path takes the split lanes out to their states and back,
+// and moves every plant as the scalar path does, bit for bit (the same one-lane kernel).
+TEST(StepSplitStage, ABatchedFieldWithCutsAndPushesOffTheGridMovesAsTheScalarOne) {
+    Scene scene = defaultScene();
+    scene.field.plants = 11;
+    scene.wind.vector = glm::vec3(0.9f, 0.0f, 0.3f);
+    scene.wind.randomised = false;
+    scene.wind.cutAt = 0.5125;
+    Stage probe = createStage(scene);
+    const glm::vec3 anchor(probe.plants[3].placement[3]);
+    scene.forces.pushes = {{0.1042, 0.3021, anchor + glm::vec3(0, 0.26f, 0), glm::vec3(0, 0, 2.5f)}};
+    Stage scalar = createStage(scene), batched = createStage(scene);
+    scene.sim = SimPath::Scalar;
+    ASSERT_TRUE(startMotion(scalar, scene));
+    scene.sim = SimPath::Batched;
+    ASSERT_TRUE(startMotion(batched, scene));
+    int splits = 0;
+    for (int64_t k = 0; k < 120; ++k)
+        for (size_t i = 0; i < scalar.plants.size(); ++i) splits += plantStepShare(scalar, i, k) < 1.0f ? 1 : 0;
+    EXPECT_GE(splits, 12) << "every plant's cut and the push's start and end should split a step";
+    for (int frame = 0; frame < 60; ++frame) {
+        ASSERT_TRUE(advanceStage(scalar, 1.0 / 60.0));
+        ASSERT_TRUE(advanceStage(batched, 1.0 / 60.0));
+    }
+    syncPlantStates(batched);
+    for (size_t i = 0; i < scalar.plants.size(); ++i) {
+        const SimState& a = scalar.motion.sims[i];
+        const SimState& b = batched.motion.sims[i];
+        for (size_t s = 1; s < a.shown.size(); ++s) {
+            ASSERT_EQ(a.shown[s], b.shown[s]) << "plant " << i << ", segment " << s;
+            ASSERT_EQ(a.mode[s], b.mode[s]) << "plant " << i << ", segment " << s;
+        }
+    }
 }
 
 FROND_ON_EVERY_CPU_PATH(StepSplit);
