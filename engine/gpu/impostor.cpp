@@ -52,9 +52,6 @@ glm::vec3 sideDirection(uint32_t k) {
 // The screen's right for a camera at `d` looking back at the anchor, up +Y.
 glm::vec3 sideRight(glm::vec3 d) { return glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), d); }
 
-// The card normal of the face toward side direction `d`.
-glm::vec3 cardNormal(glm::vec3 d) { return glm::normalize(d + glm::vec3(0.0f, kImpostorNormalLift, 0.0f)); }
-
 // The stem segment whose rest origin lies nearest below `height` (the anchor below them all).
 uint32_t stemTag(const MeshData& mesh, float height) {
     uint32_t tag = 0;
@@ -104,9 +101,9 @@ SegmentMatrix tileMatrix(const Atlas& atlas, uint32_t t, const Card& c, uint32_t
 
 // Face k of the impostor: the card through the anchor facing side k, its picture tile t; 2
 // columns by 3 rows of vertices, wound counter-clockwise seen from side k.
-void addFace(ImpostorMesh& out, const MeshData& mesh, const Atlas& atlas, uint32_t t, const Card& c, uint32_t k) {
+void addFace(ImpostorMesh& out, const MeshData& mesh, const Atlas& atlas, uint32_t t, const Card& c, uint32_t k,
+             glm::vec3 normal) {
     const glm::vec3 d = sideDirection(k), right = sideRight(d);
-    const glm::vec3 normal = cardNormal(d);
     const glm::vec2 o = atlas.origin(t);
     const float inner = atlas.inner();
     const uint32_t first = uint32_t(out.positions.size());
@@ -129,52 +126,78 @@ void addFace(ImpostorMesh& out, const MeshData& mesh, const Atlas& atlas, uint32
     }
 }
 
-// plant.frag's light on a lit surface facing `n` in full sun, the base colour's multiplier
-// (its twin: a change to the one is a change to the other). `shadows`: the renderer's sky
-// ambient and translucency with the shadow map, else the plain hemisphere's.
-glm::vec3 lightOn(glm::vec3 n, const Lighting& l, bool shadows) {
+// plant.frag's light on a lit surface facing `n`, the base colour's multiplier, in two parts:
+// the sky's, and the sun's in full sun (which the shadow map takes away). Its twin: a change to
+// the one is a change to the other. `shadows`: the renderer's sky ambient and translucency with
+// the shadow map, else the plain hemisphere's.
+struct Light {
+    glm::vec3 sky{0.0f}, sun{0.0f};
+};
+
+Light lightOn(glm::vec3 n, const Lighting& l, bool shadows) {
     const glm::vec3 sun = glm::normalize(l.sunDirection);
     const float direct = std::max(glm::dot(n, sun), 0.0f), behind = std::max(-glm::dot(n, sun), 0.0f);
     const float hemi = 0.5f + 0.5f * n.y;
-    if (!shadows)
-        return glm::mix(l.skyAmbient * l.groundAmbient, l.skyAmbient, hemi) + l.sunColor * (direct + 0.25f * behind);
+    if (!shadows) return {glm::mix(l.skyAmbient * l.groundAmbient, l.skyAmbient, hemi), l.sunColor * (direct + 0.25f * behind)};
     const glm::vec3 horizon(0.50f, 0.62f, 0.78f), zenith(0.10f, 0.24f, 0.56f);  // shaders/sky.glsl
     const glm::vec3 sky = 0.7f * glm::mix(horizon, zenith, 0.5f * std::clamp(n.y, 0.0f, 1.0f));
-    return glm::mix(l.skyAmbient * l.groundAmbient, sky, hemi) + l.sunColor * (direct + 0.4f * behind);
+    return {glm::mix(l.skyAmbient * l.groundAmbient, sky, hemi), l.sunColor * (direct + 0.4f * behind)};
 }
 
-// What tile k's colours are multiplied by so that the card, lit by its one normal, shows the
-// mean light the mesh's surfaces take seen from side k: the light on each triangle as
-// plant.frag gives it (a double-sided leaf's normal turned toward the viewer; single-sided
-// faces turned away culled; unlit ones lit by their gradient alone) weighted by the area it
-// shows that side, over the light on the card's normal. Without it the card, whose normal faces
-// the viewer and the sky, is brighter than the leaves it stands for, which face every way
-// (issue 20 part 5: 3 to 10 percent on scenes/meadow.json's species). The default sun, the one
-// every caller lights with; no self-shadowing (the shadow map darkens mesh and card alike).
-glm::vec3 lightRatio(const MeshData& mesh, const std::vector<MaterialData>& materials, glm::vec3 d, glm::vec3 card,
-                     bool shadows) {
+float luminance(glm::vec3 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+
+// A face's normal and what its tile's colours are multiplied by, so that the card, lit by its one
+// normal, shows the mean light the mesh's surfaces take seen from side `d`: the light on each
+// triangle as plant.frag gives it (a double-sided leaf's normal turned toward the viewer;
+// single-sided faces turned away culled; unlit ones lit by their gradient alone, as sky) weighted
+// by the area it shows that side. The normal is the face's tilted up or down (within 80
+// degrees) to where the sky's share of its light is the mesh's, and the ratio makes the sum the
+// mesh's: then in the sun and in shadow alike (the shadow map takes the sun's part from card and
+// leaf) the card is as bright as its leaves. Without it the card, whose normal faced the viewer
+// and rose toward the sky, was brighter than the leaves it stands for, which face every way
+// (issue 20 part 5). The default sun, the one every caller lights with; no self-shadowing.
+struct FaceLight {
+    glm::vec3 normal{0.0f, 1.0f, 0.0f}, ratio{1.0f};
+};
+
+FaceLight faceLight(const MeshData& mesh, const std::vector<MaterialData>& materials, glm::vec3 d, bool shadows) {
     const Lighting l;
-    glm::dvec3 sum(0.0);
+    glm::dvec3 sky(0.0), sun(0.0);
     double area = 0.0;
     auto add = [&](uint32_t first, uint32_t count, uint32_t material) {
         const MaterialData m = material < materials.size() ? materials[material] : MaterialData{};
         for (uint32_t i = first; i + 2 < first + count && i + 2 < mesh.indices.size(); i += 3) {
             const uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
             const glm::vec3 cross = glm::cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
-            const float facing = glm::dot(cross, d);  // twice the area it shows side k, signed
+            const float facing = glm::dot(cross, d);  // twice the area it shows side d, signed
             if (facing == 0.0f || (facing < 0.0f && !m.doubleSided)) continue;
             glm::vec3 n = mesh.normals[a] + mesh.normals[b] + mesh.normals[c];
             if (glm::dot(n, n) == 0.0f) continue;
             n = glm::normalize(n) * (facing < 0.0f ? -1.0f : 1.0f);
-            const glm::vec3 lit = m.unlit ? glm::vec3(glm::mix(0.8f, 1.0f, 0.5f + 0.5f * n.y)) : lightOn(n, l, shadows);
-            sum += glm::dvec3(lit) * double(std::abs(facing));
+            const Light lit = m.unlit ? Light{glm::vec3(glm::mix(0.8f, 1.0f, 0.5f + 0.5f * n.y))} : lightOn(n, l, shadows);
+            sky += glm::dvec3(lit.sky) * double(std::abs(facing));
+            sun += glm::dvec3(lit.sun) * double(std::abs(facing));
             area += std::abs(facing);
         }
     };
     if (mesh.sections.empty()) add(0, uint32_t(mesh.indices.size()), 0);
     for (const MeshSection& s : mesh.sections) add(s.firstIndex, s.indexCount, s.material);
-    if (area == 0.0) return glm::vec3(1.0f);
-    return glm::vec3(sum / area) / lightOn(card, l, shadows);
+    FaceLight best;
+    best.normal = d;
+    if (area == 0.0) return best;
+    const glm::vec3 meshSky(sky / area), meshSun(sun / area);
+    const float share = luminance(meshSky) / std::max(luminance(meshSky + meshSun), 1e-6f);
+    float error = INFINITY;
+    for (int degrees = -80; degrees <= 80; ++degrees) {
+        const float a = float(degrees) * std::numbers::pi_v<float> / 180.0f;
+        const glm::vec3 n = std::cos(a) * d + std::sin(a) * glm::vec3(0.0f, 1.0f, 0.0f);
+        const Light card = lightOn(n, l, shadows);
+        const float e = std::abs(luminance(card.sky) / std::max(luminance(card.sky + card.sun), 1e-6f) - share);
+        if (e < error) error = e, best.normal = n;
+    }
+    const Light card = lightOn(best.normal, l, shadows);
+    best.ratio = (meshSky + meshSun) / glm::max(card.sky + card.sun, glm::vec3(1e-6f));
+    return best;
 }
 
 // Tile t's opaque texels times `ratio` (linear light), and from the bake's encoding (plant.frag's
@@ -227,7 +250,7 @@ void fillBackground(std::vector<uint8_t>& rgba, const Atlas& atlas, size_t tiles
 
 // What a bake yields from what it reads: every mesh's vertices, indices, sections and stem,
 // the materials and textures, the atlas's layout and whether the renderer has shadows (which
-// light lightRatio matches). FNV-1a over their bytes.
+// light faceLight matches). FNV-1a over their bytes.
 struct Hash {
     uint64_t h = 14695981039346656037ull;
     void bytes(const void* data, size_t n) {
@@ -338,17 +361,21 @@ Status bakeAtlas(const Context& ctx, Renderer& r, const Atlas& atlas) {
     const std::span<const uint8_t> pixels = readbackPixels(slot);
     g.impostorAtlas.assign(pixels.begin(), pixels.end());
     destroyRenderer(ctx, baker);
+    std::vector<FaceLight> faces(tiles);
     for (uint32_t m = 0; m < meshes; ++m)
-        for (uint32_t k = 0; k < kImpostorSides; ++k)
-            scaleTile(g.impostorAtlas, atlas, m * kImpostorSides + k,
-                      lightRatio(g.meshes[m], g.materials, sideDirection(k), cardNormal(sideDirection(k)), r.shadows));
+        for (uint32_t k = 0; k < kImpostorSides; ++k) {
+            const uint32_t t = m * kImpostorSides + k;
+            faces[t] = faceLight(g.meshes[m], g.materials, sideDirection(k), r.shadows);
+            scaleTile(g.impostorAtlas, atlas, t, faces[t].ratio);
+        }
     fillBackground(g.impostorAtlas, atlas, tiles);
 
     const float flatten = std::sin(std::numbers::pi_v<float> / float(kImpostorSides));
     g.impostors.assign(meshes, {});
     for (uint32_t m = 0; m < meshes; ++m) {
         ImpostorMesh& out = g.impostors[m];
-        for (uint32_t k = 0; k < kImpostorSides; ++k) addFace(out, g.meshes[m], atlas, m * kImpostorSides + k, cards[m], k);
+        for (uint32_t k = 0; k < kImpostorSides; ++k)
+            addFace(out, g.meshes[m], atlas, m * kImpostorSides + k, cards[m], k, faces[m * kImpostorSides + k].normal);
         out.error = cards[m].reach * flatten;
     }
     return {};

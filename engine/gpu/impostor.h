@@ -7,10 +7,11 @@
 // tile's instance of the mesh gets segment matrices that carry its rest vertices straight into
 // the tile's rectangle of clip space. The frame is lit so that it keeps the base colour alone
 // (no sun, white ambient, no fog), and the impostor is lit when drawn, as a mesh is. But a card
-// lit by its one normal, toward the viewer and the sky, is not its leaves, which face every way:
-// each tile's colours are then scaled by the mean light plant.frag gives the mesh's surfaces
-// seen from that side over the light on the card's normal (impostor.cpp's lightRatio, for the
-// default sun), so that the card is as bright as its mesh. Transparent texels carry a floor of
+// lit by one normal is not its leaves, which face every way: each face's normal is tilted so
+// that the sky's share of its light is the mean share plant.frag gives the mesh's surfaces seen
+// from that side, and the tile's colours are scaled by the mesh's mean light over the card's
+// (impostor.cpp's faceLight, for the default sun), so that the card is as bright as its mesh in
+// the sun and in shadow. Transparent texels carry a floor of
 // alpha under the cut (kAlphaFloor), so that a mip keeps a feature smaller than its texels.
 //
 // The impostor is two crossed vertical planes through the anchor, each with two single-sided
@@ -19,8 +20,8 @@
 // and are tagged to the stem's segments (MeshData::stem): the bottom row to the anchor, the
 // middle and top rows each to the stem segment whose rest origin lies nearest below it, so
 // skin.vert sways the cards with the plant's own matrices and the CPU does nothing per frame.
-// Its normal is the face's tilted up by kImpostorNormalLift: a leaf drawn double-sided turns its
-// normal toward the viewer, and so, on the whole, does the card.
+// Its normal is the face's tilted up or down to where the sky's share of its light is the
+// mesh's (impostor.cpp's faceLight).
 //
 // Its error, the depth its cards flatten, is the mesh's horizontal reach about its anchor times
 // sin(180 / kImpostorSides degrees): a point that far from its card, seen from the azimuth
@@ -46,7 +47,6 @@ namespace frond::gpu {
 inline constexpr uint32_t kImpostorSides = 4;      // azimuths baked, 90 degrees apart
 inline constexpr uint32_t kImpostorTile = 128;     // texels a tile's side (fewer if the atlas would
                                                    // not fit the device)
-inline constexpr float kImpostorNormalLift = 0.5f; // the card normal's rise per unit of its face's
 
 // Whether createRenderer bakes impostors for `geometry` drawn with `draw`.
 bool impostorsWanted(const DrawOptions& draw, const Geometry& geometry);

@@ -342,19 +342,18 @@ Result<Scene> meadowScene() {
 }
 
 // Each species of the meadow in its light (the sun and its shadow), as mesh and as cards at the
-// same place and distance: 150 pixels tall (the bake's own size) and 28 (a daisy's height where
-// the default --impostor-pixels 2 draws it as cards: its reach, 0.05 m, times sin 45 makes 2
-// pixels), from the four baked sides and from the four halfway between. Over the plant's
-// pixels the cards' mean brightness stays within kNear (kFar) of the mesh's. Before the
-// tiles were scaled by the mesh's light (impostor.cpp's lightRatio) the cards were up to 11.3
-// percent brighter near (wheat halfway; 9.1 grass, 7.2 daisy, 3.8 herb, 9.5 wheat, 0.2 the
-// plant at the baked sides); after, at most 8.7 (grass halfway): what is left is that estimate's,
-// which counts every triangle's light with neither occlusion nor the plant's own shadow. Far,
-// the daisies and the wheat drew nothing at all from halfway (a mip's texel of a head or an ear
+// same place and distance: 150 pixels tall (the bake's own size) and 28 (a far plant of the
+// meadow, where mips below the atlas's picture are sampled), from the four baked sides and from
+// the four halfway between. Over the plant's pixels the cards' mean brightness stays within
+// kNear (kFar) of the mesh's. Before faceLight (impostor.cpp) the cards were up to 11.3 percent
+// brighter near (wheat halfway; 9.1 grass, 7.2 daisy, 3.8 herb, 9.5 wheat, 0.2 the plant at the
+// baked sides); after, at most 9.8 (the daisy halfway): what is left is that estimate's, which
+// counts every triangle's light with neither occlusion nor the plant's own shadow. Far, the
+// daisies and the wheat drew nothing at all from halfway (a mip's texel of a head or an ear
 // under the alpha cut) before kAlphaFloor; now their cards draw at least half the mesh's pixels
 // (kCovered), and their brightness stays within kFar, wider than kNear because one sample hits
-// the mesh's thin stems only here and there while the cards draw them whole (the daisy's stem
-// dims its mean by 12 percent from the baked sides).
+// the mesh's thin stems only here and there while the cards draw them whole, which moves the
+// mean toward the stem's green (the daisy's by 7 percent from the baked sides, 14 halfway).
 TEST_F(Impostors, AsBrightAsTheirMeshes) {
     const Result<Scene> meadow = meadowScene();
     ASSERT_TRUE(meadow) << meadow.error();
