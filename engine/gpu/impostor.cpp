@@ -150,18 +150,40 @@ float luminance(glm::vec3 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * 
 // normal, shows the mean light the mesh's surfaces take seen from side `d`: the light on each
 // triangle as plant.frag gives it (a double-sided leaf's normal turned toward the viewer;
 // single-sided faces turned away culled; unlit ones lit by their gradient alone, as sky) weighted
-// by the area it shows that side. The normal is the face's tilted up or down (within 80
-// degrees) to where the sky's share of its light is the mesh's, and the ratio makes the sum the
-// mesh's: then in the sun and in shadow alike (the shadow map takes the sun's part from card and
-// leaf) the card is as bright as its leaves. Without it the card, whose normal faced the viewer
-// and rose toward the sky, was brighter than the leaves it stands for, which face every way
-// (issue 20 part 5). The default sun, the one every caller lights with; no self-shadowing.
+// by the area it shows that side. A field turns each plant by its own angle, which the bake does
+// not know, so the light is the mean over kSunTurns turns of the sun about the vertical (the
+// default sun, the one every caller lights with). The normal is the face's tilted up or down
+// (within 80 degrees) to where the sky's share of its light is the mesh's, and the ratio makes
+// the sum the mesh's: then in the sun and in shadow alike (the shadow map takes the sun's part
+// from card and leaf) the card is on the whole as bright as its leaves. Without it the card,
+// whose normal faced the viewer and rose toward the sky, was brighter than the leaves it stands
+// for, which face every way (issue 20 part 5). No self-shadowing.
 struct FaceLight {
     glm::vec3 normal{0.0f, 1.0f, 0.0f}, ratio{1.0f};
 };
 
+constexpr int kSunTurns = 16;
+
+Lighting turnedSun(int turn) {
+    Lighting l;
+    const float a = 2.0f * std::numbers::pi_v<float> * float(turn) / float(kSunTurns);
+    const glm::vec3 s = l.sunDirection;
+    l.sunDirection = {std::cos(a) * s.x + std::sin(a) * s.z, s.y, -std::sin(a) * s.x + std::cos(a) * s.z};
+    return l;
+}
+
+// The light on `n` averaged over the sun's turns.
+Light meanLightOn(glm::vec3 n, bool shadows) {
+    Light sum;
+    for (int t = 0; t < kSunTurns; ++t) {
+        const Light one = lightOn(n, turnedSun(t), shadows);
+        sum.sky += one.sky / float(kSunTurns);
+        sum.sun += one.sun / float(kSunTurns);
+    }
+    return sum;
+}
+
 FaceLight faceLight(const MeshData& mesh, const std::vector<MaterialData>& materials, glm::vec3 d, bool shadows) {
-    const Lighting l;
     glm::dvec3 sky(0.0), sun(0.0);
     double area = 0.0;
     auto add = [&](uint32_t first, uint32_t count, uint32_t material) {
@@ -174,7 +196,7 @@ FaceLight faceLight(const MeshData& mesh, const std::vector<MaterialData>& mater
             glm::vec3 n = mesh.normals[a] + mesh.normals[b] + mesh.normals[c];
             if (glm::dot(n, n) == 0.0f) continue;
             n = glm::normalize(n) * (facing < 0.0f ? -1.0f : 1.0f);
-            const Light lit = m.unlit ? Light{glm::vec3(glm::mix(0.8f, 1.0f, 0.5f + 0.5f * n.y))} : lightOn(n, l, shadows);
+            const Light lit = m.unlit ? Light{glm::vec3(glm::mix(0.8f, 1.0f, 0.5f + 0.5f * n.y))} : meanLightOn(n, shadows);
             sky += glm::dvec3(lit.sky) * double(std::abs(facing));
             sun += glm::dvec3(lit.sun) * double(std::abs(facing));
             area += std::abs(facing);
@@ -191,11 +213,11 @@ FaceLight faceLight(const MeshData& mesh, const std::vector<MaterialData>& mater
     for (int degrees = -80; degrees <= 80; ++degrees) {
         const float a = float(degrees) * std::numbers::pi_v<float> / 180.0f;
         const glm::vec3 n = std::cos(a) * d + std::sin(a) * glm::vec3(0.0f, 1.0f, 0.0f);
-        const Light card = lightOn(n, l, shadows);
+        const Light card = meanLightOn(n, shadows);
         const float e = std::abs(luminance(card.sky) / std::max(luminance(card.sky + card.sun), 1e-6f) - share);
         if (e < error) error = e, best.normal = n;
     }
-    const Light card = lightOn(best.normal, l, shadows);
+    const Light card = meanLightOn(best.normal, shadows);
     best.ratio = (meshSky + meshSun) / glm::max(card.sky + card.sun, glm::vec3(1e-6f));
     return best;
 }
