@@ -10,8 +10,9 @@
 // lit by one normal is not its leaves, which face every way: each face's normal is tilted so
 // that the sky's share of its light is the mean share plant.frag gives the mesh's surfaces seen
 // from that side, and the tile's colours are scaled by the mesh's mean light over the card's
-// (impostor.cpp's faceLight, for the default sun), so that the card is as bright as its mesh in
-// the sun and in shadow. Transparent texels carry a floor of
+// (impostor.cpp's faceLight, for the default sun turned all about the plant, since a field
+// turns each plant by its own angle), so that the card is as bright as its mesh in the sun and
+// in shadow. Transparent texels carry a floor of
 // alpha under the cut (kAlphaFloor), so that a mip keeps a feature smaller than its texels.
 //
 // The impostor is two crossed vertical planes through the anchor, each with two single-sided
