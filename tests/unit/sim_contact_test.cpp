@@ -1,10 +1,11 @@
 // The contact of issue 18 as behaviour, on every CPU path: a sphere at up to 5 m/s neither
 // passes through the stem nor throws it to the far side at dt 1/30; segments are capsules (a
 // stem's radius, a blade's half-width), so a sphere at a blade's edge turns the blade; a touch
-// bends the chain below it too; max_penetration is measured before the resolve and
-// max_penetration_after after it. And the timing of forces between steps: drops are caught by
-// the leaves where they are, and a drop's pulse gives the same impulse at every dt (a cut or a
-// push's end off the step grid: sim_split_test.cpp).
+// bends the chain below it too; a sphere over the anchor leaves the first segment no deeper
+// than its origin and the segments above it clear; max_penetration is measured before the
+// resolve and max_penetration_after after it. And the timing of forces between steps: drops
+// are caught by the leaves where they are, and a drop's pulse gives the same impulse at every
+// dt (a cut or a push's end off the step grid: sim_split_test.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -150,6 +151,69 @@ TEST_P(SimContact, ATouchBendsTheChainBelowItDownToTheRoot) {
         EXPECT_GT(glm::length(st.shown[size_t(s)] - st.restDeflection[size_t(s)]), 1e-5f) << "segment " << s;
     EXPECT_GT(glm::length(segmentTipPosition(st, mid) - stemMidTip()), 0.5f * plant.skeleton.segments[size_t(mid)].radius);
     EXPECT_LE(f.plants[0].maxPenetrationAfter, 1e-4f);
+}
+
+// m: how far past the geometric least the first segment may be left inside a sphere over the
+// anchor. The least is a distance from the anchor, which no turn moves; what the resolve adds is
+// float rounding of distances of a few centimetres (about 1e-9 m) unless it leaves the segment
+// pointing into the sphere, which costs millimetres. 1e-5 m is a six-hundredth of the stem's
+// 6 mm radius (the field sphere's excess over every segment of every plant measures 1.7e-8 m).
+constexpr float kAnchorBound = 1e-5f;
+constexpr float kClearBound = 1e-4f;  // m: a segment that can clear is left inside by rounding only
+
+// How deep segment s's capsule reaches into the sphere (c, r) in the state's pose (< 0: clear).
+float depthIn(const SimState& st, size_t s, glm::vec3 c, float r) {
+    const glm::vec3 dir = st.worldFrame[s] * glm::vec3(0, 0, 1);
+    const glm::vec3 origin = segmentTipPosition(st, int(s)) - st.length[s] * dir;
+    const float along = std::clamp(glm::dot(c - origin, dir), 0.0f, st.length[s]);
+    return r + defaultPlant().skeleton.segments[s].radius - glm::length(c - (origin + along * dir));
+}
+
+// A sphere that comes in at 5 m/s and parks over the plant's anchor (the stem's origin on the
+// pot, which nothing moves), in a wind that bends the stem into it, at dt 1/120 and 1/30. The
+// first stem segment cannot leave it; the least it can be left inside is the depth of its
+// origin (r + its radius - the origin's distance from the centre), reached when it points away
+// from the centre at least a right angle, its origin then its capsule's nearest point. After
+// every resolve it is left within kAnchorBound of that least, and the segments above it, which
+// the sphere is sized to let clear when the first points straight away, clear.
+TEST_P(SimContact, ASphereOverTheAnchorLeavesTheFirstSegmentTheLeastInside) {
+    const auto& plant = defaultPlant();
+    const auto first = size_t(plant.skeleton.partFirstSegment[0]);
+    const SimState rest = *createSim(plant.skeleton, plant.mesh.parts, defaultSimDef());
+    const float length = rest.length[first];
+    const glm::vec3 up = rest.worldFrame[first] * glm::vec3(0, 0, 1);
+    const glm::vec3 anchor = segmentTipPosition(rest, int(first)) - length * up;
+    const float r = 1.3f * length - plant.skeleton.segments[first + 1].radius;  // 1.5 L clears it
+    for (float dt : {1.0f / 120.0f, 1.0f / 30.0f}) {
+        for (glm::vec3 side : {glm::vec3(1, 0, 0), glm::vec3(0, 0, -1), glm::normalize(glm::vec3(-1, 0, 1))}) {
+            SimDef def = defaultSimDef();
+            def.dt = dt;
+            SimState st = *createSim(plant.skeleton, plant.mesh.parts, def);
+            const glm::vec3 centre = anchor + 0.5f * length * glm::normalize(side + glm::vec3(0, 1, 0));
+            const float least = r + plant.skeleton.segments[first].radius - glm::length(centre - anchor);
+            ASSERT_GT(least, 0.0f);
+            ForcesDef forces;  // 0.1 m in 0.02 s, then parked
+            forces.colliders = {{{{0.0, centre + 0.1f * side}, {0.02, centre}}, r}};
+            const glm::mat4 placement(1.0f);
+            const Skeleton* shape = &plant.skeleton;
+            Forces f = createForces(forces, {&st, 1}, {&placement, 1}, def, false, {&shape, 1});
+            PlantStepper stepper(st, test::currentPath());
+            const std::string at = "dt " + std::to_string(dt) + ", side " + std::to_string(side.x) + "," +
+                                   std::to_string(side.z);
+            const int steps = int(std::ceil(0.3 / double(dt)));
+            for (int k = 0; k < steps; ++k) {
+                applyForces(f, 0, st, k, dt);
+                ASSERT_TRUE(stepper.step(-1.0f * side, dt)) << at;
+                st.time = stepStartTime(k + 1, dt);
+                resolveColliders(f, 0, st, st.time, dt);
+                if (st.time < 0.02) continue;
+                EXPECT_LE(depthIn(st, first, centre, r), least + kAnchorBound) << at << ", step " << k;
+                EXPECT_LE(f.plants[0].maxPenetrationAfter, least + kAnchorBound) << at << ", step " << k;
+                for (size_t s = first + 1; s < st.parent.size(); ++s)
+                    ASSERT_LE(depthIn(st, s, centre, r), kClearBound) << at << ", step " << k << ", segment " << s;
+            }
+        }
+    }
 }
 
 // The angle between two unit quaternions' rotations, accurate for small angles.
