@@ -150,10 +150,7 @@ TEST(StepSplitTimes, TheShareIsTheEventsPlaceInTheStepAndTheWindIsCutInTheSecond
 // split and others do not: the batched path takes the split lanes out to their states and back,
 // and moves every plant as the scalar path does, bit for bit (the same one-lane kernel).
 TEST(StepSplitStage, ABatchedFieldWithCutsAndPushesOffTheGridMovesAsTheScalarOne) {
-    Scene scene = defaultScene();
-    scene.field.plants = 11;
-    scene.wind.vector = glm::vec3(0.9f, 0.0f, 0.3f);
-    scene.wind.randomised = false;
+    Scene scene = test::fieldScene(11, glm::vec3(0.9f, 0.0f, 0.3f));
     scene.wind.cutAt = 0.5125;
     Stage probe = createStage(scene);
     const glm::vec3 anchor(probe.plants[3].placement[3]);

@@ -185,6 +185,16 @@ inline const DefaultPlant& defaultPlant() {
     return plant;
 }
 
+// The default scene as a field of `plants` under the wind `wind`, steady or (randomised) walking
+// about it: where the stage tests' scenes start.
+inline Scene fieldScene(int plants, glm::vec3 wind, bool randomised = false) {
+    Scene scene = defaultScene();
+    scene.field.plants = plants;
+    scene.wind.vector = wind;
+    scene.wind.randomised = randomised;
+    return scene;
+}
+
 // Runs `steps` steps under a constant wind and returns the state.
 inline SimState settleUnder(const Skeleton& skeleton, const std::vector<Part>& parts, const SimDef& def,
                             glm::vec3 wind, int steps) {

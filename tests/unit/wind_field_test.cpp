@@ -215,10 +215,7 @@ FROND_ON_EVERY_CPU_PATH(WindFieldTips);
 // The present gust front is the field's special case: a field of no turbulence and no gusts at
 // the front's speed gives every plant the wind a front of no strength gives it, bit for bit.
 TEST(WindField, WithoutTurbulenceOrGustsIsTheStillFrontBitForBit) {
-    Scene scene = defaultScene();
-    scene.field.plants = 5;
-    scene.wind.vector = glm::vec3(0.5f, 0.0f, 0.3f);
-    scene.wind.randomised = true;
+    Scene scene = test::fieldScene(5, glm::vec3(0.5f, 0.0f, 0.3f), true);
     scene.gust.strength = 0.0f;
     Stage front = createStage(scene);
     ASSERT_TRUE(startMotion(front, scene));
