@@ -95,9 +95,12 @@ void main() {
         // A shadow falls at most the sphere's height plus the ground's relief below its top.
         const vec3 sweep = pc.sweep.xyz * (2.0 * p.sphere.w + pc.sweep.w);
         const uint coarser = min(level + pc.shadowShift, FROND_LOD_LEVELS - 1);
-        // A caster is the impostor once the view's fade is past half: the shadow is not dithered.
+        // A caster is the impostor once the view's fade is past half (the shadow is not
+        // dithered), or from FROND_SHADOW_CARD_LEVEL on where the plant has one.
+        const bool cards = 2u * fade > FROND_FADE_STEPS ||
+                           (level >= FROND_SHADOW_CARD_LEVEL && pc.impostorPixels > 0.0 && m.impostor.y != 0u);
         if (pc.cull == 0u || sweptVisible(p.sphere.xyz, p.sphere.w, sweep)) {
-            if (2u * fade > FROND_FADE_STEPS) {
+            if (cards) {
                 const uint at = atomicAdd(shadowCommands[m.impostor.x * 5 + 1], 1u);
                 shadowInstances[m.impostor.z + at] = p.segmentBase | ((FROND_FADE_IMPOSTOR | FROND_FADE_STEPS) << FROND_FADE_SHIFT);
             } else {

@@ -72,6 +72,9 @@
 #define FROND_CULL_GROUP_SIZE 64       // instances per workgroup
 #define FROND_LOD_LEVELS 4u            // engine/plant/lod.h kLodLevels
 #define FROND_LOD_NONE 0xffffffffu     // a level state before the first frame
+// A plant the view draws at this level or coarser casts its impostor, where it has one, in the
+// shadow pass (engine/gpu/shadow.h); a finer one casts its mesh kShadowLevelShift levels coarser.
+#define FROND_SHADOW_CARD_LEVEL 2u
 // A plant moves to a coarser level only once that level's error is below this share of the
 // threshold, and back to a finer one once its own error exceeds the threshold: between the two
 // it keeps its level, so a camera drifting across a threshold does not flip it frame by frame.

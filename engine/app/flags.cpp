@@ -172,7 +172,8 @@ void addSceneGroup(CLI::App& app, SceneFlags& f, unsigned groups) {
             ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");
         app.add_option("--shadows", f.shadows,
                        "on: the sun casts the plants' shadows on the ground and on each other (a shadow map "
-                       "drawn from the sun each frame, one level of detail coarser), and the leaves take "
+                       "drawn from the sun each frame, one level of detail coarser, far plants as their cards "
+                       "with --impostors on), and the leaves take "
                        "the sky's light and glow lit from behind; off: one sun without shadows. Default: "
                        "the scene's render.shadows, else on with a ground")
             ->check(CLI::IsMember({"on", "off"}))->option_text("on|off");

@@ -227,21 +227,25 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushCon
         const Instance& inst = r.geometry.instances[i];
         const glm::vec3 centre(inst.sphere);
         uint32_t level, fade = 0;  // fade toward the impostor, as cull.comp's
+        const bool hasImpostor =
+            lists && threshold > 0.0f && r.ranges[inst.mesh].levels[kImpostorLevel].sectionCount > 0;
         if (r.options.draw.lod == kLodAuto) {
             const float perMetre = pixelsPerMetre(viewProj, float(height), centre, inst.sphere.w) * inst.scale;
             level = d.cpuLevel[i] = chooseLevel(d.meshError[inst.mesh], perMetre, d.cpuLevel[i], r.options.draw.lodPixels);
-            if (lists && threshold > 0.0f && r.ranges[inst.mesh].levels[kImpostorLevel].sectionCount > 0)
-                fade = impostorFade(d.impostorError[inst.mesh], perMetre, threshold);
+            if (hasImpostor) fade = impostorFade(d.impostorError[inst.mesh], perMetre, threshold);
         } else {
             level = uint32_t(std::clamp(r.options.draw.lod, 0, kViewLevels - 1));
         }
         if (r.shadows) {  // as cull.comp: the sphere swept as far as its shadow may fall
             const glm::vec3 drop = glm::vec3(sweep) * (2.0f * inst.sphere.w + sweep.w);
             const bool casts = !r.options.draw.cull || sweptInFrustum(viewProj, centre, inst.sphere.w, drop);
-            const bool impostor = 2 * fade > FROND_FADE_STEPS;  // the caster, undithered
+            // The caster, undithered: the impostor past half the fade or from the card level on.
+            const bool impostor = 2 * fade > FROND_FADE_STEPS || (hasImpostor && level >= FROND_SHADOW_CARD_LEVEL);
             const uint32_t coarser = impostor ? uint32_t(kImpostorLevel)
                                               : std::min(level + kShadowLevelShift, uint32_t(kViewLevels - 1));
             d.shadowDrawn[i] = casts ? coarser : kNoLevel;
+            slot.cpuStats.casters += casts;
+            slot.cpuStats.casterImpostors += casts && impostor;
             if (casts && lists) {
                 const size_t key = size_t(inst.mesh) * kDrawLevels + coarser;
                 shadowOut[d.firstInstance[key] + d.shadowCount[key]++] =
@@ -287,6 +291,7 @@ DrawStats drawStats(const Renderer& r, const FrameSlot& frame) {
     if (!slot.listedOnGpu) return slot.cpuStats;
     const DrawLists& d = r.lists;
     const auto* commands = static_cast<const VkDrawIndexedIndirectCommand*>(slot.view.commands.mapped);
+    const auto* shadowCommands = static_cast<const VkDrawIndexedIndirectCommand*>(slot.shadow.commands.mapped);
     DrawStats stats;
     for (size_t m = 0; m < r.ranges.size(); ++m)
         for (size_t l = 0; l < size_t(kDrawLevels); ++l) {
@@ -298,6 +303,10 @@ DrawStats drawStats(const Renderer& r, const FrameSlot& frame) {
             for (uint32_t k = 0; k < level.sectionCount; ++k)
                 stats.triangles += uint64_t(commands[d.firstCommand[key] + k].instanceCount) *
                                    (commands[d.firstCommand[key] + k].indexCount / 3);
+            if (!r.shadows) continue;
+            const uint32_t casters = shadowCommands[d.firstCommand[key]].instanceCount;
+            stats.casters += casters;
+            if (l == size_t(kImpostorLevel)) stats.casterImpostors += casters;
         }
     return stats;
 }

@@ -50,6 +50,8 @@ struct DrawStats {
     uint32_t plants = 0;     // drawn (not culled); one fading between mesh and impostor twice
     uint32_t impostors = 0;  // of those, drawn as impostors (engine/gpu/impostor.h)
     uint64_t triangles = 0;  // drawn, all plants and levels
+    uint32_t casters = 0;          // the shadow pass's (engine/gpu/shadow.h), 0 without shadows
+    uint32_t casterImpostors = 0;  // of those, cast by their impostors
 };
 
 // One pass's lists: the view's, or the shadow pass's casters (engine/gpu/shadow.h).

@@ -13,6 +13,7 @@
 #include "engine/camera/camera.h"
 #include "engine/camera/view_choice.h"
 #include "engine/gpu/impostor.h"
+#include "engine/gpu/shadow.h"
 #include "engine/scene/scene.h"
 #include "engine/stage/stage.h"
 #include "tests/gpu/gpu_test.h"
@@ -68,7 +69,8 @@ constexpr float kMeshAlone = 1e-6f, kImpostorAlone = 1e6f;
 
 class Impostors : public GpuTest {
 protected:
-    gpu::Renderer make(const Stage& stage, VkExtent2D size, bool gpuLists = true, int shadows = 0) {
+    gpu::Renderer make(const Stage& stage, VkExtent2D size, bool gpuLists = true, int shadows = 0,
+                       bool impostors = true) {
         gpu::RendererOptions ro;
         ro.size = size;
         ro.samples = 1;
@@ -76,9 +78,9 @@ protected:
         ro.draw.lod = gpu::kLodAuto;
         ro.draw.gpuLists = gpuLists;
         ro.draw.shadows = shadows;
-        ro.draw.impostors = true;
+        ro.draw.impostors = impostors;
         gpu::Renderer r = gpu::createRenderer(ctx, ro, gpu::stageGeometry(stage));
-        EXPECT_TRUE(r.impostors);
+        EXPECT_EQ(r.impostors, impostors);
         EXPECT_TRUE(r.materials.warnings.empty());
         return r;
     }
@@ -307,6 +309,55 @@ TEST_F(Impostors, CullingAndShadowsDropNothingThatShows) {
     for (gpu::Renderer& r : renderers) gpu::destroyRenderer(ctx, r);
 }
 
+// A field of 100 plants on ground in the sun, seen closely from one side, every plant drawn as
+// its mesh (the impostor's threshold far below its error): the shadow pass casts each plant
+// kShadowLevelShift levels coarser than the view draws it, and past the coarsest mesh level as
+// its cards, on the GPU's lists and the CPU's alike; without impostors every caster is a mesh.
+// (shadow_test's CullingAndLevelsKeepTheirBoundsWithShadows bounds the picture they make.)
+TEST_F(Impostors, FarPlantsCastTheirCards) {
+    Scene scene = defaultScene();
+    scene.field.plants = 100;
+    scene.render.width = 320;
+    scene.render.height = 240;
+    scene.ground.present = true;
+    scene.ground.height = 0.2f;
+    scene.wind.vector = glm::vec3(1.0f, 0.0f, 0.4f);
+    Stage stage = createStage(scene);
+    ASSERT_TRUE(startMotion(stage, scene));
+    advanceStage(stage, 1.0, 1 << 20, &pool);
+    glm::mat4 shift(1.0f);
+    shift[3][0] = 0.5f;  // off axis: the near side's plants large, the far side's small
+    const glm::mat4 vp = shift * glm::scale(glm::mat4(1.0f), glm::vec3(1.5f, 1.5f, 1.0f)) *
+                         stageViewProjection(stage, scene);
+    std::vector<gpu::Renderer> renderers;
+    for (bool gpuLists : {true, false}) renderers.push_back(make(stage, {320, 240}, gpuLists, 1));
+    renderers.push_back(make(stage, {320, 240}, true, 1, false));
+    gpu::DrawStats stats[3];
+    ImageRgba frames[3];
+    for (size_t i = 0; i < 3; ++i) {
+        renderers[i].options.draw.cull = false;  // every plant casts
+        frames[i] = frame(renderers[i], stage, vp, kMeshAlone, &stats[i]);
+    }
+    // The CPU's choice of the view's levels: a plant at level 2 or 3 casts as its cards.
+    uint32_t coarse = 0;
+    for (uint32_t level : renderers[1].lists.cpuDrawn)
+        coarse += level != kNoLevel && level >= FROND_SHADOW_CARD_LEVEL;
+    std::printf("%u casters, %u as cards (%u by the CPU's levels)\n", stats[0].casters, stats[0].casterImpostors,
+                coarse);
+    EXPECT_EQ(stats[0].impostors, 0u) << "the view should draw meshes alone";
+    EXPECT_EQ(stats[0].casters, 100u);
+    EXPECT_EQ(stats[0].casterImpostors, coarse);
+    EXPECT_GT(coarse, 0u) << "some plants should be far enough to cast their cards";
+    EXPECT_LT(coarse, 100u) << "some plants should be near enough to cast a mesh";
+    EXPECT_EQ(stats[1].casters, stats[0].casters);
+    EXPECT_EQ(stats[1].casterImpostors, stats[0].casterImpostors);
+    EXPECT_EQ(stats[2].casters, 100u);
+    EXPECT_EQ(stats[2].casterImpostors, 0u) << "without impostors every caster is a mesh";
+    EXPECT_LE(compareImages(frames[0], frames[1], 8).differingFraction, 1e-4) << "GPU lists against CPU lists";
+    EXPECT_GT(compareImages(frames[2], frames[0], 0).differingFraction, 0.0) << "the cards should cast";
+    for (gpu::Renderer& r : renderers) gpu::destroyRenderer(ctx, r);
+}
+
 // The mean display luminance (Rec. 709 weights on the 8-bit values) of a mask's pixels.
 double meanLuma(const ImageRgba& image, const std::vector<bool>& m) {
     double sum = 0.0;
@@ -365,7 +416,10 @@ TEST_F(Impostors, AsBrightAsTheirMeshes) {
     constexpr double kNear = 0.10, kFar = 0.20, kCovered = 0.5;
     for (size_t s = 0; s < std::size(names); ++s) {
         Stage stage = meadowPlant(*meadow, s);
-        gpu::Renderer r = make(stage, {160, 160}, true, 1);
+        // The meshes are drawn without impostors, so that they cast their own shadows even where
+        // their level would cast the cards (FROND_SHADOW_CARD_LEVEL): the bake's light is
+        // compared with the mesh's, not with the cards' shadow on it (FarPlantsCastTheirCards).
+        gpu::Renderer r = make(stage, {160, 160}, true, 1), meshes = make(stage, {160, 160}, true, 1, false);
         const float height = stage.bounds.max.y - stage.bounds.min.y, distance = 40.0f * height;
         for (float tall : {150.0f, 28.0f}) {
             const float fovY = 2.0f * std::atan(0.5f * height / distance * 160.0f / tall);
@@ -374,7 +428,7 @@ TEST_F(Impostors, AsBrightAsTheirMeshes) {
                 constexpr int kYaws = 4;
                 for (int y = 0; y < kYaws; ++y) {
                     const glm::mat4 vp = view(stage, 0.5f * float(M_PI) * float(y) + offset, distance, fovY);
-                    const ImageRgba meshImage = frame(r, stage, vp, kMeshAlone);
+                    const ImageRgba meshImage = frame(meshes, stage, vp, kMeshAlone);
                     const ImageRgba cardImage = frame(r, stage, vp, kImpostorAlone);
                     const std::vector<bool> meshMask = mask(meshImage), cardMask = mask(cardImage);
                     mesh += meanLuma(meshImage, meshMask) / kYaws;
@@ -392,6 +446,7 @@ TEST_F(Impostors, AsBrightAsTheirMeshes) {
             }
         }
         gpu::destroyRenderer(ctx, r);
+        gpu::destroyRenderer(ctx, meshes);
     }
 }
 

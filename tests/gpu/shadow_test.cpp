@@ -193,7 +193,8 @@ TEST_F(Shadows, APlantOutsideTheViewStillCastsIntoIt) {
 // A field on hills, with shadows: culling leaves every pixel of draw_list_test's close
 // off-axis view as it was; and in its LOD test's frame (100 plants after 1.5 s of wind at
 // 640x360) LOD auto stays within the bound fixed there for the meshes as made, 2% of pixels
-// by more than 8, with its casters a level coarser still.
+// by more than 8, with its casters a level coarser still, and on the GPU path with impostors
+// too, the plants the view draws at FROND_SHADOW_CARD_LEVEL or coarser casting their cards.
 TEST_F(Shadows, CullingAndLevelsKeepTheirBoundsWithShadows) {
     Scene scene = defaultScene();
     scene.render.width = 640;
@@ -225,6 +226,19 @@ TEST_F(Shadows, CullingAndLevelsKeepTheirBoundsWithShadows) {
         EXPECT_LE(diff.differingFraction, 0.02) << diff.differingFraction * 100 << "% of pixels differ";
         std::printf("%s: LOD auto against off with shadows: %.3f%% of pixels differ by more than 8\n",
                     gpu::skinningName(skinning), diff.differingFraction * 100);
+        if (skinning != gpu::Skinning::Gpu) continue;  // impostors are the GPU path's
+        gpu::DrawOptions cards = shadows(true, gpu::kLodAuto);
+        cards.impostors = true;
+        cards.impostorPixels = 1e-6f;  // the view draws every plant as its mesh
+        gpu::DrawStats cardStats;
+        const ImageDiff cardDiff =
+            compareImages(off, frame(stage, g, skinning, cards, wide, light, &cardStats, size), 8);
+        EXPECT_EQ(cardStats.impostors, 0u);
+        EXPECT_GT(cardStats.casterImpostors, 0u) << "some plants should cast their cards";
+        EXPECT_LE(cardDiff.differingFraction, 0.02) << cardDiff.differingFraction * 100 << "% of pixels differ";
+        std::printf("%s with impostors, %u of %u casters cards: %.3f%% of pixels differ by more than 8\n",
+                    gpu::skinningName(skinning), cardStats.casterImpostors, cardStats.casters,
+                    cardDiff.differingFraction * 100);
     }
 }
 
