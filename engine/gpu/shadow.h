@@ -16,8 +16,8 @@
 // (engine/gpu/impostor.h) a plant the view draws at FROND_SHADOW_CARD_LEVEL (2) or coarser
 // casts as its cards: the mesh levels stop at a few triangles a part (level 3 is still 370 to
 // 660 a plant of the meadow), and in scenes/meadow.json at 640x360, most of whose plants the
-// view draws at level 2 or 3, the mesh casters took 313 ms of lavapipe's 504 and the cards 46
-// of 253, the frame 2.5 and 1.3 times the one without shadows (docs/benchmarks.md). The
+// view draws at level 2 or 3, the mesh casters took 176 ms of lavapipe's 344 and the cards 39
+// of 209, the frame 2.0 and 1.2 times the one without shadows (docs/benchmarks.md). The
 // picture's mean brightness moved by 1.6% at most in a band of rows, lighter where a mesh is
 // shaded by its cards rather than by its own leaves. Casters are culled
 // against the view with each plant's sphere swept along the sun's rays as far as its shadow
