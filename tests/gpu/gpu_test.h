@@ -83,4 +83,17 @@ protected:
     gpu::DrawOptions draw = {.lod = 0};
 };
 
+// The default scene's plant as a field of `plants` on low rolling ground (0.2 m of relief) in a
+// steady wind across it, drawn at `width` x `height`: the shadow tests' field.
+inline Scene fieldOnGround(int plants, int width, int height) {
+    Scene scene = defaultScene();
+    scene.field.plants = plants;
+    scene.render.width = width;
+    scene.render.height = height;
+    scene.ground.present = true;
+    scene.ground.height = 0.2f;
+    scene.wind.vector = glm::vec3(1.0f, 0.0f, 0.4f);
+    return scene;
+}
+
 }  // namespace frond::test

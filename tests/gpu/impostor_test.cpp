@@ -310,18 +310,12 @@ TEST_F(Impostors, CullingAndShadowsDropNothingThatShows) {
 }
 
 // A field of 100 plants on ground in the sun, seen closely from one side, every plant drawn as
-// its mesh (the impostor's threshold far below its error): the shadow pass casts each plant
-// kShadowLevelShift levels coarser than the view draws it, and past the coarsest mesh level as
-// its cards, on the GPU's lists and the CPU's alike; without impostors every caster is a mesh.
+// its mesh (the impostor's threshold far below its error): the shadow pass casts a plant the
+// view draws at FROND_SHADOW_CARD_LEVEL or coarser as its cards and a nearer one as its mesh,
+// on the GPU's lists and the CPU's alike; without impostors every caster is a mesh.
 // (shadow_test's CullingAndLevelsKeepTheirBoundsWithShadows bounds the picture they make.)
 TEST_F(Impostors, FarPlantsCastTheirCards) {
-    Scene scene = defaultScene();
-    scene.field.plants = 100;
-    scene.render.width = 320;
-    scene.render.height = 240;
-    scene.ground.present = true;
-    scene.ground.height = 0.2f;
-    scene.wind.vector = glm::vec3(1.0f, 0.0f, 0.4f);
+    const Scene scene = fieldOnGround(100, 320, 240);
     Stage stage = createStage(scene);
     ASSERT_TRUE(startMotion(stage, scene));
     advanceStage(stage, 1.0, 1 << 20, &pool);

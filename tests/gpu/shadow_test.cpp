@@ -196,13 +196,7 @@ TEST_F(Shadows, APlantOutsideTheViewStillCastsIntoIt) {
 // by more than 8, with its casters a level coarser still, and on the GPU path with impostors
 // too, the plants the view draws at FROND_SHADOW_CARD_LEVEL or coarser casting their cards.
 TEST_F(Shadows, CullingAndLevelsKeepTheirBoundsWithShadows) {
-    Scene scene = defaultScene();
-    scene.render.width = 640;
-    scene.render.height = 360;
-    scene.field.plants = 100;
-    scene.ground.present = true;
-    scene.ground.height = 0.2f;
-    scene.wind.vector = glm::vec3(1.0f, 0.0f, 0.4f);
+    const Scene scene = fieldOnGround(100, 640, 360);
     Stage stage = createStage(scene);
     ASSERT_TRUE(startMotion(stage, scene));
     advanceStage(stage, 1.5, 1 << 20, &pool);
