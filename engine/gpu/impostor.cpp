@@ -6,6 +6,8 @@
 #include <cstring>
 #include <mutex>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 namespace frond::gpu {
 
@@ -272,12 +274,15 @@ void fillBackground(std::vector<uint8_t>& rgba, const Atlas& atlas, size_t tiles
 
 // What a bake yields from what it reads: every mesh's vertices, indices, sections and stem,
 // the materials and textures, the atlas's layout and whether the renderer has shadows (which
-// light faceLight matches). FNV-1a over their bytes.
-struct Hash {
-    uint64_t h = 14695981039346656037ull;
+// light faceLight matches). Their bytes, kept whole so that a hit is exact, and FNV-1a over
+// them to compare first (the meadow's are 3.8 MB).
+struct BakeKey {
+    uint64_t hash = 14695981039346656037ull;
+    std::vector<uint8_t> kept;
     void bytes(const void* data, size_t n) {
         const auto* b = static_cast<const uint8_t*>(data);
-        for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+        for (size_t i = 0; i < n; ++i) hash = (hash ^ b[i]) * 1099511628211ull;
+        kept.insert(kept.end(), b, b + n);
     }
     template <class T>
     void span(std::span<const T> v) {
@@ -289,8 +294,8 @@ struct Hash {
     void value(const T& v) { bytes(&v, sizeof v); }
 };
 
-uint64_t bakeKey(const Geometry& g, const Atlas& atlas, bool shadows) {
-    Hash h;
+BakeKey bakeKey(const Geometry& g, const Atlas& atlas, bool shadows) {
+    BakeKey h;
     h.value(atlas.tile), h.value(atlas.columns), h.value(shadows), h.value(g.meshes.size());
     for (const MeshData& m : g.meshes) {
         h.span(m.positions), h.span(m.normals), h.span(m.tags), h.span(m.colors), h.span(m.indices), h.span(m.uvs);
@@ -299,16 +304,17 @@ uint64_t bakeKey(const Geometry& g, const Atlas& atlas, bool shadows) {
     }
     for (const MaterialData& m : g.materials) h.value(m.texture), h.value(m.alphaCutoff), h.value(m.doubleSided), h.value(m.unlit);
     for (const TextureData& t : g.textures) h.value(t.width), h.value(t.height), h.span(t.rgba);
-    return h.h;
+    return h;
 }
 
 // The last bake, kept for the next renderer of the same geometry and options: the viewer makes
 // a new renderer for the same stage when the shadows are turned (U), and its 20 meshes' bake
-// took 0.9 s on lavapipe. One entry, a few MB (the meadow's atlas is 5 MB); process-wide, so a
-// mutex, as renderers may be made on several threads.
+// took 0.9 s on lavapipe. One entry, a few MB (the meadow's atlas is 5 MB, its key 3.8);
+// process-wide, so a mutex, as renderers may be made on several threads. A hit compares the
+// key's bytes, not its hash alone.
 struct BakeCache {
     std::mutex mutex;
-    uint64_t key = 0;
+    BakeKey key;
     bool held = false;
     std::vector<uint8_t> atlas;
     std::vector<ImpostorMesh> impostors;
@@ -415,12 +421,12 @@ Status bakeImpostors(const Context& ctx, Renderer& r) {
     const auto start = std::chrono::steady_clock::now();
     Geometry& g = r.geometry;
     const Atlas atlas = layOutAtlas(ctx, g.meshes.size() * kImpostorSides);
-    const uint64_t key = bakeKey(g, atlas, r.shadows);
+    BakeKey key = bakeKey(g, atlas, r.shadows);
     BakeCache& cache = bakeCache();
     bool kept = false;
     {
         const std::lock_guard<std::mutex> lock(cache.mutex);
-        if (cache.held && cache.key == key) {
+        if (cache.held && cache.key.hash == key.hash && cache.key.kept == key.kept) {
             g.impostorAtlas = cache.atlas;
             g.impostors = cache.impostors;
             kept = true;
@@ -429,7 +435,7 @@ Status bakeImpostors(const Context& ctx, Renderer& r) {
     if (!kept) {
         if (Status baked = bakeAtlas(ctx, r, atlas); !baked) return baked;
         const std::lock_guard<std::mutex> lock(cache.mutex);
-        cache.key = key;
+        cache.key = std::move(key);
         cache.held = true;
         cache.atlas = g.impostorAtlas;
         cache.impostors = g.impostors;
