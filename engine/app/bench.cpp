@@ -92,6 +92,8 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.impostorsDrawn = drawn.impostors;
     p.plantsDrawn = drawn.plants;
     p.trianglesDrawn = drawn.triangles;
+    p.castersDrawn = drawn.casters;
+    p.castersAsCards = drawn.casterImpostors;
     return p;
 }
 
@@ -197,6 +199,8 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
         s.impostorsDrawn = runs.front().impostorsDrawn;
         s.plantsDrawn = runs.front().plantsDrawn;
         s.trianglesDrawn = runs.front().trianglesDrawn;
+        s.castersDrawn = runs.front().castersDrawn;
+        s.castersAsCards = runs.front().castersAsCards;
     }
     s.repeats = repeats;
     for (const PathFigures& r : runs)

@@ -32,6 +32,8 @@ struct PathFigures {
     uint32_t impostorsDrawn = 0;  // plants drawn as impostors in the last frame
     uint32_t plantsDrawn = 0;     // in the last frame (the camera does not move)
     uint64_t trianglesDrawn = 0;  // likewise, every plant's level of detail counted
+    uint32_t castersDrawn = 0;    // likewise, the shadow pass's (0 without shadows)
+    uint32_t castersAsCards = 0;  // of those, cast by their impostors
     std::string error;  // why the motion model stopped during the run; empty if it did not
     std::vector<std::string> warnings;  // the renderer's material warnings (textures drawn white)
 };
@@ -54,6 +56,7 @@ struct PathSpread {
     uint32_t impostorsDrawn = 0;  // the first repeat's
     uint32_t plantsDrawn = 0;     // the first repeat's
     uint64_t trianglesDrawn = 0;
+    uint32_t castersDrawn = 0, castersAsCards = 0;  // the first repeat's
     int repeats = 0;
     std::string error;                  // the last repeat's stopped motion, if any
     std::vector<std::string> warnings;  // the first repeat's material warnings

@@ -126,10 +126,13 @@ for path in ("gpu", "cpu", "static"):
 print("ok: --shadows on is reported on every path; the passes' device times add up to gpu_ms")
 PY
 # --impostors on: with a threshold no plant's cards exceed, every plant is drawn as its impostor,
-# 16 triangles each (engine/gpu/impostor.h); without, as its mesh, many more.
+# 16 triangles each (engine/gpu/impostor.h); without, as its mesh, many more. With shadows every
+# plant casts (the default camera frames them all), as its cards with impostors (shadow.h).
 for imp in on off; do
   FROND_VALIDATION=1 "$frond" bench --plants 20 --frames 2 --warmup 1 --repeats 1 --size 64x48 --samples 1 \
     --paths gpu --impostors "$imp" --impostor-pixels 1000 --json "$work/impostors-$imp.json" >/dev/null
+  FROND_VALIDATION=1 "$frond" bench --plants 20 --frames 2 --warmup 1 --repeats 1 --size 64x48 --samples 1 \
+    --paths gpu --impostors "$imp" --shadows on --json "$work/casters-$imp.json" >/dev/null
 done
 python3 - "$work" <<'PY'
 import json, os, sys
@@ -139,5 +142,11 @@ assert on["impostors_drawn"] == on["plants_drawn"] == 20, on
 assert on["triangles_drawn"] == 16 * 20, on["triangles_drawn"]
 assert off["impostors_drawn"] == 0 and off["plants_drawn"] == 20, off
 assert off["triangles_drawn"] > 10 * on["triangles_drawn"], off["triangles_drawn"]
-print(f"ok: impostors draw 20 plants in {on['triangles_drawn']} triangles against {off['triangles_drawn']}")
+assert on["casters_drawn"] == off["casters_drawn"] == 0, (on, off)  # the default scene: no ground, no shadow
+triangles = (on["triangles_drawn"], off["triangles_drawn"])
+on, off = (json.load(open(os.path.join(sys.argv[1], f"casters-{i}.json")))["runs"][0]["gpu"] for i in ("on", "off"))
+# 64x48 pixels: every plant is drawn at level 2 or 3 and casts its cards, or its mesh without them
+assert on["casters_drawn"] == off["casters_drawn"] == 20, (on, off)
+assert on["casters_as_cards"] == 20 and off["casters_as_cards"] == 0, (on, off)
+print(f"ok: impostors draw 20 plants in {triangles[0]} triangles against {triangles[1]}, and cast as cards")
 PY

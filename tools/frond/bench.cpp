@@ -49,7 +49,8 @@ nlohmann::json pathJson(const app::PathSpread& p) {
         {"shadow_ms", &p.shadowMs}, {"view_ms", &p.viewMs}};
     nlohmann::json j = {{"samples", p.samples}, {"lod", lodName(p.lod)}, {"cull", p.cull}, {"shadows", p.shadows},
                         {"impostors", p.impostors}, {"impostors_drawn", p.impostorsDrawn}, {"plants_drawn", p.plantsDrawn},
-                        {"triangles_drawn", p.trianglesDrawn}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
+                        {"triangles_drawn", p.trianglesDrawn}, {"casters_drawn", p.castersDrawn},
+                        {"casters_as_cards", p.castersAsCards}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
     for (const auto& [name, spread] : figures) {
         j[name] = spread->median >= 0 ? nlohmann::json(spread->median) : nlohmann::json(nullptr);
         j["spread"][name] = spreadJson(*spread);
@@ -68,10 +69,8 @@ void printRow(const char* path, const app::PathSpread& p) {
 
 nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const BenchArgs& a,
                           unsigned threads, const std::vector<RunResult>& runs) {
-    nlohmann::json doc = {{"device", ctx.properties.deviceName},
-                          {"device_type", gpu::deviceTypeName(ctx.properties.deviceType)},
-                          {"size", {scene.render.width, scene.render.height}},
-                          {"commit", kCommit},
+    nlohmann::json doc = {{"device", ctx.properties.deviceName}, {"device_type", gpu::deviceTypeName(ctx.properties.deviceType)},
+                          {"size", {scene.render.width, scene.render.height}}, {"commit", kCommit},
                           {"frames", a.frames}, {"warmup", a.warmup}, {"repeats", a.repeats}, {"cpu_threads", threads},
                           {"sim", simPathName(scene.sim)}, {"simd_target", batchTargetName()},
                           {"runs", nlohmann::json::array()}};
@@ -186,13 +185,14 @@ Command addBenchCommand(CLI::App& root) {
         ->option_text("P,P,...");
     app->add_option("--threads", args->threads, "Threads for simulation and CPU skinning (default: all cores)")
         ->check(CLI::Range(1, 1024))->option_text("N");
-    app->add_option("--repeats", args->repeats, "Measurements of each path and plant count, each with its own "
-                    "warm-up, reduced to min, median and max")
+    app->add_option("--repeats", args->repeats,
+                    "Measurements of each path and plant count, each with its own warm-up, reduced to min, median and max")
         ->capture_default_str()->check(CLI::Range(1, 100))->option_text("N");
     app->add_option("--json", args->json, "Also write the figures as JSON: per run and path the medians over the repeats (fps, "
-                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame; gpu_ms by pass: gpu_sim_ms, "
-                    "cull_ms, shadow_ms, view_ms), samples, lod, cull, shadows, impostors, impostors_drawn, plants_drawn, "
-                    "triangles_drawn (last frame), repeats, and spread: each figure's [min, median, max]")
+                    "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame; gpu_ms by pass: "
+                    "gpu_sim_ms, cull_ms, shadow_ms, view_ms), samples, lod, cull, shadows, impostors, impostors_drawn, "
+                    "plants_drawn, triangles_drawn, casters_drawn (the shadow pass's), casters_as_cards (last frame), repeats, "
+                    "and spread: each figure's [min, median, max]")
         ->option_text("FILE");
     return {app, [args] { return runBench(*args); }};
 }
