@@ -73,12 +73,8 @@ Result<SceneTrace> traceFieldPlant(const Scene& scene, double seconds, int plant
     out.rows.push_back(traceRow(state, plantWind(stage, k, 0), out.probe));
     // The inner loop of the stage's own stepPlants (stage.cpp), for this plant alone.
     for (int64_t step = 0; step < steps && interruptSignal() == 0; ++step) {
-        const glm::vec3 w = plantWind(stage, k, step);
-        const float share = plantStepShare(stage, k, step);
-        applyForces(m.forces, k, state, step, m.def.dt, share);
-        const glm::vec3 after = share < 1.0f ? plantWind(stage, k, step, share) : w;
-        if (!stepInParts(m.forces, k, state, m.def.dt, share, w, after,
-                         [&](glm::vec3 wi, float h) { return stepper.step(wi, h); }))
+        glm::vec3 w;
+        if (!stepPlantInParts(stage, k, step, [&](glm::vec3 wi, float h) { return stepper.step(wi, h); }, &w))
             return Error{"--plant " + std::to_string(plant) + ": the wind at t = " +
                          std::to_string(stepStartTime(step, m.def.dt)) + " s is not finite"};
         state.time = stepStartTime(step + 1, m.def.dt);

@@ -643,13 +643,7 @@ void stepPlants(Stage& s, size_t first, size_t last, int steps, int64_t firstSte
     for (size_t i = first; i < last; ++i) {
         for (int k = 0; k < steps; ++k) {
             SimState& st = m.sims[i];
-            const int64_t step = firstStep + k;
-            const float share = plantStepShare(s, i, step);
-            applyForces(m.forces, i, st, step, m.def.dt, share);
-            const glm::vec3 w = plantWind(s, i, step);
-            const glm::vec3 after = share < 1.0f ? plantWind(s, i, step, share) : w;
-            if (!stepInParts(m.forces, i, st, m.def.dt, share, w, after,
-                             [&](glm::vec3 wi, float h) { return stepSim(st, wi, h); })) {
+            if (!stepPlantInParts(s, i, firstStep + k, [&](glm::vec3 wi, float h) { return stepSim(st, wi, h); })) {
                 m.refusedAt[i] = plantTime(s, i, firstStep + k);
                 break;
             }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/base/thread_pool.h"
@@ -216,6 +217,23 @@ glm::vec3 plantWind(Stage& stage, size_t plant, int64_t step, float share = 0.0f
 // delay, a push's start or end: cutShare, pushShare), 1 when none: where stepInParts (forces.h)
 // splits it. The part from `share` on blows with plantWind(stage, plant, step, share).
 float plantStepShare(Stage& stage, size_t plant, int64_t step);
+
+// Step `step` of plant `plant` on its SimState as the stage's own plant-by-plant path steps it:
+// its forces (applyForces), its wind (plantWind), split at its event (plantStepShare,
+// stepInParts), `stepPart` (stepSim's signature, bool(glm::vec3 wind, float dt)) taking each
+// part; `wind`, when given, receives the wind at the step's start. False where stepPart refused
+// a wind. Moving the state's clock and resolving the colliders are the caller's. No allocation.
+template <class Step>
+bool stepPlantInParts(Stage& stage, size_t plant, int64_t step, Step&& stepPart, glm::vec3* wind = nullptr) {
+    StageMotion& m = stage.motion;
+    SimState& state = m.sims[plant];
+    const float share = plantStepShare(stage, plant, step);
+    applyForces(m.forces, plant, state, step, m.def.dt, share);
+    const glm::vec3 w = plantWind(stage, plant, step);
+    const glm::vec3 after = share < 1.0f ? plantWind(stage, plant, step, share) : w;
+    if (wind) *wind = w;
+    return stepInParts(m.forces, plant, state, m.def.dt, share, w, after, std::forward<Step>(stepPart));
+}
 
 // The winds of the next `steps` steps of every plant (plantWind from step motion.steps on), plant
 // p's step k into out[p * steps + k] (w zero), for a path that steps elsewhere (the compute
