@@ -221,8 +221,8 @@ SimPass createSimPass(const Context& ctx, const Stage& stage, std::span<const Bu
     pass.dt = stage.motion.def.dt;
     pass.colliders = stage.motion.forces.active && !stage.motion.forces.def.colliders.empty();
     // As stepSim computes it, on the CPU, so that both paths follow with the same alpha.
-    pass.alpha = 1.0f - std::exp(-pass.dt / stage.motion.def.windResponseTime);
     pass.responseTime = stage.motion.def.windResponseTime;
+    pass.alpha = followFactor(pass.dt, pass.responseTime);
 
     VkCommandPoolCreateInfo poolInfo = {VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     poolInfo.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
