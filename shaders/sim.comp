@@ -6,7 +6,7 @@
 
 // The motion model's step (engine/sim/sim.cpp, stepSim) on the device: one invocation per
 // plant, which takes one fixed step as stepSim does (pass 1 over every segment from the
-// previous step's frames, then the forward pass W_s = W_parent C_s q_s, parents before
+// previous step's frames, then the forward pass W_s = (W_parent C_s) q_s, parents before
 // children); the frame's last dispatch builds each plant's segment matrices as
 // computeSegmentMatrices (engine/skin/skin.cpp) does, placement included, into the buffer that
 // skin.vert reads in the same submission. Every formula is written in the order of the C++ it
@@ -177,7 +177,12 @@ float restoreAxis(inout Axis a, float target, AxisConstants k, float dt) {
     float span = clamp(k.restoreTime - a.timer, 0.0, dt);
     float move = d0 * span * (speed + 0.5 * k.growth * span);
     if (move < remaining && span == dt && a.timer + dt < k.restoreTime) {
+        // What a target carried away moved beyond the schedule is followed (step-inl.h).
+        float t1 = a.timer + dt;
+        float scheduled = d0 * (1.0 - t1 * (k.start + 0.5 * k.growth * t1));
+        float carried = max(remaining - move - scheduled, 0.0);
         a.base += sign_ * move;
+        a.base += sign_ * (carried * k.alpha);
         a.timer += dt;
         return a.base;
     }
@@ -750,9 +755,10 @@ void stepPart(uint p, uint first, uint count, uint constantBase, uint v, vec3 wi
         updateSegment(first + s, constantBase + s, first, v, wind, windDropped, forced, dt, alpha);
     for (uint s = 1u; s < count; ++s) {
         uint c = constantBase + s;
-        vec4 chainRotation = quatMul(constants[c].relativeFrame, state[first + s].local);
+        // step-inl.h's advanceFrame: W_s = (W_parent C_s) q_s, the bracket being the next step's tracker.
         uint parent = uint(constants[c].parent);
-        state[first + s].worldFrame = renormalise(quatMul(state[first + parent].worldFrame, chainRotation));
+        vec4 nextTracker = quatMul(state[first + parent].worldFrame, constants[c].relativeFrame);
+        state[first + s].worldFrame = renormalise(quatMul(nextTracker, state[first + s].local));
     }
 }
 

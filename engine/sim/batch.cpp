@@ -144,6 +144,13 @@ void loadLane(SimBatch& b, uint32_t lane, const SimState& st) {
         stateAt(b, s, kFrame + 1)[lane] = w.x;
         stateAt(b, s, kFrame + 2)[lane] = w.y;
         stateAt(b, s, kFrame + 3)[lane] = w.z;
+        // The tracker the next step reads, as the forward pass would have left it (step.cpp).
+        const glm::quat t = s == 0 ? w : kernel::tracker(st.worldFrame[size_t(st.parent[s])], st.relativeFrame[s]);
+        float* tracker = b.scratch.data() + (s * kScratchFloats + kTracker) * b.width + lane;
+        tracker[0] = t.w;
+        tracker[b.width] = t.x;
+        tracker[2 * b.width] = t.y;
+        tracker[3 * b.width] = t.z;
     }
     b.heldWind[lane] = st.heldWind;
     b.time[lane] = st.time;

@@ -54,7 +54,7 @@ struct SimBatch {
     uint32_t lanes = 0;              // lanes in use, 1 .. width; the rest step at rest
     uint32_t width = kBatchLanes;    // lanes stored per field: 1 or kBatchLanes
     std::vector<float> state;        // [segment][kStateFloats][width]
-    std::vector<float> scratch;      // [segment][7][width]: previous frames, posed origins
+    std::vector<float> scratch;      // [segment][7][width]: trackers (the next step's), posed origins
     std::vector<float> placement;    // [12][width]: rows 0-2 of each lane's placement
     std::vector<float> forces;       // [segment][6][width]: SimState's external, ride, contact
                                      // and heldExternal; empty until a lane has forces

@@ -62,10 +62,12 @@ HWY_INLINE Quat<D> renormalise(D d, const Quat<D>& q) {
     return {Mul(q.w, k), Mul(q.x, k), Mul(q.y, k), Mul(q.z, k)};
 }
 
-// The forward pass: W_s = W_parent (C_s q_s).
+// The forward pass: W_s = (W_parent C_s) q_s. The product in brackets is the segment's tracker
+// for the next step (its rest frame carried by the parents as they now stand), so a batch keeps
+// it (LaneStore's tracker) rather than forming it again at the next step's start.
 template <class D>
-HWY_INLINE Quat<D> advanceFrame(D d, const Quat<D>& parentFrame, const Quat<D>& chain) {
-    return renormalise(d, mul(parentFrame, chain));
+HWY_INLINE Quat<D> advanceFrame(D d, const Quat<D>& nextTracker, const Quat<D>& q) {
+    return renormalise(d, mul(nextTracker, q));
 }
 
 // glm's mat3_cast, the nine entries as m[column][row].
@@ -273,9 +275,15 @@ struct Axis {
 // next step instead, a rounding that moves the crossing across a step's start would delay the
 // whole oscillation by one dt (the compute path's leaf 9 lagged 0.034 rad for 2.7 s in
 // sphere_through_plant from exactly this). A still target is reached at
-// restoreTime. A target that the parents' motion carries away is not chased for longer: at
-// restoreTime the axis oscillates anyway and its followed deflection closes the rest of the
-// gap, which bounds the settle time.
+// restoreTime. A target that the parents' motion carries away is followed for what it moved
+// beyond the schedule: the gap the restoration would leave after the step if the target had
+// stood still since the switch is |d0| (1 - t1 (start + growth t1 / 2)), t1 = timer + dt, and
+// any of the remaining gap beyond that closes by alpha as following would (frond's, issue 18:
+// otherwise an axis that switched with a gap near the threshold stood all but still for its
+// restoreTime while its target was carried away, and a rounding of 1e-7 rad that decided the
+// switch parted two paths by 0.045 rad in sphere_through_field). It is not chased for longer
+// either: at restoreTime the axis oscillates anyway and its followed deflection closes the rest
+// of the gap, which bounds the settle time.
 template <class D>
 HWY_INLINE void restoreAxis(D d, Axis<D>& a, Vec<D> target, const AxisK<D>& k, Mask<D> restoring) {
     using hn::Add, hn::Mul, hn::Sub, hn::Div, hn::IfThenElse;
@@ -304,7 +312,12 @@ HWY_INLINE void restoreAxis(D d, Axis<D>& a, Vec<D> target, const AxisK<D>& k, M
     const Vec<D> base = IfThenElse(reached, a.base, IfThenElse(arrives, target, moved));
     const Mask<D> switches = hn::AndNot(goesOn, restoring);  // restoring lanes that leave restoration
     const Mask<D> continues = hn::And(hn::AndNot(reached, goesOn), restoring);
-    a.base = IfThenElse(continues, moved, IfThenElse(switches, base, a.base));
+    // A continuing lane's span is dt: the schedule's gap after the step, and what lies beyond it.
+    const Vec<D> t1 = Add(a.timer, k.dt);
+    const Vec<D> scheduled = Mul(d0, Sub(one, Mul(t1, Add(k.start, Mul(Mul(hn::Set(d, 0.5f), k.growth), t1)))));
+    const Vec<D> carried = hn::Max(Sub(Sub(remaining, move), scheduled), zero);
+    const Vec<D> goesOnTo = Add(moved, Mul(sign, Mul(carried, k.alpha)));
+    a.base = IfThenElse(continues, goesOnTo, IfThenElse(switches, base, a.base));
     a.force = IfThenElse(switches, Mul(Mul(sign, d0), Add(speed, Mul(k.growth, tc))), a.force);
     a.timer = IfThenElse(continues, Add(a.timer, k.dt), IfThenElse(switches, hn::Max(Sub(k.dt, tc), zero), a.timer));
     a.mode = IfThenElse(switches, two, a.mode);
@@ -363,11 +376,12 @@ HWY_INLINE Vec<D> updateAxis(D d, Axis<D>& a, Vec<D> target, Vec<D> rest, const 
 // One segment s for the lanes of `st`, a storage adapter (step.cpp has one for a SimState and one
 // for a SimBatch) that loads and stores the fields of sim_layout (load/store the state's,
 // loadForce/storeForce the forces') and holds the per-segment constants:
-//   tracker_s = W_parent C_s      the rest frame carried by the parents, of the previous step (3.2)
+//   tracker_s = W_parent C_s      the rest frame carried by the parents, of the previous step (3.2):
+//                                 st.tracker, formed by the previous step's forward pass
 //   effective wind, targets       Algorithms 1-3 (computeTargets)
 //   shown_s,a = updateAxis(...)   following, restoration or oscillation per axis
 //   q_s = pitchYaw(shown.xy) * roll(shown.z)                                             (3.1.3)
-// and hands q_s and C_s q_s to the adapter, which advances the frame (advanceFrame). Taking the
+// and hands q_s and C_s to the adapter, which advances the frame (advanceFrame). Taking the
 // tracker from the previous step (a lag of one dt, docs/motion-model.md) leaves the forward
 // pass as the only chain of dependent work. With forces (kForced) a segment blows with the wind
 // plus its own external force, detects a drop of that force as the plant does of the wind,
@@ -381,7 +395,7 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
     using namespace sim_layout;
     const glm::quat relativeFrame = st.relativeFrame(s);
     const Quat<D> relative = broadcast(d, relativeFrame);
-    const Mat3<D> r = toMatrix(d, mul(st.previousFrame(d, st.parent(s)), relative));
+    const Mat3<D> r = toMatrix(d, st.tracker(d, s));
     const glm::vec3 invRigidity = st.inverseRigidity(s);
     constexpr bool leaf = kLeaf;
     // The plant's wind times the leaf load the segment carries (1 on leaves and bare stems:
@@ -447,7 +461,7 @@ HWY_INLINE void stepSegment(D d, Store& st, const StepConstants& law, float alph
     }
     for (size_t i = 0; i < 3; ++i) st.store(d, s, kShown + i, shown[i]);
     const Quat<D> q = rotationFromDeflection(d, shown[0], shown[1], shown[2]);
-    st.finishSegment(d, s, q, mul(relative, q));
+    st.finishSegment(d, s, q, relative);
 }
 
 }  // namespace frond::HWY_NAMESPACE

@@ -71,18 +71,22 @@ struct PlantStore {
         else st.heldExternal[s] = hn::GetLane(v);  // the step writes no other force field
     }
 
-    // The frames of the previous step stay in worldFrame until the forward pass (StepPlant).
-    Quat<One> previousFrame(One d, size_t p) const { return broadcast(d, st.worldFrame[p]); }
-    void finishSegment(One d, size_t s, const Quat<One>& q, const Quat<One>& chain) {
+    // The frames of the previous step stay in worldFrame until the forward pass (StepPlant), so
+    // the tracker is formed from them: the product a batch's forward pass kept.
+    Quat<One> tracker(One d, size_t s) const {
+        return mul(broadcast(d, st.worldFrame[size_t(st.parent[s])]), broadcast(d, st.relativeFrame[s]));
+    }
+    void finishSegment(One d, size_t s, const Quat<One>& q, const Quat<One>& relative) {
         st.local[s] = toGlm(d, q);
-        st.chainRotation[s] = toGlm(d, chain);
+        st.chainRotation[s] = toGlm(d, mul(relative, q));
     }
 };
 
 // A SimBatch's chunk of lanes from `lane` as the step's storage: field f of segment s is the
 // row of W floats at (s * kStateFloats + f) W, one a lane (batch.h). The forward pass is fused
-// with the per-segment work: a segment's tracker needs its parent's frame of the previous step,
-// so each frame is kept in the scratch before it is overwritten.
+// with the per-segment work: a segment's tracker for the next step, W_parent C_s from its
+// parent's new frame, is kept in the scratch (kTracker) as the forward pass forms it
+// (advanceFrame), so each segment pays for it once; loadLane forms it for a lane loaded.
 template <size_t W>
 struct LaneStore {
     using D = hn::CappedTag<float, W>;
@@ -113,7 +117,7 @@ struct LaneStore {
     }
 
     float* at(size_t s, size_t field) const { return state + (s * kStateFloats + field) * W + lane; }
-    float* previousAt(size_t s) const { return scratch + (s * kScratchFloats + kPreviousFrame) * W + lane; }
+    float* trackerAt(size_t s) const { return scratch + (s * kScratchFloats + kTracker) * W + lane; }
     float* forceAt(size_t s, size_t field) const { return forces + (s * kForceFloats + field) * W + lane; }
     Vec<D> load(D d, size_t s, size_t field) const { return hn::LoadU(d, at(s, field)); }
     void store(D d, size_t s, size_t field, Vec<D> x) const { hn::StoreU(x, d, at(s, field)); }
@@ -129,10 +133,11 @@ struct LaneStore {
         hn::StoreU(q.y, d, p + 2 * W);
         hn::StoreU(q.z, d, p + 3 * W);
     }
-    Quat<D> previousFrame(D d, size_t p) const { return loadQuat(d, previousAt(p)); }
-    void finishSegment(D d, size_t s, const Quat<D>&, const Quat<D>& chain) const {
-        storeQuat(d, loadQuat(d, at(s, kFrame)), previousAt(s));
-        storeQuat(d, advanceFrame(d, loadQuat(d, at(parent(s), kFrame)), chain), at(s, kFrame));
+    Quat<D> tracker(D d, size_t s) const { return loadQuat(d, trackerAt(s)); }
+    void finishSegment(D d, size_t s, const Quat<D>& q, const Quat<D>& relative) const {
+        const Quat<D> next = mul(loadQuat(d, at(parent(s), kFrame)), relative);
+        storeQuat(d, next, trackerAt(s));
+        storeQuat(d, advanceFrame(d, next, q), at(s, kFrame));
     }
 };
 
@@ -161,9 +166,8 @@ void StepPlant(SimState& st, glm::vec3 wind, float dt, float alpha) {
     if (st.forced) stepSegments<true>(d, store, n, law, alpha, dt, w, wave, dropped);
     else stepSegments<false>(d, store, n, law, alpha, dt, w, wave, dropped);
     for (size_t s = 1; s < n; ++s) {
-        const Quat<One> frame = advanceFrame(d, broadcast(d, st.worldFrame[size_t(st.parent[s])]),
-                                             broadcast(d, st.chainRotation[s]));
-        st.worldFrame[s] = toGlm(d, frame);
+        const Quat<One> next = mul(broadcast(d, st.worldFrame[size_t(st.parent[s])]), broadcast(d, st.relativeFrame[s]));
+        st.worldFrame[s] = toGlm(d, advanceFrame(d, next, broadcast(d, st.local[s])));
     }
 }
 
@@ -175,7 +179,8 @@ void RestShape(SimState& st) {
     for (size_t s = 1; s < st.parent.size(); ++s) {
         const Quat<One> parentFrame = broadcast(d, st.worldFrame[size_t(st.parent[s])]);
         const Quat<One> relative = broadcast(d, st.relativeFrame[s]);
-        const Mat3<One> r = toMatrix(d, mul(parentFrame, relative));
+        const Quat<One> tracker = mul(parentFrame, relative);
+        const Mat3<One> r = toMatrix(d, tracker);
         Vec<One> gravity[3], target[3];
         effectiveGravity(d, r, st.gravity, st.inverseRigidity[s], gravity);
         computeTargets(d, r, still, gravity, st.segmentFraction, st.inverseRigidity[s], st.isLeaf[s] != 0, target);
@@ -187,7 +192,7 @@ void RestShape(SimState& st) {
         const Quat<One> chain = mul(relative, q);
         st.local[s] = toGlm(d, q);
         st.chainRotation[s] = toGlm(d, chain);
-        st.worldFrame[s] = toGlm(d, advanceFrame(d, parentFrame, chain));
+        st.worldFrame[s] = toGlm(d, advanceFrame(d, tracker, q));
     }
 }
 
@@ -204,6 +209,11 @@ void LocalRotations(SimState& st) {
 glm::quat DeflectionRotation(glm::vec3 c) {
     const One d;
     return toGlm(d, rotationFromDeflection(d, hn::Set(d, c.x), hn::Set(d, c.y), hn::Set(d, c.z)));
+}
+
+glm::quat Tracker(glm::quat parentFrame, glm::quat relativeFrame) {
+    const One d;
+    return toGlm(d, mul(broadcast(d, parentFrame), broadcast(d, relativeFrame)));
 }
 
 glm::vec2 DeflectionToward(glm::vec3 direction) {
@@ -223,8 +233,6 @@ void StepLanesOf(const StepArgs& a) {
     const BatchVariant& v = *a.variant;
     for (size_t lane = 0; lane < a.lanes; lane += n) {
         const LaneStore<W> st{v, a.state, a.scratch, a.forces, lane};
-        // The anchor never moves: its previous frame is its frame.
-        LaneStore<W>::storeQuat(d, LaneStore<W>::loadQuat(d, st.at(0, kFrame)), st.previousAt(0));
         const Vec<D> wind[3] = {hn::LoadU(d, a.wind + lane), hn::LoadU(d, a.wind + W + lane),
                                 hn::LoadU(d, a.wind + 2 * W + lane)};
         Vec<D> held = hn::LoadU(d, a.heldWind + lane);
@@ -326,6 +334,7 @@ HWY_EXPORT(StepPlant);
 HWY_EXPORT(RestShape);
 HWY_EXPORT(LocalRotations);
 HWY_EXPORT(DeflectionRotation);
+HWY_EXPORT(Tracker);
 HWY_EXPORT(DeflectionToward);
 HWY_EXPORT(StepLanes);
 HWY_EXPORT(MatrixLanes);
@@ -338,6 +347,9 @@ void stepPlant(SimState& state, glm::vec3 wind, float dt, float alpha) {
 void restShape(SimState& state) { HWY_DYNAMIC_DISPATCH(RestShape)(state); }
 void localRotations(SimState& state) { HWY_DYNAMIC_DISPATCH(LocalRotations)(state); }
 glm::quat deflectionRotation(glm::vec3 c) { return HWY_DYNAMIC_DISPATCH(DeflectionRotation)(c); }
+glm::quat tracker(glm::quat parentFrame, glm::quat relativeFrame) {
+    return HWY_DYNAMIC_DISPATCH(Tracker)(parentFrame, relativeFrame);
+}
 glm::vec2 deflectionToward(glm::vec3 direction) { return HWY_DYNAMIC_DISPATCH(DeflectionToward)(direction); }
 void stepLanes(const StepArgs& args) { HWY_DYNAMIC_DISPATCH(StepLanes)(args); }
 void matrixLanes(const MatrixArgs& args) { HWY_DYNAMIC_DISPATCH(MatrixLanes)(args); }

@@ -61,8 +61,9 @@ enum : size_t {
     kStateFloats = 19,
 };
 
-// Per segment of a batch's scratch.
-enum : size_t { kPreviousFrame = 0, kPosedOrigin = 4, kScratchFloats = 7 };
+// Per segment of a batch's scratch: the tracker W_parent C_s that the last forward pass formed
+// (or loadLane), which the next step reads (w x y z), and the posed origin of the matrix pass.
+enum : size_t { kTracker = 0, kPosedOrigin = 4, kScratchFloats = 7 };
 
 // Per segment of a batch's forces (SimBatch::forces): SimState's external, ride, contact and
 // heldExternal.
@@ -97,6 +98,7 @@ void stepPlant(SimState& state, glm::vec3 wind, float dt, float alpha);  // step
 void restShape(SimState& state);       // createSim's rest deflections, frames and restGravity
 void localRotations(SimState& state);  // local and chainRotation from shown
 glm::quat deflectionRotation(glm::vec3 c);
+glm::quat tracker(glm::quat parentFrame, glm::quat relativeFrame);  // W_parent C_s as the step forms it
 glm::vec2 deflectionToward(glm::vec3 direction);
 void stepLanes(const StepArgs& args);
 void matrixLanes(const MatrixArgs& args);
