@@ -19,9 +19,9 @@ namespace {
 constexpr float kTipTolerance = 1e-4f;  // m: docs/motion-model.md, "The compute path"
 // Where a sphere touches the plant: every segment's tip within the other scenes' bound, and its
 // frame within 3e-3 rad per frame. Measured on lavapipe since issue 18's contact fix (docs/
-// motion-model.md, "The compute path"): 1.3e-6 m and 1.8e-5 rad over sphere_through_plant,
-// 6.7e-6 m and 6.4e-4 rad over sphere_through_field (before it 3.2e-4 m and 7.6e-3 rad, held
-// to 1 mm and 0.03 rad). The field's frames part most where a segment a few millimetres long
+// motion-model.md, "The compute path"): 1.1e-6 m and 1.5e-5 rad over sphere_through_plant,
+// 1.0e-5 m and 5.9e-4 rad over sphere_through_field (before it 3.2e-4 m and 7.6e-3 rad, held
+// to 1 mm and 0.03 rad; and 0.045 rad before a restoring axis followed a target carried away). The field's frames part most where a segment a few millimetres long
 // is turned with its tip on a sphere 0.3 m across: its direction follows its origin's rounding
 // over its own length; 3e-3 rad is about five times that worst (a 1 cm segment's end 30 um).
 constexpr float kContactTipTolerance = kTipTolerance;
