@@ -26,13 +26,14 @@ constexpr float kCoarse = 0.0333333f, kFine = 0.00416667f;
 // The step edge nearest 1 s on the coarse grid, and the row 0.5 s after it.
 constexpr double kEdge = 30.0 * double(kCoarse);
 constexpr size_t kLaterRow = 45;
-// An eighth of a step moves the tip by between a quarter and 1.75 of an eighth of what a whole
-// step moves it (with the split measured 0.32 to 1.35 for the cut, 0.81 to 1.19 for the push's
-// end; at the nearest edge seven eighths moved it by 0 and one by the whole step, 8 eighths).
-// The band is not tighter because the law has a quantisation of its own: a target that its
-// parents carry past a restoring segment is found reached at the start of the next step, so the
-// switch to oscillation lags by a phase of the step grid that jumps once per step of event time.
-constexpr double kEighthLow = 0.25, kEighthHigh = 1.75;
+// An eighth of a step moves the tip by between a half and 1.5 of an eighth of what a whole step
+// moves it. Measured since a restoring axis follows a target carried away (docs/motion-model.md,
+// "A target carried away"): 0.77 to 1.26 for the cut, 0.81 to 1.17 for the push's end; at the
+// nearest edge seven eighths moved it by 0 and one by the whole step, 8 eighths. Before that rule the
+// cut's third eighth moved it by 0.32: a restoring segment stood all but still while its parents
+// carried its target past it, so its switch to oscillation lagged by a phase of the step grid
+// that jumped once per step of event time; the band was 0.25 to 1.75 then, and would fail now.
+constexpr double kEighthLow = 0.5, kEighthHigh = 1.5;
 
 WindDef blowing(double cut) {
     WindDef w = defaultWindDef();
@@ -97,7 +98,7 @@ TEST_P(StepSplit, APartOfAFewThousandthsOfAStepIsContinuousWithTheEdge) {
         for (double off : {-0.003, 0.003}) {
             if ((edge == kEdge && off < 0.0) || (edge != kEdge && off > 0.0)) continue;
             // 0.003 of a step moves the tip by about 0.003 of a whole step; 0.02 allows the law's
-            // own rate to vary sevenfold over the step (kEighthHigh's band, and more).
+            // own rate at the edge to be 6.7 times the step's mean (kEighthHigh allows 1.5).
             EXPECT_LE(std::abs(tipAt(edge + off * step) - tipAt(edge)), 0.02 * std::abs(whole))
                 << "edge " << edge << ", off " << off;
         }
@@ -120,8 +121,10 @@ TEST_P(StepSplit, ACutOffTheGridFollowsTheFineStepCloserThanTheNearestEdge) {
     for (double cut : {1.0125, 1.0167}) {
         const double nearest = std::round(cut / double(kCoarse)) * double(kCoarse);
         const double split = difference(cut, cut), edge = difference(nearest, cut);
-        // Measured 3.0 and 2.6 mm split against 4.8 and 8.8 mm at the nearest edge (an on-grid cut
-        // at 1 s: 1.0 mm); a third below it leaves room for the law's own phase (kEighthLow).
+        // Measured 2.4 and 2.3 mm split against 4.3 and 9.3 mm at the nearest edge (an on-grid cut
+        // at 1 s: 2.1 mm); before a restoring axis followed a target carried away, 3.0 and 2.6
+        // against 4.8 and 8.8 (on the grid 1.0). A third below the edge's leaves room for the
+        // dt error that following a moving target has (docs/motion-model.md).
         EXPECT_LT(split, 0.67 * edge) << "cut " << cut << ": split " << split << " m, nearest edge " << edge;
     }
 }
