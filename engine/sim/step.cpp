@@ -166,8 +166,8 @@ void StepPlant(SimState& st, glm::vec3 wind, float dt, float alpha) {
     if (st.forced) stepSegments<true>(d, store, n, law, alpha, dt, w, wave, dropped);
     else stepSegments<false>(d, store, n, law, alpha, dt, w, wave, dropped);
     for (size_t s = 1; s < n; ++s) {
-        const Quat<One> next = mul(broadcast(d, st.worldFrame[size_t(st.parent[s])]), broadcast(d, st.relativeFrame[s]));
-        st.worldFrame[s] = toGlm(d, advanceFrame(d, next, broadcast(d, st.local[s])));
+        // Parents come first, so store.tracker(s) now reads the parent's new frame.
+        st.worldFrame[s] = toGlm(d, advanceFrame(d, store.tracker(d, s), broadcast(d, st.local[s])));
     }
 }
 
