@@ -28,11 +28,32 @@ std::vector<uint32_t> simplifyPart(const PlantMesh& mesh, const Part& part, int 
                                 mesh.positions.begin() + part.firstVertex + part.vertexCount);
     if (part.kind == PartKind::Static && level < kLodFreeBorderLevel && mesh.normals.size() == mesh.positions.size())
         for (size_t v = 0; v < seen.size(); ++v) seen[v] += kLodNormalWeight * scale * mesh.normals[part.firstVertex + v];
+    const unsigned options = lockBorder(part, level) ? meshopt_SimplifyLockBorder : 0;
     std::vector<uint32_t> out(local.size());
     float partError = 0.0f;
     out.resize(meshopt_simplify(out.data(), local.data(), local.size(), &seen[0].x, seen.size(), sizeof(glm::vec3),
-                                target, kLodRelativeError[level],
-                                lockBorder(part, level) ? meshopt_SimplifyLockBorder : 0, &partError));
+                                target, kLodRelativeError[level], options, &partError));
+    // Where every border is free, the part is simplified again with the vertices it holds twice
+    // at one place with one normal (a grammar's blade has them where its pieces meet) taken as
+    // one, the first of them: to meshoptimizer each such pair is a seam it must keep, so a
+    // grass blade stopped at 6.6 of its 88 triangles (2.7 welded). The fewer triangles win, so
+    // no part keeps more than it did unwelded.
+    if (level >= kLodFreeBorderLevel && mesh.normals.size() == mesh.positions.size()) {
+        const meshopt_Stream streams[2] = {{&seen[0].x, sizeof(glm::vec3), sizeof(glm::vec3)},
+                                           {&mesh.normals[part.firstVertex].x, sizeof(glm::vec3), sizeof(glm::vec3)}};
+        std::vector<uint32_t> remap(seen.size());
+        meshopt_generateVertexRemapMulti(remap.data(), local.data(), local.size(), seen.size(), streams, 2);
+        std::vector<uint32_t> firstOf(seen.size(), ~0u);
+        for (uint32_t v = 0; v < seen.size(); ++v)
+            if (remap[v] != ~0u && firstOf[remap[v]] == ~0u) firstOf[remap[v]] = v;
+        std::vector<uint32_t> welded(local);
+        for (uint32_t& i : welded) i = firstOf[remap[i]];
+        std::vector<uint32_t> fewer(welded.size());
+        float weldedError = 0.0f;
+        fewer.resize(meshopt_simplify(fewer.data(), welded.data(), welded.size(), &seen[0].x, seen.size(), sizeof(glm::vec3),
+                                      target, kLodRelativeError[level], options, &weldedError));
+        if (fewer.size() < out.size()) out = std::move(fewer), partError = weldedError;
+    }
     // Relative error into metres: meshoptimizer scales by the extent of what it saw.
     error = std::max(error, partError * meshopt_simplifyScale(&seen[0].x, seen.size(), sizeof(glm::vec3)));
     for (uint32_t& i : out) i += part.firstVertex;

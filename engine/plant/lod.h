@@ -17,7 +17,9 @@
 // triangles instead of 99, and its error (geometric) can be below level 2's (offset). A
 // flat-shaded model (each triangle with its own vertices) keeps its triangles at the levels
 // with borders locked: the kenney tree does. Welding equal positions first was tried and
-// simplified less within the error budget, not more.
+// simplified less within the error budget, not more; welding only vertices equal in position
+// and normal, at level 3 alone, and keeping it only where it leaves fewer triangles, takes the
+// meadow's grass from 371 to 149 triangles a plant (lod.cpp's simplifyPart).
 #pragma once
 
 #include <cstdint>

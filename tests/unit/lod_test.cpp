@@ -1,5 +1,6 @@
 // Levels of detail (engine/plant/lod.h): fewer triangles level by level over the same vertices,
 // each part within its own vertices and still one piece, for the generated plant and glTF models.
+#include <cstdio>
 #include <filesystem>
 #include <numeric>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "engine/model/model.h"
 #include "engine/plant/lod.h"
+#include "engine/lsys/grow.h"
 
 namespace frond {
 namespace {
@@ -92,6 +94,25 @@ TEST(Lod, ModelLevelsHaveFewerTrianglesOverTheSameVerticesAndKeepEachPartWhole) 
             EXPECT_LT(triangles(levels.back()), triangles(levels[0])) << file << ": no level simplified anything";
         }
     }
+}
+
+// A grammar's grass blade holds some vertices twice at one place with one normal, where its
+// pieces meet; meshoptimizer keeps each such pair as a seam. Level 3 also simplifies each part
+// with them welded and keeps the fewer triangles (lod.cpp): the grass's 56 blades of 88
+// triangles keep 2.7 each at level 3 (149 of 4,928), where the seams left 6.6 (371).
+TEST(Lod, AGrammarsBladesCollapseAcrossTheirDoubledVerticesAtLevelThree) {
+    Result<lsys::Grammar> grammar = lsys::loadGrammar(std::string(FROND_PLANTS_DIR) + "/grass.lsys");
+    ASSERT_TRUE(grammar) << grammar.error();
+    Result<lsys::GrownPlant> grown = lsys::growPlant(*grammar, 1, 6);
+    ASSERT_TRUE(grown) << grown.error();
+    const PlantMesh& mesh = grown->model.plant;
+    const std::vector<MeshLod> levels = expectValidLevels(mesh, "grass.lsys");
+    ASSERT_EQ(levels.size(), size_t(kLodLevels));
+    const double perBlade = double(triangles(levels[3])) / double(mesh.parts.size());
+    std::printf("grass: %zu parts, level 0 %zu triangles, level 3 %zu (%.1f a blade)\n", mesh.parts.size(),
+                triangles(levels[0]), triangles(levels[3]), perBlade);
+    EXPECT_LE(perBlade, 4.0);
+    EXPECT_LT(triangles(levels[3]), triangles(levels[2]));
 }
 
 TEST(Lod, SameMeshSameLevels) {
