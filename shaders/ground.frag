@@ -20,7 +20,7 @@ void main() {
         if (n.y < 0.0) n = -n;  // the ground faces up whichever way the screen winds it
         const vec3 ambient = mix(pc.ambient.rgb * pc.ambient.w, pc.ambient.rgb, 0.5 + 0.5 * n.y);
         const vec3 sun = pc.sunColor.rgb * max(dot(n, pc.sunDir.xyz), 0.0);
-        const vec3 kept = (ambient + sun * sunVisibility(inWorld)) / (ambient + sun);
+        const vec3 kept = (ambient + sun * sunVisibility(inWorld, false)) / (ambient + sun);
         color = pow(pow(color, vec3(2.2)) * kept, vec3(1.0 / 2.2));
     }
     vec3 haze = pow(kSkyHorizon, vec3(1.0 / 2.2));

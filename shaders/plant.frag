@@ -68,7 +68,7 @@ void main() {
         lit = base.rgb * (ambient + pc.sunColor.rgb * (direct + through));
     } else {  // shadows on
         vec3 l = pc.sunDir.xyz;
-        float sun = sunVisibility(inWorld);
+        float sun = sunVisibility(inWorld, (inFade & FROND_FADE_IMPOSTOR) != 0u);  // cards: one tap
         float direct = max(dot(n, l), 0.0);
         // A leaf lit from behind glows with the light through it, unless the leaf is shaded.
         float through = kThrough * max(dot(-n, l), 0.0);

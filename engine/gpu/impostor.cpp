@@ -1,6 +1,7 @@
 #include "engine/gpu/impostor.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -101,28 +102,67 @@ SegmentMatrix tileMatrix(const Atlas& atlas, uint32_t t, const Card& c, uint32_t
     return m;
 }
 
-// Face k of the impostor: the card through the anchor facing side k, its picture tile t; 2
-// columns by 3 rows of vertices, wound counter-clockwise seen from side k.
+constexpr int kCardRows = int(kImpostorRows);
+// Texels kept either side of the covered columns: the bilinear filter reaches a texel beyond
+// them, and a mip's blur (kAlphaFloor) a little more.
+constexpr float kTrimMargin = 2.0f;
+
+// Of tile t's picture, the columns (texels from its left, [left, right)) that hold a covered
+// texel in each band between two rows of the card's vertices, a texel above and below the band
+// included. Reads the bake's alpha (0 or 255), before fillBackground. right < left: none.
+struct Columns {
+    float left = 0.0f, right = -1.0f;
+};
+std::array<Columns, kCardRows - 1> coveredColumns(const std::vector<uint8_t>& rgba, const Atlas& atlas, uint32_t t) {
+    std::array<Columns, kCardRows - 1> bands{};
+    const glm::vec2 o = atlas.origin(t);
+    const uint32_t n = uint32_t(atlas.inner()), w = atlas.width();
+    for (int b = 0; b + 1 < kCardRows; ++b) {
+        // Band b lies between rows b and b + 1; texel rows run down from the card's top.
+        const float top = (1.0f - float(b + 1) / float(kCardRows - 1)) * float(n);
+        const float bottom = (1.0f - float(b) / float(kCardRows - 1)) * float(n);
+        const uint32_t y0 = uint32_t(std::max(std::floor(top) - 1.0f, 0.0f));
+        const uint32_t y1 = std::min(uint32_t(std::ceil(bottom)) + 1u, n);
+        uint32_t left = n, right = 0;
+        for (uint32_t y = y0; y < y1; ++y)
+            for (uint32_t x = 0; x < n; ++x)
+                if (rgba[((size_t(o.y) + y) * w + size_t(o.x) + x) * 4 + 3] >= 128) left = std::min(left, x), right = std::max(right, x + 1);
+        if (left < right) bands[size_t(b)] = {float(left), float(right)};
+    }
+    return bands;
+}
+
+// Face k of the impostor: the card through the anchor facing side k, its picture tile t;
+// kCardRows rows of 2 vertices, wound counter-clockwise seen from side k. Each row spans the
+// columns the bands above and below it cover (`bands`), so each band's quad holds its covered
+// texels: the quad between two rows holds the band's columns at both its ends.
 void addFace(ImpostorMesh& out, const MeshData& mesh, const Atlas& atlas, uint32_t t, const Card& c, uint32_t k,
-             glm::vec3 normal) {
+             glm::vec3 normal, const std::array<Columns, kCardRows - 1>& bands) {
     const glm::vec3 d = sideDirection(k), right = sideRight(d);
     const glm::vec2 o = atlas.origin(t);
     const float inner = atlas.inner();
     const uint32_t first = uint32_t(out.positions.size());
-    constexpr int kRows = 3;
-    for (int j = 0; j < kRows; ++j) {
-        const float f = float(j) / float(kRows - 1), y = c.bottom + f * (c.top - c.bottom);
+    for (int j = 0; j < kCardRows; ++j) {
+        const float f = float(j) / float(kCardRows - 1), y = c.bottom + f * (c.top - c.bottom);
         const uint32_t tag = j == 0 ? 0u : stemTag(mesh, y);
-        for (int col = 0; col < 2; ++col) {
-            const float u = col == 0 ? -c.reach : c.reach;
+        Columns span{0.5f * inner, 0.5f * inner};  // no cover either side: a degenerate row
+        bool any = false;
+        for (int b : {j - 1, j}) {
+            if (b < 0 || b + 1 >= kCardRows || bands[size_t(b)].right < bands[size_t(b)].left) continue;
+            span = any ? Columns{std::min(span.left, bands[size_t(b)].left), std::max(span.right, bands[size_t(b)].right)}
+                       : bands[size_t(b)];
+            any = true;
+        }
+        if (any) span = {std::max(span.left - kTrimMargin, 0.0f), std::min(span.right + kTrimMargin, inner)};
+        for (const float x : {span.left, span.right}) {
+            const float u = (2.0f * x / inner - 1.0f) * c.reach;
             out.positions.push_back(right * u + glm::vec3(0.0f, y, 0.0f));
             out.normals.push_back(normal);
             out.tags.push_back(tag);
-            out.uvs.push_back(glm::vec2(o.x + float(col) * inner, o.y + (1.0f - f) * inner) /
-                              glm::vec2(float(atlas.width()), float(atlas.height())));
+            out.uvs.push_back(glm::vec2(o.x + x, o.y + (1.0f - f) * inner) / glm::vec2(float(atlas.width()), float(atlas.height())));
         }
     }
-    for (int j = 0; j + 1 < kRows; ++j) {
+    for (int j = 0; j + 1 < kCardRows; ++j) {
         const uint32_t bl = first + uint32_t(2 * j), br = bl + 1, tl = bl + 2, tr = bl + 3;
         out.indices.insert(out.indices.end(), {bl, br, tr, bl, tr, tl});
     }
@@ -390,11 +430,13 @@ Status bakeAtlas(const Context& ctx, Renderer& r, const Atlas& atlas) {
     g.impostorAtlas.assign(pixels.begin(), pixels.end());
     destroyRenderer(ctx, baker);
     std::vector<FaceLight> faces(tiles);
+    std::vector<std::array<Columns, kCardRows - 1>> covered(tiles);
     for (uint32_t m = 0; m < meshes; ++m)
         for (uint32_t k = 0; k < kImpostorSides; ++k) {
             const uint32_t t = m * kImpostorSides + k;
             faces[t] = faceLight(g.meshes[m], g.materials, sideDirection(k), r.shadows);
             scaleTile(g.impostorAtlas, atlas, t, faces[t].ratio);
+            covered[t] = coveredColumns(g.impostorAtlas, atlas, t);
         }
     fillBackground(g.impostorAtlas, atlas, tiles);
 
@@ -403,7 +445,8 @@ Status bakeAtlas(const Context& ctx, Renderer& r, const Atlas& atlas) {
     for (uint32_t m = 0; m < meshes; ++m) {
         ImpostorMesh& out = g.impostors[m];
         for (uint32_t k = 0; k < kImpostorSides; ++k)
-            addFace(out, g.meshes[m], atlas, m * kImpostorSides + k, cards[m], k, faces[m * kImpostorSides + k].normal);
+            addFace(out, g.meshes[m], atlas, m * kImpostorSides + k, cards[m], k, faces[m * kImpostorSides + k].normal,
+                    covered[m * kImpostorSides + k]);
         out.error = cards[m].reach * flatten;
     }
     return {};

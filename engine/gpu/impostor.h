@@ -16,8 +16,11 @@
 // alpha under the cut (kAlphaFloor), so that a mip keeps a feature smaller than its texels.
 //
 // The impostor is two crossed vertical planes through the anchor, each with two single-sided
-// faces, one per side it was baked from: 4 faces of 2 stacked quads each, 16 triangles in all,
-// alpha-tested at 0.5. Its vertices are the mesh's own kind (engine/gpu/renderer.h's buffers)
+// faces, one per side it was baked from: 4 faces of 4 stacked quads each, 32 triangles in all
+// (kImpostorTriangles), alpha-tested at 0.5. Each quad spans only the columns its band of the
+// picture covers (and 2 texels more), not the card's whole width: the meadow's pictures cover
+// 8% of their rectangles and 16% of the trimmed quads, which halves the fill that the alpha test
+// throws away. Its vertices are the mesh's own kind (engine/gpu/renderer.h's buffers)
 // and are tagged to the stem's segments (MeshData::stem): the bottom row to the anchor, the
 // middle and top rows each to the stem segment whose rest origin lies nearest below it, so
 // skin.vert sways the cards with the plant's own matrices and the CPU does nothing per frame.
@@ -46,6 +49,9 @@
 namespace frond::gpu {
 
 inline constexpr uint32_t kImpostorSides = 4;      // azimuths baked, 90 degrees apart
+inline constexpr uint32_t kImpostorRows = 5;       // rows of vertices up each face: 4 bands, each
+                                                   // trimmed to the columns its picture covers
+inline constexpr uint32_t kImpostorTriangles = kImpostorSides * (kImpostorRows - 1) * 2;
 inline constexpr uint32_t kImpostorTile = 128;     // texels a tile's side (fewer if the atlas would
                                                    // not fit the device)
 

@@ -14,8 +14,8 @@
 // detail coarser than the view draws each plant (kShadowLevelShift), skinned by the same
 // segment matrices through depth-only variants of skin.vert and static.vert. With impostors
 // (engine/gpu/impostor.h) a plant the view draws at FROND_SHADOW_CARD_LEVEL (2) or coarser
-// casts as its cards: the mesh levels stop at a few triangles a part (level 3 is still 370 to
-// 660 a plant of the meadow), and in scenes/meadow.json at 640x360, most of whose plants the
+// casts as its cards: the mesh levels stop at a few triangles a part (level 3 is still 150 to
+// 350 a plant of the meadow), and in scenes/meadow.json at 640x360, most of whose plants the
 // view draws at level 2 or 3, the mesh casters took 176 ms of lavapipe's 344 and the cards 39
 // of 209, the frame 2.0 and 1.2 times the one without shadows (docs/benchmarks.md). The
 // picture's mean brightness moved by 1.6% at most in a band of rows, lighter where a mesh is

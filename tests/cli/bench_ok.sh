@@ -126,7 +126,7 @@ for path in ("gpu", "cpu", "static"):
 print("ok: --shadows on is reported on every path; the passes' device times add up to gpu_ms")
 PY
 # --impostors on: with a threshold no plant's cards exceed, every plant is drawn as its impostor,
-# 16 triangles each (engine/gpu/impostor.h); without, as its mesh, many more. With shadows every
+# 32 triangles each (engine/gpu/impostor.h, kImpostorTriangles); without, as its mesh, many more. With shadows every
 # plant casts (the default camera frames them all), as its cards with impostors (shadow.h).
 for imp in on off; do
   FROND_VALIDATION=1 "$frond" bench --plants 20 --frames 2 --warmup 1 --repeats 1 --size 64x48 --samples 1 \
@@ -139,9 +139,9 @@ import json, os, sys
 on, off = (json.load(open(os.path.join(sys.argv[1], f"impostors-{i}.json")))["runs"][0]["gpu"] for i in ("on", "off"))
 assert on["impostors"] is True and off["impostors"] is False, (on["impostors"], off["impostors"])
 assert on["impostors_drawn"] == on["plants_drawn"] == 20, on
-assert on["triangles_drawn"] == 16 * 20, on["triangles_drawn"]
+assert on["triangles_drawn"] == 32 * 20, on["triangles_drawn"]
 assert off["impostors_drawn"] == 0 and off["plants_drawn"] == 20, off
-assert off["triangles_drawn"] > 10 * on["triangles_drawn"], off["triangles_drawn"]
+assert off["triangles_drawn"] > 4 * on["triangles_drawn"], off["triangles_drawn"]  # 4,477 against 640
 assert on["casters_drawn"] == off["casters_drawn"] == 0, (on, off)  # the default scene: no ground, no shadow
 triangles = (on["triangles_drawn"], off["triangles_drawn"])
 on, off = (json.load(open(os.path.join(sys.argv[1], f"casters-{i}.json")))["runs"][0]["gpu"] for i in ("on", "off"))

@@ -130,7 +130,7 @@ TEST_F(Impostors, CoverNearlyTheMeshesPixels) {
         const std::vector<bool> card = mask(frame(r, stage, vp, kImpostorAlone, &cardStats));
         EXPECT_EQ(meshStats.impostors, 0u);
         EXPECT_EQ(cardStats.impostors, 1u);
-        EXPECT_EQ(cardStats.triangles, 16u) << "four faces of two quads";
+        EXPECT_EQ(cardStats.triangles, gpu::kImpostorTriangles) << "four faces of four quads";
         const double iou = intersectionOverUnion(mesh, card), area = double(count(card)) / double(count(mesh));
         std::printf("yaw %.2f: mesh %zu pixels, impostor %zu, IoU %.3f\n", yaw, count(mesh), count(card), iou);
         EXPECT_GT(count(mesh), size_t(2000)) << "the plant should fill much of the frame";
@@ -198,7 +198,7 @@ TEST_F(Impostors, ChosenBeyondTheirDistanceAndNeverNearer) {
         } else if (s < 1.0f - margin) {
             EXPECT_EQ(stats[0].impostors, 1u) << "beyond the band, at " << distance << " m";
             EXPECT_EQ(stats[0].plants, 1u) << "the mesh drawn beyond the band, at " << distance << " m";
-            EXPECT_EQ(stats[0].triangles, 16u);
+            EXPECT_EQ(stats[0].triangles, gpu::kImpostorTriangles);
             ++alone;
         } else if (s > 1.0f + margin && s < FROND_IMPOSTOR_BAND - margin) {
             EXPECT_EQ(stats[0].impostors, 1u) << "in the band, at " << distance << " m";
