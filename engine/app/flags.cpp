@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
 #include "engine/sim/batch.h"
 
 namespace frond::app {

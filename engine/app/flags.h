@@ -7,10 +7,15 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "engine/base/result.h"
 #include "engine/scene/scene.h"
+
+// CLI11's classes, declared only: its header costs each file that includes it about 8 s at -O3
+// (it defines its validators in every file), so only the files that build options include it.
+namespace CLI {
+class App;
+class Validator;
+}  // namespace CLI
 
 namespace frond::app {
 

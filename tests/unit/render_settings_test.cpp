@@ -1,5 +1,6 @@
 // The render settings every drawing command shares: render.samples and --samples, and the
 // allocator tuning main applies first.
+#include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
 
 #include "engine/app/allocator.h"

@@ -7,8 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "commit.h"
 #include "engine/app/flags.h"
 #include "engine/gpu/context.h"

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <memory>
 
+#include <CLI/CLI.hpp>
+
 #include "command.h"
 #include "engine/app/bake.h"
 #include "engine/app/bake_device.h"

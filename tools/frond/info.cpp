@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <memory>
 
+#include <CLI/CLI.hpp>
+
 #include "command.h"
 #include "info.h"
 #include "engine/model/model.h"

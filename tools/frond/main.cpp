@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "command.h"
 #include "engine/app/allocator.h"
 #include "engine/base/failure.h"

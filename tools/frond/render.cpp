@@ -6,6 +6,8 @@
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+
 #include "command.h"
 #include "engine/app/player.h"
 #include "engine/base/file.h"

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <CLI/CLI.hpp>
+
 #include "command.h"
 #include "engine/app/trace_device.h"
 #include "engine/app/trace_files.h"

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <memory>
 
+#include <CLI/CLI.hpp>
 #include <GLFW/glfw3.h>
 
 #include "view_state.h"
