@@ -7,6 +7,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FROND_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(FROND_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang; preset fuzz)" OFF)
 option(FROND_BUILD_TESTS "Build the test suite" ON)
 option(FROND_BUILD_TOOLS "Build the frond program (needs Vulkan)" ON)
 option(FROND_WERROR "Compiler warnings are errors (tools/test turns this on; tools/run does not)" OFF)

@@ -22,7 +22,6 @@ if(FROND_BUILD_TOOLS)
 endif()
 
 # libFuzzer targets for the glTF and scene readers: preset fuzz (clang), run by tools/fuzz.
-option(FROND_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 if(FROND_FUZZ)
   add_subdirectory(fuzz)
 endif()
