@@ -156,7 +156,6 @@ int runBench(const BenchArgs& a) {
     std::printf("  %s\n", kFigures);
     std::vector<RunResult> runs;
     for (int n : counts) runs.push_back(measureRun(ctx, *scene, n, a, pool, model));
-
     Status ok = a.json.empty() ? Status()
                                : writeFileAtomically(a.json, reportJson(ctx, *scene, a, pool.size(), runs).dump(2) + "\n");
     int code = ok ? kExitOk : fail(kCmd, "--json " + ok.error() + "; nothing written", kExitFailure);
