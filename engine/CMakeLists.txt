@@ -23,11 +23,10 @@ set_source_files_properties(sim/step.cpp PROPERTIES COMPILE_OPTIONS -ffp-contrac
 # Instrumented, step.cpp's kernels were the longest compile of tools/test by far: GCC with ASan
 # and UBSan took 16 minutes for Highway's five x86 instruction sets, clang with the fuzzer's
 # instrumentation 18 (42 s without it). The asan build keeps the kernels machines pick (AVX3,
-# AVX2) and the scalar fallback, with line tables only (-g1: stack traces keep file and line);
-# the fuzz build, whose readers never step a plant, compiles this file uninstrumented.
+# AVX2) and the scalar fallback; the fuzz build, whose readers never step a plant, compiles this
+# file uninstrumented.
 if(FROND_SANITIZE)
   set_property(SOURCE sim/step.cpp APPEND PROPERTY COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4)")
-  set_property(SOURCE sim/step.cpp APPEND PROPERTY COMPILE_OPTIONS -g1)
 endif()
 if(FROND_FUZZ)
   set_property(SOURCE sim/step.cpp APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=all)
