@@ -29,10 +29,15 @@ std::vector<uint32_t> simplifyPart(const PlantMesh& mesh, const Part& part, int 
     if (part.kind == PartKind::Static && level < kLodFreeBorderLevel && mesh.normals.size() == mesh.positions.size())
         for (size_t v = 0; v < seen.size(); ++v) seen[v] += kLodNormalWeight * scale * mesh.normals[part.firstVertex + v];
     const unsigned options = lockBorder(part, level) ? meshopt_SimplifyLockBorder : 0;
-    std::vector<uint32_t> out(local.size());
+    // meshoptimizer over `indices` (the part's own, or welded) and the vertices as `seen`.
+    const auto simplify = [&](const std::vector<uint32_t>& indices, float& indicesError) {
+        std::vector<uint32_t> kept(indices.size());
+        kept.resize(meshopt_simplify(kept.data(), indices.data(), indices.size(), &seen[0].x, seen.size(),
+                                     sizeof(glm::vec3), target, kLodRelativeError[level], options, &indicesError));
+        return kept;
+    };
     float partError = 0.0f;
-    out.resize(meshopt_simplify(out.data(), local.data(), local.size(), &seen[0].x, seen.size(), sizeof(glm::vec3),
-                                target, kLodRelativeError[level], options, &partError));
+    std::vector<uint32_t> out = simplify(local, partError);
     // Where every border is free, the part is simplified again with the vertices it holds twice
     // at one place with one normal (a grammar's blade has them where its pieces meet) taken as
     // one, the first of them: to meshoptimizer each such pair is a seam it must keep, so a
@@ -48,10 +53,8 @@ std::vector<uint32_t> simplifyPart(const PlantMesh& mesh, const Part& part, int 
             if (remap[v] != ~0u && firstOf[remap[v]] == ~0u) firstOf[remap[v]] = v;
         std::vector<uint32_t> welded(local);
         for (uint32_t& i : welded) i = firstOf[remap[i]];
-        std::vector<uint32_t> fewer(welded.size());
         float weldedError = 0.0f;
-        fewer.resize(meshopt_simplify(fewer.data(), welded.data(), welded.size(), &seen[0].x, seen.size(), sizeof(glm::vec3),
-                                      target, kLodRelativeError[level], options, &weldedError));
+        std::vector<uint32_t> fewer = simplify(welded, weldedError);
         if (fewer.size() < out.size()) out = std::move(fewer), partError = weldedError;
     }
     // Relative error into metres: meshoptimizer scales by the extent of what it saw.
