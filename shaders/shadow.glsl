@@ -12,8 +12,8 @@ bool shadowsOn() { return shadow.params.x > 0.5; }
 // first, so that a surface does not shadow itself where its depth rounds below the map's
 // (acne); the map's slope-scaled depth bias does the rest. Outside the map nothing casts.
 // `coarse`: one tap at the centre, a bilinear 2x2 comparison, for a far plant's cards, whose
-// texels are larger than the map's: in a meadow of cards the four taps were 18 of lavapipe's
-// 113 ms of the view.
+// texels are larger than the map's: in a meadow of cards, dropping the four-tap lookup altogether
+// took lavapipe's view from 114 to 95 ms.
 float sunVisibility(vec3 world, bool coarse) {
     if (!shadowsOn()) return 1.0;
     const vec4 s = shadow.lightViewProj * vec4(world + pc.sunDir.xyz * shadow.params.z, 1.0);
