@@ -18,8 +18,10 @@ target_compile_options(frond_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
     -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${FROND_WERROR}>:-Werror>)
 
 # Under the sanitizers and the fuzzer, line tables only (GCC's -g1, clang's -gline-tables-only,
-# after the preset's -g): their stack traces keep file and line, and a file compiles in about
-# two thirds of the time (hostile_input_test.cpp under ASan: 36 against 50 s).
+# after the preset's -g): their stack traces keep file and line, and a file alone compiles in
+# about two thirds of the time (hostile_input_test.cpp under ASan: 36 against 50 s). The whole
+# ASan build was not measurably shorter: 1,025 s with it for every file, 982 s with it for
+# step.cpp alone, one fresh run each.
 if(FROND_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)

@@ -10,8 +10,9 @@
 #include "engine/base/result.h"
 #include "engine/scene/scene.h"
 
-// CLI11's classes, declared only: its header costs each file that includes it about 8 s at -O3
-// (it defines its validators in every file), so only the files that build options include it.
+// CLI11's classes, declared only: its header costs each file that includes it about 10 s at -O3
+// (10.8 s measured for the header alone, with the other core busy; it defines its validators in
+// every file), so only the files that build options include it.
 namespace CLI {
 class App;
 class Validator;
