@@ -6,6 +6,8 @@ add_test(NAME cli.render_writes_frames COMMAND ${CLI_DIR}/render_ok.sh ${FROND_B
 add_test(NAME cli.render_sim_gpu COMMAND ${CLI_DIR}/render_sim_gpu.sh ${FROND_BIN})
 add_test(NAME cli.help_describes_every_flag COMMAND ${CLI_DIR}/help_ok.sh ${FROND_BIN})
 add_test(NAME cli.bench_writes_every_documented_key COMMAND ${CLI_DIR}/bench_ok.sh ${FROND_BIN})
+# tools/bundle: frond with its libraries and the validation layer, run from that folder alone.
+add_test(NAME cli.bundle_runs_from_its_folder COMMAND ${CLI_DIR}/bundle_ok.sh ${PROJECT_SOURCE_DIR}/tools/bundle ${FROND_BIN})
 
 # name, exit code, text stderr must contain, then the arguments.
 function(frond_bad_input name code text)
