@@ -94,6 +94,9 @@ PathFigures measurePath(const gpu::Context& ctx, const Scene& scene, gpu::Skinni
     p.trianglesDrawn = drawn.triangles;
     p.castersDrawn = drawn.casters;
     p.castersAsCards = drawn.casterImpostors;
+    p.levelPlants = drawn.levelPlants;
+    p.levelCasters = drawn.levelCasters;
+    p.levelTriangles = drawn.levelTriangles;
     return p;
 }
 
@@ -201,6 +204,9 @@ PathSpread spreadOfRuns(const std::vector<PathFigures>& runs, int repeats) {
         s.trianglesDrawn = runs.front().trianglesDrawn;
         s.castersDrawn = runs.front().castersDrawn;
         s.castersAsCards = runs.front().castersAsCards;
+        s.levelPlants = runs.front().levelPlants;
+        s.levelCasters = runs.front().levelCasters;
+        s.levelTriangles = runs.front().levelTriangles;
     }
     s.repeats = repeats;
     for (const PathFigures& r : runs)

@@ -4,11 +4,13 @@
 // their minimum, median and maximum.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/app/player.h"
+#include "engine/gpu/draw_list.h"
 #include "engine/model/model.h"
 
 namespace frond::app {
@@ -34,6 +36,9 @@ struct PathFigures {
     uint64_t trianglesDrawn = 0;  // likewise, every plant's level of detail counted
     uint32_t castersDrawn = 0;    // likewise, the shadow pass's (0 without shadows)
     uint32_t castersAsCards = 0;  // of those, cast by their impostors
+    // Likewise by level (0 to 3, then the impostor: gpu::DrawStats's).
+    std::array<uint32_t, gpu::kDrawLevels> levelPlants{}, levelCasters{};
+    std::array<uint64_t, gpu::kDrawLevels> levelTriangles{};
     std::string error;  // why the motion model stopped during the run; empty if it did not
     std::vector<std::string> warnings;  // the renderer's material warnings (textures drawn white)
 };
@@ -57,6 +62,8 @@ struct PathSpread {
     uint32_t plantsDrawn = 0;     // the first repeat's
     uint64_t trianglesDrawn = 0;
     uint32_t castersDrawn = 0, castersAsCards = 0;  // the first repeat's
+    std::array<uint32_t, gpu::kDrawLevels> levelPlants{}, levelCasters{};  // the first repeat's
+    std::array<uint64_t, gpu::kDrawLevels> levelTriangles{};
     int repeats = 0;
     std::string error;                  // the last repeat's stopped motion, if any
     std::vector<std::string> warnings;  // the first repeat's material warnings

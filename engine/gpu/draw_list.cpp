@@ -246,6 +246,7 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushCon
             d.shadowDrawn[i] = casts ? coarser : kNoLevel;
             slot.cpuStats.casters += casts;
             slot.cpuStats.casterImpostors += casts && impostor;
+            if (casts) ++slot.cpuStats.levelCasters[coarser];
             if (casts && lists) {
                 const size_t key = size_t(inst.mesh) * kDrawLevels + coarser;
                 shadowOut[d.firstInstance[key] + d.shadowCount[key]++] =
@@ -261,13 +262,17 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushCon
         if (fade > 0) {
             ++slot.cpuStats.plants;
             ++slot.cpuStats.impostors;
+            ++slot.cpuStats.levelPlants[kImpostorLevel];
             slot.cpuStats.triangles += r.ranges[inst.mesh].levels[kImpostorLevel].triangles;
+            slot.cpuStats.levelTriangles[kImpostorLevel] += r.ranges[inst.mesh].levels[kImpostorLevel].triangles;
             out[d.firstInstance[key + kImpostorLevel] + d.cpuCount[key + kImpostorLevel]++] =
                 listEntry(inst.segmentBase, fade, true);
         }
         if (fade == FROND_FADE_STEPS) continue;
         ++slot.cpuStats.plants;
+        ++slot.cpuStats.levelPlants[level];
         slot.cpuStats.triangles += r.ranges[inst.mesh].levels[level].triangles;
+        slot.cpuStats.levelTriangles[level] += r.ranges[inst.mesh].levels[level].triangles;
         if (lists) out[d.firstInstance[key + level] + d.cpuCount[key + level]++] = listEntry(inst.segmentBase, fade, false);
     }
     slot.listedOnGpu = false;
@@ -298,14 +303,20 @@ DrawStats drawStats(const Renderer& r, const FrameSlot& frame) {
             const size_t key = m * kDrawLevels + l;
             const LevelRange& level = r.ranges[m].levels[l];
             if (level.sectionCount == 0) continue;
-            stats.plants += commands[d.firstCommand[key]].instanceCount;
-            if (l == size_t(kImpostorLevel)) stats.impostors += commands[d.firstCommand[key]].instanceCount;
+            const uint32_t plants = commands[d.firstCommand[key]].instanceCount;
+            stats.plants += plants;
+            stats.levelPlants[l] += plants;
+            if (l == size_t(kImpostorLevel)) stats.impostors += plants;
+            uint64_t triangles = 0;
             for (uint32_t k = 0; k < level.sectionCount; ++k)
-                stats.triangles += uint64_t(commands[d.firstCommand[key] + k].instanceCount) *
-                                   (commands[d.firstCommand[key] + k].indexCount / 3);
+                triangles += uint64_t(commands[d.firstCommand[key] + k].instanceCount) *
+                             (commands[d.firstCommand[key] + k].indexCount / 3);
+            stats.triangles += triangles;
+            stats.levelTriangles[l] += triangles;
             if (!r.shadows) continue;
             const uint32_t casters = shadowCommands[d.firstCommand[key]].instanceCount;
             stats.casters += casters;
+            stats.levelCasters[l] += casters;
             if (l == size_t(kImpostorLevel)) stats.casterImpostors += casters;
         }
     return stats;

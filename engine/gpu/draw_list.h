@@ -52,6 +52,10 @@ struct DrawStats {
     uint64_t triangles = 0;  // drawn, all plants and levels
     uint32_t casters = 0;          // the shadow pass's (engine/gpu/shadow.h), 0 without shadows
     uint32_t casterImpostors = 0;  // of those, cast by their impostors
+    // The same by level (the mesh's 0 to 3, then kImpostorLevel): the view's plants and
+    // triangles, and the shadow pass's casters by the level they cast.
+    std::array<uint32_t, kDrawLevels> levelPlants{}, levelCasters{};
+    std::array<uint64_t, kDrawLevels> levelTriangles{};
 };
 
 // One pass's lists: the view's, or the shadow pass's casters (engine/gpu/shadow.h).

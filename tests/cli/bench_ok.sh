@@ -34,6 +34,11 @@ for run in doc["runs"]:
         assert p["shadows"] is False, p["shadows"]  # the default scene has no ground to shadow
         assert p["plants_drawn"] == run["plants"], p["plants_drawn"]  # the default camera frames them all
         assert p["triangles_drawn"] > 0, p["triangles_drawn"]
+        # By level (0 to 3, then the cards), adding up to the totals.
+        lv = p["levels"]
+        assert all(len(lv[k]) == 5 for k in ("plants", "triangles", "casters")), lv
+        assert sum(lv["plants"]) == p["plants_drawn"] and sum(lv["triangles"]) == p["triangles_drawn"], (path, lv, p)
+        assert sum(lv["casters"]) == p["casters_drawn"] == 0, (path, lv)  # no ground, no shadow
         for key in figures:
             assert key in p["spread"], f"{path} spread lacks {key}"
             s = p["spread"][key]
@@ -96,8 +101,11 @@ for path in ("gpu", "cpu", "static"):
     assert off[path]["cull"] is False, off[path]["cull"]
     assert off[path]["plants_drawn"] == coarse[path]["plants_drawn"] == 3
     assert coarse[path]["triangles_drawn"] < off[path]["triangles_drawn"], (path, coarse[path], off[path])
+    assert off[path]["levels"]["plants"] == [3, 0, 0, 0, 0], (path, off[path]["levels"])
+    assert coarse[path]["levels"]["plants"] == [0, 0, 0, 3, 0], (path, coarse[path]["levels"])
+    assert coarse[path]["levels"]["triangles"][3] == coarse[path]["triangles_drawn"], (path, coarse[path])
 assert off["gpu"]["triangles_drawn"] == off["cpu"]["triangles_drawn"] == off["static"]["triangles_drawn"]
-print("ok: --lod and --cull reach every path")
+print("ok: --lod and --cull reach every path, and the levels drawn are counted there")
 PY
 # --shadows reaches the JSON: asked for on, every path reports the shadow map drawn (the default
 # scene above, without a ground, reports none). The device time by pass: one timed frame, so each
@@ -140,6 +148,7 @@ on, off = (json.load(open(os.path.join(sys.argv[1], f"impostors-{i}.json")))["ru
 assert on["impostors"] is True and off["impostors"] is False, (on["impostors"], off["impostors"])
 assert on["impostors_drawn"] == on["plants_drawn"] == 20, on
 assert on["triangles_drawn"] == 32 * 20, on["triangles_drawn"]
+assert on["levels"]["plants"] == [0, 0, 0, 0, 20] and on["levels"]["triangles"][4] == 640, on["levels"]
 assert off["impostors_drawn"] == 0 and off["plants_drawn"] == 20, off
 assert off["triangles_drawn"] > 4 * on["triangles_drawn"], off["triangles_drawn"]  # 4,477 against 640
 assert on["casters_drawn"] == off["casters_drawn"] == 0, (on, off)  # the default scene: no ground, no shadow
@@ -148,5 +157,7 @@ on, off = (json.load(open(os.path.join(sys.argv[1], f"casters-{i}.json")))["runs
 # 64x48 pixels: every plant is drawn at level 2 or 3 and casts its cards, or its mesh without them
 assert on["casters_drawn"] == off["casters_drawn"] == 20, (on, off)
 assert on["casters_as_cards"] == 20 and off["casters_as_cards"] == 0, (on, off)
+assert on["levels"]["casters"][4] == 20 and off["levels"]["casters"][4] == 0, (on["levels"], off["levels"])
+assert sum(off["levels"]["casters"][2:4]) == 20, off["levels"]  # a level coarser than the view's 2 or 3
 print(f"ok: impostors draw 20 plants in {triangles[0]} triangles against {triangles[1]}, and cast as cards")
 PY

@@ -50,8 +50,9 @@ nlohmann::json pathJson(const app::PathSpread& p) {
         {"shadow_ms", &p.shadowMs}, {"view_ms", &p.viewMs}};
     nlohmann::json j = {{"samples", p.samples}, {"lod", lodName(p.lod)}, {"cull", p.cull}, {"shadows", p.shadows},
                         {"impostors", p.impostors}, {"impostors_drawn", p.impostorsDrawn}, {"plants_drawn", p.plantsDrawn},
-                        {"triangles_drawn", p.trianglesDrawn}, {"casters_drawn", p.castersDrawn},
-                        {"casters_as_cards", p.castersAsCards}, {"repeats", p.repeats}, {"spread", nlohmann::json::object()}};
+                        {"triangles_drawn", p.trianglesDrawn}, {"casters_drawn", p.castersDrawn}, {"repeats", p.repeats},
+                        {"casters_as_cards", p.castersAsCards}, {"spread", nlohmann::json::object()},
+                        {"levels", {{"plants", p.levelPlants}, {"triangles", p.levelTriangles}, {"casters", p.levelCasters}}}};
     for (const auto& [name, spread] : figures) {
         j[name] = spread->median >= 0 ? nlohmann::json(spread->median) : nlohmann::json(nullptr);
         j["spread"][name] = spreadJson(*spread);
@@ -91,8 +92,7 @@ nlohmann::json reportJson(const gpu::Context& ctx, const Scene& scene, const Ben
 RunResult measureRun(const gpu::Context& ctx, Scene& scene, int plants, const BenchArgs& a,
                      ThreadPool& pool, const StageModel& model) {
     scene.field.plants = plants;
-    RunResult run;
-    run.plants = plants;
+    RunResult run{.plants = plants};
     {
         const FieldCheck check = a.paths == "motion" ? FieldCheck() : deviceFieldCheck(ctx);  // before it is built
         const Stage stage = model ? createModelStage(scene, model, check) : createStage(scene, check);
@@ -191,8 +191,8 @@ Command addBenchCommand(CLI::App& root) {
     app->add_option("--json", args->json, "Also write the figures as JSON: per run and path the medians over the repeats (fps, "
                     "frame_ms, sim_ms, skin_ms, app_cpu_ms, gpu_ms, sim_ns_per_segment_step, steps_per_frame; gpu_ms by pass: "
                     "gpu_sim_ms, cull_ms, shadow_ms, view_ms), samples, lod, cull, shadows, impostors, impostors_drawn, "
-                    "plants_drawn, triangles_drawn, casters_drawn (the shadow pass's), casters_as_cards (last frame), repeats, "
-                    "and spread: each figure's [min, median, max]")
+                    "plants_drawn, triangles_drawn, casters_drawn (the shadow pass's), casters_as_cards, levels (plants, "
+                    "triangles and casters by level: 0 to 3, then the cards; last frame), repeats, spread: [min, median, max]")
         ->option_text("FILE");
     return {app, [args] { return runBench(*args); }};
 }
