@@ -210,6 +210,15 @@ void recordCull(VkCommandBuffer cmd, Renderer& r, FrameSlot& frame, const PushCo
     slot.listedOnGpu = true;
 }
 
+// DrawStats's totals from its counts by level, which both choices fill.
+void sumLevels(DrawStats& s) {
+    s.plants = 0, s.triangles = 0, s.casters = 0;
+    for (size_t l = 0; l < size_t(kDrawLevels); ++l)
+        s.plants += s.levelPlants[l], s.triangles += s.levelTriangles[l], s.casters += s.levelCasters[l];
+    s.impostors = s.levelPlants[kImpostorLevel];
+    s.casterImpostors = s.levelCasters[kImpostorLevel];
+}
+
 // The same choice on the CPU (engine/camera/view_choice.h); on the GPU path also the lists.
 void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushConstants& push, uint32_t height) {
     DrawLists& d = r.lists;
@@ -244,8 +253,6 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushCon
             const uint32_t coarser = impostor ? uint32_t(kImpostorLevel)
                                               : std::min(level + kShadowLevelShift, uint32_t(kViewLevels - 1));
             d.shadowDrawn[i] = casts ? coarser : kNoLevel;
-            slot.cpuStats.casters += casts;
-            slot.cpuStats.casterImpostors += casts && impostor;
             if (casts) ++slot.cpuStats.levelCasters[coarser];
             if (casts && lists) {
                 const size_t key = size_t(inst.mesh) * kDrawLevels + coarser;
@@ -260,21 +267,17 @@ void chooseOnCpu(Renderer& r, FrameSlot& frame, Skinning skinning, const PushCon
         // Counted as drawStats counts the GPU's lists: a plant in the fade band in both.
         const size_t key = size_t(inst.mesh) * kDrawLevels;
         if (fade > 0) {
-            ++slot.cpuStats.plants;
-            ++slot.cpuStats.impostors;
             ++slot.cpuStats.levelPlants[kImpostorLevel];
-            slot.cpuStats.triangles += r.ranges[inst.mesh].levels[kImpostorLevel].triangles;
             slot.cpuStats.levelTriangles[kImpostorLevel] += r.ranges[inst.mesh].levels[kImpostorLevel].triangles;
             out[d.firstInstance[key + kImpostorLevel] + d.cpuCount[key + kImpostorLevel]++] =
                 listEntry(inst.segmentBase, fade, true);
         }
         if (fade == FROND_FADE_STEPS) continue;
-        ++slot.cpuStats.plants;
         ++slot.cpuStats.levelPlants[level];
-        slot.cpuStats.triangles += r.ranges[inst.mesh].levels[level].triangles;
         slot.cpuStats.levelTriangles[level] += r.ranges[inst.mesh].levels[level].triangles;
         if (lists) out[d.firstInstance[key + level] + d.cpuCount[key + level]++] = listEntry(inst.segmentBase, fade, false);
     }
+    sumLevels(slot.cpuStats);
     slot.listedOnGpu = false;
 }
 
@@ -303,22 +306,13 @@ DrawStats drawStats(const Renderer& r, const FrameSlot& frame) {
             const size_t key = m * kDrawLevels + l;
             const LevelRange& level = r.ranges[m].levels[l];
             if (level.sectionCount == 0) continue;
-            const uint32_t plants = commands[d.firstCommand[key]].instanceCount;
-            stats.plants += plants;
-            stats.levelPlants[l] += plants;
-            if (l == size_t(kImpostorLevel)) stats.impostors += plants;
-            uint64_t triangles = 0;
+            stats.levelPlants[l] += commands[d.firstCommand[key]].instanceCount;
             for (uint32_t k = 0; k < level.sectionCount; ++k)
-                triangles += uint64_t(commands[d.firstCommand[key] + k].instanceCount) *
-                             (commands[d.firstCommand[key] + k].indexCount / 3);
-            stats.triangles += triangles;
-            stats.levelTriangles[l] += triangles;
-            if (!r.shadows) continue;
-            const uint32_t casters = shadowCommands[d.firstCommand[key]].instanceCount;
-            stats.casters += casters;
-            stats.levelCasters[l] += casters;
-            if (l == size_t(kImpostorLevel)) stats.casterImpostors += casters;
+                stats.levelTriangles[l] += uint64_t(commands[d.firstCommand[key] + k].instanceCount) *
+                                           (commands[d.firstCommand[key] + k].indexCount / 3);
+            if (r.shadows) stats.levelCasters[l] += shadowCommands[d.firstCommand[key]].instanceCount;
         }
+    sumLevels(stats);
     return stats;
 }
 
