@@ -108,7 +108,7 @@ Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart);
 // part's axis contains the vertex's projection (clamped to the first and last); for a curved
 // part, the arc length of the curve's point nearest the vertex. Static parts' vertices are
 // tagged 0, the anchor. tags is resized to mesh.positions.size(). Cost: each part's vertices
-// times its own curve's points.
+// times the logarithm of its own curve's points (engine/plant/rest_curve.h).
 void tagVertices(const PlantMesh& mesh, const Skeleton& skeleton, std::vector<uint32_t>& tags);
 
 }  // namespace frond

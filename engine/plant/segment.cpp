@@ -6,6 +6,7 @@
 // curled leaf is not, and the chord would give a bent part's segments unequal lengths of mesh
 // and tag a curled leaf's tip to the middle of its chord.
 #include "engine/plant/plant.h"
+#include "engine/plant/rest_curve.h"
 
 #include <algorithm>
 #include <cassert>
@@ -73,123 +74,6 @@ glm::quat restFrame(glm::vec3 z, glm::vec3 normal) {
 // surface normal). The paper gives rigidity per direction (2.2) but no stem frame.
 constexpr glm::vec3 kStemNormal{0.0f, 0.0f, -1.0f};
 
-// A part's rest curve (Part::curve) with the arc length at each of its points, and each edge's
-// middle and half length for the bounding-sphere test of nearestArc. Empty (no points) for a
-// part cut along its chord: one with fewer than two curve points or a curve of no length.
-struct Path {
-    std::vector<glm::vec3> points;
-    std::vector<float> arc;  // arc[k]: length along the curve from points[0] to points[k]
-    std::vector<glm::vec4> edges;  // xyz the middle of edge k (points[k]..points[k+1]), w half its length
-    // Per edge h, a lower bound of the distance from edge h to every edge more than kWindow
-    // edges away along the curve (INFINITY where there is none); empty for a long curve.
-    std::vector<float> apart;
-    bool curved() const { return !points.empty(); }
-    float length() const { return arc.back(); }
-};
-
-Path partPath(const Part& part) {
-    Path path;
-    if (part.curve.size() < 2) return path;
-    path.arc.reserve(part.curve.size());
-    path.arc.push_back(0.0f);
-    for (size_t k = 1; k < part.curve.size(); ++k) {
-        float edge = glm::length(part.curve[k] - part.curve[k - 1]);
-        path.arc.push_back(path.arc.back() + edge);
-        path.edges.push_back(glm::vec4(0.5f * (part.curve[k] + part.curve[k - 1]), 0.5f * edge));
-    }
-    // A curve of no length or with a non-finite point has no arc to follow: the chord's
-    // handling of a degenerate axis applies instead.
-    if (!(path.length() > 1e-9f) || !std::isfinite(path.length())) return Path{};
-    path.points = part.curve;
-    return path;
-}
-
-// The window nearestArc searches first, and the longest curve given a table of `apart` (its
-// cost grows with the square of the edges).
-constexpr size_t kWindow = 2, kApartEdges = 512;
-
-// |middle_h - middle_k| - half_h - half_k bounds the distance between edges h and k from below.
-void measureApart(Path& path) {
-    size_t edges = path.edges.size();
-    if (edges > kApartEdges) return;
-    path.apart.assign(edges, INFINITY);
-    for (size_t h = 0; h < edges; ++h)
-        for (size_t k = h + kWindow + 1; k < edges; ++k) {
-            float gap = glm::distance(glm::vec3(path.edges[h]), glm::vec3(path.edges[k])) - path.edges[h].w -
-                        path.edges[k].w;
-            path.apart[h] = std::min(path.apart[h], gap);
-            path.apart[k] = std::min(path.apart[k], gap);
-        }
-}
-
-// The point at arc length s along the path, s clamped to [0, length].
-glm::vec3 pointAt(const Path& path, float s) {
-    if (!(s > 0.0f)) return path.points.front();
-    if (s >= path.length()) return path.points.back();
-    size_t k = static_cast<size_t>(std::upper_bound(path.arc.begin(), path.arc.end(), s) - path.arc.begin());
-    k = std::clamp<size_t>(k, 1, path.points.size() - 1);  // s lies on edge k - 1
-    float edge = path.arc[k] - path.arc[k - 1];
-    float t = edge > 0.0f ? (s - path.arc[k - 1]) / edge : 0.0f;
-    return glm::mix(path.points[k - 1], path.points[k], t);
-}
-
-// Squared distance from p to edge k and the arc length of the edge's point nearest p.
-float edgeDistance(const Path& path, size_t k, glm::vec3 p, float& arc) {
-    glm::vec3 a = path.points[k], d = path.points[k + 1] - a;
-    float d2 = glm::dot(d, d);
-    float t = d2 > 0.0f ? std::clamp(glm::dot(p - a, d) / d2, 0.0f, 1.0f) : 0.0f;
-    arc = path.arc[k] + t * (path.arc[k + 1] - path.arc[k]);
-    glm::vec3 off = p - (a + t * d);
-    return glm::dot(off, off);
-}
-
-struct Nearest {
-    size_t edge = 0;
-    float squared = INFINITY, arc = 0.0f;
-};
-
-void tryEdge(const Path& path, size_t k, glm::vec3 p, Nearest& best) {
-    float arc = 0.0f;
-    float d2 = edgeDistance(path, k, p, arc);
-    if (d2 < best.squared || (d2 == best.squared && k < best.edge)) best = Nearest{k, d2, arc};
-}
-
-// Every edge, skipping on a bounding-sphere test (|p - middle| - half length bounds the
-// distance to an edge from below) those that cannot be nearer than `best`.
-void scanAllEdges(const Path& path, glm::vec3 p, Nearest& best) {
-    float reachBase = std::sqrt(best.squared);
-    for (size_t k = 0; k < path.edges.size(); ++k) {
-        glm::vec3 off = p - glm::vec3(path.edges[k]);
-        float reach = reachBase + path.edges[k].w;
-        if (glm::dot(off, off) > reach * reach) continue;
-        tryEdge(path, k, p, best);
-        reachBase = std::sqrt(best.squared);
-    }
-}
-
-// Arc length of the point of the path nearest p. A mesh's consecutive vertices mostly lie by
-// the same edge, so the search starts at edge `hint` (and returns the nearest edge there): it
-// walks the curve to the nearest edge within kWindow of where it stands, and stops there when
-// that edge is nearer than half the `apart` bound of the edges beyond the window (then none of
-// them can be nearer: triangle inequality), a few edge tests instead of one per edge. A part
-// that curls back near itself fails that test and is scanned whole.
-float nearestArc(const Path& path, glm::vec3 p, size_t& hint) {
-    size_t edges = path.edges.size();
-    Nearest best;
-    size_t centre = std::min(hint, edges - 1);
-    bool settled = false;  // every edge within kWindow of best.edge tried
-    for (size_t walk = 0; walk < edges && !settled; ++walk) {
-        size_t lo = centre > kWindow ? centre - kWindow : 0, hi = std::min(centre + kWindow, edges - 1);
-        for (size_t k = lo; k <= hi; ++k) tryEdge(path, k, p, best);
-        settled = best.edge == centre;
-        centre = best.edge;
-    }
-    float apart = settled && !path.apart.empty() ? path.apart[best.edge] : -INFINITY;
-    if (!(apart > 0.0f && 4.0f * best.squared <= apart * apart)) scanAllEdges(path, p, best);
-    hint = best.edge;
-    return best.arc;
-}
-
 // The smallest rotation taking unit vector `from` to unit vector `to`, in the half-angle form
 // (1 + cos, sin * axis) that stays accurate for small turns; a half turn picks any axis.
 glm::quat smallestRotation(glm::vec3 from, glm::vec3 to) {
@@ -237,7 +121,7 @@ struct Attachment {
 
 // The attachment is projected on the parent's rest curve where it has one (the nearest point
 // of the polyline, as tagVertices tags a vertex), else on its chord.
-Attachment findAttachment(const PlantMesh& mesh, const std::vector<Path>& paths, const Skeleton& skeleton,
+Attachment findAttachment(const PlantMesh& mesh, const std::vector<RestCurve>& curves, const Skeleton& skeleton,
                           const Part& part) {
     Attachment at;
     int parent = part.parent;
@@ -245,11 +129,11 @@ Attachment findAttachment(const PlantMesh& mesh, const std::vector<Path>& paths,
     int parentFirst = skeleton.partFirstSegment[static_cast<size_t>(parent)];
     if (parentFirst < 0) return at;  // hangs from a static part: from the anchor
     float rootDistance = skeleton.segments[static_cast<size_t>(parentFirst)].distance;
-    const Path& path = paths[static_cast<size_t>(parent)];
-    if (path.curved()) {
-        size_t hint = 0;
-        float arc = std::clamp(nearestArc(path, part.axisStart, hint), 0.0f, path.length());
-        at.segment = parentFirst + segmentInPart(arc / path.length(), skeleton.segmentsPerPart);
+    const RestCurve& curve = curves[static_cast<size_t>(parent)];
+    if (curve.curved()) {
+        RestCurve::Search search;
+        float arc = std::clamp(curve.nearestArc(part.axisStart, search), 0.0f, curve.length());
+        at.segment = parentFirst + segmentInPart(arc / curve.length(), skeleton.segmentsPerPart);
         at.distance = rootDistance + arc;
         return at;
     }
@@ -281,16 +165,16 @@ void appendStraightPart(Skeleton& skeleton, const Part& part, Segment segment, c
 // starts from its normal and is carried from segment to segment by parallel transport, the
 // smallest rotation taking one z to the next: Gram-Schmidt against the one normal would flip
 // the blade's y wherever the curve turns past the normal, as a leaf curled by 90 degrees does.
-void appendCurvedPart(Skeleton& skeleton, const Part& part, const Path& path, Segment segment,
+void appendCurvedPart(Skeleton& skeleton, const Part& part, const RestCurve& curve, Segment segment,
                       const Attachment& at) {
     int n = skeleton.segmentsPerPart;
     int first = static_cast<int>(skeleton.segments.size());
     bool stem = part.kind == PartKind::Stem;
-    segment.length = path.length() / static_cast<float>(n);
-    glm::vec3 origin = path.points.front();
+    segment.length = curve.length() / static_cast<float>(n);
+    glm::vec3 origin = curve.front();
     glm::vec3 z = partAxis(part).direction;  // the fallback for a span whose chord is zero
     for (int i = 0; i < n; ++i) {
-        glm::vec3 next = i + 1 == n ? path.points.back() : pointAt(path, segment.length * static_cast<float>(i + 1));
+        glm::vec3 next = i + 1 == n ? curve.back() : curve.pointAt(segment.length * static_cast<float>(i + 1));
         glm::vec3 chord = next - origin;
         float chordLength = glm::length(chord);
         glm::vec3 previous = z;
@@ -339,18 +223,18 @@ Skeleton segmentPlant(const PlantMesh& mesh, int segmentsPerPart) {
     skeleton.segments.reserve(1 + moving * static_cast<size_t>(n));
     skeleton.segments.push_back(Segment{});  // the anchor: identity frame, no length
 
-    std::vector<Path> paths(mesh.parts.size());
+    std::vector<RestCurve> curves(mesh.parts.size());
     for (size_t p = 0; p < mesh.parts.size(); ++p)
-        if (isMoving(mesh.parts[p])) paths[p] = partPath(mesh.parts[p]);  // children are few: no apart
+        if (isMoving(mesh.parts[p])) curves[p] = RestCurve(mesh.parts[p].curve);
     for (int p : partsParentsFirst(mesh)) {
         const Part& part = mesh.parts[static_cast<size_t>(p)];
         if (!isMoving(part)) continue;
-        Attachment at = findAttachment(mesh, paths, skeleton, part);
+        Attachment at = findAttachment(mesh, curves, skeleton, part);
         skeleton.partFirstSegment[static_cast<size_t>(p)] = static_cast<int>(skeleton.segments.size());
         Segment segment;
         segment.part = p;
-        const Path& path = paths[static_cast<size_t>(p)];
-        if (path.curved()) appendCurvedPart(skeleton, part, path, segment, at);
+        const RestCurve& curve = curves[static_cast<size_t>(p)];
+        if (curve.curved()) appendCurvedPart(skeleton, part, curve, segment, at);
         else appendStraightPart(skeleton, part, segment, at);
     }
     measureRadii(mesh, skeleton);
@@ -364,14 +248,13 @@ void tagVertices(const PlantMesh& mesh, const Skeleton& skeleton, std::vector<ui
         int first = p < skeleton.partFirstSegment.size() ? skeleton.partFirstSegment[p] : -1;
         if (first < 0) continue;  // static: stays on the anchor
         uint32_t end = std::min(part.firstVertex + part.vertexCount, static_cast<uint32_t>(tags.size()));
-        Path path = partPath(part);
-        if (path.curved()) {
-            measureApart(path);
-            // Only the part's own curve is searched: the cost is its vertices times its edges.
-            size_t hint = 0;
+        RestCurve curve(part.curve);
+        if (curve.curved()) {
+            // Only the part's own curve is searched.
+            RestCurve::Search search;
             for (uint32_t v = part.firstVertex; v < end; ++v) {
-                float arc = nearestArc(path, mesh.positions[v], hint);
-                int inPart = segmentInPart(arc / path.length(), skeleton.segmentsPerPart);
+                float arc = curve.nearestArc(mesh.positions[v], search);
+                int inPart = segmentInPart(arc / curve.length(), skeleton.segmentsPerPart);
                 tags[v] = static_cast<uint32_t>(first + inPart);
             }
             continue;

@@ -11,6 +11,7 @@
 
 #include "engine/model/model.h"
 #include "engine/plant/plant.h"
+#include "engine/plant/rest_curve.h"
 #include "engine/sim/sim.h"
 #include "engine/skin/skin.h"
 #include "tests/unit/model_builder.h"
@@ -134,18 +135,23 @@ TEST(ArcCut, VerticesAreTaggedByTheirArcPosition) {
     }
 }
 
-// The arc length of the point of `curve` nearest p, by trying every edge.
+// The arc length of the point of `curve` nearest p, by trying every edge; of edges equally near,
+// the first. Written with RestCurve's arithmetic (engine/plant/rest_curve.cpp), step for step, so
+// that the two agree to the last bit and the tests can compare them exactly.
 float bruteNearestArc(const std::vector<glm::vec3>& curve, glm::vec3 p) {
-    float best = INFINITY, bestArc = 0.0f, arc = 0.0f;
+    std::vector<float> arcs{0.0f};
+    for (size_t k = 1; k < curve.size(); ++k) arcs.push_back(arcs.back() + glm::length(curve[k] - curve[k - 1]));
+    float best = INFINITY, bestArc = 0.0f;
     for (size_t k = 0; k + 1 < curve.size(); ++k) {
         glm::vec3 d = curve[k + 1] - curve[k];
-        float t = std::clamp(glm::dot(p - curve[k], d) / glm::dot(d, d), 0.0f, 1.0f);
-        float distance = glm::length(p - (curve[k] + t * d));
-        if (distance < best) {
-            best = distance;
-            bestArc = arc + t * glm::length(d);
+        float d2 = glm::dot(d, d);
+        float t = d2 > 0.0f ? std::clamp(glm::dot(p - curve[k], d) / d2, 0.0f, 1.0f) : 0.0f;
+        glm::vec3 off = p - (curve[k] + t * d);
+        float squared = glm::dot(off, off);
+        if (squared < best) {
+            best = squared;
+            bestArc = arcs[k] + t * (arcs[k + 1] - arcs[k]);
         }
-        arc += glm::length(d);
     }
     return bestArc;
 }
@@ -454,6 +460,118 @@ TEST(ArcCut, AStiffnessThatIsNotPositiveAndFiniteIsRefusedByName) {
         ASSERT_FALSE(sim) << bad;
         EXPECT_NE(sim.error().find("parts[0].stiffness"), std::string::npos) << sim.error();
     }
+}
+
+// ---- RestCurve's search (engine/plant/rest_curve.h) ----
+
+// A stem folded like an accordion: `passes` straight runs of `edgesPerPass` edges up and down a
+// metre, each 2 mm beside the last, as a grammar whose turtle turns back on itself draws one.
+std::vector<glm::vec3> accordion(int passes, int edgesPerPass) {
+    std::vector<glm::vec3> curve;
+    for (int pass = 0; pass < passes; ++pass)
+        for (int k = 0; k <= edgesPerPass; ++k) {
+            float y = float(k) / float(edgesPerPass);
+            curve.push_back({0.002f * float(pass), pass % 2 == 0 ? y : 1.0f - y, 0.0f});
+        }
+    return curve;
+}
+
+// Points near, on and far from a curve, in an order that jumps about (a small LCG: fixed data).
+std::vector<glm::vec3> probes(const std::vector<glm::vec3>& curve, int count) {
+    uint32_t state = 777u;
+    auto next = [&] {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / float(1u << 24) - 0.5f;
+    };
+    std::vector<glm::vec3> points;
+    for (int v = 0; v < count; ++v) {
+        glm::vec3 on = curve[size_t(v * 7919) % curve.size()];
+        float reach = v % 4 == 0 ? 0.0f : v % 4 == 1 ? 0.003f : v % 4 == 2 ? 0.05f : 5.0f;
+        points.push_back(on + reach * glm::vec3(next(), next(), next()));
+    }
+    return points;
+}
+
+TEST(RestCurve, NearestArcIsWhatTestingEveryEdgeGives) {
+    std::vector<std::vector<glm::vec3>> curves{accordion(12, 9), accordion(3, 40), arcCurve(0.1f, 2.0f * kPi, 64)};
+    std::vector<glm::vec3> spiral;  // the turns 8 mm apart of the test above
+    for (int k = 0; k <= 150; ++k) {
+        float t = 5.0f * kPi * float(k) / 150.0f;
+        float r = 0.05f - 0.008f * t / (2.0f * kPi);
+        spiral.push_back({r * std::cos(t), r * std::sin(t), 0.002f * t});
+    }
+    curves.push_back(spiral);
+    std::vector<glm::vec3> stutter = arcCurve(0.2f, 1.0f, 20);  // edges of no length
+    stutter.insert(stutter.begin() + 5, 3, stutter[5]);
+    curves.push_back(stutter);
+    for (size_t c = 0; c < curves.size(); ++c) {
+        RestCurve curve(curves[c]);
+        ASSERT_TRUE(curve.curved()) << c;
+        RestCurve::Search carried;  // the hint carried from probe to probe, as tagVertices does
+        for (glm::vec3 p : probes(curves[c], 1500)) {
+            float expected = bruteNearestArc(curves[c], p);
+            EXPECT_EQ(curve.nearestArc(p, carried), expected) << "curve " << c;
+            RestCurve::Search fresh;
+            EXPECT_EQ(curve.nearestArc(p, fresh), expected) << "curve " << c;
+        }
+    }
+}
+
+TEST(RestCurve, OfEdgesEquallyNearTheFirstWins) {
+    // A unit square of 16 edges (every number exact in float) from the origin along +X: its
+    // centre is as near the middle of every side, the origin as near the first and last edges.
+    std::vector<glm::vec3> square;
+    for (int k = 0; k <= 16; ++k) {
+        float s = 0.25f * float(k % 4);
+        glm::vec3 side[4] = {{s, 0, 0}, {1, s, 0}, {1 - s, 1, 0}, {0, 1 - s, 0}};
+        square.push_back(k == 16 ? glm::vec3(0) : side[k / 4]);
+    }
+    RestCurve curve(square);
+    for (size_t hint = 0; hint < 16; ++hint) {
+        RestCurve::Search search{.hint = hint};
+        EXPECT_EQ(curve.nearestArc({0.5f, 0.5f, 0.0f}, search), 0.5f) << hint;  // edge 1's end
+        search.hint = hint;
+        EXPECT_EQ(curve.nearestArc({0.0f, 0.0f, 0.0f}, search), 0.0f) << hint;
+    }
+}
+
+TEST(RestCurve, ANonFinitePointIsAtTheStart) {
+    RestCurve curve(arcCurve(0.1f, 1.0f, 8));
+    for (glm::vec3 p : {glm::vec3(NAN, 0, 0), glm::vec3(0, INFINITY, 0), glm::vec3(0, 0, -INFINITY)}) {
+        RestCurve::Search search{.hint = 5};
+        EXPECT_EQ(curve.nearestArc(p, search), 0.0f);
+    }
+}
+
+TEST(RestCurve, ACurveOfNoLengthOrWithANonFinitePointIsNotCurved) {
+    EXPECT_FALSE(RestCurve({{1, 2, 3}}).curved());
+    EXPECT_FALSE(RestCurve({{1, 2, 3}, {1, 2, 3}}).curved());
+    EXPECT_FALSE(RestCurve({{0, 0, 0}, {0, NAN, 0}}).curved());
+    EXPECT_TRUE(RestCurve({{0, 0, 0}, {0, 1, 0}}).curved());
+}
+
+// Work per vertex (edges and boxes tested) of tagging a folded stem's tube, ring after ring in
+// the curve's order as a mesh lists them, with rings of 0.5 mm about 2 mm passes.
+double workPerVertex(const std::vector<glm::vec3>& points) {
+    RestCurve curve(points);
+    RestCurve::Search search;
+    size_t vertices = 0;
+    for (glm::vec3 centre : points)
+        for (int k = 0; k < 6; ++k, ++vertices) {
+            float phi = 2.0f * kPi * float(k) / 6.0f;
+            curve.nearestArc(centre + 0.0005f * glm::vec3(std::cos(phi), 0.0f, std::sin(phi)), search);
+        }
+    return double(search.edgeTests + search.boxTests) / double(vertices);
+}
+
+TEST(RestCurve, WorkPerVertexGrowsWithTheLogarithmOfTheEdgesNotWithTheEdges) {
+    // A stem folded back on itself is what made the scan of every edge (its cost per vertex the
+    // number of edges) take 0.9 to 1.5 s to cut a fuzzed grammar's 15,480-edge stem
+    // (tests/fuzz/seeds/lsys/fold_back.lsys). 64 times the
+    // edges add 6 levels to the tree: log2(64,000 / 4) = 14 against log2(1,000 / 4) = 8.
+    double small = workPerVertex(accordion(20, 50)), large = workPerVertex(accordion(1280, 50));
+    std::printf("edges and boxes tested per vertex: %.1f at 1,000 edges, %.1f at 64,000\n", small, large);
+    EXPECT_LT(large, 2.0 * small);
 }
 
 }  // namespace
