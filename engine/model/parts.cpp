@@ -272,7 +272,7 @@ float distanceToSegment(glm::vec3 p, glm::vec3 a, glm::vec3 b) {
     return glm::length(p - (a + t * d));
 }
 
-struct RestCurve {
+struct PieceCurve {
     std::vector<glm::vec3> points;        // empty: the chord
     std::vector<uint32_t> rootTriangles;  // the piece's triangles (source indices) near the start
 };
@@ -287,7 +287,7 @@ struct RestCurve {
 // the start would mix its two sides. Empty, so that the part keeps its chord as before, when
 // the curve stays within kCurveDeparture of the chord, or when a bin is not a narrow cross-
 // section (a branched trunk, a head of petals, a round blade: its centroid is off the surface).
-RestCurve restCurve(const Piece& piece, glm::vec3 start, glm::vec3 end) {
+PieceCurve restCurve(const Piece& piece, glm::vec3 start, glm::vec3 end) {
     float length = glm::length(end - start);
     if (!(length > 0.0f) || piece.positions.size() < 3) return {};
     uint32_t nodes = 0;
@@ -325,7 +325,7 @@ RestCurve restCurve(const Piece& piece, glm::vec3 start, glm::vec3 end) {
     if (!(departure > kCurveDeparture * length)) return {};
     // A curled blade's faces turn through the bend and their summed normal with them (half a
     // turn cancels it), so the normal that starts the blade's frame comes from its root.
-    RestCurve out;
+    PieceCurve out;
     out.points = std::move(curve);
     for (size_t t = 0; t < piece.triangles.size(); ++t)
         if (distance[indices[3 * t]] <= kRootShare * tip) out.rootTriangles.push_back(piece.triangles[t]);
@@ -402,7 +402,7 @@ ModelMesh assembleModel(SourceModel&& model, const std::vector<Piece>& pieces) {
             part.parent = placed[i].parent;
             part.axisStart = placed[i].start;
             part.axisEnd = placed[i].end;
-            RestCurve curve = restCurve(piece, part.axisStart, part.axisEnd);
+            PieceCurve curve = restCurve(piece, part.axisStart, part.axisEnd);
             if (curve.points.empty()) {
                 part.normal = restNormal(source, piece, piece.triangles, part.axisStart, part.axisEnd);
             } else {

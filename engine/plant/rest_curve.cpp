@@ -18,10 +18,12 @@ namespace {
 // Edges per leaf box: fewer boxes to test against more edges in each.
 constexpr uint32_t kLeafEdges = 4;
 
-// Boxes are widened by this fraction of the largest coordinate in play so that float rounding in
-// the box test cannot skip an edge whose computed distance is the smallest: the point on an edge
-// nearest p is rounded within a few ulps (1.2e-7 each) of the coordinates.
-constexpr float kBoxMargin = 1e-5f;
+// Boxes are widened by this fraction of the largest coordinate in play, about 8 ulps (1.2e-7
+// each), so that float rounding in the box test cannot skip an edge whose computed distance is
+// the smallest: the point on an edge nearest p, and the box's distance, are each rounded within a
+// few ulps of the coordinates. (Much wider would cost pruning on a large plant: a margin of 1e-5
+// is 8 cm on a grammar's stem 8 km tall.)
+constexpr float kBoxMargin = 1e-6f;
 
 struct Nearest {
     size_t edge = 0;
