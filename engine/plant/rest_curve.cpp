@@ -73,7 +73,7 @@ glm::vec3 RestCurve::pointAt(float s) const {
 }
 
 float RestCurve::nearestArc(glm::vec3 p, Search& search) const {
-    if (!std::isfinite(p.x + p.y + p.z)) return 0.0f;  // every edge as far: the first
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) return 0.0f;  // no edge nearer: the first
     size_t edges = points_.size() - 1;
     Nearest best;
     auto tryEdge = [&](size_t k) {
