@@ -14,7 +14,9 @@ export FROND_VALIDATION=1
 view=(view --frames 10 --size 320x240)  # a 320x240 screenshot is over 10 KB
 what=
 fail() { echo "FAIL ($what): $*"; echo "--- stderr:"; cat "$work/stderr"; exit 1; }
-xvfb() { xvfb-run -a -s "-screen 0 1280x720x24" "$@" >"$work/stdout" 2>"$work/stderr"; }
+# The X authority file in $work (-f): left to itself, xvfb-run makes a folder for it in /tmp and
+# exits 5 when its `rm -r` of that folder fails, as it once did here after frond had exited 1.
+xvfb() { xvfb-run -a -f "$work/Xauthority" -s "-screen 0 1280x720x24" "$@" >"$work/stdout" 2>"$work/stderr"; }
 check() {
   local path=$1 text=$2
   [ "$rc" -eq 1 ] || fail "exit code $rc, expected 1"
