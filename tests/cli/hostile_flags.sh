@@ -84,7 +84,7 @@ case $case in
     if [ "$cmd" = view ]; then
       # The viewer is given a display: the field's memory, not the window, is the question.
       command -v xvfb-run >/dev/null || fail "xvfb-run not installed (tools/setup installs xvfb)"
-      (cd "$work/run" && exec xvfb-run -a -s "-screen 0 640x480x24" bash -c \
+      (cd "$work/run" && exec xvfb-run -a -f "$work/Xauthority" -s "-screen 0 640x480x24" bash -c \
          'ulimit -v 4194304 && exec timeout 60 "$@"' - "$frond" "${args[@]}") >"$work/stdout" 2>"$work/stderr"
       rc=$?
       if [ "$rc" -eq 124 ] || [ "$rc" -ge 128 ]; then fail "exit $rc: a timeout or a signal"; fi

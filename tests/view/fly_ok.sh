@@ -12,7 +12,7 @@ trap 'rm -rf "$work"' EXIT
 view() {  # NAME PRESSES...: the summary line of a 12-frame run into $work/NAME
   local name=$1
   shift
-  FROND_VALIDATION=1 xvfb-run -a -s "-screen 0 1280x720x24" "$frond" view --frames 12 --size 320x240 --wind 0,0,0 \
+  FROND_VALIDATION=1 xvfb-run -a -f "$work/Xauthority" -s "-screen 0 1280x720x24" "$frond" view --frames 12 --size 320x240 --wind 0,0,0 \
     "$@" >"$work/$name.out" 2>"$work/$name.err" || { echo "FAIL: $name: exit $?"; cat "$work/$name.err"; exit 1; }
   [ ! -s "$work/$name.err" ] || { echo "FAIL: $name: stderr:"; cat "$work/$name.err"; exit 1; }
   grep '^frond view: ' "$work/$name.out" >"$work/$name" || { echo "FAIL: $name: no summary line"; exit 1; }

@@ -13,7 +13,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 presses=(--press-at 2 o --press-at 2 w --press-at 3 f1)
 for f in $(seq 4 23); do presses+=(--press-at "$f" right); done
-FROND_VALIDATION=1 xvfb-run -a -s "-screen 0 1280x720x24" \
+FROND_VALIDATION=1 xvfb-run -a -f "$work/Xauthority" -s "-screen 0 1280x720x24" \
   "$frond" view --frames 120 --size 400x300 --wind 0,0,0 "${presses[@]}" >"$work/stdout" 2>"$work/stderr"
 rc=$?
 cat "$work/stdout"

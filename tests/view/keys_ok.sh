@@ -10,7 +10,7 @@ frond=$1
 command -v xvfb-run >/dev/null || { echo "FAIL: xvfb-run not installed (tools/setup installs xvfb)"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-FROND_VALIDATION=1 xvfb-run -a -s "-screen 0 1280x720x24" \
+FROND_VALIDATION=1 xvfb-run -a -f "$work/Xauthority" -s "-screen 0 1280x720x24" \
   "$frond" view --frames 32 --size 400x300 \
   --press-at 3 x --press-at 3 x --press-at 3 x --press-at 8 = --press-at 10 ] \
   --press-at 14 [ --press-at 16 shift+y --press-at 22 space --press-at 23 n --press-at 24 space \

@@ -13,7 +13,7 @@ trap 'rm -rf "$work"' EXIT
 run() {  # run NAME EXPECTED FLAGS...: the summary line must contain EXPECTED
   local name=$1 expected=$2
   shift 2
-  FROND_VALIDATION=1 xvfb-run -a -s "-screen 0 1280x720x24" \
+  FROND_VALIDATION=1 xvfb-run -a -f "$work/Xauthority" -s "-screen 0 1280x720x24" \
     "$frond" view --scene "$scene" --plants 4 --frames 12 --size 320x240 "$@" >"$work/$name.out" 2>"$work/$name.err"
   local rc=$?
   cat "$work/$name.out"

@@ -10,7 +10,7 @@ frond=$1
 command -v xvfb-run >/dev/null || { echo "FAIL: xvfb-run not installed (tools/setup installs xvfb)"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-FROND_VALIDATION=1 xvfb-run -a -s "-screen 0 1280x720x24" \
+FROND_VALIDATION=1 xvfb-run -a -f "$work/Xauthority" -s "-screen 0 1280x720x24" \
   "$frond" view --sim gpu --frames 40 --size 400x300 \
   --press-at 3 x --press-at 3 x --press-at 6 = --press-at 9 ] --press-at 12 m --press-at 15 m \
   --press-at 18 g --press-at 21 m --press-at 30 c >"$work/stdout" 2>"$work/stderr"

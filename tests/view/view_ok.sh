@@ -9,7 +9,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 command -v xvfb-run >/dev/null || { echo "FAIL: xvfb-run not installed (tools/setup installs xvfb)"; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-FROND_VALIDATION=1 xvfb-run -a -s "-screen 0 1280x720x24" \
+FROND_VALIDATION=1 xvfb-run -a -f "$work/Xauthority" -s "-screen 0 1280x720x24" \
   "$frond" view --frames 60 --resize-at 20 "$size" --screenshot "$work/shot.png" "$@" \
   >"$work/stdout" 2>"$work/stderr"
 rc=$?
